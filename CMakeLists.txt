@@ -18,6 +18,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_C_FLAGS_RELEASE "-O2 -g -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g -DNDEBUG")
+# The sanitizer build is Debug: asserts on, -O1 so that tests stay fast.
+set(CMAKE_C_FLAGS_DEBUG "-O1 -g")
+set(CMAKE_CXX_FLAGS_DEBUG "-O1 -g")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -105,8 +108,11 @@ set(PP_FRAGMENTS
   bake/deps.cmake           # C++ libraries behind C shims (tinygltf, CGAL, Draco, OSD, OIIO)
   bake/import.cmake         # glTF / BVH import
   bake/mesh.cmake           # Draco meshes, OpenSubdiv snowballs
+  bake/lookup.cmake         # CGAL shim, probe measurement
   bake/bake.cmake           # puppet-bake
   tools/gen.cmake           # puppet-gen (default content)
+  runtime/physics.cmake     # ODE ragdoll (pp_runtime_physics)
+  runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
   tools/run.cmake           # puppet-run
   tools/view.cmake          # puppet-view
 )

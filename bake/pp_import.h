@@ -12,6 +12,62 @@
  * transforms above skinned meshes baked in, unit scale applied) and reported as a
  * warning naming the asset path; only what cannot be used is refused with an error.
  *
+ * Skeleton. glTF: the joints of all skins (or, without a skin, every node without a
+ * mesh), ordered parents-first; transforms of non-joint nodes above a joint (the
+ * "Armature" node, FBX2glTF's RootNode) are baked into that joint, so model space is the
+ * glTF scene's world space. Inverse bind matrices come from the skins (else the inverse
+ * rest pose). BVH: the ROOT/JOINT hierarchy (End Sites are not joints), OFFSETs as the
+ * rest translations, in metres after the unit guess (pp_bvh_guess_unit_scale).
+ *
+ * Meshes. One pp_mesh per triangle primitive, positions in model space at bind time,
+ * joints remapped to skeleton indices, weights summing to 1 (renormalised; vertices with
+ * no usable weight go to the skin's first joint), unskinned meshes under a joint made
+ * rigid on it (joints = {j}, weights = {1}, rigid_joint = j). A skinned mesh whose node
+ * has a non-identity world transform is read the way that puts its vertices next to the
+ * bind positions of the joints they follow: the node transform ignored (what glTF
+ * requires, and what RobotExpressive, Quaternius and Blender exports need) or baked into
+ * the vertices (what three.js does); either way a warning says which. Textures: base
+ * colour images, resized to a power of two <= 1024; pp_mesh.texture indexes
+ * imp->textures.
+ *
+ * Clips. frame i at time start + i * duration / (frame_count - 1) with frame_count =
+ * round(duration * frame_rate) + 1 (duration = last key - first key over the animation's
+ * channels). glTF samplers are evaluated with their own interpolation (LINEAR with
+ * slerp, STEP, CUBICSPLINE with its tangents). An animation name matches exactly, or by
+ * the unique part after '|' ("Idle" finds "CharacterArmature|Idle"). Joints are mapped
+ * to the source by name (joint_map pairs rename source -> target). From the character's
+ * own file the mapping is exact. From another file: rotation = target_rest *
+ * inverse(source_rest) * source, translation = target_rest + (source - source_rest) *
+ * unit scale (exact for rigs that share the rest pose, e.g. KayKit Rig_Medium). BVH
+ * sources onto another skeleton are retargeted by world-space rotation deltas (a BVH rest
+ * pose has no rotations: target world = source world * target rest world), so the two
+ * rest poses must agree as poses (T-pose onto T-pose); mapped joints with position
+ * channels (the hips) move by the source positions times the hips-height ratio; unmapped
+ * joints keep the rest pose.
+ * Quaternions are made hemisphere-continuous from frame to frame.
+ *
+ * Root motion (extract_root_motion). The motion joint is imp->root_joint (auto: "hips",
+ * "pelvis", "root", else the first root). root_motion[f].position = its horizontal
+ * displacement from frame 0; yaw = its net heading change spread linearly over the clip
+ * (cycles that end facing where they began get none: the in-cycle hip sway stays in the
+ * pose). The pose is re-centred so the motion joint stays above the model origin:
+ * world(f) = T(position) * Ry(yaw) * pose(f). clip.speed = net horizontal travel /
+ * duration. Without extraction clips keep their travel and speed is 0 (pp_analysis
+ * measures it).
+ *
+ * Loops (loop = -1). A clip loops when its first and last poses agree: every joint's
+ * model position within max(1 cm, 3% of the rest height) after aligning the motion
+ * joint horizontally, and every non-root local rotation within 15 degrees. Looping clips
+ * get last frame := first frame exactly (PP_CLIP_LOOP).
+ *
+ * Errors. Missing file: PP_ERR_NOT_FOUND. Truncated glb: PP_ERR_TRUNCATED. Unparseable:
+ * PP_ERR_PARSE (BVH with file:line:col). Unknown animation: PP_ERR_NOT_FOUND, the message
+ * lists the file's animations. NaN/Inf keys or bad accessors: PP_ERR_CORRUPT naming the
+ * animation and channel ("animation 'Walk' channel hips.rotation: value 3 is not
+ * finite"); the other animations of the file stay usable. On error nothing is added.
+ *
+ * Threading: no global state; different pp_imported may be built on different threads.
+ *
  * Usage
  *   pp_imported *imp; pp_diag diag = {0};
  *   if (pp_import_character("Knight.glb", &(pp_import_desc){.frame_rate = 30}, &imp, &diag)) ...
@@ -37,8 +93,11 @@ extern "C" {
 
 typedef struct pp_import_desc {
     float frame_rate;            /* resampling rate, Hz; 0 = 30 */
-    float unit_scale;            /* multiply source lengths; 0 = auto (1 for glTF metres) */
-    const char *root_joint;      /* NULL = auto ("root"/"hips"/"pelvis"/first root) */
+    float unit_scale;            /* multiply source lengths; 0 = auto: glTF 1 (metres) unless the
+                                  * skeleton is > 20 units tall (then 0.01, warned); BVH guessed
+                                  * from the figure's height (pp_bvh_guess_unit_scale) */
+    const char *root_joint;      /* NULL = auto: "hips", "pelvis", "root", else the first root
+                                  * (the joint root motion is measured on) */
     int skip_meshes;             /* nonzero: skeleton + clips only */
 } pp_import_desc;
 
@@ -48,13 +107,17 @@ typedef struct pp_import_clip_desc {
     const char *name;            /* clip name in the pack; NULL = animation */
     int loop;                    /* -1 auto-detect, 0 no, 1 yes */
     int extract_root_motion;     /* nonzero: move root horizontal travel + yaw into root_motion */
-    float unit_scale;            /* 0 = auto (BVH: centimetres -> metres when it looks like cm) */
+    float unit_scale;            /* 0 = auto (glTF: the character's; BVH: guessed from the
+                                  * figure's height, cm / CMU units / inches -> metres) */
     const char *const *joint_map;/* NULL or {source_name, target_name, ..., NULL} pairs */
+    float start_time, end_time;  /* seconds from the source's first key: the part to import
+                                  * (end_time 0 = to the end); e.g. the walking cycle of a
+                                  * start-walk-stop mocap take */
 } pp_import_clip_desc;
 
 typedef struct pp_imported {
     pp_skeleton skeleton;
-    pp_clip *clips;              /* [clip_count] */
+    pp_clip *clips;              /* [clip_count]; may move when a clip is added */
     uint32_t clip_count;
     pp_mesh *meshes;             /* [mesh_count] skinned to skeleton */
     uint32_t mesh_count;

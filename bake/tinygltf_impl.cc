@@ -3,7 +3,9 @@
 // without Draco, so the project compiles its own. Other files include <tiny_gltf.h>
 // without TINYGLTF_IMPLEMENTATION and link pp_tinygltf. Slow to compile: keep it alone.
 #define TINYGLTF_IMPLEMENTATION
+#ifndef TINYGLTF_ENABLE_DRACO
 #define TINYGLTF_ENABLE_DRACO
+#endif
 #define STB_IMAGE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #if defined(__GNUC__)

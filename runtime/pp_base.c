@@ -36,13 +36,21 @@ pp_result pp_diag_set(pp_diag *diag, pp_result code, const char *file, int line,
     va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
+    /* prefix first, then the body appended by hand (truncation is intended and silent) */
+    size_t used = 0;
+    int k = 0;
     if (file && line > 0)
-        snprintf(diag->message, sizeof diag->message, "%s:%d:%d: error: %s", diag->file, line,
-                 col > 0 ? col : 1, body);
+        k = snprintf(diag->message, sizeof diag->message, "%.200s:%d:%d: error: ", diag->file, line,
+                     col > 0 ? col : 1);
     else if (file && file[0])
-        snprintf(diag->message, sizeof diag->message, "%s: %s", diag->file, body);
+        k = snprintf(diag->message, sizeof diag->message, "%.200s: ", diag->file);
     else
-        snprintf(diag->message, sizeof diag->message, "%s", body);
+        diag->message[0] = '\0';
+    if (k > 0) used = (size_t)k < sizeof diag->message ? (size_t)k : sizeof diag->message - 1;
+    size_t blen = strlen(body);
+    if (blen > sizeof diag->message - 1 - used) blen = sizeof diag->message - 1 - used;
+    memcpy(diag->message + used, body, blen);
+    diag->message[used + blen] = '\0';
     return code;
 }
 

@@ -26,6 +26,8 @@ extern "C" {
 
 #define PP_BLENDSPACE_MAX_DIM 3
 #define PP_BLENDSPACE_MAX_POINTS 64
+/* Most simplices a blend space may have (validation reports PP_ERR_LIMIT beyond). */
+#define PP_BLENDSPACE_MAX_SIMPLICES 512
 
 typedef struct pp_blendspace {
     const char *name;
@@ -38,7 +40,12 @@ typedef struct pp_blendspace {
 } pp_blendspace;
 
 /* Writes point_count weights summing to 1 (all non-negative). Non-finite p components
- * are treated as 0. out_projected_or_null receives the point actually used (p itself
+ * are treated as 0. Inside (all barycentric coordinates >= -1e-6) the most interior
+ * containing simplex wins; outside, the boundary is the set of facets used by exactly
+ * one non-degenerate simplex (relative volume > 1e-6) and the closest point on them is
+ * weighted within its facet. With no usable simplex, the nearest point gets weight 1.
+ * Cost: O(simplices) inside; O(F log F) outside, F = simplices * (dim + 1), no
+ * allocation. Reentrant. out_projected_or_null receives the point actually used (p itself
  * inside, its closest boundary point outside). Returns PP_ERR_INVALID_ARGUMENT for a
  * malformed blend space (validated by loaders, so this is a programming error guard). */
 pp_result pp_blendspace_weights(const pp_blendspace *bs, const float *p, float *out_weights,

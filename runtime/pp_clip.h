@@ -56,7 +56,9 @@ typedef struct pp_clip {
     const pp_contact *contacts;       /* [contact_count] or NULL */
 } pp_clip;
 
-/* Sampling job: writes the clip's local pose at ratio into output.
+/* Sampling job: writes the clip's local pose at ratio into output: the two bracketing
+ * frames lerped (translation, scale) and nlerped with the shortest-path sign fix
+ * (rotation; output rotations are unit length).
  * ratio: looping clips wrap it into [0,1); others clamp it. Non-finite ratio fails
  * validation. output_count must be >= clip->joint_count. Never allocates. */
 typedef struct pp_sample_job {
@@ -70,14 +72,18 @@ bool pp_sample_validate(const pp_sample_job *job);
 pp_result pp_sample_run(const pp_sample_job *job);
 
 /* Root displacement at ratio (wrapping cycles accumulate for looping clips when
- * ratio > 1: cycle k adds k times the full-cycle displacement). Zero when the clip has
- * no root motion. */
+ * ratio > 1 or < 0: cycle k adds k times the full-cycle displacement D when the cycle
+ * does not turn; a turning cycle (full-cycle yaw Y != 0) composes, each cycle starting
+ * in the heading the previous one ended in: P(k + r) = sum_{j<k} R(jY) D + R(kY) p(r),
+ * yaw = kY + yaw(r), computed in closed form). Non-looping clips clamp ratio to [0,1].
+ * Zero when the clip has no root motion or ratio is not finite. */
 pp_root_sample pp_clip_root_at(const pp_clip *clip, float ratio);
 
 /* Checks sizes, finite values and unit rotations. PP_OK or PP_ERR_CORRUPT naming the clip. */
 pp_result pp_clip_validate(const pp_clip *clip, uint32_t joint_count, pp_diag *diag);
 
-/* Is ratio r inside contact c? Handles wrap-around intervals. */
+/* Is ratio r inside contact c? Intervals are half-open [start, end) (end == 1 includes
+ * 1); start > end wraps past the seam; r outside [0,1] is wrapped first; NaN -> false. */
 bool pp_contact_active(const pp_contact *c, float r);
 
 #ifdef __cplusplus

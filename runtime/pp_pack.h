@@ -15,6 +15,10 @@
  *
  * Threading. A loaded pack is immutable: share it between threads and characters.
  *
+ * Cost. Loading is one CRC-32C pass (SSE4.2 when available) plus one validation pass
+ * over the bytes and never copies them: about 0.2 ms for a 370 KB pack of 41 joints and
+ * 5 clips on the development machine. Writing packs: pp_pack_write.h.
+ *
  * Usage
  *   pp_pack *pack; pp_diag diag = {0};
  *   if (pp_pack_load_file(path, NULL, &pack, &diag) != PP_OK) { puts(diag.message); return 1; }
@@ -55,7 +59,18 @@ typedef struct pp_pack pp_pack;
 
 typedef struct pp_pack_desc {
     pp_allocator allocator;   /* zero = libc */
+    bool no_mmap;             /* pp_pack_load_file: read() into memory instead of mmap */
 } pp_pack_desc;
+
+/* Section flags (pp_pack_section_info.flags). Bits 1..15 are reserved (must be 0);
+ * bits 16..31 belong to the module that owns the section type. */
+#define PP_PACK_SECTION_REQUIRED 1u  /* a loader that does not know the type refuses the pack */
+
+/* Limits the loader (and the writer) enforce. */
+#define PP_PACK_MAX_CLIPS 65535u
+#define PP_PACK_MAX_BLENDSPACES 4096u
+#define PP_PACK_MAX_SECTIONS 256u
+#define PP_PACK_MAX_CONTACTS 4096u   /* per clip */
 
 typedef struct pp_pack_section_info {
     uint32_t type;            /* PP_SECTION_* */
@@ -65,9 +80,19 @@ typedef struct pp_pack_section_info {
     uint32_t checksum;        /* CRC-32C of the section bytes */
 } pp_pack_section_info;
 
-/* bytes must be at least 8-byte aligned (the loader checks and fails otherwise). */
+/* bytes must be at least 8-byte aligned (the loader checks and fails otherwise).
+ * Errors: PP_ERR_TRUNCATED (size < header or < total_size), PP_ERR_BAD_MAGIC, PP_ERR_VERSION,
+ * PP_ERR_ENDIAN (byte order / float format tag), PP_ERR_CHECKSUM (section table or a
+ * section), PP_ERR_CORRUPT (anything else out of range), PP_ERR_UNSUPPORTED (an unknown
+ * section flagged required, header flags), PP_ERR_OUT_OF_MEMORY, PP_ERR_INVALID_ARGUMENT
+ * (misaligned bytes). On failure *out_pack is NULL and nothing is allocated. */
 pp_result pp_pack_load_memory(const void *bytes, size_t size, const pp_pack_desc *desc_or_null,
                               pp_pack **out_pack, pp_diag *diag);
+/* Maps the file read-only (MAP_PRIVATE) or, with desc.no_mmap or where mmap is not
+ * available, reads it. Messages are prefixed with path. PP_ERR_IO when it cannot be
+ * opened/read or is not a regular file, PP_ERR_LIMIT when it is too large for memory.
+ * A mapped file must not be truncated in place while loaded (write packs with
+ * pp_file_write_atomic, which replaces the file instead of rewriting it). */
 pp_result pp_pack_load_file(const char *path, const pp_pack_desc *desc_or_null,
                             pp_pack **out_pack, pp_diag *diag);
 void pp_pack_destroy(pp_pack *pack);

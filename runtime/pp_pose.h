@@ -30,9 +30,11 @@ extern "C" {
 
 /* ---- N-way weighted blend of poses ------------------------------------------------
  * Weights need not be normalised; negative or non-finite weights fail validation.
- * Rotations are accumulated with a sign fix against the first contributing layer and
- * normalised (normalised-lerp generalised to N); translations and scales are weighted
- * averages. Zero total weight writes the rest pose. */
+ * Rotations are accumulated with a sign fix against the running sum (which starts as the
+ * first contributing layer, so q and -q blend to q) and normalised: normalised-lerp
+ * generalised to N. Translations and scales are weighted averages. Zero total weight
+ * writes the rest pose (also used for a joint whose rotations cancel exactly). output may
+ * alias one of the layer poses. */
 typedef struct pp_blend_layer { const pp_transform *pose; float weight; } pp_blend_layer;
 
 typedef struct pp_blend_job {
@@ -50,8 +52,18 @@ pp_result pp_blend_run(const pp_blend_job *job);
  * All layers share one normalized phase measured from their sync markers: layer i plays
  * at ratio frac(phase + clip_i->sync_phase). The blended cycle lasts
  *   D = sum(w_i * duration_i) / sum(w_i)
- * so advancing phase by dt * speed_factor / D keeps every clip's feet in step. */
+ * so advancing phase by dt * speed_factor / D keeps every clip's feet in step.
+ * pp_sync_blend_run gives the same pose as sampling each layer with pp_sample_run at
+ * pp_sync_clip_ratio and blending with pp_blend_run (to float rounding, ~1e-6), in one
+ * pass without scratch poses: ~2x faster for 3-4 layers (tools/bench). Layers with weight
+ * 0 are skipped (their data is not read). At most PP_SYNC_MAX_LAYERS layers. */
 typedef struct pp_sync_clip { const pp_clip *clip; float weight; } pp_sync_clip;
+
+/* Most layers a synchronised blend takes (validation fails beyond). */
+#define PP_SYNC_MAX_LAYERS 16
+
+/* The ratio at which clip plays for shared phase: frac(phase + clip->sync_phase). */
+float pp_sync_clip_ratio(const pp_clip *clip, float phase);
 
 /* Blended cycle duration (seconds); 0 when the total weight is 0. */
 float pp_sync_duration(const pp_sync_clip *layers, uint32_t count);
@@ -73,14 +85,22 @@ bool pp_sync_blend_validate(const pp_sync_blend_job *job);
 pp_result pp_sync_blend_run(const pp_sync_blend_job *job);
 
 /* Blended root velocity of synchronised layers at phase: the weighted average of each
- * clip's root-motion velocity (m/s, clip frame) and yaw rate (rad/s), each clip's
- * velocity measured over its own cycle and the result expressed per second of the
- * blended cycle. Clips without root motion contribute zero. */
+ * clip's root-motion velocity and yaw rate, each clip's displacement taken per unit of its
+ * own ratio (so per cycle) and the result expressed per second of the blended cycle D:
+ *   v = sum_i w_i * dP_i/dratio / (D * sum_i w_i)   (m/s at speed_factor 1; scale by it)
+ * linear is in the root's current heading frame (rotated by -yaw at that ratio), ready to
+ * integrate as world += R(world_yaw) * linear * dt; yaw_rate in rad/s. Clips without root
+ * motion contribute zero (but still weigh in the average). All zero when the total weight
+ * is 0 or phase is not finite. */
 typedef struct pp_root_velocity { pp_vec3 linear; float yaw_rate; } pp_root_velocity;
 pp_root_velocity pp_sync_root_velocity(const pp_sync_clip *layers, uint32_t count, float phase);
 
 /* ---- Local to model ----------------------------------------------------------------
- * model[i] = model[parent[i]] * local[i] (roots: local[i]). Relies on parent order. */
+ * model[i] = model[parent[i]] * local[i] (roots: root_or_null * local[i], or local[i]).
+ * Relies on parent order (validated by loaders; a joint whose parent index is not < i is
+ * treated as a root rather than read out of bounds). Matrices are affine: the bottom row
+ * of every output is 0 0 0 1 (for a root_or_null with another bottom row, the product
+ * keeps it). input and output must not overlap. */
 typedef struct pp_local_to_model_job {
     const pp_skeleton *skeleton;
     const pp_transform *input;     /* [joint_count] local pose */

@@ -1,0 +1,680 @@
+/* pp_bake.c: the in-memory bake pipeline (see pp_bake.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "pp_bake.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "pp_cgal.h"
+#include "pp_import.h"
+#include "pp_lookup.h"
+#include "pp_pack.h"
+#include "pp_pack_write.h"
+#ifdef PP_BAKE_HAVE_MESH
+#include "pp_draco_encode.h"
+#include "pp_snowball.h"
+#endif
+
+double pp_bake_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+typedef struct progress_ctx { const pp_bake_desc *desc; const char *stage; } progress_ctx;
+
+static void probe_progress(void *user, uint32_t done, uint32_t total) {
+    progress_ctx *p = (progress_ctx *)user;
+    p->desc->progress(p->desc->progress_user, p->stage, done, total);
+}
+
+static void put_u32(uint8_t *p, uint32_t v) {
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+void pp_bake_result_free(pp_bake_result *r) {
+    if (!r) return;
+    for (uint32_t i = 0; i < r->space_count && r->spaces; ++i) {
+        pp_bake_space *s = &r->spaces[i];
+        free(s->points);
+        free(s->clips);
+        pp_free(NULL, s->simplices);
+        if (s->has_probe) pp_probe_result_free(&s->probe);
+    }
+    free(r->spaces);
+    free(r->clips);
+    free(r->analyses);
+    free(r->mesh_info);
+    pp_pack_writer_destroy((pp_pack_writer *)r->writer_);
+    memset(r, 0, sizeof *r);
+}
+
+static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t index, pp_diag *diag) {
+    const pp_manifest_blend_space *ms = &d->blend_spaces[index];
+    pp_bake_space *s = &r->spaces[index];
+    s->name = ms->name;
+    const uint32_t dim = ms->dim, n = ms->point_count;
+    if (dim < 1 || dim > PP_LOOKUP_MAX_DIM || n < 2 || n > PP_BLENDSPACE_MAX_POINTS)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                           "blend space '%s': %u axes, %u points", ms->name, dim, n);
+    s->points = (float *)calloc((size_t)n * dim, sizeof(float));
+    s->clips = (uint32_t *)calloc(n, sizeof(uint32_t));
+    if (!s->points || !s->clips) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    for (uint32_t i = 0; i < n; ++i) {
+        if (ms->points[i].clip >= r->clip_count)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                               "blend space '%s': point %u names clip %u of %u", ms->name, i,
+                               ms->points[i].clip, r->clip_count);
+        s->clips[i] = ms->points[i].clip;
+        for (uint32_t j = 0; j < dim; ++j) s->points[i * dim + j] = ms->points[i].at[j];
+    }
+    double t0 = pp_bake_now();
+    uint32_t simplex_count = 0;
+    pp_diag cd = {0};
+    pp_result res = pp_cgal_delaunay(dim, s->points, n, NULL, &s->simplices, &simplex_count, &cd);
+    if (res != PP_OK)
+        return pp_diag_set(diag, res, NULL, 0, 0, "blend space '%s': triangulating the clip points: %s",
+                           ms->name, cd.message);
+    s->delaunay_seconds = pp_bake_now() - t0;
+    r->timings.delaunay += s->delaunay_seconds;
+    s->view.name = ms->name;
+    s->view.dim = dim;
+    s->view.point_count = n;
+    s->view.points = s->points;
+    s->view.clips = s->clips;
+    s->view.simplex_count = simplex_count;
+    s->view.simplices = s->simplices;
+    res = pp_blendspace_validate(&s->view, r->clip_count, &cd);
+    if (res != PP_OK)
+        return pp_diag_set(diag, res, NULL, 0, 0, "blend space '%s': %s", ms->name, cd.message);
+
+    int measured = 0;
+    for (uint32_t j = 0; j < dim; ++j)
+        if (ms->axes[j].kind == PP_MANIFEST_AXIS_MEASURED) measured = 1;
+    if (!measured) return PP_OK; /* a purely linear space needs no lookup table */
+
+    pp_probe_desc pd;
+    memset(&pd, 0, sizeof pd);
+    pd.skeleton = d->skeleton;
+    pd.clips = r->clips;
+    pd.clip_count = r->clip_count;
+    pd.blendspace = &s->view;
+    pd.blendspace_index = index;
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (ms->axes[j].kind == PP_MANIFEST_AXIS_LINEAR) {
+            pd.axes[j].kind = PP_LOOKUP_AXIS_LINEAR;
+            pd.axes[j].a = ms->axes[j].range[0];
+            pd.axes[j].b = ms->axes[j].range[1];
+        } else if (ms->axes[j].measure == PP_MANIFEST_MEASURE_TURN_RATE) {
+            pd.axes[j].kind = PP_LOOKUP_AXIS_TURN_RATE;
+        } else {
+            pd.axes[j].kind = PP_LOOKUP_AXIS_SPEED;
+        }
+        pd.density[j] = ms->grid ? ms->grid : PP_MANIFEST_DEFAULT_GRID;
+    }
+    pd.power = ms->idw_power > 0.0f ? ms->idw_power : PP_MANIFEST_DEFAULT_IDW_POWER;
+    pd.samples = d->probe_samples;
+    pd.threads = d->threads ? d->threads : 1;
+    pd.left_foot = d->left_foot;
+    pd.right_foot = d->right_foot;
+    if (ms->border == PP_MANIFEST_BORDER_CONCAVE) {
+        if (dim != 2)
+            return pp_diag_set(diag, PP_ERR_UNSUPPORTED, NULL, 0, 0,
+                               "blend space '%s': a concave border needs 2 axes (has %u); use convex",
+                               ms->name, dim);
+        pd.border_kind = PP_BORDER_ALPHA_SHAPE;
+    } else {
+        pd.border_kind = PP_BORDER_CONVEX_HULL;
+    }
+    pd.speed_axis = -1;
+    progress_ctx pc = {d, ms->name};
+    if (d->progress) {
+        pd.progress = probe_progress;
+        pd.progress_user = &pc;
+    }
+    res = pp_probe_bake(&pd, &s->probe, &cd);
+    if (res != PP_OK)
+        return pp_diag_set(diag, res, NULL, 0, 0, "blend space '%s': probe table: %s", ms->name, cd.message);
+    s->has_probe = 1;
+    r->timings.probes += s->probe.stats.measure_seconds + s->probe.stats.grid_seconds +
+                         s->probe.stats.border_seconds + s->probe.stats.check_seconds;
+    return PP_OK;
+}
+
+static pp_result add_lookup_sections(pp_pack_writer *w, const pp_bake_result *r, pp_diag *diag) {
+    pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
+    pp_lookup_border borders[PP_LOOKUP_MAX_TABLES];
+    uint32_t count = 0;
+    for (uint32_t i = 0; i < r->space_count; ++i) {
+        if (!r->spaces[i].has_probe) continue;
+        if (count == PP_LOOKUP_MAX_TABLES)
+            return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "more than %u measured blend spaces",
+                               PP_LOOKUP_MAX_TABLES);
+        tables[count] = r->spaces[i].probe.table;
+        borders[count] = r->spaces[i].probe.border;
+        tables[count].blendspace = borders[count].blendspace = i;
+        ++count;
+    }
+    if (!count) return PP_OK;
+    size_t size = 0;
+    pp_result res = pp_lookup_encode(tables, count, NULL, 0, &size, diag);
+    if (res != PP_OK) return res;
+    void *buf = malloc(size ? size : 1);
+    if (!buf) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    res = pp_lookup_encode(tables, count, buf, size, &size, diag);
+    if (res == PP_OK) res = pp_pack_writer_add_section(w, PP_SECTION_LOOKUP, buf, size, 0, diag);
+    free(buf);
+    if (res != PP_OK) return res;
+    res = pp_lookup_border_encode(borders, count, NULL, 0, &size, diag);
+    if (res != PP_OK) return res;
+    buf = malloc(size ? size : 1);
+    if (!buf) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    res = pp_lookup_border_encode(borders, count, buf, size, &size, diag);
+    if (res == PP_OK) res = pp_pack_writer_add_section(w, PP_SECTION_BORDER, buf, size, 0, diag);
+    free(buf);
+    return res;
+}
+
+#ifdef PP_BAKE_HAVE_MESH
+static pp_result add_meshes(pp_pack_writer *w, const pp_bake_desc *d, pp_bake_result *r, pp_diag *diag) {
+    uint32_t mesh_count = d->mesh_options.enabled ? d->mesh_count : 0;
+    if (!mesh_count && !d->snowball.enabled) return PP_OK;
+    pp_draco_blob *blobs = (pp_draco_blob *)calloc(mesh_count + 1, sizeof *blobs);
+    pp_mesh_record *recs = (pp_mesh_record *)calloc(mesh_count + PP_SNOWBALL_MAX_LODS, sizeof *recs);
+    r->mesh_info = (pp_bake_mesh_info *)calloc(mesh_count + 1, sizeof *r->mesh_info);
+    pp_snowball *ball = NULL;
+    uint32_t rec_count = mesh_count;
+    pp_result res = PP_OK;
+    if (!blobs || !recs || !r->mesh_info) res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    pp_draco_encode_desc ed;
+    memset(&ed, 0, sizeof ed);
+    ed.quantization.position_bits = (uint8_t)d->mesh_options.position_bits;
+    ed.quantization.normal_bits = (uint8_t)d->mesh_options.normal_bits;
+    ed.quantization.uv_bits = (uint8_t)d->mesh_options.uv_bits;
+    ed.quantization.weight_bits = (uint8_t)d->mesh_options.weight_bits;
+    ed.compression_level = d->mesh_options.compression_level;
+    uint32_t done = 0;
+    char names[64][32];
+    for (uint32_t i = 0; i < mesh_count && res == PP_OK; ++i) {
+        const pp_mesh *m = &d->meshes[i];
+        pp_diag md = {0};
+        res = pp_draco_encode(m, d->skeleton->joint_count, &ed, &blobs[i], &md);
+        if (res != PP_OK) {
+            pp_diag_set(diag, res, NULL, 0, 0, "mesh %u '%s': %s", i, m->name ? m->name : "?", md.message);
+            break;
+        }
+        ++done;
+        const char *name = m->name;
+        /* names must be unique per LOD: suffix duplicates and unnamed meshes by index */
+        int clash = !name || !name[0];
+        for (uint32_t j = 0; j < i && !clash; ++j)
+            if (recs[j].name && strcmp(recs[j].name, name) == 0) clash = 1;
+        if (clash) {
+            char *buf = i < 64 ? names[i] : NULL;
+            if (!buf) {
+                res = pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "too many unnamed meshes");
+                break;
+            }
+            snprintf(buf, 32, "mesh_%u", i);
+            name = buf;
+        }
+        recs[i] = pp_draco_blob_record(&blobs[i], name, m->joints ? d->skeleton->joint_count : 0);
+        recs[i].texture = m->texture < (int32_t)d->texture_count ? m->texture : -1;
+        /* a skinned mesh follows its joints; rigid_joint is for unskinned meshes only */
+        recs[i].rigid_joint = m->joints ? -1 : m->rigid_joint;
+        r->mesh_info[i].source_vertices = m->vertex_count;
+        r->mesh_info[i].source_indices = m->index_count;
+        r->mesh_info[i].vertices = blobs[i].vertex_count;
+        r->mesh_info[i].indices = blobs[i].index_count;
+        r->mesh_info[i].bytes = blobs[i].size;
+    }
+    if (res == PP_OK && d->snowball.enabled) {
+        /* snowball LODs (paper section 5): OpenSubdiv Catmull-Clark on a cube cage, unit sphere */
+        pp_snowball_desc sd;
+        memset(&sd, 0, sizeof sd);
+        sd.lod_count = d->snowball.levels > 0 ? (uint32_t)d->snowball.levels : 3;
+        sd.draco.quantization.position_bits = (uint8_t)d->snowball.position_bits;
+        sd.draco.compression_level = d->mesh_options.compression_level;
+        pp_diag sdg = {0};
+        res = pp_snowball_create(&sd, &ball, &sdg);
+        if (res != PP_OK) pp_diag_set(diag, res, NULL, 0, 0, "snowball: %s", sdg.message);
+        else {
+            rec_count += pp_snowball_records(ball, "snowball", recs + mesh_count, PP_SNOWBALL_MAX_LODS);
+            r->snowball_lods = ball->lod_count;
+        }
+    }
+    if (res == PP_OK && rec_count) {
+        uint64_t size = 0;
+        res = pp_mesh_section_measure(recs, rec_count, &size, diag);
+        void *buf = res == PP_OK ? malloc((size_t)size) : NULL;
+        if (res == PP_OK && !buf) res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+        if (res == PP_OK) res = pp_mesh_section_write(recs, rec_count, buf, size, &size, diag);
+        if (res == PP_OK) res = pp_pack_writer_add_section(w, PP_SECTION_MESH, buf, (size_t)size, 0, diag);
+        if (res == PP_OK) {
+            r->mesh_count = mesh_count;
+            r->mesh_bytes = size;
+        }
+        free(buf);
+    }
+    for (uint32_t i = 0; i < done; ++i) pp_draco_blob_free(&blobs[i]);
+    pp_snowball_destroy(ball);
+    free(blobs);
+    free(recs);
+    return res;
+}
+#endif
+
+static pp_result add_textures(pp_pack_writer *w, const pp_bake_desc *d, pp_bake_result *r, pp_diag *diag) {
+    if (!d->texture_count) return PP_OK;
+    uint8_t **png = (uint8_t **)calloc(d->texture_count, sizeof *png);
+    size_t *png_size = (size_t *)calloc(d->texture_count, sizeof *png_size);
+    uint32_t *dims = (uint32_t *)calloc((size_t)d->texture_count * 3, sizeof *dims);
+    pp_result res = PP_OK;
+    if (!png || !png_size || !dims) res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    size_t total = 8;
+    int max = d->mesh_options.max_texture_size > 0 ? d->mesh_options.max_texture_size : 1024;
+    for (uint32_t i = 0; i < d->texture_count && res == PP_OK; ++i) {
+        const pp_image *img = &d->textures[i];
+        pp_image resized = {0, 0, 0, NULL};
+        const pp_image *src = img;
+        pp_diag id = {0};
+        if (img->width > (uint32_t)max || img->height > (uint32_t)max) {
+            double s = (double)max / (double)(img->width > img->height ? img->width : img->height);
+            uint32_t nw = (uint32_t)(img->width * s + 0.5), nh = (uint32_t)(img->height * s + 0.5);
+            res = pp_image_resize(img, nw ? nw : 1, nh ? nh : 1, &resized, &id);
+            if (res != PP_OK) {
+                pp_diag_set(diag, res, NULL, 0, 0, "texture %u: resize: %s", i, id.message);
+                break;
+            }
+            src = &resized;
+        }
+        res = pp_image_encode_png(src, &png[i], &png_size[i], &id);
+        dims[i * 3] = src->width;
+        dims[i * 3 + 1] = src->height;
+        dims[i * 3 + 2] = src->channels;
+        if (resized.pixels) pp_image_free(&resized);
+        if (res != PP_OK) {
+            pp_diag_set(diag, res, NULL, 0, 0, "texture %u: PNG encoding: %s", i, id.message);
+            break;
+        }
+        total += 16 + ((png_size[i] + 3) & ~(size_t)3);
+    }
+    if (res == PP_OK) {
+        uint8_t *buf = (uint8_t *)calloc(1, total);
+        if (!buf) res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+        else {
+            put_u32(buf, PP_BAKE_TEXTURE_VERSION);
+            put_u32(buf + 4, d->texture_count);
+            size_t off = 8;
+            for (uint32_t i = 0; i < d->texture_count; ++i) {
+                put_u32(buf + off, dims[i * 3]);
+                put_u32(buf + off + 4, dims[i * 3 + 1]);
+                put_u32(buf + off + 8, dims[i * 3 + 2]);
+                put_u32(buf + off + 12, (uint32_t)png_size[i]);
+                memcpy(buf + off + 16, png[i], png_size[i]);
+                off += 16 + ((png_size[i] + 3) & ~(size_t)3);
+            }
+            res = pp_pack_writer_add_section(w, PP_SECTION_TEXTURE, buf, total, 0, diag);
+            r->texture_bytes = total;
+            free(buf);
+        }
+    }
+    for (uint32_t i = 0; png && i < d->texture_count; ++i) free(png[i]);
+    free(png);
+    free(png_size);
+    free(dims);
+    return res;
+}
+
+pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag) {
+    if (!out) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bake: NULL result");
+    memset(out, 0, sizeof *out);
+    if (!d || !d->skeleton || (!d->clips && d->clip_count) || (d->blend_space_count && !d->blend_spaces))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bake: NULL input");
+    if (d->clip_count == 0) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bake: no clips");
+    double t_start = pp_bake_now();
+    pp_bake_result *r = out;
+    pp_result res = PP_OK;
+    r->clip_count = d->clip_count;
+    r->clips = (pp_clip *)calloc(d->clip_count, sizeof(pp_clip));
+    r->analyses = (pp_clip_analysis *)calloc(d->clip_count, sizeof(pp_clip_analysis));
+    if (d->blend_space_count) r->spaces = (pp_bake_space *)calloc(d->blend_space_count, sizeof(pp_bake_space));
+    if (!r->clips || !r->analyses || (d->blend_space_count && !r->spaces)) {
+        pp_bake_result_free(r);
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    }
+    r->space_count = d->blend_space_count;
+
+    /* analysis */
+    double t0 = pp_bake_now();
+    pp_analysis_desc ad;
+    memset(&ad, 0, sizeof ad);
+    ad.skeleton = d->skeleton;
+    ad.left_foot = d->left_foot;
+    ad.right_foot = d->right_foot;
+    ad.contact_height = d->analysis.contact_height;
+    ad.contact_speed = d->analysis.contact_speed;
+    ad.min_contact = d->analysis.min_contact;
+    /* In-place clips have no travelling root: the frame their feet are measured in is the
+     * skeleton's top root (ground level, model space), not a hips/pelvis joint that leans
+     * and sways (which would bias stance-foot speeds by the lean angle). */
+    int32_t top = d->left_foot >= 0 ? d->left_foot : (d->right_foot >= 0 ? d->right_foot : 0);
+    for (uint32_t guard = 0; top >= 0 && (uint32_t)top < d->skeleton->joint_count &&
+                             d->skeleton->parents[top] >= 0 && guard < PP_MAX_JOINTS; ++guard)
+        top = d->skeleton->parents[top];
+    for (uint32_t i = 0; i < d->clip_count && res == PP_OK; ++i) {
+        r->clips[i] = d->clips[i];
+        if (!(r->clips[i].flags & PP_CLIP_ROOT_MOTION) && top >= 0) r->clips[i].root_joint = (uint32_t)top;
+        res = pp_analysis_run(&ad, &r->clips[i], &r->analyses[i], diag);
+        if (res == PP_OK) pp_analysis_apply(&r->analyses[i], &r->clips[i]);
+        if (d->progress) d->progress(d->progress_user, "analysis", i + 1, d->clip_count);
+    }
+    r->timings.analysis = pp_bake_now() - t0;
+
+    /* blend spaces: Delaunay + probes */
+    for (uint32_t i = 0; i < d->blend_space_count && res == PP_OK; ++i) res = bake_space(d, r, i, diag);
+
+    /* pack */
+    pp_pack_writer *w = NULL;
+    if (res == PP_OK) res = pp_pack_writer_create(NULL, &w, diag);
+    r->writer_ = w;
+    t0 = pp_bake_now();
+    if (res == PP_OK) res = pp_pack_writer_set_skeleton(w, d->skeleton, diag);
+    for (uint32_t i = 0; i < r->clip_count && res == PP_OK; ++i)
+        res = pp_pack_writer_add_clip(w, &r->clips[i], NULL, diag);
+    for (uint32_t i = 0; i < r->space_count && res == PP_OK; ++i)
+        res = pp_pack_writer_add_blendspace(w, &r->spaces[i].view, NULL, diag);
+    if (res == PP_OK) res = add_lookup_sections(w, r, diag);
+    double t_pack = pp_bake_now() - t0;
+    t0 = pp_bake_now();
+#ifdef PP_BAKE_HAVE_MESH
+    if (res == PP_OK) res = add_meshes(w, d, r, diag);
+#endif
+    r->timings.meshes = pp_bake_now() - t0;
+    t0 = pp_bake_now();
+    if (res == PP_OK && d->mesh_options.enabled) res = add_textures(w, d, r, diag);
+    r->timings.textures = pp_bake_now() - t0;
+    t0 = pp_bake_now();
+    if (res == PP_OK) {
+        char meta[1024];
+        const pp_skeleton *sk = d->skeleton;
+        const char *lname = d->left_foot >= 0 && (uint32_t)d->left_foot < sk->joint_count ? sk->joint_names[d->left_foot] : "-";
+        const char *rname = d->right_foot >= 0 && (uint32_t)d->right_foot < sk->joint_count ? sk->joint_names[d->right_foot] : "-";
+        int n = snprintf(meta, sizeof meta,
+                         "tool: puppet-bake\nversion: %s\nmanifest: %.400s\nleft_foot: %.200s\nright_foot: %.200s\n"
+                         "probe_samples: %u\n",
+                         PP_VERSION_STRING, d->manifest_path ? d->manifest_path : "(none)", lname, rname,
+                         d->probe_samples ? d->probe_samples : PP_PROBE_DEFAULT_SAMPLES);
+        if (n < 0 || (size_t)n >= sizeof meta) n = (int)strlen(meta);
+        res = pp_pack_writer_add_section(w, PP_SECTION_META, meta, (size_t)n, 0, diag);
+    }
+    if (res == PP_OK) res = pp_pack_writer_finish(w, &r->pack_bytes, &r->pack_size, diag);
+    r->timings.pack = t_pack + (pp_bake_now() - t0);
+    r->timings.total = pp_bake_now() - t_start;
+    if (res != PP_OK) pp_bake_result_free(r);
+    return res;
+}
+
+/* ---- from a manifest ----------------------------------------------------------- */
+
+/* Builds "<manifest>:<l>:<c>: error: <what>: <inner message>" for a failure after loading. */
+static pp_result report_at(const pp_manifest *m, pp_manifest_pos pos, pp_result code, pp_diag *diag,
+                           const char *what, const char *inner) {
+    char body[700];
+    snprintf(body, sizeof body, "%.150s: %.500s", what, inner);
+    return pp_manifest_error(m, pos, diag, code, body);
+}
+
+static void joint_list(const pp_skeleton *sk, char *out, size_t size) {
+    out[0] = '\0';
+    size_t used = 0;
+    for (uint32_t i = 0; i < sk->joint_count; ++i) {
+        int n = snprintf(out + used, size - used, "%s%s", i ? ", " : "", sk->joint_names[i]);
+        if (n < 0 || (size_t)n >= size - used) {
+            if (size > 5) snprintf(out + size - 5, 5, ", ..");
+            break;
+        }
+        used += (size_t)n;
+    }
+}
+
+static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, const char *name,
+                               pp_manifest_pos pos, const char *what, int32_t *out, pp_diag *diag) {
+    if (!name) return PP_OK;
+    int32_t j = pp_skeleton_find_joint(sk, name);
+    if (j < 0) {
+        char list[400], body[600];
+        joint_list(sk, list, sizeof list);
+        snprintf(body, sizeof body, "%.20s joint '%.100s' not found in the character; joints are %.400s", what, name, list);
+        return pp_manifest_error(m, pos, diag, PP_ERR_NOT_FOUND, body);
+    }
+    *out = j;
+    return PP_OK;
+}
+
+pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, int32_t *out_lf,
+                                  int32_t *out_rf, pp_diag *diag) {
+    *out_imp = NULL;
+    *out_lf = *out_rf = -1;
+    pp_imported *imp = NULL;
+    pp_import_desc idesc;
+    memset(&idesc, 0, sizeof idesc);
+    idesc.frame_rate = m->frame_rate;
+    idesc.unit_scale = m->unit_scale;
+    idesc.root_joint = m->root_joint;
+    idesc.skip_meshes = !m->meshes.enabled;
+    pp_diag id = {0};
+    pp_result r = pp_import_character(m->character_source, &idesc, &imp, &id);
+    if (r != PP_OK) return report_at(m, m->character_pos, r, diag, "character source", id.message);
+    for (uint32_t i = 0; r == PP_OK && i < m->clip_count; ++i) {
+        const pp_manifest_clip *mc = &m->clips[i];
+        pp_import_clip_desc cd;
+        memset(&cd, 0, sizeof cd);
+        cd.source_path = mc->source ? mc->source : m->character_source;
+        cd.animation = mc->animation;
+        cd.name = mc->name;
+        cd.loop = mc->loop;
+        cd.extract_root_motion = mc->root_motion;
+        cd.unit_scale = mc->unit_scale;
+        cd.joint_map = mc->joint_map;
+        memset(&id, 0, sizeof id);
+        r = pp_import_clip(imp, &cd, &id);
+        if (r == PP_ERR_NOT_FOUND && mc->animation && strstr(id.message, mc->animation)) {
+            char list[4096] = "", body[1100], best[128] = "";
+            pp_diag ld = {0};
+            pp_import_list_animations(cd.source_path, list, sizeof list, &ld);
+            /* did you mean: the closest animation name */
+            size_t best_d = (size_t)-1;
+            for (const char *p = list; *p;) {
+                const char *e = strstr(p, ", ");
+                size_t n = e ? (size_t)(e - p) : strlen(p);
+                char cand[128];
+                if (n < sizeof cand) {
+                    memcpy(cand, p, n);
+                    cand[n] = '\0';
+                    size_t dist = pp_manifest_edit_distance(mc->animation, cand);
+                    if (dist < best_d) {
+                        best_d = dist;
+                        memcpy(best, cand, n + 1);
+                    }
+                }
+                p += n + (e ? 2 : 0);
+            }
+            char hint[200] = "";
+            if (best[0] && best_d <= strlen(mc->animation) / 3 + 1)
+                snprintf(hint, sizeof hint, " did you mean '%.120s'?", best);
+            snprintf(body, sizeof body, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are %.300s",
+                     mc->name, mc->animation, cd.source_path, hint, list[0] ? list : "(none)");
+            pp_manifest_error(m, mc->animation_pos, diag, r, body);
+        } else if (r != PP_OK) {
+            char what[300];
+            snprintf(what, sizeof what, "clip '%s'", mc->name);
+            report_at(m, mc->source ? mc->source_pos : mc->pos, r, diag, what, id.message);
+        }
+    }
+    int32_t lf = -1, rf = -1;
+    if (r == PP_OK) {
+        lf = imp->left_foot;
+        rf = imp->right_foot;
+        if (lf < 0 || rf < 0) {
+            int32_t gl, gr;
+            pp_analysis_guess_feet(&imp->skeleton, &gl, &gr);
+            if (lf < 0) lf = gl;
+            if (rf < 0) rf = gr;
+        }
+        r = resolve_joint(m, &imp->skeleton, m->left_foot, m->left_foot_pos, "left_foot", &lf, diag);
+        if (r == PP_OK)
+            r = resolve_joint(m, &imp->skeleton, m->right_foot, m->right_foot_pos, "right_foot", &rf, diag);
+    }
+    if (r != PP_OK) {
+        pp_import_destroy(imp);
+        return r;
+    }
+    *out_imp = imp;
+    *out_lf = lf;
+    *out_rf = rf;
+    return PP_OK;
+}
+
+void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, int32_t lf, int32_t rf,
+                                pp_bake_desc *bd) {
+    memset(bd, 0, sizeof *bd);
+    bd->skeleton = &imp->skeleton;
+    bd->clips = imp->clips;
+    bd->clip_count = imp->clip_count;
+    bd->root_joint = imp->root_joint;
+    bd->left_foot = lf;
+    bd->right_foot = rf;
+    bd->analysis = m->analysis;
+    bd->blend_spaces = m->blend_spaces;
+    bd->blend_space_count = m->blend_space_count;
+    bd->meshes = imp->meshes;
+    bd->mesh_count = imp->mesh_count;
+    bd->mesh_options = m->meshes;
+    bd->snowball = m->snowball;
+    bd->textures = imp->textures;
+    bd->texture_count = imp->texture_count;
+    bd->manifest_path = m->path;
+    bd->threads = 1;
+}
+
+/* ---- validating a baked pack ------------------------------------------------------ */
+
+/* Value of "key: value" in META text (copied into out), 0 when absent. */
+static int meta_value(const char *meta, size_t size, const char *key, char *out, size_t out_size) {
+    size_t klen = strlen(key);
+    size_t i = 0;
+    while (i < size) {
+        size_t e = i;
+        while (e < size && meta[e] != '\n') ++e;
+        if (e - i > klen + 1 && memcmp(meta + i, key, klen) == 0 && meta[i + klen] == ':') {
+            size_t v = i + klen + 1;
+            while (v < e && meta[v] == ' ') ++v;
+            size_t n = e - v < out_size - 1 ? e - v : out_size - 1;
+            memcpy(out, meta + v, n);
+            out[n] = '\0';
+            return 1;
+        }
+        i = e + 1;
+    }
+    return 0;
+}
+
+pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tolerance,
+                             pp_bake_check_result *out, pp_diag *diag) {
+    pp_bake_check_result res;
+    memset(&res, 0, sizeof res);
+    if (out) *out = res;
+    if (!pack) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "check: NULL pack");
+    if (!(tolerance > 0.0f)) tolerance = 1e-4f;
+    if (max_probes == 0) max_probes = 32;
+    const pp_skeleton *sk = pp_pack_skeleton(pack);
+    uint64_t msize = 0, lsize = 0;
+    const char *meta = (const char *)pp_pack_section(pack, PP_SECTION_META, &msize);
+    const void *look = pp_pack_section(pack, PP_SECTION_LOOKUP, &lsize);
+    if (!look) return PP_OK; /* nothing measured, nothing to check */
+    char lname[256] = "", rname[256] = "", samples_s[32] = "";
+    int32_t lf = -1, rf = -1;
+    uint32_t samples = 0;
+    if (meta) {
+        if (meta_value(meta, (size_t)msize, "left_foot", lname, sizeof lname)) lf = pp_skeleton_find_joint(sk, lname);
+        if (meta_value(meta, (size_t)msize, "right_foot", rname, sizeof rname)) rf = pp_skeleton_find_joint(sk, rname);
+        if (meta_value(meta, (size_t)msize, "probe_samples", samples_s, sizeof samples_s))
+            samples = (uint32_t)strtoul(samples_s, NULL, 10);
+    }
+    pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
+    uint32_t count = 0;
+    pp_result r = pp_lookup_parse(look, (size_t)lsize, tables, PP_LOOKUP_MAX_TABLES, &count, diag);
+    if (r != PP_OK) return r;
+    uint32_t clip_count = pp_pack_clip_count(pack);
+    for (uint32_t t = 0; t < count; ++t) {
+        const pp_lookup_table *tb = &tables[t];
+        const pp_blendspace *bs = pp_pack_blendspace(pack, tb->blendspace);
+        if (!bs || bs->dim != tb->dim)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "lookup table %u: blend space %u missing or of "
+                               "another dimension", t, tb->blendspace);
+        uint32_t step = tb->probe_count > max_probes ? (tb->probe_count + max_probes - 1) / max_probes : 1;
+        for (uint32_t k = 0; k < tb->probe_count; k += step) {
+            float w[PP_BLENDSPACE_MAX_POINTS];
+            if (pp_blendspace_weights(bs, tb->probe_p + (size_t)k * tb->dim, w, NULL) != PP_OK)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "blend space '%s': weights failed", bs->name);
+            pp_sync_clip layers[PP_BLENDSPACE_MAX_POINTS];
+            uint32_t n = 0;
+            for (uint32_t i = 0; i < bs->point_count; ++i) {
+                if (!(w[i] > 0.0f) || bs->clips[i] >= clip_count) continue;
+                layers[n].clip = pp_pack_clip(pack, bs->clips[i]);
+                layers[n].weight = w[i];
+                ++n;
+            }
+            pp_measure_desc md;
+            memset(&md, 0, sizeof md);
+            md.skeleton = sk;
+            md.layers = layers;
+            md.layer_count = n;
+            md.samples = samples;
+            md.left_foot = lf;
+            md.right_foot = rf;
+            pp_measurement m;
+            pp_diag md_diag = {0};
+            r = pp_probe_measure(&md, &m, &md_diag);
+            if (r != PP_OK)
+                return pp_diag_set(diag, r, NULL, 0, 0, "blend space '%s' probe %u: %s", bs->name, k, md_diag.message);
+            for (uint32_t j = 0; j < tb->dim; ++j) {
+                const pp_lookup_axis *ax = &tb->axes[j];
+                float v = ax->kind == PP_LOOKUP_AXIS_LINEAR ? pp_lookup_axis_linear_u(ax, tb->probe_p[(size_t)k * tb->dim + j])
+                          : ax->kind == PP_LOOKUP_AXIS_TURN_RATE ? m.turn_rate : m.ground_speed;
+                float e = fabsf(v - tb->probe_u[(size_t)k * tb->dim + j]);
+                if (!(e <= res.max_error)) {
+                    res.max_error = e;
+                    res.worst_table = t;
+                    res.worst_probe = k;
+                }
+                if (!(e <= tolerance)) {
+                    if (out) *out = res;
+                    return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                       "blend space '%s' probe %u (p = %.3f%s): re-measured u[%u] = %.6g, the pack "
+                                       "stores %.6g: the table does not match the clips; re-bake",
+                                       bs->name, k, (double)tb->probe_p[(size_t)k * tb->dim], tb->dim > 1 ? ", ..." : "",
+                                       j, (double)v, (double)tb->probe_u[(size_t)k * tb->dim + j]);
+                }
+            }
+            ++res.probes_checked;
+        }
+        ++res.tables;
+    }
+    if (out) *out = res;
+    return PP_OK;
+}
+
+pp_result pp_bake_check_hook(const pp_pack *pack, const char *path, pp_diag *diag) {
+    pp_diag d = {0};
+    pp_result r = pp_bake_check_pack(pack, 32, 1e-4f, NULL, &d);
+    if (r != PP_OK) return pp_diag_set(diag, r, path, 0, 0, "%s", d.message);
+    return PP_OK;
+}

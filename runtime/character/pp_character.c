@@ -1,0 +1,1059 @@
+/* pp_character.c: binding a pack to a state machine, and the per-frame character update
+ * (see pp_character.h). */
+#include "pp_character.h"
+
+#ifdef PP_HAVE_PHYSICS
+#include "pp_ragdoll.h"
+#endif
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_BS_POINTS PP_BLENDSPACE_MAX_POINTS
+
+typedef struct loco_bind {
+    uint32_t bs_index;
+    const pp_blendspace *bs;
+    const pp_lookup_table *table;
+    const pp_lookup_border *border;      /* NULL: everything counts as inside */
+    int32_t speed_axis, height_axis;     /* table axes, -1 = none */
+    float linear_u_max;                  /* baseline: fastest probe speed */
+    float clip_speed_max;                /* thresholds: fastest clip's own speed */
+    pp_blendspace thresholds;            /* clips at their own measured speed */
+    float thr_points[MAX_BS_POINTS * PP_BLENDSPACE_MAX_DIM];
+    const pp_clip *clips[MAX_BS_POINTS];
+    float turn_rate, facing_min_speed;
+} loco_bind;
+
+typedef struct state_bind {
+    pp_sm_logic logic;
+    int32_t loco;                        /* index into def->locos */
+    const pp_clip *clip, *clip2;         /* clip / jump (mid, landing) / get_up (up, down) */
+} state_bind;
+
+struct pp_character_def {
+    pp_allocator allocator;
+    const pp_pack *pack;
+    const pp_sm_def *sm;
+    const pp_skeleton *skeleton;
+    uint32_t state_count;
+    state_bind states[PP_SM_MAX_STATES];
+    uint32_t loco_count;
+    loco_bind locos[PP_SM_MAX_STATES];
+    uint32_t table_count, border_count;
+    pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
+    pp_lookup_border borders[PP_LOOKUP_MAX_TABLES];
+    float standing_height;
+    uint32_t foot_count;
+    uint32_t feet[PP_CHARACTER_MAX_FEET];
+    pp_aabb local_bounds;                /* around the root, rest pose, symmetric in x/z */
+    int32_t ragdoll_state;               /* first ragdoll state (its params configure the physics), -1 */
+    char warning[512];
+#ifdef PP_HAVE_PHYSICS
+    pp_ragdoll_def *ragdoll;             /* owned; NULL when the machine has no ragdoll state */
+#endif
+};
+
+const char *pp_mapping_name(pp_mapping m) {
+    switch (m) {
+    case PP_MAPPING_LOOKUP: return "lookup";
+    case PP_MAPPING_LINEAR: return "baseline";
+    case PP_MAPPING_THRESHOLDS: return "thresholds";
+    default: return "?";
+    }
+}
+
+const char *pp_character_stage_name(pp_character_stage s) {
+    static const char *const n[PP_STAGE_COUNT_] = {"stick+context", "state machine", "lookup", "blend",
+                                                   "local-to-model", "physics"};
+    return (unsigned)s < PP_STAGE_COUNT_ ? n[s] : "?";
+}
+
+/* "idle, walk, run" (truncated with "..." when long). */
+static void list_clips(const pp_pack *pack, char *buf, size_t cap) {
+    size_t used = 0;
+    buf[0] = '\0';
+    uint32_t n = pp_pack_clip_count(pack);
+    for (uint32_t i = 0; i < n; ++i) {
+        const char *nm = pp_pack_clip(pack, i)->name;
+        int k = snprintf(buf + used, cap - used, "%s%s", i ? ", " : "", nm ? nm : "?");
+        if (k < 0 || (size_t)k >= cap - used) {
+            if (cap > 4) memcpy(buf + cap - 4, "...", 4);
+            return;
+        }
+        used += (size_t)k;
+    }
+    if (n == 0) snprintf(buf, cap, "(none)");
+}
+
+static void list_blendspaces(const pp_pack *pack, char *buf, size_t cap) {
+    size_t used = 0;
+    buf[0] = '\0';
+    uint32_t n = pp_pack_blendspace_count(pack);
+    for (uint32_t i = 0; i < n; ++i) {
+        const char *nm = pp_pack_blendspace(pack, i)->name;
+        int k = snprintf(buf + used, cap - used, "%s%s", i ? ", " : "", nm ? nm : "?");
+        if (k < 0 || (size_t)k >= cap - used) return;
+        used += (size_t)k;
+    }
+    if (n == 0) snprintf(buf, cap, "(none)");
+}
+
+static pp_result find_clip(const pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
+                           const char *what, const char *name, const pp_clip **out, pp_diag *diag) {
+    int32_t i = name ? pp_pack_find_clip(def->pack, name) : -1;
+    if (i < 0) {
+        char list[400];
+        list_clips(def->pack, list, sizeof list);
+        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
+                           "state '%s' (line %d): %s '%s' not found in %s; clips are %s", st->name, st->line,
+                           what, name ? name : "(none)", pack_name, list);
+    }
+    *out = pp_pack_clip(def->pack, (uint32_t)i);
+    return PP_OK;
+}
+
+static pp_result bind_loco(pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
+                           loco_bind *lb, pp_diag *diag) {
+    const char *name = st->params.locomotion.blendspace ? st->params.locomotion.blendspace : "locomotion";
+    int32_t bi = pp_pack_find_blendspace(def->pack, name);
+    if (bi < 0) {
+        char list[400];
+        list_blendspaces(def->pack, list, sizeof list);
+        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
+                           "state '%s' (line %d): blend space '%s' not found in %s; blend spaces are %s",
+                           st->name, st->line, name, pack_name, list);
+    }
+    memset(lb, 0, sizeof *lb);
+    lb->bs_index = (uint32_t)bi;
+    lb->bs = pp_pack_blendspace(def->pack, (uint32_t)bi);
+    lb->turn_rate = st->params.locomotion.turn_rate;
+    lb->facing_min_speed = st->params.locomotion.facing_min_speed;
+    lb->table = pp_lookup_find(def->tables, def->table_count, lb->bs_index);
+    if (!lb->table)
+        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
+                           "state '%s': blend space '%s' has no lookup table in %s (section LOOK): "
+                           "bake the pack with puppet-bake", st->name, name, pack_name);
+    if (lb->table->dim != lb->bs->dim)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "%s: lookup table of blend space '%s' has %u axes, the blend space %u", pack_name,
+                           name, lb->table->dim, lb->bs->dim);
+    lb->border = pp_lookup_border_find(def->borders, def->border_count, lb->bs_index);
+    if (lb->border && lb->border->dim != lb->bs->dim) lb->border = NULL;
+    lb->speed_axis = lb->height_axis = -1;
+    for (uint32_t j = 0; j < lb->table->dim; ++j) {
+        if (lb->table->axes[j].kind == PP_LOOKUP_AXIS_SPEED && lb->speed_axis < 0) lb->speed_axis = (int32_t)j;
+        if (lb->table->axes[j].kind == PP_LOOKUP_AXIS_LINEAR && lb->height_axis < 0) lb->height_axis = (int32_t)j;
+    }
+    if (lb->bs->point_count > MAX_BS_POINTS)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "blend space '%s': too many points", name);
+    uint32_t cc = pp_pack_clip_count(def->pack);
+    for (uint32_t i = 0; i < lb->bs->point_count; ++i) {
+        if (lb->bs->clips[i] >= cc)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "blend space '%s': clip index out of range", name);
+        lb->clips[i] = pp_pack_clip(def->pack, lb->bs->clips[i]);
+        if (lb->clips[i]->speed > lb->clip_speed_max) lb->clip_speed_max = lb->clips[i]->speed;
+    }
+    lb->linear_u_max = lb->speed_axis >= 0 ? lb->table->u_max[lb->speed_axis] : 0.0f;
+    /* thresholds: the same triangulation with the speed coordinate replaced by each
+     * clip's own measured speed (normalised by the fastest clip). */
+    lb->thresholds = *lb->bs;
+    const uint32_t dim = lb->bs->dim;
+    for (uint32_t i = 0; i < lb->bs->point_count; ++i)
+        for (uint32_t j = 0; j < dim; ++j) {
+            float v = lb->bs->points[i * dim + j];
+            if ((int32_t)j == lb->speed_axis)
+                v = lb->clip_speed_max > 0.0f ? lb->clips[i]->speed / lb->clip_speed_max : v;
+            lb->thr_points[i * dim + j] = v;
+        }
+    lb->thresholds.points = lb->thr_points;
+    return PP_OK;
+}
+
+pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
+                                  const pp_character_def_desc *desc_or_null,
+                                  pp_character_def **out_def, pp_diag *diag) {
+    *out_def = NULL;
+    if (!pack || !sm) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "pack and sm are required");
+    pp_character_def_desc desc = {0};
+    if (desc_or_null) desc = *desc_or_null;
+    const char *pack_name = desc.pack_name ? desc.pack_name : "pack";
+    pp_allocator a = pp_allocator_resolve(&desc.allocator);
+    pp_character_def *def = (pp_character_def *)pp_alloc(&a, sizeof *def, 64);
+    if (!def) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    memset(def, 0, sizeof *def);
+    def->allocator = a;
+    def->pack = pack;
+    def->sm = sm;
+    def->skeleton = pp_pack_skeleton(pack);
+    pp_result r = PP_OK;
+    const pp_skeleton *sk = def->skeleton;
+    if (!sk || sk->joint_count == 0) {
+        r = pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0, "%s has no skeleton", pack_name);
+        goto fail;
+    }
+    uint64_t size = 0;
+    const void *look = pp_pack_section(pack, PP_SECTION_LOOKUP, &size);
+    if (look) {
+        r = pp_lookup_parse(look, (size_t)size, def->tables, PP_LOOKUP_MAX_TABLES, &def->table_count, diag);
+        if (r != PP_OK) goto fail;
+    }
+    const void *bord = pp_pack_section(pack, PP_SECTION_BORDER, &size);
+    if (bord) {
+        r = pp_lookup_border_parse(bord, (size_t)size, def->borders, PP_LOOKUP_MAX_TABLES, &def->border_count, diag);
+        if (r != PP_OK) goto fail;
+    }
+    def->state_count = pp_sm_def_state_count(sm);
+    for (uint32_t s = 0; s < def->state_count && r == PP_OK; ++s) {
+        const pp_sm_state_info *st = pp_sm_def_state(sm, s);
+        state_bind *b = &def->states[s];
+        b->logic = st->logic;
+        b->loco = -1;
+        switch (st->logic) {
+        case PP_SM_LOGIC_LOCOMOTION:
+            b->loco = (int32_t)def->loco_count;
+            r = bind_loco(def, pack_name, st, &def->locos[def->loco_count++], diag);
+            break;
+        case PP_SM_LOGIC_CLIP:
+            r = find_clip(def, pack_name, st, "clip", st->params.clip.clip, &b->clip, diag);
+            break;
+        case PP_SM_LOGIC_JUMP:
+            r = find_clip(def, pack_name, st, "clip", st->params.jump.clip, &b->clip, diag);
+            if (r == PP_OK)
+                r = find_clip(def, pack_name, st, "landing_clip", st->params.jump.landing_clip, &b->clip2, diag);
+            break;
+        case PP_SM_LOGIC_GET_UP:
+            r = find_clip(def, pack_name, st, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, diag);
+            if (r == PP_OK)
+                r = find_clip(def, pack_name, st, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
+                              diag);
+            break;
+        default: break;
+        }
+    }
+    if (r != PP_OK) goto fail;
+    /* feet: the joints the locomotion clips' contact labels name */
+    for (uint32_t l = 0; l < def->loco_count; ++l)
+        for (uint32_t i = 0; i < def->locos[l].bs->point_count; ++i) {
+            const pp_clip *c = def->locos[l].clips[i];
+            for (uint32_t k = 0; k < c->contact_count; ++k) {
+                uint32_t j = c->contacts[k].joint;
+                bool seen = false;
+                for (uint32_t f = 0; f < def->foot_count; ++f) seen = seen || def->feet[f] == j;
+                if (!seen && def->foot_count < PP_CHARACTER_MAX_FEET && j < sk->joint_count)
+                    def->feet[def->foot_count++] = j;
+            }
+        }
+    /* rest pose in model space: bounds and the pelvis height */
+    {
+        pp_mat4 *m = (pp_mat4 *)pp_alloc(&a, sizeof(pp_mat4) * sk->joint_count, 64);
+        if (!m) { r = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory"); goto fail; }
+        pp_local_to_model_job job = {sk, sk->rest, m, sk->joint_count, NULL};
+        pp_local_to_model_run(&job);
+        float rad = 0.1f, top = 0.0f, pelvis = -1.0f;
+        for (uint32_t i = 0; i < sk->joint_count; ++i) {
+            pp_vec3 p = pp_mat4_translation(&m[i]);
+            float h = sqrtf(p.x * p.x + p.z * p.z);
+            if (h > rad) rad = h;
+            if (p.y > top) top = p.y;
+            if (pelvis < 0.0f && sk->parents[i] >= 0 && sk->parents[sk->parents[i]] < 0 && p.y > 0.2f) pelvis = p.y;
+        }
+        pp_free(&a, m);
+        def->standing_height = pelvis > 0.0f ? pelvis : (top > 0.0f ? top * 0.55f : 1.0f);
+        for (uint32_t l = 0; l < def->loco_count; ++l) {
+            const loco_bind *lb = &def->locos[l];
+            if (lb->height_axis >= 0) {
+                const pp_lookup_axis *ax = &lb->table->axes[lb->height_axis];
+                def->standing_height = ax->a > ax->b ? ax->a : ax->b;
+                break;
+            }
+        }
+        if (def->standing_height > top) top = def->standing_height;
+        def->local_bounds.min = pp_v3(-rad - 0.1f, 0.0f, -rad - 0.1f);
+        def->local_bounds.max = pp_v3(rad + 0.1f, top + 0.15f, rad + 0.1f);
+    }
+    def->ragdoll_state = -1;
+    for (uint32_t st = 0; st < def->state_count; ++st)
+        if (def->states[st].logic == PP_SM_LOGIC_RAGDOLL) { def->ragdoll_state = (int32_t)st; break; }
+#ifdef PP_HAVE_PHYSICS
+    if (def->ragdoll_state >= 0) {
+        pp_ragdoll_def_desc rdd;
+        memset(&rdd, 0, sizeof rdd);
+        rdd.skeleton = sk;
+        rdd.allocator = a;
+        /* not fatal: a skeleton the ragdoll heuristics cannot use still animates; the
+         * ragdoll state then holds the pose (pp_character_def_warning says why) */
+        pp_diag rdiag = {0};
+        if (pp_ragdoll_def_create(&rdd, &def->ragdoll, &rdiag) != PP_OK) {
+            def->ragdoll = NULL;
+            snprintf(def->warning, sizeof def->warning, "no physics ragdoll (%.400s): the ragdoll state holds the pose",
+                     rdiag.message);
+        }
+    }
+#endif
+    *out_def = def;
+    return PP_OK;
+fail:
+    pp_free(&a, def);
+    return r;
+}
+
+void pp_character_def_destroy(pp_character_def *def) {
+    if (!def) return;
+    pp_allocator a = def->allocator;
+#ifdef PP_HAVE_PHYSICS
+    pp_ragdoll_def_destroy(def->ragdoll);
+#endif
+    pp_free(&a, def);
+}
+const pp_skeleton *pp_character_def_skeleton(const pp_character_def *def) { return def->skeleton; }
+const pp_sm_def *pp_character_def_sm(const pp_character_def *def) { return def->sm; }
+float pp_character_def_standing_height(const pp_character_def *def) { return def->standing_height; }
+const char *pp_character_def_warning(const pp_character_def *def) { return def->warning; }
+uint32_t pp_character_def_foot_count(const pp_character_def *def) { return def->foot_count; }
+uint32_t pp_character_def_foot_joint(const pp_character_def *def, uint32_t foot) {
+    return foot < def->foot_count ? def->feet[foot] : UINT32_MAX;
+}
+
+/* ---- instance ------------------------------------------------------------------------ */
+
+enum { JUMP_ANTICIPATION = 0, JUMP_AIR = 1, JUMP_LANDING = 2, JUMP_DONE = 3 };
+
+struct pp_character {
+    const pp_character_def *def;
+    pp_allocator allocator;
+    pp_mapping mapping;
+    pp_stick stick;
+    pp_stick_output so;
+    pp_sm_instance sm;
+    pp_vec3 root;
+    float yaw;
+    float phase;                 /* locomotion */
+    float p_smoothing;
+    float p_smoothed[PP_BLENDSPACE_MAX_DIM];
+    bool has_p;
+    float clip_time;             /* clip, get_up, jump stages */
+    /* jump */
+    int jump_stage;
+    pp_jump jump;
+    pp_jump_desc jump_desc;
+    pp_vec3 takeoff_root;
+    float air_time, takeoff_y;
+    pp_jump_fault fault;
+    bool jump_landed;
+    /* ragdoll */
+    float released_time;
+    bool settled, face_up, face_down;
+    bool ragdoll_grabbed, ragdoll_failed;
+#ifdef PP_HAVE_PHYSICS
+    pp_ragdoll *ragdoll;
+#endif
+    pp_transform prev_root;      /* last frame's placement (entry velocities) */
+    bool has_prev_pose;
+    pp_transform *prev_local;
+    bool clip_finished;
+    bool fading;
+    uint32_t joint_count;
+    pp_transform *pose, *local, *fade_from, *aux;
+    pp_mat4 *world;
+    pp_vec3 prev_foot_model[PP_CHARACTER_MAX_FEET];
+    bool prev_foot_contact[PP_CHARACTER_MAX_FEET];
+    bool has_prev_feet;
+    pp_character_frame frame;
+};
+
+#ifdef PP_HAVE_PHYSICS
+/* The character's ODE world for def's ragdoll (none when def has none). */
+static pp_result create_ragdoll(pp_character *ch, const pp_character_def *def, pp_diag *diag) {
+    ch->ragdoll = NULL;
+    if (!def->ragdoll) return PP_OK;
+    const pp_sm_ragdoll_params *rp = &pp_sm_def_state(def->sm, (uint32_t)def->ragdoll_state)->params.ragdoll;
+    pp_ragdoll_desc rd;
+    memset(&rd, 0, sizeof rd);
+    rd.def = def->ragdoll;
+    rd.ground_y = ch->stick.desc.floor_y;
+    rd.boxes = ch->stick.desc.boxes;
+    rd.box_count = ch->stick.desc.box_count;
+    rd.settle_speed = rp->settle_speed;
+    rd.settle_time = rp->settle_time;
+    rd.allocator = ch->allocator;
+    return pp_ragdoll_create(&rd, &ch->ragdoll, diag);
+}
+#endif
+
+pp_result pp_character_create(const pp_character_def *def, const pp_character_desc *desc_or_null,
+                              pp_character **out_character, pp_diag *diag) {
+    *out_character = NULL;
+    pp_character_desc desc;
+    memset(&desc, 0, sizeof desc);
+    if (desc_or_null) desc = *desc_or_null;
+    if ((unsigned)desc.mapping >= PP_MAPPING_COUNT_ || !(desc.p_smoothing >= 0.0f) || desc.p_smoothing > 10.0f || !pp_isfinitef(desc.yaw) || !pp_isfinitef(desc.position.x) ||
+        !pp_isfinitef(desc.position.z))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc (mapping, position, yaw)");
+    pp_allocator a = pp_allocator_resolve(&desc.allocator);
+    const uint32_t n = def->skeleton->joint_count;
+    size_t head = (sizeof(pp_character) + 63) & ~(size_t)63;
+    size_t poses = ((sizeof(pp_transform) * n) + 63) & ~(size_t)63;
+    size_t total = head + 5 * poses + sizeof(pp_mat4) * n;
+    unsigned char *mem = (unsigned char *)pp_alloc(&a, total, 64);
+    if (!mem) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+    memset(mem, 0, total);
+    pp_character *ch = (pp_character *)mem;
+    ch->def = def;
+    ch->allocator = a;
+    ch->mapping = desc.mapping;
+    ch->p_smoothing = desc.p_smoothing;
+    ch->joint_count = n;
+    ch->pose = (pp_transform *)(mem + head);
+    ch->local = (pp_transform *)(mem + head + poses);
+    ch->fade_from = (pp_transform *)(mem + head + 2 * poses);
+    ch->aux = (pp_transform *)(mem + head + 3 * poses);
+    ch->prev_local = (pp_transform *)(mem + head + 4 * poses);
+    ch->world = (pp_mat4 *)(mem + head + 5 * poses);
+    pp_result r = pp_stick_init(&ch->stick, &desc.stick);
+    if (r != PP_OK) {
+        pp_free(&a, mem);
+        return pp_diag_set(diag, r, NULL, 0, 0, "bad stick desc");
+    }
+    ch->root = pp_v3(desc.position.x, ch->stick.desc.floor_y, desc.position.z);
+    ch->yaw = desc.yaw;
+    memcpy(ch->pose, def->skeleton->rest, sizeof(pp_transform) * n);
+    memcpy(ch->local, def->skeleton->rest, sizeof(pp_transform) * n);
+    pp_sm_instance_init(&ch->sm, def->sm);
+#ifdef PP_HAVE_PHYSICS
+    r = create_ragdoll(ch, def, diag);
+    if (r != PP_OK) {
+        pp_free(&a, mem);
+        return r;
+    }
+#endif
+    *out_character = ch;
+    return PP_OK;
+}
+
+void pp_character_destroy(pp_character *ch) {
+    if (!ch) return;
+    pp_allocator a = ch->allocator;
+#ifdef PP_HAVE_PHYSICS
+    pp_ragdoll_destroy(ch->ragdoll);
+#endif
+    pp_free(&a, ch);
+}
+
+const pp_sm_instance *pp_character_sm(const pp_character *ch) { return &ch->sm; }
+const pp_stick_output *pp_character_stick(const pp_character *ch) { return &ch->so; }
+
+static float wrap_angle(float a) {
+    while (a > PP_PI) a -= 2.0f * PP_PI;
+    while (a < -PP_PI) a += 2.0f * PP_PI;
+    return a;
+}
+
+static float smoothstep01(float x) {
+    x = pp_clampf(x, 0.0f, 1.0f);
+    return x * x * (3.0f - 2.0f * x);
+}
+
+static void sample_clip(const pp_clip *clip, float ratio, pp_transform *out, uint32_t n) {
+    pp_sample_job job = {clip, ratio, out, n};
+    pp_sample_run(&job);
+}
+
+static void blend2(pp_character *ch, const pp_transform *a, const pp_transform *b, float wb, pp_transform *out) {
+    pp_blend_layer layers[2] = {{a, 1.0f - wb}, {b, wb}};
+    pp_blend_job job = {layers, 2, ch->def->skeleton->rest, ch->joint_count, out};
+    pp_blend_run(&job);
+}
+
+static pp_transform root_transform(const pp_character *ch) {
+    pp_transform t = pp_transform_identity();
+    t.rotation = pp_quat_axis_angle(pp_v3(0, 1, 0), ch->yaw);
+    t.translation = ch->root;
+    return t;
+}
+
+static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, float dt) {
+    (void)from_ragdoll;
+    (void)dt;
+    const state_bind *b = &ch->def->states[state];
+    ch->clip_time = 0.0f;
+    ch->clip_finished = false;
+    ch->has_prev_feet = false;
+    ch->has_p = false;
+    switch (b->logic) {
+    case PP_SM_LOGIC_JUMP: {
+        const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
+        ch->jump_stage = JUMP_ANTICIPATION;
+        ch->fault = PP_JUMP_OK;
+        ch->jump_landed = false;
+        memset(&ch->jump_desc, 0, sizeof ch->jump_desc);
+        ch->jump_desc.max_turn_deg = jp->max_turn_deg;
+        ch->jump_desc.turn_min_speed = jp->turn_min_speed;
+        ch->jump_desc.stop_speed = jp->stop_speed;
+        ch->jump_desc.stop_time = jp->stop_time;
+        ch->jump_desc.hysteresis = jp->hysteresis;
+        break;
+    }
+    case PP_SM_LOGIC_RAGDOLL:
+        ch->released_time = 0.0f;
+        ch->settled = ch->face_up = ch->face_down = false;
+        ch->ragdoll_grabbed = false;
+        memcpy(ch->pose, ch->local, sizeof(pp_transform) * ch->joint_count);
+#ifdef PP_HAVE_PHYSICS
+        if (ch->ragdoll) {
+            /* from this pose with its velocities: the finite difference to the last frame */
+            pp_transform now_root = root_transform(ch);
+            pp_ragdoll_enter_desc e;
+            memset(&e, 0, sizeof e);
+            e.joint_count = ch->joint_count;
+            e.local = ch->local;
+            e.local_prev_or_null = ch->has_prev_pose ? ch->prev_local : NULL;
+            e.world_or_null = &now_root;
+            e.world_prev_or_null = ch->has_prev_pose ? &ch->prev_root : NULL;
+            e.dt = dt;
+            if (pp_ragdoll_enter(ch->ragdoll, &e, NULL) != PP_OK) ch->ragdoll_failed = true;
+            else ch->ragdoll_failed = false;
+        }
+#endif
+        break;
+    case PP_SM_LOGIC_GET_UP:
+        memcpy(ch->aux, ch->local, sizeof(pp_transform) * ch->joint_count);
+#ifdef PP_HAVE_PHYSICS
+        if (ch->ragdoll && from_ragdoll && !ch->ragdoll_failed) {
+            /* stand the character where the ragdoll lies, facing from pelvis to head, and
+             * re-express the ragdoll's pose in that placement so the blend does not pop */
+            pp_transform g;
+            pp_ragdoll_ground_frame(ch->ragdoll, &g);
+            if (pp_isfinitef(g.translation.x) && pp_isfinitef(g.translation.z) &&
+                pp_ragdoll_read_pose(ch->ragdoll, &g, ch->aux, ch->joint_count, NULL) == PP_OK) {
+                ch->root = pp_v3(g.translation.x, ch->stick.desc.floor_y, g.translation.z);
+                ch->yaw = 2.0f * atan2f(g.rotation.y, g.rotation.w);
+                memcpy(ch->fade_from, ch->aux, sizeof(pp_transform) * ch->joint_count);
+            }
+        }
+#endif
+        break;
+    default: break;
+    }
+}
+
+static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
+
+/* Locomotion: u -> p -> weights -> synchronised blend. Fills frame fields and the layers. */
+static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_character_frame *f,
+                           pp_sync_clip *layers, uint32_t *layer_count, pp_character_profile *prof) {
+    const bool held = ch->so.held;
+    const float speed = held ? ch->so.ground_speed : 0.0f;
+    const float height = held ? ch->so.height : ch->def->standing_height;
+    const pp_lookup_table *t = lb->table;
+    const uint32_t dim = lb->bs->dim;
+    double t0 = now(prof);
+    float u[PP_LOOKUP_MAX_DIM] = {0}, p[PP_BLENDSPACE_MAX_DIM] = {0};
+    for (uint32_t j = 0; j < dim; ++j)
+        u[j] = (int32_t)j == lb->speed_axis ? speed : ((int32_t)j == lb->height_axis ? height : 0.0f);
+    float factor = 1.0f;
+    bool inside = true;
+    float up[PP_LOOKUP_MAX_DIM];
+    memcpy(up, u, sizeof up);
+    float weights[MAX_BS_POINTS];
+    if (ch->mapping == PP_MAPPING_LOOKUP) {
+        if (lb->border) {
+            pp_border_projection proj;
+            /* on the border within 1e-4 (normalised; e.g. standing still at a corner of
+             * the region) counts as inside: no projection, no speed-up */
+            if (pp_lookup_border_project(lb->border, u, &proj) == PP_OK && !proj.inside && proj.distance > 1e-4f) {
+                memcpy(up, proj.u, sizeof up);
+                factor = proj.speed_factor;
+                inside = false;
+            }
+        }
+        if (pp_lookup_query(t, up, p) != PP_OK) memset(p, 0, sizeof p);
+        pp_blendspace_weights(lb->bs, p, weights, NULL);
+    } else {
+        for (uint32_t j = 0; j < dim; ++j) {
+            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height);
+            else if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+        }
+        if (ch->mapping == PP_MAPPING_LINEAR) {
+            if (lb->speed_axis >= 0 && lb->linear_u_max > 0.0f) {
+                float ps = speed / lb->linear_u_max;
+                if (ps > 1.0f) { factor = ps; inside = false; up[lb->speed_axis] = lb->linear_u_max; ps = 1.0f; }
+                p[lb->speed_axis] = ps;
+            }
+            pp_blendspace_weights(lb->bs, p, weights, NULL);
+        } else {
+            float q[PP_BLENDSPACE_MAX_DIM], qp[PP_BLENDSPACE_MAX_DIM];
+            memcpy(q, p, sizeof q);
+            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) q[lb->speed_axis] = speed / lb->clip_speed_max;
+            pp_blendspace_weights(&lb->thresholds, q, weights, qp);
+            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) {
+                float ps = qp[lb->speed_axis] * lb->clip_speed_max;
+                if (speed > ps * 1.0001f && ps > 1e-4f) {
+                    factor = pp_clampf(speed / ps, 1.0f, PP_LOOKUP_MAX_SPEED_FACTOR);
+                    inside = false;
+                    up[lb->speed_axis] = ps;
+                }
+            }
+            memcpy(p, qp, sizeof p);
+        }
+    }
+    if (ch->p_smoothing > 0.0f) {
+        /* first-order low-pass on p (all mappings alike): the IDW with q = 7 is close to
+         * piecewise constant, and a step in p is a step in the pose */
+        if (!ch->has_p) memcpy(ch->p_smoothed, p, sizeof ch->p_smoothed);
+        const float a = 1.0f - expf(-dt / ch->p_smoothing);
+        for (uint32_t j = 0; j < dim; ++j) ch->p_smoothed[j] += (p[j] - ch->p_smoothed[j]) * a;
+        memcpy(p, ch->p_smoothed, sizeof p);
+        const pp_blendspace *wbs = lb->bs;
+        float wp[PP_BLENDSPACE_MAX_DIM];
+        memcpy(wp, p, sizeof wp);
+        if (ch->mapping == PP_MAPPING_THRESHOLDS) wbs = &lb->thresholds;
+        if (ch->mapping == PP_MAPPING_THRESHOLDS && lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f)
+            wp[lb->speed_axis] = p[lb->speed_axis];
+        pp_blendspace_weights(wbs, wp, weights, NULL);
+    }
+    ch->has_p = true;
+    uint32_t nl = 0;
+    for (uint32_t i = 0; i < lb->bs->point_count && nl < PP_SYNC_MAX_LAYERS; ++i)
+        if (weights[i] > 1e-6f) layers[nl++] = (pp_sync_clip){lb->clips[i], weights[i]};
+    *layer_count = nl;
+    double t1 = now(prof);
+    if (prof) prof->seconds[PP_STAGE_LOOKUP] += t1 - t0;
+    ch->phase = pp_sync_advance(layers, nl, ch->phase, dt, factor);
+    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count};
+    if (nl == 0 || pp_sync_blend_run(&job) != PP_OK)
+        memcpy(ch->pose, ch->def->skeleton->rest, sizeof(pp_transform) * ch->joint_count);
+    if (prof) prof->seconds[PP_STAGE_BLEND] += now(prof) - t1;
+    /* root and facing */
+    if (held) {
+        ch->root.x = ch->so.target.x;
+        ch->root.z = ch->so.target.z;
+        if (speed > lb->facing_min_speed) {
+            float want = atan2f(ch->so.velocity.x, ch->so.velocity.z);
+            float d = wrap_angle(want - ch->yaw);
+            float step = lb->turn_rate * dt;
+            ch->yaw = wrap_angle(ch->yaw + pp_clampf(d, -step, step));
+        }
+    }
+    ch->root.y = ch->stick.desc.floor_y;
+    f->u[0] = speed;
+    f->u[1] = height;
+    f->u_projected[0] = lb->speed_axis >= 0 ? up[lb->speed_axis] : speed;
+    f->u_projected[1] = lb->height_axis >= 0 ? up[lb->height_axis] : height;
+    memcpy(f->p, p, sizeof f->p);
+    f->p_dim = dim;
+    f->speed_factor = factor;
+    f->inside = inside;
+    f->requested_speed = speed;
+}
+
+static void run_jump(pp_character *ch, uint32_t state, float dt) {
+    const state_bind *b = &ch->def->states[state];
+    const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
+    const float ground_y = ch->stick.desc.floor_y + ch->def->standing_height;
+    const pp_vec3 tgt = ch->so.held ? ch->so.target : pp_v3_add(ch->root, pp_v3(0, ch->def->standing_height, 0));
+    const pp_vec3 vel = ch->so.held ? ch->so.velocity : pp_v3(0, 0, 0);
+    ch->clip_time += dt;
+    switch (ch->jump_stage) {
+    case JUMP_ANTICIPATION:
+        sample_clip(b->clip2, b->clip2->duration > 0 ? ch->clip_time / b->clip2->duration : 0.0f, ch->pose,
+                    ch->joint_count);
+        if (ch->clip_time >= jp->anticipation) {
+            pp_jump_begin(&ch->jump, &ch->jump_desc, tgt, vel);
+            ch->takeoff_root = ch->root;
+            ch->takeoff_y = tgt.y;
+            ch->air_time = 0.0f;
+            ch->jump_stage = JUMP_AIR;
+        }
+        break;
+    case JUMP_AIR: {
+        pp_jump_frame jf;
+        ch->air_time += dt;
+        if (pp_jump_update(&ch->jump, tgt, vel, ground_y, dt, &jf) != PP_OK) break;
+        ch->fault = jf.fault;
+        float apex = jf.apex.y > ch->takeoff_y + 1e-3f ? jf.apex.y : ch->takeoff_y + 1e-3f;
+        float ratio;
+        if (!jf.descending) ratio = 0.5f * pp_clampf((tgt.y - ch->takeoff_y) / (apex - ch->takeoff_y), 0.0f, 1.0f);
+        else ratio = 0.5f + 0.5f * pp_clampf(1.0f - (tgt.y - ground_y) / fmaxf(ch->jump.max_y - ground_y, 1e-3f), 0.0f, 1.0f);
+        sample_clip(b->clip, ratio, ch->pose, ch->joint_count);
+        float s = jp->return_time > 0.0f ? smoothstep01(ch->air_time / jp->return_time) : 1.0f;
+        ch->root.x = ch->takeoff_root.x + (tgt.x - ch->takeoff_root.x) * s;
+        ch->root.z = ch->takeoff_root.z + (tgt.z - ch->takeoff_root.z) * s;
+        ch->root.y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
+        if (jf.landed && ch->fault == PP_JUMP_OK) {
+            ch->jump_stage = JUMP_LANDING;
+            ch->clip_time = 0.0f;
+        }
+        break;
+    }
+    case JUMP_LANDING:
+    case JUMP_DONE:
+        sample_clip(b->clip2, b->clip2->duration > 0 ? ch->clip_time / b->clip2->duration : 0.0f, ch->pose,
+                    ch->joint_count);
+        ch->root.x = tgt.x;
+        ch->root.z = tgt.z;
+        ch->root.y = ch->stick.desc.floor_y;
+        if (ch->clip_time >= jp->landing_time) {
+            ch->jump_stage = JUMP_DONE;
+            ch->jump_landed = true;
+        }
+        break;
+    default: break;
+    }
+}
+
+pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, float dt,
+                              pp_character_frame *out_frame, pp_character_profile *prof, pp_diag *diag) {
+    if (!(dt > 0.0f) || !pp_isfinitef(dt))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "dt must be > 0 and finite");
+    if (prof && !prof->now) prof = NULL;
+    const pp_character_def *def = ch->def;
+    double t0 = now(prof);
+    /* 1. stick */
+    pp_stick_character sc;
+    const pp_vec3 anchor = pp_v3_add(ch->root, pp_v3(0.0f, def->standing_height, 0.0f));
+    sc.bounds.min = pp_v3_add(def->local_bounds.min, ch->root);
+    sc.bounds.max = pp_v3_add(def->local_bounds.max, ch->root);
+    sc.anchor = anchor;
+    sc.orientation = pp_quat_axis_angle(pp_v3(0, 1, 0), ch->yaw);
+    pp_stick_output so;
+    pp_result r = pp_stick_update(&ch->stick, sample, &sc, &so, diag);
+    if (r != PP_OK) return r;
+    ch->so = so;
+    /* 2. context */
+    float *v = ch->sm.vars;
+    const bool held = so.held;
+    v[PP_SM_VAR_STICK_SPEED] = held ? so.ground_speed : 0.0f;
+    v[PP_SM_VAR_STICK_HEIGHT] = held ? so.height : def->standing_height;
+    v[PP_SM_VAR_VERTICAL_VELOCITY] = held ? so.velocity.y : 0.0f;
+    v[PP_SM_VAR_HELD] = held ? 1.0f : 0.0f;
+    v[PP_SM_VAR_TOUCH] = sample->touch ? 1.0f : 0.0f;
+    v[PP_SM_VAR_GROUND_DISTANCE] = held ? fmaxf(0.0f, so.height - def->standing_height) : 0.0f;
+    v[PP_SM_VAR_CLIP_FINISHED] = ch->clip_finished ? 1.0f : 0.0f;
+    v[PP_SM_VAR_JUMP_VALID] = ch->fault == PP_JUMP_OK ? 1.0f : 0.0f;
+    v[PP_SM_VAR_JUMP_LANDED] = ch->jump_landed ? 1.0f : 0.0f;
+    v[PP_SM_VAR_RAGDOLL_SETTLED] = ch->settled ? 1.0f : 0.0f;
+    v[PP_SM_VAR_FACING_UP] = ch->face_up ? 1.0f : 0.0f;
+    v[PP_SM_VAR_FACING_DOWN] = ch->face_down ? 1.0f : 0.0f;
+    double t1 = now(prof);
+    if (prof) prof->seconds[PP_STAGE_STICK] += t1 - t0;
+    /* 3. state machine */
+    pp_sm_step step;
+    r = pp_sm_update(&ch->sm, dt, &step);
+    if (r != PP_OK) return pp_diag_set(diag, r, NULL, 0, 0, "state machine update failed");
+    if (step.changed) {
+        if (step.crossfade > 0.0f) {
+            memcpy(ch->fade_from, ch->local, sizeof(pp_transform) * ch->joint_count);
+            ch->fading = true;
+        } else {
+            ch->fading = false;
+        }
+        if (def->states[step.from < def->state_count ? step.from : 0].logic == PP_SM_LOGIC_JUMP) {
+            ch->fault = PP_JUMP_OK;
+            ch->jump_landed = false;
+        }
+        const bool from_ragdoll = step.from < def->state_count && def->states[step.from].logic == PP_SM_LOGIC_RAGDOLL;
+        enter_state(ch, step.to, from_ragdoll, dt);
+    }
+    double t2 = now(prof);
+    if (prof) prof->seconds[PP_STAGE_SM] += t2 - t1;
+    /* 4. logic */
+    pp_character_frame *f = &ch->frame;
+    memset(f, 0, sizeof *f);
+    f->speed_factor = 1.0f;
+    f->delivered_speed = -1.0f;
+    const uint32_t state = ch->sm.state;
+    const state_bind *b = &def->states[state];
+    pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
+    uint32_t layer_count = 0;
+    switch (b->logic) {
+    case PP_SM_LOGIC_LOCOMOTION:
+        run_locomotion(ch, &def->locos[b->loco], dt, f, layers, &layer_count, prof);
+        break;
+    case PP_SM_LOGIC_CLIP: {
+        const pp_sm_clip_params *cp = &pp_sm_def_state(def->sm, state)->params.clip;
+        ch->clip_time += dt * cp->speed;
+        float ratio = b->clip->duration > 0.0f ? ch->clip_time / b->clip->duration : 1.0f;
+        if (!cp->loop && ratio >= 1.0f) { ratio = 1.0f; ch->clip_finished = true; }
+        sample_clip(b->clip, ratio, ch->pose, ch->joint_count);
+        break;
+    }
+    case PP_SM_LOGIC_JUMP:
+        run_jump(ch, state, dt);
+        break;
+    case PP_SM_LOGIC_RAGDOLL: {
+        const pp_sm_ragdoll_params *rp = &pp_sm_def_state(def->sm, state)->params.ragdoll;
+#ifdef PP_HAVE_PHYSICS
+        if (ch->ragdoll && !ch->ragdoll_failed) {
+            pp_result pr = PP_OK;
+            if (held && rp->hang_from_grab) {
+                if (!ch->ragdoll_grabbed) {
+                    pr = pp_ragdoll_grab(ch->ragdoll, so.grab_point, -1, NULL);
+                    ch->ragdoll_grabbed = pr == PP_OK;
+                }
+                if (ch->ragdoll_grabbed) pr = pp_ragdoll_set_target(ch->ragdoll, so.grab_point, NULL);
+            } else if (ch->ragdoll_grabbed) {
+                pp_ragdoll_release(ch->ragdoll);
+                ch->ragdoll_grabbed = false;
+            }
+            if (pr == PP_OK) pr = pp_ragdoll_advance(ch->ragdoll, dt, NULL, NULL);
+            if (pr == PP_OK) pr = pp_ragdoll_read_pose(ch->ragdoll, NULL, ch->pose, ch->joint_count, NULL);
+            pp_ragdoll_state rs;
+            pp_ragdoll_get_state(ch->ragdoll, &rs);
+            ch->settled = pr == PP_OK && rs.settled;
+            ch->face_up = rs.facing == PP_RAGDOLL_FACING_UP;
+            ch->face_down = rs.facing == PP_RAGDOLL_FACING_DOWN;
+            if (pr != PP_OK) ch->ragdoll_failed = true;   /* diverged: hold the last pose */
+            break;
+        }
+#endif
+        /* no physics in this build (or it failed): hold the last pose, hang from the stick,
+         * settle after settle_time released, lying face up */
+        if (held && rp->hang_from_grab) {
+            ch->root.x = so.target.x;
+            ch->root.z = so.target.z;
+            ch->root.y = ch->stick.desc.floor_y;
+            ch->released_time = 0.0f;
+        } else {
+            ch->released_time += dt;
+        }
+        ch->settled = ch->released_time >= rp->settle_time;
+        ch->face_up = ch->settled;
+        ch->face_down = false;
+        break;
+    }
+    case PP_SM_LOGIC_GET_UP: {
+        const pp_sm_get_up_params *gp = &pp_sm_def_state(def->sm, state)->params.get_up;
+        const pp_clip *gc = ch->face_down ? b->clip2 : b->clip;
+        ch->clip_time += dt;
+        float ratio = gc->duration > 0.0f ? ch->clip_time / gc->duration : 1.0f;
+        if (ratio >= 1.0f) { ratio = 1.0f; ch->clip_finished = true; }
+        sample_clip(gc, ratio, ch->pose, ch->joint_count);
+        if (gp->blend_in > 0.0f && ch->clip_time < gp->blend_in)
+            blend2(ch, ch->aux, ch->pose, smoothstep01(ch->clip_time / gp->blend_in), ch->pose);
+        break;
+    }
+    default: break;
+    }
+    double t3 = now(prof);
+    if (prof && b->logic != PP_SM_LOGIC_LOCOMOTION)
+        prof->seconds[b->logic == PP_SM_LOGIC_RAGDOLL ? PP_STAGE_PHYSICS : PP_STAGE_BLEND] += t3 - t2;
+    /* crossfade from the frozen pose */
+    float fade = pp_sm_instance_fade(&ch->sm);
+    if (ch->fading && fade < 1.0f) {
+        blend2(ch, ch->fade_from, ch->pose, smoothstep01(fade), ch->local);
+    } else {
+        ch->fading = false;
+        memcpy(ch->local, ch->pose, sizeof(pp_transform) * ch->joint_count);
+    }
+    double t4 = now(prof);
+    if (prof) prof->seconds[PP_STAGE_BLEND] += t4 - t3;
+    /* 5. local to model, in the world */
+    pp_transform rt = root_transform(ch);
+    pp_mat4 root_m = pp_mat4_from_transform(&rt);
+    pp_local_to_model_job l2m = {def->skeleton, ch->local, ch->world, ch->joint_count, &root_m};
+    pp_local_to_model_run(&l2m);
+    if (prof) {
+        prof->seconds[PP_STAGE_LOCAL_TO_MODEL] += now(prof) - t4;
+        prof->updates++;
+    }
+    /* feet: contacts carried by phase from the blended clips */
+    f->foot_count = def->foot_count;
+    const pp_quat inv = pp_quat_conjugate(rt.rotation);
+    int stance = -1;            /* the lowest contact foot: what the probes measure */
+    pp_vec3 stance_model = pp_v3(0, 0, 0), stance_prev = pp_v3(0, 0, 0);
+    float wsum = 0.0f;
+    for (uint32_t i = 0; i < layer_count; ++i) wsum += layers[i].weight;
+    for (uint32_t k = 0; k < def->foot_count; ++k) {
+        const uint32_t j = def->feet[k];
+        f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
+        float vote = 0.0f;
+        for (uint32_t i = 0; i < layer_count; ++i) {
+            const pp_clip *c = layers[i].clip;
+            float ratio = pp_sync_clip_ratio(c, ch->phase);
+            for (uint32_t q = 0; q < c->contact_count; ++q)
+                if (c->contacts[q].joint == j && pp_contact_active(&c->contacts[q], ratio)) {
+                    vote += layers[i].weight;
+                    break;
+                }
+        }
+        f->foot_contact[k] = wsum > 0.0f && vote > 0.5f * wsum && !ch->fading;
+        pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
+        if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
+            (stance < 0 || model.y < stance_model.y)) {
+            stance = (int)k;
+            stance_model = model;
+            stance_prev = ch->prev_foot_model[k];
+        }
+        ch->prev_foot_model[k] = model;
+        ch->prev_foot_contact[k] = f->foot_contact[k];
+    }
+    ch->has_prev_feet = layer_count > 0;
+    if (layer_count == 0) f->foot_count = 0;
+    f->stance_foot = -1;
+    for (uint32_t k = 0; k < def->foot_count; ++k)
+        if (f->foot_contact[k] && (f->stance_foot < 0 || f->foot_world[k].y < f->foot_world[f->stance_foot].y))
+            f->stance_foot = (int32_t)k;
+    if (stance >= 0) {
+        pp_vec3 d = pp_v3_sub(stance_model, stance_prev);
+        f->delivered_speed = sqrtf(d.x * d.x + d.z * d.z) / dt;
+    }
+    f->time = sample->time;
+    f->state = state;
+    f->state_name = pp_sm_def_state(def->sm, state)->name;
+    f->state_changed = step.changed;
+    f->fade = fade;
+    f->held = held;
+    f->root_position = ch->root;
+    f->yaw = ch->yaw;
+    f->root_rotation = rt.rotation;
+    f->jump_fault = ch->fault;
+    f->joint_count = ch->joint_count;
+    f->world = ch->world;
+    f->local = ch->local;
+    memcpy(ch->prev_local, ch->local, sizeof(pp_transform) * ch->joint_count);
+    ch->prev_root = rt;
+    ch->has_prev_pose = true;
+    if (out_frame) *out_frame = *f;
+    return PP_OK;
+}
+
+pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def, pp_sm_step *out_step_or_null,
+                              pp_diag *diag) {
+    if (new_def->skeleton != ch->def->skeleton && (new_def->skeleton->joint_count != ch->joint_count ||
+                                                   new_def->skeleton->parents != ch->def->skeleton->parents))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                           "rebind: the new character def has another skeleton (%u joints, the character %u)",
+                           new_def->skeleton->joint_count, ch->joint_count);
+#ifdef PP_HAVE_PHYSICS
+    /* the ragdoll borrows its def's ragdoll def: make a new one for the new def (the old
+     * def may be destroyed after this call) */
+    pp_ragdoll *old_ragdoll = ch->ragdoll;
+    pp_result r = create_ragdoll(ch, new_def, diag);
+    if (r != PP_OK) {
+        ch->ragdoll = old_ragdoll;
+        return r;
+    }
+    pp_ragdoll_destroy(old_ragdoll);
+#endif
+    pp_sm_step step;
+    pp_sm_instance_rebind(&ch->sm, new_def->sm, &step);
+    ch->def = new_def;
+    if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
+        enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);   /* the new ragdoll starts from the pose */
+    } else if (step.changed) {
+        ch->fading = false;
+        enter_state(ch, step.to, false, 1.0f / 60.0f);
+    }
+    if (out_step_or_null) *out_step_or_null = step;
+    return PP_OK;
+}
+
+/* ---- metrics ------------------------------------------------------------------------- */
+
+void pp_metrics_init(pp_metrics *m, const pp_allocator *allocator_or_null) {
+    memset(m, 0, sizeof *m);
+    m->allocator_ = pp_allocator_resolve(allocator_or_null);
+    m->prev_stance = -1;
+}
+
+static bool push(const pp_allocator *a, float **arr, size_t *count, size_t *cap, float v) {
+    if (*count == *cap) {
+        size_t ncap = *cap ? *cap * 2 : 1024, bytes;
+        if (!pp_size_mul(ncap, sizeof(float), &bytes)) return false;
+        float *n = (float *)pp_alloc(a, bytes, 16);
+        if (!n) return false;
+        if (*arr) {
+            memcpy(n, *arr, *count * sizeof(float));
+            pp_free(a, *arr);
+        }
+        *arr = n;
+        *cap = ncap;
+    }
+    (*arr)[(*count)++] = v;
+    return true;
+}
+
+pp_result pp_metrics_add(pp_metrics *m, const pp_character_frame *f, float dt) {
+    if (m->oom) return PP_ERR_OUT_OF_MEMORY;
+    if (!(dt > 0.0f)) return PP_ERR_INVALID_ARGUMENT;
+    if (f->foot_count == 0) {
+        m->has_prev = false;
+        m->prev_stance = -1;
+        return PP_OK;
+    }
+    for (uint32_t k = 0; k < f->foot_count && k < PP_CHARACTER_MAX_FEET; ++k) {
+        if (m->has_prev && f->foot_contact[k] && m->prev_contact[k]) {
+            pp_vec3 d = pp_v3_sub(f->foot_world[k], m->prev_foot[k]);
+            float s = sqrtf(d.x * d.x + d.z * d.z) / dt;
+            if (!push(&m->allocator_, &m->skate, &m->skate_count, &m->skate_cap, s)) m->oom = true;
+        }
+        m->prev_foot[k] = f->foot_world[k];
+        m->prev_contact[k] = f->foot_contact[k];
+    }
+    if (m->has_prev && f->stance_foot >= 0 && f->stance_foot == m->prev_stance) {
+        pp_vec3 d = pp_v3_sub(f->foot_world[f->stance_foot], m->prev_stance_pos);
+        float s = sqrtf(d.x * d.x + d.z * d.z) / dt;
+        if (!push(&m->allocator_, &m->stance, &m->stance_count, &m->stance_cap, s)) m->oom = true;
+    }
+    m->prev_stance = f->stance_foot;
+    if (f->stance_foot >= 0) m->prev_stance_pos = f->foot_world[f->stance_foot];
+    m->has_prev = true;
+    if (f->delivered_speed >= 0.0f && f->requested_speed >= 0.1f) {
+        float e = fabsf(f->delivered_speed - f->requested_speed) / f->requested_speed * 100.0f;
+        if (!push(&m->allocator_, &m->speed, &m->speed_count, &m->speed_cap, e)) m->oom = true;
+        if (f->inside) { m->err_in_sum += e; m->err_in_n++; }
+        else { m->err_out_sum += e; m->err_out_n++; }
+    }
+    return m->oom ? PP_ERR_OUT_OF_MEMORY : PP_OK;
+}
+
+static int cmp_float(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static double mean_of(const float *v, size_t n) {
+    double s = 0.0;
+    for (size_t i = 0; i < n; ++i) s += v[i];
+    return n ? s / (double)n : 0.0;
+}
+
+static double p95_of(float *v, size_t n) {
+    if (!n) return 0.0;
+    qsort(v, n, sizeof *v, cmp_float);
+    size_t i = (size_t)ceil(0.95 * (double)n) - 1;
+    return v[i < n ? i : n - 1];
+}
+
+pp_result pp_metrics_finish(pp_metrics *m, pp_metrics_summary *out) {
+    memset(out, 0, sizeof *out);
+    if (m->oom) return PP_ERR_OUT_OF_MEMORY;
+    size_t fast = 0;
+    for (size_t i = 0; i < m->skate_count; ++i) fast += m->skate[i] > 0.5f;
+    out->foot_skate_mean_cm_s = mean_of(m->skate, m->skate_count) * 100.0;
+    out->skating_ratio = m->skate_count ? (double)fast / (double)m->skate_count : 0.0;
+    out->foot_skate_p95_cm_s = p95_of(m->skate, m->skate_count) * 100.0;
+    size_t sfast = 0;
+    for (size_t i = 0; i < m->stance_count; ++i) sfast += m->stance[i] > 0.5f;
+    out->stance_skate_mean_cm_s = mean_of(m->stance, m->stance_count) * 100.0;
+    out->stance_skating_ratio = m->stance_count ? (double)sfast / (double)m->stance_count : 0.0;
+    out->stance_skate_p95_cm_s = p95_of(m->stance, m->stance_count) * 100.0;
+    out->speed_error_mean_pct = mean_of(m->speed, m->speed_count);
+    out->speed_error_p95_pct = p95_of(m->speed, m->speed_count);
+    out->speed_error_inside_pct = m->err_in_n ? m->err_in_sum / (double)m->err_in_n : 0.0;
+    out->speed_error_outside_pct = m->err_out_n ? m->err_out_sum / (double)m->err_out_n : 0.0;
+    out->skate_samples = m->skate_count;
+    out->speed_samples = m->speed_count;
+    out->speed_samples_outside = m->err_out_n;
+    return PP_OK;
+}
+
+void pp_metrics_free(pp_metrics *m) {
+    pp_free(&m->allocator_, m->skate);
+    pp_free(&m->allocator_, m->speed);
+    pp_free(&m->allocator_, m->stance);
+    memset(m, 0, sizeof *m);
+}

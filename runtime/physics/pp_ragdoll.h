@@ -1,0 +1,258 @@
+/* pp_ragdoll.h: the physics ragdoll (issue 5, "Ragdoll and get-up"), on ODE.
+ *
+ * Purpose
+ *   The character's default state (paper 3.2): a physically simulated ragdoll that can be
+ *   entered from ANY animated pose without a pop, hangs from the MotionStick while held,
+ *   falls and settles when released, and reports whether it lies face up or face down so
+ *   that the animation side can blend from its pose into the get-up clip.
+ *
+ * Data vs instance
+ *   pp_ragdoll_def (immutable, shareable between characters and threads) is built once
+ *   from a pp_skeleton and a build pose (the rest pose by default; it should be close to
+ *   neutral: straight legs, T- or A-pose, because joint limits are angles from it):
+ *   - Bodies: a capsule per bone, from a joint to its primary child (the child most in
+ *     line with the incoming bone); a leaf joint gets a capsule along its incoming bone,
+ *     half as long (a leaf foot: along forward, 0.3 of the shin). No body for: skeleton roots whose name contains "root", "armature" or
+ *     "reference" (motion roots), joints closer than min_bone_length to their parent
+ *     (fingers, twist helpers: they keep their animated local transform), and joints an
+ *     override marks PP_RAGDOLL_JOINT_NONE. Radii from desc.radii_or_null (e.g. measured
+ *     from the skinned mesh) or from a per-limb fraction of the skeleton's size; mass =
+ *     density * capsule volume (optionally rescaled to total_mass).
+ *   - Joints to the nearest ancestor body, chosen by name: knee/shin/calf/lowerleg/"leg"
+ *     and elbow/forearm/lowerarm are hinges (axis = forward x bone at the build pose);
+ *     everything else is a ball joint with an Euler angular motor limiting flexion (about
+ *     forward x bone), abduction (the third axis) and twist (about the bone), with
+ *     per-limb ranges (hip, shoulder, clavicle, spine, neck, wrist, ankle). Override any
+ *     joint by name with pp_ragdoll_joint_override.
+ *   - Self collision between bodies more than two links apart that do not overlap at the
+ *     build pose; always with the ground plane and the scene boxes.
+ *   pp_ragdoll (instance, one per character) owns an ODE world and space; it borrows the
+ *   def, which must outlive it. Not thread-safe: create, step and read an instance on one
+ *   thread (ODE keeps per-thread collision data, allocated for the creating thread).
+ *   Instances on different threads run correctly, but ODE's solver seed is process-global,
+ *   so bitwise reproducibility holds for instances stepped from one thread at a time.
+ *
+ * Conventions: +Y up, metres, seconds; the character faces desc.forward (default +Z) in
+ *   the build pose. ODE is double precision; poses in and out are float pp_transform.
+ *
+ * Entering (no pop)
+ *   pp_ragdoll_enter takes the local pose of this frame and of the previous frame plus
+ *   the character's world placement for both (rigid chains are built inside: scales are
+ *   ignored for the bodies, kept for the read-back). Each body starts exactly at this
+ *   frame's pose with the linear and angular velocity of the finite difference to the
+ *   previous frame: momentum carries over. Entering resets the simulation (grab released,
+ *   clocks zeroed, contacts dropped, random seed reset) so the same inputs give the same
+ *   bits every time.
+ *
+ * Stepping
+ *   Fixed step (desc.timestep, default 1/120 s), ODE quickstep with fixed iterations,
+ *   single thread, a simple space (pairs visited in creation order) and the solver's
+ *   random seed stored per instance: bitwise deterministic. pp_ragdoll_advance(dt)
+ *   accumulates time and runs whole steps. Stepping allocates nothing in this module;
+ *   ODE reuses its step arena and contact-joint group after the first steps (it may grow
+ *   them when the number of contacts reaches a new high).
+ *
+ * Held
+ *   pp_ragdoll_grab attaches the body nearest to a world point (or a given joint's body)
+ *   with a ball joint at that point to a kinematic body; pp_ragdoll_set_target moves the
+ *   kinematic body (interpolated over the sub-steps of the next advance), so the ragdoll
+ *   hangs from the stick at the grabbed point. pp_ragdoll_release lets go.
+ *
+ * Settled and facing
+ *   settled: not held, and the fastest body's speed (centre speed plus angular speed
+ *   times its half extent), low-passed with a 0.15 s time constant so that solver/contact
+ *   jitter does not reset it, below settle_speed for settle_time. Entering starts the
+ *   filter at 0, so settle_time is also the least time before settled. facing: the mean of the pelvis (root
+ *   body) and chest forward axes dotted with world up: > facing_threshold lies on its
+ *   back (PP_RAGDOLL_FACING_UP), < -facing_threshold on its front (FACING_DOWN).
+ *
+ * Errors: pp_result + pp_diag. Bad arguments (NaN/Inf anywhere, dt <= 0 with a previous
+ *   pose, a grab while not entered) are PP_ERR_INVALID_ARGUMENT and change nothing; a
+ *   skeleton the heuristics cannot use, an unknown override name, PP_ERR_NOT_FOUND /
+ *   PP_ERR_LIMIT / PP_ERR_CORRUPT at build; a simulation that diverges (non-finite or
+ *   runaway body) stops with PP_ERR_INTERNAL and needs a new enter.
+ *
+ * ODE lifetime: dInitODE2/dCloseODE are reference counted by the instances (first
+ *   create initialises, last destroy closes; guarded by a mutex).
+ *
+ * Usage
+ *   pp_ragdoll_def *def; pp_ragdoll_def_desc dd = {0}; dd.skeleton = sk;
+ *   pp_ragdoll_def_create(&dd, &def, &diag);
+ *   pp_ragdoll *rd; pp_ragdoll_desc rdd = {0}; rdd.def = def;
+ *   pp_ragdoll_create(&rdd, &rd, &diag);
+ *   pp_ragdoll_enter_desc e = {0};
+ *   e.joint_count = n; e.local = pose_now; e.local_prev_or_null = pose_prev; e.dt = dt;
+ *   e.world_or_null = &world_now; e.world_prev_or_null = &world_prev;
+ *   pp_ragdoll_enter(rd, &e, &diag);
+ *   per frame: if (held) pp_ragdoll_set_target(rd, stick_target, &diag);
+ *              pp_ragdoll_advance(rd, dt, &diag);
+ *              pp_ragdoll_read_pose(rd, NULL, local_out, n, &diag);
+ *              pp_ragdoll_get_state(rd, &st); if (st.settled) get_up(st.facing);
+ */
+#ifndef PP_RAGDOLL_H
+#define PP_RAGDOLL_H
+
+#include "pp_base.h"
+#include "pp_math.h"
+#include "pp_skeleton.h"
+#include "pp_stick.h" /* pp_aabb: the scene boxes the stick also ray casts */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Most bodies one ragdoll has (a humanoid needs ~20). */
+#define PP_RAGDOLL_MAX_BODIES 64
+
+typedef enum pp_ragdoll_joint_kind {
+    PP_RAGDOLL_JOINT_AUTO = 0,     /* by name heuristics (overrides only) */
+    PP_RAGDOLL_JOINT_BALL,         /* ball + Euler angular motor with limits */
+    PP_RAGDOLL_JOINT_HINGE,        /* one axis (forward x bone) with limits */
+    PP_RAGDOLL_JOINT_FIXED,        /* welded to the parent body */
+    PP_RAGDOLL_JOINT_NONE          /* no body: the joint keeps its animated local pose */
+} pp_ragdoll_joint_kind;
+
+/* Angle indices of limits (radians, from the build pose). Flexion is about forward x bone:
+ * positive moves the bone backward (knee bending is positive, elbow bending negative, hip
+ * flexion negative). A hinge uses FLEX only. */
+enum { PP_RAGDOLL_FLEX = 0, PP_RAGDOLL_ABDUCT = 1, PP_RAGDOLL_TWIST = 2 };
+
+typedef struct pp_ragdoll_joint_override {
+    const char *joint;             /* skeleton joint name (PP_ERR_NOT_FOUND if absent) */
+    pp_ragdoll_joint_kind kind;    /* AUTO keeps the heuristic kind */
+    bool set_limits;               /* true: use lo/hi below instead of the heuristic ones */
+    float lo[3], hi[3];            /* [FLEX, ABDUCT, TWIST]; |ABDUCT| < pi/2 (Euler) */
+    float radius;                  /* > 0: capsule radius (m) */
+} pp_ragdoll_joint_override;
+
+typedef struct pp_ragdoll_def_desc {
+    const pp_skeleton *skeleton;               /* required; borrowed only during create */
+    const pp_transform *build_pose_or_null;    /* [joint_count] local; NULL = skeleton->rest */
+    const float *radii_or_null;                /* [joint_count] capsule radius per joint, <= 0 = heuristic */
+    const pp_ragdoll_joint_override *overrides;
+    uint32_t override_count;
+    pp_vec3 forward;               /* character forward at the build pose; zero = (0, 0, 1) */
+    float density;                 /* kg/m^3; 0 = 1000 */
+    float total_mass;              /* kg; 0 = keep density * volume */
+    float min_bone_length;         /* m; 0 = 0.06 (shorter bones get no body) */
+    pp_allocator allocator;        /* zero = libc; stored in the def */
+} pp_ragdoll_def_desc;
+
+typedef struct pp_ragdoll_def pp_ragdoll_def;
+
+typedef struct pp_ragdoll_body_info {
+    int32_t joint;                 /* skeleton joint the body moves */
+    int32_t parent_body;           /* -1 for the root body */
+    pp_ragdoll_joint_kind kind;    /* joint to the parent body (NONE for the root body) */
+    float radius, length, mass;    /* capsule radius, axis length joint->end (m), kg */
+    float lo[3], hi[3];            /* limits in use */
+} pp_ragdoll_body_info;
+
+pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def **out_def,
+                                pp_diag *diag);
+void pp_ragdoll_def_destroy(pp_ragdoll_def *def);
+uint32_t pp_ragdoll_def_body_count(const pp_ragdoll_def *def);
+uint32_t pp_ragdoll_def_joint_count(const pp_ragdoll_def *def);
+float pp_ragdoll_def_total_mass(const pp_ragdoll_def *def);
+/* Body index of a joint, or -1 (no body). */
+int32_t pp_ragdoll_def_joint_body(const pp_ragdoll_def *def, uint32_t joint);
+/* false when body is out of range. */
+bool pp_ragdoll_def_body(const pp_ragdoll_def *def, uint32_t body, pp_ragdoll_body_info *out);
+
+/* ---- Instance --------------------------------------------------------------------- */
+
+typedef struct pp_ragdoll_desc {
+    const pp_ragdoll_def *def;     /* required; must outlive the instance */
+    float timestep;                /* s; 0 = 1/120 */
+    uint32_t iterations;           /* quickstep iterations; 0 = 40 */
+    uint32_t max_steps_per_advance;/* 0 = 30; time beyond is dropped (no spiral of death) */
+    float gravity;                 /* m/s^2 downward; 0 = 9.81 (see no_gravity) */
+    bool no_gravity;
+    bool no_ground;                /* true: no ground plane */
+    float ground_y;                /* ground plane height */
+    const pp_aabb *boxes;          /* static scene boxes, copied at create */
+    uint32_t box_count;
+    float friction;                /* ground/box Coulomb friction; 0 = 0.9 */
+    float joint_friction;          /* N m of dry friction in every joint; 0 = 2; < 0 = none */
+    float settle_speed;            /* m/s; 0 = 0.1 (pp_sm ragdoll default) */
+    float settle_time;             /* s; 0 = 0.5 */
+    float facing_threshold;        /* 0 = 0.5 (cosine) */
+    pp_allocator allocator;        /* zero = libc; stored in the instance */
+} pp_ragdoll_desc;
+
+typedef struct pp_ragdoll pp_ragdoll;
+
+typedef struct pp_ragdoll_enter_desc {
+    uint32_t joint_count;                 /* must equal the skeleton's */
+    const pp_transform *local;            /* [joint_count] this frame's local pose */
+    const pp_transform *local_prev_or_null; /* previous frame's; NULL = at rest (zero velocity) */
+    const pp_transform *world_or_null;    /* character placement (rotation, translation); NULL = identity */
+    const pp_transform *world_prev_or_null; /* previous placement; NULL = same as world */
+    float dt;                             /* s between the two frames (> 0 when either prev is given) */
+} pp_ragdoll_enter_desc;
+
+typedef enum pp_ragdoll_facing {
+    PP_RAGDOLL_FACING_SIDE = 0,    /* neither clearly up nor down */
+    PP_RAGDOLL_FACING_UP,          /* lies on its back */
+    PP_RAGDOLL_FACING_DOWN         /* lies on its front */
+} pp_ragdoll_facing;
+
+typedef struct pp_ragdoll_state {
+    bool active;                   /* entered and not diverged */
+    bool held;
+    bool settled;
+    int32_t grabbed_body;          /* -1 when not held */
+    double time;                   /* simulated seconds since enter */
+    float still_time;              /* s all bodies have been below settle_speed */
+    float max_speed;               /* fastest body speed in the last step (m/s) */
+    float filtered_speed;          /* max_speed low-passed (tau 0.15 s): what settling uses */
+    pp_ragdoll_facing facing;
+    float facing_dot;              /* torso forward . up, in [-1, 1] */
+    pp_vec3 com, com_velocity;     /* centre of mass, world */
+    float lowest_point;            /* lowest capsule surface point, world y */
+} pp_ragdoll_state;
+
+pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out_ragdoll, pp_diag *diag);
+void pp_ragdoll_destroy(pp_ragdoll *ragdoll);
+
+pp_result pp_ragdoll_enter(pp_ragdoll *ragdoll, const pp_ragdoll_enter_desc *enter, pp_diag *diag);
+/* One fixed step. */
+pp_result pp_ragdoll_step(pp_ragdoll *ragdoll, pp_diag *diag);
+/* Accumulates dt (finite, >= 0) and runs the whole steps that fit; out_steps_or_null
+ * receives how many ran. */
+pp_result pp_ragdoll_advance(pp_ragdoll *ragdoll, float dt, uint32_t *out_steps_or_null,
+                             pp_diag *diag);
+
+/* Grabs at world point: the body of joint_or_negative (>= 0) or else the body nearest the
+ * point. The target starts at the point (no jerk). Re-grabbing moves the grab. */
+pp_result pp_ragdoll_grab(pp_ragdoll *ragdoll, pp_vec3 point, int32_t joint_or_negative,
+                          pp_diag *diag);
+pp_result pp_ragdoll_set_target(pp_ragdoll *ragdoll, pp_vec3 target, pp_diag *diag);
+void pp_ragdoll_release(pp_ragdoll *ragdoll);
+
+void pp_ragdoll_get_state(const pp_ragdoll *ragdoll, pp_ragdoll_state *out);
+
+/* The ragdoll's pose as local transforms relative to the character placement world_or_null
+ * (NULL = the placement given at enter). Joints with a body take its rotation; a body
+ * whose parent joint has no body (the pelvis) also its position; other joints keep the
+ * local transform given at enter (bone lengths, scales, fingers). */
+pp_result pp_ragdoll_read_pose(const pp_ragdoll *ragdoll, const pp_transform *world_or_null,
+                               pp_transform *out_local, uint32_t joint_count, pp_diag *diag);
+
+/* A placement for getting up: the root body's position dropped onto ground_y, yaw turned
+ * so that +Z (the character's forward) points from the pelvis toward the head projected
+ * on the ground. Scale 1. */
+void pp_ragdoll_ground_frame(const pp_ragdoll *ragdoll, pp_transform *out_world);
+
+/* World pose and velocity of one body's capsule centre (axis = local +Z). false when body
+ * is out of range or the ragdoll was never entered. */
+bool pp_ragdoll_body_pose(const pp_ragdoll *ragdoll, uint32_t body, pp_vec3 *out_position,
+                          pp_quat *out_rotation, pp_vec3 *out_velocity_or_null,
+                          pp_vec3 *out_angular_velocity_or_null);
+/* World position of a point given in a body's capsule frame. */
+pp_vec3 pp_ragdoll_body_point(const pp_ragdoll *ragdoll, uint32_t body, pp_vec3 local_point);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PP_RAGDOLL_H */

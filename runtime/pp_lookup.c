@@ -1,0 +1,1431 @@
+/* pp_lookup.c: IDW lookup tables, dense grids, borders and their pack sections. */
+#include "pp_lookup.h"
+#include "pp_math.h"
+
+#include <math.h>
+#include <string.h>
+
+#define LOOKUP_SECTION_VERSION 1u
+#define BORDER_SECTION_VERSION 1u
+#define TABLE_HEADER_WORDS 28u
+#define BORDER_HEADER_WORDS 13u
+#define SECTION_HEADER_WORDS 4u
+/* p values in grids may exceed [0,1] by float rounding of the convex combination. */
+#define P_SLACK 1e-4f
+/* Distances below this (normalised units) count as "on the border". */
+#define BORDER_EPS 1e-6
+/* Relative weights below this are dropped (their sum stays far below float precision). */
+#define WEIGHT_CUTOFF 1e-12
+
+static uint32_t dim_or_zero(uint32_t dim) { return (dim >= 1 && dim <= PP_LOOKUP_MAX_DIM) ? dim : 0; }
+
+static double axis_scale(const float *u_min, const float *u_max, uint32_t j) {
+    double r = (double)u_max[j] - (double)u_min[j];
+    return r > 0.0 ? 1.0 / r : 1.0;
+}
+
+static bool all_finite(const float *v, size_t n) {
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return false;
+    return true;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* validation                                                                          */
+
+static pp_result check_range(const float *u_min, const float *u_max, uint32_t dim, const char *what,
+                             uint32_t index, pp_diag *diag) {
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (!isfinite(u_min[j]) || !isfinite(u_max[j]) || u_min[j] > u_max[j])
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "%s %u: axis %u: u range [%g, %g] is not a finite interval", what,
+                               index, j, (double)u_min[j], (double)u_max[j]);
+    }
+    return PP_OK;
+}
+
+size_t pp_lookup_grid_cell_count(const pp_lookup_table *t) {
+    uint32_t dim = dim_or_zero(t->dim);
+    if (!dim) return 0;
+    size_t n = 1;
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (t->grid_size[j] == 0) return 0;
+        if (!pp_size_mul(n, t->grid_size[j], &n)) return 0;
+    }
+    return n;
+}
+
+pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag) {
+    uint32_t b = t->blendspace;
+    uint32_t dim = dim_or_zero(t->dim);
+    if (!dim)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: dimension %u, expected 1..3", b, t->dim);
+    for (uint32_t j = 0; j < dim; ++j) {
+        const pp_lookup_axis *ax = &t->axes[j];
+        if (ax->kind >= PP_LOOKUP_AXIS_KIND_COUNT_)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: axis %u has unknown kind %u", b, j,
+                               ax->kind);
+        if (ax->kind == PP_LOOKUP_AXIS_LINEAR &&
+            (!isfinite(ax->a) || !isfinite(ax->b) || ax->a == ax->b))
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: linear axis %u has range [%g, %g] "
+                               "(need finite a != b)",
+                               b, j, (double)ax->a, (double)ax->b);
+    }
+    if (!isfinite(t->power) || t->power <= 0.0f || t->power > 64.0f)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: IDW power %g, expected 0 < q <= 64", b,
+                           (double)t->power);
+    size_t probes = 1;
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (t->density[j] < 2 || t->density[j] > PP_LOOKUP_MAX_DENSITY)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: axis %u has %u probes, expected 2..%u",
+                               b, j, t->density[j], PP_LOOKUP_MAX_DENSITY);
+        probes *= t->density[j];
+    }
+    if (probes > PP_LOOKUP_MAX_PROBES || probes != t->probe_count)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: probe count %u does not match the grid "
+                           "(%zu, at most %u)",
+                           b, t->probe_count, probes, PP_LOOKUP_MAX_PROBES);
+    if (!t->probe_p || !t->probe_u)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: probe arrays missing", b);
+    size_t n = probes * dim;
+    for (size_t i = 0; i < n; ++i) {
+        float p = t->probe_p[i];
+        if (!isfinite(p) || p < 0.0f || p > 1.0f)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: probe %zu: p = %g outside [0,1]", b,
+                               i / dim, (double)p);
+        if (!isfinite(t->probe_u[i]))
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: probe %zu: u is not finite", b,
+                               i / dim);
+    }
+    pp_result r = check_range(t->u_min, t->u_max, dim, "lookup table of blend space", b, diag);
+    if (r != PP_OK) return r;
+    bool any = false, none = true;
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (t->grid_size[j]) none = false;
+        else any = true;
+    }
+    if (!none) {
+        if (any)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: dense grid size is zero on some axes",
+                               b);
+        size_t cells = 1;
+        for (uint32_t j = 0; j < dim; ++j) {
+            if (t->grid_size[j] < 2 || t->grid_size[j] > PP_LOOKUP_MAX_GRID_CELLS)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "lookup table of blend space %u: dense grid axis %u has %u samples",
+                                   b, j, t->grid_size[j]);
+            cells *= t->grid_size[j];
+            if (cells > PP_LOOKUP_MAX_GRID_CELLS)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "lookup table of blend space %u: dense grid exceeds %u samples", b,
+                                   PP_LOOKUP_MAX_GRID_CELLS);
+        }
+        if (!t->grid_p)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: dense grid array missing", b);
+        size_t gn = cells * dim;
+        for (size_t i = 0; i < gn; ++i) {
+            float p = t->grid_p[i];
+            if (!isfinite(p) || p < -P_SLACK || p > 1.0f + P_SLACK)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "lookup table of blend space %u: dense grid sample %zu: p = %g "
+                                   "outside [0,1]",
+                                   b, i / dim, (double)p);
+        }
+    }
+    if (t->shear) {
+        if (none || dim != 2 || t->shear_axis < 0 || t->shear_axis > 1)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: grid shear on axis %d invalid (needs a 2D dense grid)",
+                               b, (int)t->shear_axis);
+        uint32_t go = t->grid_size[1 - t->shear_axis];
+        for (uint32_t i = 0; i < go; ++i) {
+            float lo = t->shear[2 * i], hi = t->shear[2 * i + 1];
+            if (!isfinite(lo) || !isfinite(hi) || lo > hi || lo < -P_SLACK || hi > 1.0f + P_SLACK)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "lookup table of blend space %u: grid shear line %u: extent [%g, %g] invalid", b,
+                                   i, (double)lo, (double)hi);
+        }
+    }
+    if (t->warp_knots) {
+        uint32_t K = t->warp_knots;
+        if (none || K < 2 || K > PP_LOOKUP_MAX_WARP_KNOTS || !t->warp)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: grid warp of %u knots invalid%s", b, K,
+                               none ? " (no dense grid)" : "");
+        for (uint32_t j = 0; j < dim; ++j) {
+            const float *w = t->warp + (size_t)j * K;
+            if (w[0] != 0.0f || w[K - 1] != 1.0f)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "lookup table of blend space %u: grid warp of axis %u must run 0..1", b, j);
+            for (uint32_t i = 1; i < K; ++i)
+                if (!isfinite(w[i]) || !(w[i] > w[i - 1]))
+                    return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                       "lookup table of blend space %u: grid warp of axis %u not increasing at "
+                                       "knot %u",
+                                       b, j, i);
+        }
+    }
+    return PP_OK;
+}
+
+pp_result pp_lookup_border_validate(const pp_lookup_border *bd, pp_diag *diag) {
+    uint32_t b = bd->blendspace;
+    uint32_t dim = dim_or_zero(bd->dim);
+    if (!dim)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: dimension %u, expected 1..3", b, bd->dim);
+    if (bd->kind >= PP_BORDER_KIND_COUNT_)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: unknown kind %u", b, bd->kind);
+    if (bd->speed_axis < -1 || bd->speed_axis >= (int32_t)dim)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: speed axis %d out of range", b,
+                           (int)bd->speed_axis);
+    pp_result r = check_range(bd->u_min, bd->u_max, dim, "border of blend space", b, diag);
+    if (r != PP_OK) return r;
+    uint32_t need = dim == 1 ? 2u : (dim == 2 ? 3u : 4u);
+    if (bd->vertex_count < need || bd->vertex_count > PP_LOOKUP_MAX_BORDER_VERTICES ||
+        (dim == 1 && bd->vertex_count != 2))
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: %u vertices, a %uD border needs %s%u", b,
+                           bd->vertex_count, dim, dim == 1 ? "" : "at least ", need);
+    if (!bd->vertices || !all_finite(bd->vertices, (size_t)bd->vertex_count * dim))
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: vertices missing or not finite", b);
+    if (dim == 1 && bd->vertices[0] > bd->vertices[1])
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: interval [%g, %g] reversed", b,
+                           (double)bd->vertices[0], (double)bd->vertices[1]);
+    if (dim == 3) {
+        if (bd->triangle_count < 4 || bd->triangle_count > 2u * PP_LOOKUP_MAX_BORDER_VERTICES ||
+            !bd->triangles)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "border of blend space %u: %u triangles, a closed mesh needs >= 4", b,
+                               bd->triangle_count);
+        for (size_t i = 0; i < (size_t)bd->triangle_count * 3; ++i)
+            if (bd->triangles[i] >= bd->vertex_count)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "border of blend space %u: triangle %zu uses vertex %u of %u", b,
+                                   i / 3, bd->triangles[i], bd->vertex_count);
+    } else if (bd->triangle_count != 0) {
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "border of blend space %u: triangles given for a %uD border", b, dim);
+    }
+    return PP_OK;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* building                                                                            */
+
+uint32_t pp_lookup_grid_points(uint32_t dim, const uint32_t *density, float *out_p) {
+    if (!dim_or_zero(dim)) return 0;
+    size_t n = 1;
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (density[j] < 2 || density[j] > PP_LOOKUP_MAX_DENSITY) return 0;
+        n *= density[j];
+    }
+    if (n > PP_LOOKUP_MAX_PROBES) return 0;
+    for (size_t k = 0; k < n; ++k) {
+        size_t rest = k;
+        for (uint32_t j = 0; j < dim; ++j) {
+            size_t i = rest % density[j];
+            rest /= density[j];
+            out_p[k * dim + j] = (float)((double)i / (double)(density[j] - 1));
+        }
+    }
+    return (uint32_t)n;
+}
+
+void pp_lookup_compute_range(pp_lookup_table *t) {
+    uint32_t dim = dim_or_zero(t->dim);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) t->u_min[j] = t->u_max[j] = 0.0f;
+    if (!dim || !t->probe_count || !t->probe_u) return;
+    for (uint32_t j = 0; j < dim; ++j) t->u_min[j] = t->u_max[j] = t->probe_u[j];
+    for (size_t k = 1; k < t->probe_count; ++k)
+        for (uint32_t j = 0; j < dim; ++j) {
+            float v = t->probe_u[k * dim + j];
+            if (v < t->u_min[j]) t->u_min[j] = v;
+            if (v > t->u_max[j]) t->u_max[j] = v;
+        }
+}
+
+uint32_t pp_lookup_default_grid_size(uint32_t dim) {
+    switch (dim) {
+    case 1: return 1024;
+    case 2: return 384;
+    case 3: return 40;
+    default: return 0;
+    }
+}
+
+/* Warp of one axis from coordinates x(k) in [0,1] of the probes. */
+typedef double (*coord_fn)(const pp_lookup_table *t, uint32_t j, size_t k);
+
+static double coord_un(const pp_lookup_table *t, uint32_t j, size_t k) {
+    return ((double)t->probe_u[k * t->dim + j] - (double)t->u_min[j]) * axis_scale(t->u_min, t->u_max, j);
+}
+
+static void warp_axis(const pp_lookup_table *t, uint32_t j, uint32_t knots, coord_fn fn, float *w) {
+    uint32_t counts[PP_LOOKUP_MAX_WARP_KNOTS];
+    const uint32_t bins = knots - 1;
+    {
+        memset(counts, 0, sizeof(uint32_t) * bins);
+        for (size_t k = 0; k < t->probe_count; ++k) {
+            double x = fn(t, j, k) * (double)bins;
+            uint32_t bi = !(x > 0.0) ? 0u : (x >= (double)(bins - 1) ? bins - 1 : (uint32_t)x);
+            ++counts[bi];
+        }
+        double acc = 0.0;
+        w[0] = 0.0f;
+        for (uint32_t i = 0; i < bins; ++i) {
+            acc += 0.5 * (double)counts[i] / (double)t->probe_count + 0.5 / (double)bins;
+            w[i + 1] = (float)acc;
+        }
+        w[bins] = 1.0f;
+        /* float rounding must not break strict monotonicity near the end */
+        for (uint32_t i = bins; i-- > 1;)
+            if (!(w[i] < w[i + 1])) w[i] = nextafterf(w[i + 1], 0.0f);
+    }
+}
+
+pp_result pp_lookup_build_warp(const pp_lookup_table *t, uint32_t knots, float *out_warp) {
+    if (!t || !out_warp || !dim_or_zero(t->dim) || !t->probe_count || !t->probe_u || knots < 2 ||
+        knots > PP_LOOKUP_MAX_WARP_KNOTS)
+        return PP_ERR_INVALID_ARGUMENT;
+    for (uint32_t j = 0; j < t->dim; ++j) warp_axis(t, j, knots, coord_un, out_warp + (size_t)j * knots);
+    return PP_OK;
+}
+
+/* Grid coordinate (0..1) of normalised u (0..1) along axis j, and its inverse. */
+static double warp_fwd(const pp_lookup_table *t, uint32_t j, double un) {
+    if (!t->warp_knots || !t->warp) return un;
+    const uint32_t K = t->warp_knots;
+    const float *w = t->warp + (size_t)j * K;
+    double x = un * (double)(K - 1);
+    size_t k = (size_t)x;
+    if (k > K - 2) k = K - 2;
+    double f = x - (double)k;
+    return (double)w[k] + f * ((double)w[k + 1] - (double)w[k]);
+}
+
+static double warp_inv(const pp_lookup_table *t, uint32_t j, double g) {
+    if (!t->warp_knots || !t->warp) return g;
+    const uint32_t K = t->warp_knots;
+    const float *w = t->warp + (size_t)j * K;
+    size_t lo = 0, hi = K - 1; /* w[lo] <= g <= w[hi] */
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if ((double)w[mid] <= g) lo = mid;
+        else hi = mid;
+    }
+    double span = (double)w[hi] - (double)w[lo];
+    double f = span > 0.0 ? (g - (double)w[lo]) / span : 0.0;
+    return ((double)lo + f) / (double)(K - 1);
+}
+
+static bool sheared(const pp_lookup_table *t) {
+    return t->shear && t->dim == 2 && (t->shear_axis == 0 || t->shear_axis == 1);
+}
+
+/* Feasible extent [lo, hi] of the shear axis at continuous grid position pos of the other axis. */
+static void shear_at(const pp_lookup_table *t, double pos, double *lo, double *hi) {
+    const uint32_t o = 1u - (uint32_t)t->shear_axis, G = t->grid_size[o];
+    if (!(pos > 0.0)) pos = 0.0;
+    if (pos > (double)(G - 1)) pos = (double)(G - 1);
+    size_t i0 = (size_t)pos;
+    if (i0 > G - 2) i0 = G - 2;
+    double f = pos - (double)i0;
+    *lo = (double)t->shear[2 * i0] + f * ((double)t->shear[2 * i0 + 2] - (double)t->shear[2 * i0]);
+    *hi = (double)t->shear[2 * i0 + 1] + f * ((double)t->shear[2 * i0 + 3] - (double)t->shear[2 * i0 + 1]);
+}
+
+static double shear_rel(double un, double lo, double hi) {
+    double span = hi - lo;
+    double r = span > 1e-9 ? (un - lo) / span : 0.0;
+    return r < 0.0 ? 0.0 : (r > 1.0 ? 1.0 : r);
+}
+
+/* Continuous grid position (0..G-1 per axis) of a normalised u, clamped into the grid. */
+static void grid_pos_of(const pp_lookup_table *t, const double *un_in, double *pos) {
+    double un[PP_LOOKUP_MAX_DIM];
+    for (uint32_t j = 0; j < t->dim; ++j) un[j] = !(un_in[j] > 0.0) ? 0.0 : (un_in[j] > 1.0 ? 1.0 : un_in[j]);
+    if (sheared(t)) {
+        const uint32_t s = (uint32_t)t->shear_axis, o = 1u - s;
+        pos[o] = warp_fwd(t, o, un[o]) * (double)(t->grid_size[o] - 1);
+        double lo, hi;
+        shear_at(t, pos[o], &lo, &hi);
+        pos[s] = warp_fwd(t, s, shear_rel(un_in[s], lo, hi)) * (double)(t->grid_size[s] - 1);
+        return;
+    }
+    for (uint32_t j = 0; j < t->dim; ++j) pos[j] = warp_fwd(t, j, un[j]) * (double)(t->grid_size[j] - 1);
+}
+
+/* Normalised u of grid sample c (axis 0 fastest). */
+static void grid_sample_un(const pp_lookup_table *t, size_t c, double *un) {
+    size_t idx[PP_LOOKUP_MAX_DIM] = {0, 0, 0}, rest = c;
+    for (uint32_t j = 0; j < t->dim; ++j) {
+        idx[j] = rest % t->grid_size[j];
+        rest /= t->grid_size[j];
+        un[j] = warp_inv(t, j, (double)idx[j] / (double)(t->grid_size[j] - 1));
+    }
+    if (sheared(t)) {
+        const uint32_t s = (uint32_t)t->shear_axis, o = 1u - s;
+        double lo = t->shear[2 * idx[o]], hi = t->shear[2 * idx[o] + 1];
+        un[s] = lo + un[s] * (hi - lo);
+    }
+}
+
+static double coord_sheared(const pp_lookup_table *t, uint32_t j, size_t k) {
+    const uint32_t o = 1u - j;
+    double pos = warp_fwd(t, o, coord_un(t, o, k)) * (double)(t->grid_size[o] - 1), lo, hi;
+    shear_at(t, pos, &lo, &hi);
+    return shear_rel(coord_un(t, j, k), lo, hi);
+}
+
+pp_result pp_lookup_build_grid_map(pp_lookup_table *t, uint32_t knots, float *out_warp, float *out_shear_or_null) {
+    if (!t || !out_warp || !dim_or_zero(t->dim) || !t->probe_count || !t->probe_u || knots < 2 ||
+        knots > PP_LOOKUP_MAX_WARP_KNOTS || !pp_lookup_grid_cell_count(t))
+        return PP_ERR_INVALID_ARGUMENT;
+    for (uint32_t j = 0; j < t->dim; ++j)
+        if (t->grid_size[j] < 2) return PP_ERR_INVALID_ARGUMENT;
+    t->shear = NULL;
+    t->shear_axis = -1;
+    pp_result r = pp_lookup_build_warp(t, knots, out_warp);
+    if (r != PP_OK) return r;
+    t->warp_knots = knots;
+    t->warp = out_warp;
+    if (t->dim != 2 || !out_shear_or_null) return PP_OK;
+    int32_t s = -1;
+    for (uint32_t j = 0; j < 2 && s < 0; ++j)
+        if (t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR) s = (int32_t)j;
+    if (s < 0) return PP_OK;
+    const uint32_t su = (uint32_t)s, o = 1u - su, G = t->grid_size[o];
+    const uint32_t nx = t->density[0], ny = t->density[1];
+    /* extent of the image of the probe grid along s at each grid line of o: the probe
+     * grid edges crossing that line (the cell images' boundaries are such edges) */
+    for (uint32_t i = 0; i < G; ++i) {
+        double v = warp_inv(t, o, (double)i / (double)(G - 1));
+        double lo = INFINITY, hi = -INFINITY;
+        for (uint32_t y = 0; y < ny; ++y)
+            for (uint32_t x = 0; x < nx; ++x) {
+                size_t k = (size_t)y * nx + x;
+                size_t nb[2] = {x + 1 < nx ? k + 1 : SIZE_MAX, y + 1 < ny ? k + nx : SIZE_MAX};
+                double ak = coord_un(t, o, k), sk = coord_un(t, su, k);
+                if (ak == v) {
+                    lo = fmin(lo, sk);
+                    hi = fmax(hi, sk);
+                }
+                for (int e = 0; e < 2; ++e) {
+                    if (nb[e] == SIZE_MAX) continue;
+                    double an = coord_un(t, o, nb[e]), sn = coord_un(t, su, nb[e]);
+                    if ((ak < v && an > v) || (ak > v && an < v)) {
+                        double f = (v - ak) / (an - ak), x_s = sk + f * (sn - sk);
+                        lo = fmin(lo, x_s);
+                        hi = fmax(hi, x_s);
+                    }
+                }
+            }
+        if (!(lo <= hi)) {
+            lo = 0.0;
+            hi = 1.0;
+        }
+        out_shear_or_null[2 * i] = (float)lo;
+        out_shear_or_null[2 * i + 1] = (float)hi;
+    }
+    t->shear_axis = s;
+    t->shear = out_shear_or_null;
+    /* the warp of s follows the probes' distribution in sheared coordinates */
+    warp_axis(t, su, knots, coord_sheared, out_warp + (size_t)su * knots);
+    return PP_OK;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* IDW                                                                                 */
+
+/* Relative weight (d2min / d2)^(q/2) with the common q = 7 done without pow. */
+static double rel_weight(double r, double half_q, bool q7) {
+    if (q7) return r * r * r * sqrt(r);
+    return pow(r, half_q);
+}
+
+/* IDW in an already-normalised space. point(k, j) is read through the accessors below so
+ * that tables (raw u + normalisation) and plain point arrays share the code. */
+typedef struct idw_space {
+    uint32_t dim, count;
+    const float *points;       /* [count * dim] */
+    double offset[PP_LOOKUP_MAX_DIM], scale[PP_LOOKUP_MAX_DIM];
+    uint32_t value_dim;
+    const float *values;       /* [count * value_dim] */
+    double q;
+} idw_space;
+
+static double dist2(const idw_space *s, size_t k, const double *qn) {
+    double d2 = 0.0;
+    const float *pt = s->points + k * s->dim;
+    for (uint32_t j = 0; j < s->dim; ++j) {
+        double d = ((double)pt[j] - s->offset[j]) * s->scale[j] - qn[j];
+        d2 += d * d;
+    }
+    return d2;
+}
+
+/* Returns true on an exact hit (out = that probe's values). */
+static bool idw_eval(const idw_space *s, const double *qn, float *out) {
+    double d2min = INFINITY;
+    size_t kmin = 0;
+    for (size_t k = 0; k < s->count; ++k) {
+        double d2 = dist2(s, k, qn);
+        if (d2 < d2min) {
+            d2min = d2;
+            kmin = k;
+            if (d2 == 0.0) break; /* exact hit: the first such probe wins */
+        }
+    }
+    if (d2min == 0.0 || !(d2min < INFINITY)) {
+        for (uint32_t v = 0; v < s->value_dim; ++v) out[v] = s->values[kmin * s->value_dim + v];
+        return d2min == 0.0;
+    }
+    const double half_q = 0.5 * s->q;
+    const bool q7 = s->q == 7.0;
+    /* (d2min/d2)^(q/2) < WEIGHT_CUTOFF  <=>  d2min/d2 < cutoff_r */
+    const double cutoff_r = pow(WEIGHT_CUTOFF, 1.0 / half_q);
+    double sum_w = 0.0, acc[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+    for (size_t k = 0; k < s->count; ++k) {
+        double d2 = dist2(s, k, qn);
+        double r = d2min / d2; /* in (0, 1] */
+        if (r < cutoff_r) continue;
+        double w = rel_weight(r, half_q, q7);
+        sum_w += w;
+        for (uint32_t v = 0; v < s->value_dim; ++v) acc[v] += w * (double)s->values[k * s->value_dim + v];
+    }
+    /* sum_w >= 1 (the nearest probe has weight 1) */
+    for (uint32_t v = 0; v < s->value_dim; ++v) out[v] = (float)(acc[v] / sum_w);
+    return false;
+}
+
+static void table_space(const pp_lookup_table *t, idw_space *s) {
+    s->dim = t->dim;
+    s->count = t->probe_count;
+    s->points = t->probe_u;
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) {
+        s->offset[j] = j < t->dim ? (double)t->u_min[j] : 0.0;
+        s->scale[j] = j < t->dim ? axis_scale(t->u_min, t->u_max, j) : 1.0;
+    }
+    s->value_dim = t->dim;
+    s->values = t->probe_p;
+    s->q = (double)t->power;
+}
+
+static bool query_ok(const pp_lookup_table *t, const float *u) {
+    if (!t || !u || !dim_or_zero(t->dim) || !t->probe_count || !t->probe_p || !t->probe_u) return false;
+    for (uint32_t j = 0; j < t->dim; ++j)
+        if (!isfinite(u[j])) return false;
+    return isfinite(t->power) && t->power > 0.0f;
+}
+
+static void apply_linear_axes(const pp_lookup_table *t, const float *u, float *out_p) {
+    for (uint32_t j = 0; j < t->dim; ++j)
+        if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) out_p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+}
+
+void pp_lookup_normalize(const pp_lookup_table *t, const float *u, float *out_un) {
+    for (uint32_t j = 0; j < t->dim && j < PP_LOOKUP_MAX_DIM; ++j)
+        out_un[j] = (float)(((double)u[j] - (double)t->u_min[j]) * axis_scale(t->u_min, t->u_max, j));
+}
+
+pp_result pp_lookup_idw(const pp_lookup_table *t, const float *u, float *out_p) {
+    if (!query_ok(t, u) || !out_p) return PP_ERR_INVALID_ARGUMENT;
+    idw_space s;
+    table_space(t, &s);
+    double qn[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+    for (uint32_t j = 0; j < t->dim; ++j) qn[j] = ((double)u[j] - s.offset[j]) * s.scale[j];
+    /* the exact-hit rule returns p*_k untouched; elsewhere linear axes take their exact map */
+    if (!idw_eval(&s, qn, out_p)) apply_linear_axes(t, u, out_p);
+    return PP_OK;
+}
+
+pp_result pp_lookup_resample(const pp_lookup_table *t, size_t first, size_t count, float *out) {
+    if (!t || !out || !dim_or_zero(t->dim) || !t->probe_count || !t->probe_p || !t->probe_u)
+        return PP_ERR_INVALID_ARGUMENT;
+    size_t cells = pp_lookup_grid_cell_count(t);
+    if (!cells || first > cells || count > cells - first) return PP_ERR_INVALID_ARGUMENT;
+    for (uint32_t j = 0; j < t->dim; ++j)
+        if (t->grid_size[j] < 2) return PP_ERR_INVALID_ARGUMENT;
+    idw_space s;
+    table_space(t, &s);
+    for (size_t c = first; c < first + count; ++c) {
+        double qn[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+        grid_sample_un(t, c, qn);
+        float *o = out + (c - first) * t->dim;
+        (void)idw_eval(&s, qn, o);
+        for (uint32_t j = 0; j < t->dim; ++j) o[j] = pp_clampf(o[j], 0.0f, 1.0f);
+    }
+    return PP_OK;
+}
+
+/* ---- binned resampling ---------------------------------------------------------- */
+
+typedef struct bins {
+    uint32_t dim, B;          /* B bins per axis */
+    uint32_t *start;          /* [B^dim + 1] */
+    uint32_t *order;          /* [probe_count] probe indices, grouped by bin */
+    double *pn;               /* [probe_count * dim] normalised probe coordinates, bin order */
+} bins;
+
+static uint32_t bins_per_axis(const pp_lookup_table *t) {
+    double b = pow((double)t->probe_count, 1.0 / (double)t->dim);
+    uint32_t B = (uint32_t)(b + 0.5);
+    if (B < 1) B = 1;
+    uint32_t cap = t->dim == 1 ? 4096u : (t->dim == 2 ? 128u : 32u);
+    return B > cap ? cap : B;
+}
+
+static size_t bins_cells(uint32_t dim, uint32_t B) {
+    size_t n = 1;
+    for (uint32_t j = 0; j < dim; ++j) n *= B;
+    return n;
+}
+
+size_t pp_lookup_resample_scratch_size(const pp_lookup_table *t) {
+    if (!t || !dim_or_zero(t->dim) || !t->probe_count) return 0;
+    uint32_t B = bins_per_axis(t);
+    size_t cells = bins_cells(t->dim, B);
+    return 16u + sizeof(uint32_t) * (cells + 1) + sizeof(uint32_t) * t->probe_count + 8u +
+           sizeof(double) * (size_t)t->probe_count * t->dim + 8u;
+}
+
+static uint32_t bin_coord(double x, uint32_t B) {
+    double b = x * (double)B;
+    if (!(b > 0.0)) return 0;
+    if (b >= (double)(B - 1)) return B - 1;
+    return (uint32_t)b;
+}
+
+static void bins_build(const pp_lookup_table *t, void *scratch, bins *bn) {
+    const uint32_t dim = t->dim, B = bins_per_axis(t), n = t->probe_count;
+    const size_t cells = bins_cells(dim, B);
+    uintptr_t p = ((uintptr_t)scratch + 7u) & ~(uintptr_t)7u;
+    bn->pn = (double *)p;
+    p += sizeof(double) * (size_t)n * dim;
+    bn->start = (uint32_t *)p;
+    p += sizeof(uint32_t) * (cells + 1);
+    bn->order = (uint32_t *)p;
+    bn->dim = dim;
+    bn->B = B;
+    memset(bn->start, 0, sizeof(uint32_t) * (cells + 1));
+    double sc[PP_LOOKUP_MAX_DIM];
+    for (uint32_t j = 0; j < dim; ++j) sc[j] = axis_scale(t->u_min, t->u_max, j);
+    /* counting sort of probes by bin (stable: probe order within a bin) */
+    for (uint32_t k = 0; k < n; ++k) {
+        size_t c = 0, s = 1;
+        for (uint32_t j = 0; j < dim; ++j) {
+            double x = ((double)t->probe_u[(size_t)k * dim + j] - (double)t->u_min[j]) * sc[j];
+            c += bin_coord(x, B) * s;
+            s *= B;
+        }
+        ++bn->start[c + 1];
+    }
+    for (size_t c = 0; c < cells; ++c) bn->start[c + 1] += bn->start[c];
+    for (uint32_t k = 0; k < n; ++k) {
+        size_t c = 0, s = 1;
+        double x[PP_LOOKUP_MAX_DIM];
+        for (uint32_t j = 0; j < dim; ++j) {
+            x[j] = ((double)t->probe_u[(size_t)k * dim + j] - (double)t->u_min[j]) * sc[j];
+            c += bin_coord(x[j], B) * s;
+            s *= B;
+        }
+        /* place using the running start (restored below) */
+        uint32_t slot = bn->start[c]++;
+        bn->order[slot] = k;
+        for (uint32_t j = 0; j < dim; ++j) bn->pn[(size_t)slot * dim + j] = x[j];
+    }
+    for (size_t c = cells; c > 0; --c) bn->start[c] = bn->start[c - 1];
+    bn->start[0] = 0;
+}
+
+/* Visits the bins of the box [lo, hi] (bin coordinates, inclusive) calling fn per probe. */
+typedef struct bin_query {
+    const bins *bn;
+    const double *q;
+    double d2min;
+    uint32_t kmin;           /* probe index of the nearest (lowest index on exact ties at 0) */
+    size_t smin;             /* its slot */
+} bin_query;
+
+static void visit_nearest(bin_query *bq, const uint32_t *lo, const uint32_t *hi, uint32_t ring,
+                          const uint32_t *center) {
+    const bins *bn = bq->bn;
+    const uint32_t dim = bn->dim, B = bn->B;
+    uint32_t idx[PP_LOOKUP_MAX_DIM];
+    for (uint32_t j = 0; j < dim; ++j) idx[j] = lo[j];
+    for (;;) {
+        uint32_t cheb = 0;
+        size_t c = 0, s = 1;
+        for (uint32_t j = 0; j < dim; ++j) {
+            uint32_t d = idx[j] > center[j] ? idx[j] - center[j] : center[j] - idx[j];
+            if (d > cheb) cheb = d;
+            c += idx[j] * s;
+            s *= B;
+        }
+        if (cheb == ring) {
+            for (uint32_t sl = bn->start[c]; sl < bn->start[c + 1]; ++sl) {
+                double d2 = 0.0;
+                for (uint32_t j = 0; j < dim; ++j) {
+                    double d = bn->pn[(size_t)sl * dim + j] - bq->q[j];
+                    d2 += d * d;
+                }
+                uint32_t k = bn->order[sl];
+                if (d2 < bq->d2min || (d2 == bq->d2min && k < bq->kmin)) {
+                    bq->d2min = d2;
+                    bq->kmin = k;
+                    bq->smin = sl;
+                }
+            }
+        }
+        uint32_t j = 0;
+        while (j < dim && idx[j] == hi[j]) {
+            idx[j] = lo[j];
+            ++j;
+        }
+        if (j == dim) break;
+        ++idx[j];
+    }
+}
+
+static void binned_eval(const pp_lookup_table *t, const bins *bn, const double *q, float *out) {
+    const uint32_t dim = bn->dim, B = bn->B;
+    uint32_t center[PP_LOOKUP_MAX_DIM], lo[PP_LOOKUP_MAX_DIM], hi[PP_LOOKUP_MAX_DIM];
+    for (uint32_t j = 0; j < dim; ++j) center[j] = bin_coord(q[j], B);
+    bin_query bq = {bn, q, INFINITY, UINT32_MAX, 0};
+    const double bw = 1.0 / (double)B;
+    for (uint32_t ring = 0; ring <= B; ++ring) {
+        for (uint32_t j = 0; j < dim; ++j) {
+            lo[j] = center[j] >= ring ? center[j] - ring : 0;
+            hi[j] = center[j] + ring < B ? center[j] + ring : B - 1;
+        }
+        visit_nearest(&bq, lo, hi, ring, center);
+        /* unvisited bins are at least ring * bw away (q lies inside its own bin; probes
+         * outside [0,1] sit in the edge bins, which only makes them farther) */
+        double reach = (double)ring * bw;
+        if (bq.kmin != UINT32_MAX && reach * reach >= bq.d2min) break;
+    }
+    if (bq.kmin == UINT32_MAX) return; /* no probes: cannot happen for a valid table */
+    if (bq.d2min == 0.0) {
+        for (uint32_t j = 0; j < dim; ++j) out[j] = t->probe_p[(size_t)bq.kmin * dim + j];
+        return;
+    }
+    const double half_q = 0.5 * (double)t->power;
+    const bool q7 = t->power == 7.0f;
+    const double r_cut = pow(PP_LOOKUP_RESAMPLE_CUTOFF, 1.0 / half_q);
+    const double R2 = bq.d2min / r_cut, R = sqrt(R2);
+    for (uint32_t j = 0; j < dim; ++j) {
+        lo[j] = bin_coord(q[j] - R, B);
+        hi[j] = bin_coord(q[j] + R, B);
+    }
+    double sum_w = 0.0, acc[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+    uint32_t idx[PP_LOOKUP_MAX_DIM];
+    for (uint32_t j = 0; j < dim; ++j) idx[j] = lo[j];
+    for (;;) {
+        size_t c = 0, s = 1;
+        for (uint32_t j = 0; j < dim; ++j) {
+            c += idx[j] * s;
+            s *= B;
+        }
+        for (uint32_t sl = bn->start[c]; sl < bn->start[c + 1]; ++sl) {
+            double d2 = 0.0;
+            for (uint32_t j = 0; j < dim; ++j) {
+                double d = bn->pn[(size_t)sl * dim + j] - q[j];
+                d2 += d * d;
+            }
+            if (d2 > R2) continue;
+            double w = rel_weight(bq.d2min / d2, half_q, q7);
+            sum_w += w;
+            const float *pk = t->probe_p + (size_t)bn->order[sl] * dim;
+            for (uint32_t j = 0; j < dim; ++j) acc[j] += w * (double)pk[j];
+        }
+        uint32_t j = 0;
+        while (j < dim && idx[j] == hi[j]) {
+            idx[j] = lo[j];
+            ++j;
+        }
+        if (j == dim) break;
+        ++idx[j];
+    }
+    for (uint32_t j = 0; j < dim; ++j) out[j] = (float)(acc[j] / sum_w);
+}
+
+pp_result pp_lookup_resample_binned(const pp_lookup_table *t, size_t first, size_t count, float *out,
+                                    void *scratch, size_t scratch_size) {
+    if (!t || !out || !scratch || !dim_or_zero(t->dim) || !t->probe_count || !t->probe_p || !t->probe_u ||
+        scratch_size < pp_lookup_resample_scratch_size(t))
+        return PP_ERR_INVALID_ARGUMENT;
+    size_t cells = pp_lookup_grid_cell_count(t);
+    if (!cells || first > cells || count > cells - first) return PP_ERR_INVALID_ARGUMENT;
+    for (uint32_t j = 0; j < t->dim; ++j)
+        if (t->grid_size[j] < 2) return PP_ERR_INVALID_ARGUMENT;
+    if (!isfinite(t->power) || !(t->power > 0.0f)) return PP_ERR_INVALID_ARGUMENT;
+    bins bn;
+    bins_build(t, scratch, &bn);
+    for (size_t c = first; c < first + count; ++c) {
+        double qn[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+        grid_sample_un(t, c, qn);
+        float *o = out + (c - first) * t->dim;
+        binned_eval(t, &bn, qn, o);
+        for (uint32_t j = 0; j < t->dim; ++j) o[j] = pp_clampf(o[j], 0.0f, 1.0f);
+    }
+    return PP_OK;
+}
+
+pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p) {
+    if (!query_ok(t, u) || !out_p) return PP_ERR_INVALID_ARGUMENT;
+    if (!t->grid_p || !pp_lookup_grid_cell_count(t)) return PP_ERR_UNSUPPORTED;
+    const uint32_t dim = t->dim;
+    size_t base = 0, stride[PP_LOOKUP_MAX_DIM] = {0, 0, 0};
+    float frac[PP_LOOKUP_MAX_DIM] = {0.0f, 0.0f, 0.0f};
+    size_t s = 1;
+    double un[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, gpos[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+    for (uint32_t j = 0; j < dim; ++j) un[j] = ((double)u[j] - (double)t->u_min[j]) * axis_scale(t->u_min, t->u_max, j);
+    grid_pos_of(t, un, gpos);
+    for (uint32_t j = 0; j < dim; ++j) {
+        uint32_t g = t->grid_size[j];
+        double pos = gpos[j];
+        size_t i0 = (size_t)pos;
+        if (i0 > g - 2) i0 = g - 2;
+        frac[j] = (float)(pos - (double)i0);
+        base += i0 * s;
+        stride[j] = s;
+        s *= g;
+    }
+    float acc[PP_LOOKUP_MAX_DIM] = {0.0f, 0.0f, 0.0f};
+    for (uint32_t corner = 0; corner < (1u << dim); ++corner) {
+        size_t idx = base;
+        float w = 1.0f;
+        for (uint32_t j = 0; j < dim; ++j) {
+            if (corner & (1u << j)) {
+                idx += stride[j];
+                w *= frac[j];
+            } else {
+                w *= 1.0f - frac[j];
+            }
+        }
+        for (uint32_t j = 0; j < dim; ++j) acc[j] += w * t->grid_p[idx * dim + j];
+    }
+    for (uint32_t j = 0; j < dim; ++j) out_p[j] = pp_clampf(acc[j], 0.0f, 1.0f);
+    apply_linear_axes(t, u, out_p);
+    return PP_OK;
+}
+
+pp_result pp_lookup_query(const pp_lookup_table *t, const float *u, float *out_p) {
+    if (t && t->grid_p && pp_lookup_grid_cell_count(t)) return pp_lookup_grid(t, u, out_p);
+    return pp_lookup_idw(t, u, out_p);
+}
+
+float pp_lookup_axis_linear_p(const pp_lookup_axis *axis, float u) {
+    float d = axis->b - axis->a;
+    if (!(d != 0.0f) || !isfinite(u)) return 0.0f;
+    return pp_clampf((u - axis->a) / d, 0.0f, 1.0f);
+}
+
+float pp_lookup_axis_linear_u(const pp_lookup_axis *axis, float p) {
+    return axis->a + p * (axis->b - axis->a);
+}
+
+pp_result pp_lookup_idw_points(uint32_t dim, uint32_t count, const float *points, uint32_t value_dim,
+                               const float *values, float q, const float *query, float *out_values) {
+    if (!dim_or_zero(dim) || !count || !points || !values || !query || !out_values || value_dim == 0 ||
+        value_dim > PP_LOOKUP_MAX_DIM || !isfinite(q) || q <= 0.0f)
+        return PP_ERR_INVALID_ARGUMENT;
+    idw_space s;
+    s.dim = dim;
+    s.count = count;
+    s.points = points;
+    double qn[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) {
+        s.offset[j] = 0.0;
+        s.scale[j] = 1.0;
+    }
+    for (uint32_t j = 0; j < dim; ++j) {
+        if (!isfinite(query[j])) return PP_ERR_INVALID_ARGUMENT;
+        qn[j] = (double)query[j];
+    }
+    s.value_dim = value_dim;
+    s.values = values;
+    s.q = (double)q;
+    (void)idw_eval(&s, qn, out_values);
+    return PP_OK;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* border                                                                              */
+
+typedef struct nspace {
+    double off[PP_LOOKUP_MAX_DIM], sc[PP_LOOKUP_MAX_DIM];
+} nspace;
+
+static void border_space(const pp_lookup_border *b, nspace *n) {
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) {
+        n->off[j] = j < b->dim ? (double)b->u_min[j] : 0.0;
+        n->sc[j] = j < b->dim ? axis_scale(b->u_min, b->u_max, j) : 1.0;
+    }
+}
+
+static void vert_n(const pp_lookup_border *b, const nspace *n, uint32_t i, double *out) {
+    for (uint32_t j = 0; j < b->dim; ++j)
+        out[j] = ((double)b->vertices[(size_t)i * b->dim + j] - n->off[j]) * n->sc[j];
+}
+
+/* 2D: crossing number inside test + nearest point over edges, in normalised space. */
+static bool poly_inside(const pp_lookup_border *b, const nspace *n, const double *q) {
+    bool in = false;
+    double a[2], c[2];
+    vert_n(b, n, b->vertex_count - 1, a);
+    for (uint32_t i = 0; i < b->vertex_count; ++i) {
+        vert_n(b, n, i, c);
+        if ((c[1] > q[1]) != (a[1] > q[1])) {
+            double x = c[0] + (q[1] - c[1]) * (a[0] - c[0]) / (a[1] - c[1]);
+            if (q[0] < x) in = !in;
+        }
+        a[0] = c[0];
+        a[1] = c[1];
+    }
+    return in;
+}
+
+static double poly_nearest(const pp_lookup_border *b, const nspace *n, const double *q, double *out) {
+    double best = INFINITY, a[2], c[2];
+    vert_n(b, n, b->vertex_count - 1, a);
+    for (uint32_t i = 0; i < b->vertex_count; ++i) {
+        vert_n(b, n, i, c);
+        double ex = c[0] - a[0], ey = c[1] - a[1];
+        double l2 = ex * ex + ey * ey;
+        double t = l2 > 0.0 ? ((q[0] - a[0]) * ex + (q[1] - a[1]) * ey) / l2 : 0.0;
+        if (t < 0.0) t = 0.0;
+        if (t > 1.0) t = 1.0;
+        double px = a[0] + t * ex, py = a[1] + t * ey;
+        double d2 = (px - q[0]) * (px - q[0]) + (py - q[1]) * (py - q[1]);
+        if (d2 < best) {
+            best = d2;
+            out[0] = px;
+            out[1] = py;
+        }
+        a[0] = c[0];
+        a[1] = c[1];
+    }
+    return sqrt(best);
+}
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void sub3(const double *a, const double *b, double *o) {
+    o[0] = a[0] - b[0];
+    o[1] = a[1] - b[1];
+    o[2] = a[2] - b[2];
+}
+
+/* Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5). */
+static void closest_on_triangle(const double *p, const double *a, const double *b, const double *c,
+                                double *out) {
+    double ab[3], ac[3], ap[3], bp[3], cp[3];
+    sub3(b, a, ab);
+    sub3(c, a, ac);
+    sub3(p, a, ap);
+    double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+    if (d1 <= 0.0 && d2 <= 0.0) { memcpy(out, a, 3 * sizeof(double)); return; }
+    sub3(p, b, bp);
+    double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+    if (d3 >= 0.0 && d4 <= d3) { memcpy(out, b, 3 * sizeof(double)); return; }
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+        double v = d1 / (d1 - d3);
+        for (int j = 0; j < 3; ++j) out[j] = a[j] + v * ab[j];
+        return;
+    }
+    sub3(p, c, cp);
+    double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    if (d6 >= 0.0 && d5 <= d6) { memcpy(out, c, 3 * sizeof(double)); return; }
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+        double w = d2 / (d2 - d6);
+        for (int j = 0; j < 3; ++j) out[j] = a[j] + w * ac[j];
+        return;
+    }
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+        double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        for (int j = 0; j < 3; ++j) out[j] = b[j] + w * (c[j] - b[j]);
+        return;
+    }
+    double den = va + vb + vc;
+    if (!(den != 0.0)) { memcpy(out, a, 3 * sizeof(double)); return; }
+    double v = vb / den, w = vc / den;
+    for (int j = 0; j < 3; ++j) out[j] = a[j] + ab[j] * v + ac[j] * w;
+}
+
+/* 3D inside test: generalised winding number (sum of signed solid angles / 4 pi),
+ * robust for closed meshes without a ray-parity corner case. */
+static bool mesh_inside(const pp_lookup_border *b, const nspace *n, const double *q) {
+    double total = 0.0;
+    for (uint32_t t = 0; t < b->triangle_count; ++t) {
+        double v[3][3];
+        for (int k = 0; k < 3; ++k) {
+            vert_n(b, n, b->triangles[t * 3 + (uint32_t)k], v[k]);
+            sub3(v[k], q, v[k]);
+        }
+        double la = sqrt(dot3(v[0], v[0])), lb = sqrt(dot3(v[1], v[1])), lc = sqrt(dot3(v[2], v[2]));
+        double cr[3] = {v[1][1] * v[2][2] - v[1][2] * v[2][1], v[1][2] * v[2][0] - v[1][0] * v[2][2],
+                        v[1][0] * v[2][1] - v[1][1] * v[2][0]};
+        double num = dot3(v[0], cr);
+        double den = la * lb * lc + dot3(v[0], v[1]) * lc + dot3(v[0], v[2]) * lb + dot3(v[1], v[2]) * la;
+        total += 2.0 * atan2(num, den);
+    }
+    return fabs(total) > 2.0 * 3.14159265358979323846; /* winding number > 0.5 */
+}
+
+static double mesh_nearest(const pp_lookup_border *b, const nspace *n, const double *q, double *out) {
+    double best = INFINITY;
+    for (uint32_t t = 0; t < b->triangle_count; ++t) {
+        double v[3][3], c[3], d[3];
+        for (int k = 0; k < 3; ++k) vert_n(b, n, b->triangles[t * 3 + (uint32_t)k], v[k]);
+        closest_on_triangle(q, v[0], v[1], v[2], c);
+        sub3(c, q, d);
+        double d2 = dot3(d, d);
+        if (d2 < best) {
+            best = d2;
+            memcpy(out, c, sizeof c);
+        }
+    }
+    return sqrt(best);
+}
+
+static bool border_ok(const pp_lookup_border *b, const float *u) {
+    if (!b || !u || !dim_or_zero(b->dim) || !b->vertices) return false;
+    if (b->dim == 1 && b->vertex_count != 2) return false;
+    if (b->dim == 2 && b->vertex_count < 3) return false;
+    if (b->dim == 3 && (!b->triangles || !b->triangle_count)) return false;
+    for (uint32_t j = 0; j < b->dim; ++j)
+        if (!isfinite(u[j])) return false;
+    return true;
+}
+
+static bool inside_n(const pp_lookup_border *b, const nspace *n, const double *q, double *nearest,
+                     double *dist) {
+    if (b->dim == 1) {
+        double lo[1], hi[1];
+        vert_n(b, n, 0, lo);
+        vert_n(b, n, 1, hi);
+        if (q[0] < lo[0]) { nearest[0] = lo[0]; *dist = lo[0] - q[0]; return *dist <= BORDER_EPS; }
+        if (q[0] > hi[0]) { nearest[0] = hi[0]; *dist = q[0] - hi[0]; return *dist <= BORDER_EPS; }
+        nearest[0] = q[0];
+        *dist = 0.0;
+        return true;
+    }
+    bool in = b->dim == 2 ? poly_inside(b, n, q) : mesh_inside(b, n, q);
+    *dist = b->dim == 2 ? poly_nearest(b, n, q, nearest) : mesh_nearest(b, n, q, nearest);
+    return in || *dist <= BORDER_EPS;
+}
+
+bool pp_lookup_border_contains(const pp_lookup_border *b, const float *u) {
+    if (!border_ok(b, u)) return false;
+    nspace n;
+    border_space(b, &n);
+    double q[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, near[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, d;
+    for (uint32_t j = 0; j < b->dim; ++j) q[j] = ((double)u[j] - n.off[j]) * n.sc[j];
+    return inside_n(b, &n, q, near, &d);
+}
+
+pp_result pp_lookup_border_project(const pp_lookup_border *b, const float *u, pp_border_projection *out) {
+    if (!border_ok(b, u) || !out) return PP_ERR_INVALID_ARGUMENT;
+    nspace n;
+    border_space(b, &n);
+    double q[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, near[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, d = 0.0;
+    for (uint32_t j = 0; j < b->dim; ++j) q[j] = ((double)u[j] - n.off[j]) * n.sc[j];
+    pp_border_projection r;
+    memset(&r, 0, sizeof r);
+    r.speed_factor = 1.0f;
+    if (inside_n(b, &n, q, near, &d)) {
+        for (uint32_t j = 0; j < b->dim; ++j) r.u[j] = u[j];
+        r.inside = true;
+        *out = r;
+        return PP_OK;
+    }
+    r.inside = false;
+    r.distance = (float)d;
+    for (uint32_t j = 0; j < b->dim; ++j) r.u[j] = (float)(near[j] / n.sc[j] + n.off[j]);
+    if (b->speed_axis >= 0) {
+        double uv = (double)u[b->speed_axis], pv = (double)r.u[b->speed_axis];
+        if (uv > pv && pv > 1e-4) {
+            double f = uv / pv;
+            r.speed_factor = (float)(f < PP_LOOKUP_MAX_SPEED_FACTOR ? f : PP_LOOKUP_MAX_SPEED_FACTOR);
+        }
+    }
+    *out = r;
+    return PP_OK;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* sections                                                                            */
+
+static bool host_little_endian(void) {
+    const uint32_t one = 1;
+    uint8_t b;
+    memcpy(&b, &one, 1);
+    return b == 1;
+}
+
+typedef struct wcur {
+    uint8_t *p;    /* NULL: size only */
+    size_t used;
+} wcur;
+
+static void w_u32(wcur *w, uint32_t v) {
+    if (w->p) {
+        uint8_t *d = w->p + w->used;
+        d[0] = (uint8_t)v;
+        d[1] = (uint8_t)(v >> 8);
+        d[2] = (uint8_t)(v >> 16);
+        d[3] = (uint8_t)(v >> 24);
+    }
+    w->used += 4;
+}
+static void w_f32(wcur *w, float f) {
+    uint32_t v;
+    memcpy(&v, &f, 4);
+    w_u32(w, v);
+}
+static void w_f32s(wcur *w, const float *f, size_t n) {
+    for (size_t i = 0; i < n; ++i) w_f32(w, f[i]);
+}
+
+static size_t table_bytes(const pp_lookup_table *t) {
+    size_t cells = pp_lookup_grid_cell_count(t);
+    if (!t->grid_p) cells = 0;
+    size_t warp = (cells && t->warp) ? (size_t)t->warp_knots * t->dim : 0;
+    size_t shear = (cells && sheared(t)) ? 2u * (size_t)t->grid_size[1 - t->shear_axis] : 0;
+    return 4u * (TABLE_HEADER_WORDS + 2u * (size_t)t->probe_count * t->dim + cells * t->dim + warp + shear);
+}
+
+static void write_table(wcur *w, const pp_lookup_table *t) {
+    size_t cells = t->grid_p ? pp_lookup_grid_cell_count(t) : 0;
+    w_u32(w, (uint32_t)table_bytes(t));
+    w_u32(w, t->blendspace);
+    w_u32(w, t->dim);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) {
+        bool used = j < t->dim;
+        w_u32(w, used ? t->axes[j].kind : 0u);
+        w_f32(w, used ? t->axes[j].a : 0.0f);
+        w_f32(w, used ? t->axes[j].b : 0.0f);
+    }
+    w_f32(w, t->power);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_u32(w, j < t->dim ? t->density[j] : 1u);
+    w_u32(w, t->probe_count);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_f32(w, j < t->dim ? t->u_min[j] : 0.0f);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_f32(w, j < t->dim ? t->u_max[j] : 0.0f);
+    for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_u32(w, (j < t->dim && cells) ? t->grid_size[j] : 0u);
+    uint32_t knots = (cells && t->warp) ? t->warp_knots : 0u;
+    bool sh = cells && sheared(t);
+    w_u32(w, knots);
+    w_u32(w, sh ? (uint32_t)t->shear_axis : 0xFFFFFFFFu);
+    w_f32s(w, t->probe_p, (size_t)t->probe_count * t->dim);
+    w_f32s(w, t->probe_u, (size_t)t->probe_count * t->dim);
+    if (cells) w_f32s(w, t->grid_p, cells * t->dim);
+    if (knots) w_f32s(w, t->warp, (size_t)knots * t->dim);
+    if (sh) w_f32s(w, t->shear, 2u * (size_t)t->grid_size[1 - t->shear_axis]);
+}
+
+pp_result pp_lookup_encode(const pp_lookup_table *tables, uint32_t count, void *out_or_null,
+                           size_t capacity, size_t *out_size, pp_diag *diag) {
+    if (!out_size || (count && !tables))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "lookup encode: NULL argument");
+    if (count > PP_LOOKUP_MAX_TABLES)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "lookup encode: %u tables, at most %u", count,
+                           PP_LOOKUP_MAX_TABLES);
+    size_t total = 4u * SECTION_HEADER_WORDS;
+    for (uint32_t i = 0; i < count; ++i) {
+        pp_result r = pp_lookup_validate(&tables[i], diag);
+        if (r != PP_OK) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "lookup encode: %s",
+                                           diag ? diag->message : "invalid table");
+        total += table_bytes(&tables[i]);
+    }
+    *out_size = total;
+    if (!out_or_null) return PP_OK;
+    if (capacity < total)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "lookup encode: buffer of %zu bytes, need %zu",
+                           capacity, total);
+    wcur w = {(uint8_t *)out_or_null, 0};
+    w_u32(&w, LOOKUP_SECTION_VERSION);
+    w_u32(&w, count);
+    w_u32(&w, 0u);
+    w_u32(&w, 0u);
+    for (uint32_t i = 0; i < count; ++i) write_table(&w, &tables[i]);
+    return PP_OK;
+}
+
+static size_t border_bytes(const pp_lookup_border *b) {
+    return 4u * (BORDER_HEADER_WORDS + (size_t)b->vertex_count * b->dim +
+                 (b->dim == 3 ? (size_t)b->triangle_count * 3u : 0u));
+}
+
+pp_result pp_lookup_border_encode(const pp_lookup_border *borders, uint32_t count, void *out_or_null,
+                                  size_t capacity, size_t *out_size, pp_diag *diag) {
+    if (!out_size || (count && !borders))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "border encode: NULL argument");
+    if (count > PP_LOOKUP_MAX_TABLES)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "border encode: %u borders, at most %u", count,
+                           PP_LOOKUP_MAX_TABLES);
+    size_t total = 4u * SECTION_HEADER_WORDS;
+    for (uint32_t i = 0; i < count; ++i) {
+        pp_result r = pp_lookup_border_validate(&borders[i], diag);
+        if (r != PP_OK) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "border encode: %s",
+                                           diag ? diag->message : "invalid border");
+        total += border_bytes(&borders[i]);
+    }
+    *out_size = total;
+    if (!out_or_null) return PP_OK;
+    if (capacity < total)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "border encode: buffer of %zu bytes, need %zu",
+                           capacity, total);
+    wcur w = {(uint8_t *)out_or_null, 0};
+    w_u32(&w, BORDER_SECTION_VERSION);
+    w_u32(&w, count);
+    w_u32(&w, 0u);
+    w_u32(&w, 0u);
+    for (uint32_t i = 0; i < count; ++i) {
+        const pp_lookup_border *b = &borders[i];
+        w_u32(&w, (uint32_t)border_bytes(b));
+        w_u32(&w, b->blendspace);
+        w_u32(&w, b->dim);
+        w_u32(&w, b->kind);
+        w_u32(&w, (uint32_t)b->speed_axis);
+        for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_f32(&w, j < b->dim ? b->u_min[j] : 0.0f);
+        for (uint32_t j = 0; j < PP_LOOKUP_MAX_DIM; ++j) w_f32(&w, j < b->dim ? b->u_max[j] : 0.0f);
+        w_u32(&w, b->vertex_count);
+        w_u32(&w, b->dim == 3 ? b->triangle_count : 0u);
+        w_f32s(&w, b->vertices, (size_t)b->vertex_count * b->dim);
+        if (b->dim == 3)
+            for (size_t k = 0; k < (size_t)b->triangle_count * 3; ++k) w_u32(&w, b->triangles[k]);
+    }
+    return PP_OK;
+}
+
+/* Read cursor over untrusted bytes. */
+typedef struct rcur {
+    const uint8_t *base;
+    size_t size, used;
+} rcur;
+
+static bool r_u32(rcur *r, uint32_t *v) {
+    if (r->size - r->used < 4) return false;
+    const uint8_t *s = r->base + r->used;
+    *v = (uint32_t)s[0] | ((uint32_t)s[1] << 8) | ((uint32_t)s[2] << 16) | ((uint32_t)s[3] << 24);
+    r->used += 4;
+    return true;
+}
+static bool r_f32(rcur *r, float *f) {
+    uint32_t v;
+    if (!r_u32(r, &v)) return false;
+    memcpy(f, &v, 4);
+    return true;
+}
+/* Borrow n 4-byte words in place; false when they do not fit. */
+static bool r_span(rcur *r, size_t words, const void **out) {
+    size_t bytes;
+    if (!pp_size_mul(words, 4u, &bytes) || bytes > r->size - r->used) return false;
+    *out = r->base + r->used;
+    r->used += bytes;
+    return true;
+}
+
+static pp_result parse_prelude(const char *what, const void *bytes, size_t size, uint32_t expect_version,
+                               uint32_t *out_count, uint32_t capacity, rcur *r, pp_diag *diag) {
+    if (!host_little_endian())
+        return pp_diag_set(diag, PP_ERR_UNSUPPORTED, NULL, 0, 0,
+                           "section %s: zero-copy parse needs a little-endian host", what);
+    if (!bytes && size)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "section %s: NULL bytes", what);
+    if (((uintptr_t)bytes & 3u) != 0)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                           "section %s: bytes not 4-byte aligned", what);
+    r->base = (const uint8_t *)bytes;
+    r->size = size;
+    r->used = 0;
+    uint32_t version = 0, count = 0, res0 = 0, res1 = 0;
+    if (!r_u32(r, &version) || !r_u32(r, &count) || !r_u32(r, &res0) || !r_u32(r, &res1))
+        return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
+                           "section %s: %zu bytes, shorter than its 16-byte header", what, size);
+    if (version != expect_version)
+        return pp_diag_set(diag, PP_ERR_VERSION, NULL, 0, 0,
+                           "section %s: version %u, runtime expects %u: re-bake", what, version,
+                           expect_version);
+    if (res0 != 0 || res1 != 0)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section %s: reserved header words not zero",
+                           what);
+    if (count > PP_LOOKUP_MAX_TABLES)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section %s: %u entries, at most %u", what,
+                           count, PP_LOOKUP_MAX_TABLES);
+    if (count > capacity)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0,
+                           "section %s: %u entries, caller has room for %u", what, count, capacity);
+    *out_count = count;
+    return PP_OK;
+}
+
+pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_tables, uint32_t capacity,
+                          uint32_t *out_count, pp_diag *diag) {
+    if (!out_count || (capacity && !out_tables))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "section LOOK: NULL output");
+    rcur r;
+    uint32_t count = 0;
+    pp_result res = parse_prelude("LOOK", bytes, size, LOOKUP_SECTION_VERSION, &count, capacity, &r, diag);
+    if (res != PP_OK) return res;
+    for (uint32_t i = 0; i < count; ++i) {
+        pp_lookup_table t;
+        memset(&t, 0, sizeof t);
+        size_t start = r.used;
+        uint32_t tsize = 0;
+        bool ok = r_u32(&r, &tsize) && r_u32(&r, &t.blendspace) && r_u32(&r, &t.dim);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j)
+            ok = r_u32(&r, &t.axes[j].kind) && r_f32(&r, &t.axes[j].a) && r_f32(&r, &t.axes[j].b);
+        ok = ok && r_f32(&r, &t.power);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_u32(&r, &t.density[j]);
+        ok = ok && r_u32(&r, &t.probe_count);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_f32(&r, &t.u_min[j]);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_f32(&r, &t.u_max[j]);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_u32(&r, &t.grid_size[j]);
+        uint32_t shear_word = 0;
+        ok = ok && r_u32(&r, &t.warp_knots) && r_u32(&r, &shear_word);
+        if (!ok)
+            return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
+                               "section LOOK: table %u: header truncated at byte %zu of %zu", i, r.used,
+                               size);
+        uint32_t dim = dim_or_zero(t.dim);
+        if (!dim)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section LOOK: table %u: dimension %u", i,
+                               t.dim);
+        if (t.probe_count > PP_LOOKUP_MAX_PROBES)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section LOOK: table %u: %u probes", i,
+                               t.probe_count);
+        size_t cells = pp_lookup_grid_cell_count(&t);
+        bool any_grid = false;
+        for (uint32_t j = 0; j < dim; ++j) any_grid = any_grid || t.grid_size[j] != 0;
+        if (any_grid && (cells == 0 || cells > PP_LOOKUP_MAX_GRID_CELLS))
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "section LOOK: table %u: dense grid size %u x %u x %u invalid", i,
+                               t.grid_size[0], t.grid_size[1], t.grid_size[2]);
+        if (t.warp_knots > PP_LOOKUP_MAX_WARP_KNOTS || (t.warp_knots && !any_grid))
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "section LOOK: table %u: grid warp of %u knots invalid", i, t.warp_knots);
+        t.shear_axis = -1;
+        size_t shear_n = 0;
+        if (shear_word != 0xFFFFFFFFu) {
+            if (dim != 2 || shear_word > 1 || !any_grid)
+                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                                   "section LOOK: table %u: grid shear axis %u invalid", i, shear_word);
+            t.shear_axis = (int32_t)shear_word;
+            shear_n = 2u * (size_t)t.grid_size[1 - shear_word];
+        }
+        const void *pp_ = NULL, *pu = NULL, *pg = NULL, *pw = NULL, *psh = NULL;
+        size_t pn = (size_t)t.probe_count * dim;
+        if (!r_span(&r, pn, &pp_) || !r_span(&r, pn, &pu) || (cells && !r_span(&r, cells * dim, &pg)) ||
+            (t.warp_knots && !r_span(&r, (size_t)t.warp_knots * dim, &pw)) ||
+            (shear_n && !r_span(&r, shear_n, &psh)))
+            return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
+                               "section LOOK: table %u: %u probes and %zu grid samples do not fit in "
+                               "%zu bytes",
+                               i, t.probe_count, cells, size);
+        if ((size_t)tsize != r.used - start)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "section LOOK: table %u: size field %u, contents take %zu bytes", i, tsize,
+                               r.used - start);
+        t.probe_p = (const float *)pp_;
+        t.probe_u = (const float *)pu;
+        t.grid_p = (const float *)pg;
+        t.warp = (const float *)pw;
+        t.shear = (const float *)psh;
+        if (!t.shear) t.shear_axis = -1;
+        pp_diag sub = {0};
+        if (pp_lookup_validate(&t, &sub) != PP_OK)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section LOOK: table %u: %s", i, sub.message);
+        out_tables[i] = t;
+    }
+    if (r.used != size)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "section LOOK: %zu trailing bytes after the last table", size - r.used);
+    *out_count = count;
+    return PP_OK;
+}
+
+pp_result pp_lookup_border_parse(const void *bytes, size_t size, pp_lookup_border *out_borders,
+                                 uint32_t capacity, uint32_t *out_count, pp_diag *diag) {
+    if (!out_count || (capacity && !out_borders))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "section BORD: NULL output");
+    rcur r;
+    uint32_t count = 0;
+    pp_result res = parse_prelude("BORD", bytes, size, BORDER_SECTION_VERSION, &count, capacity, &r, diag);
+    if (res != PP_OK) return res;
+    for (uint32_t i = 0; i < count; ++i) {
+        pp_lookup_border b;
+        memset(&b, 0, sizeof b);
+        size_t start = r.used;
+        uint32_t bsize = 0, axis = 0;
+        bool ok = r_u32(&r, &bsize) && r_u32(&r, &b.blendspace) && r_u32(&r, &b.dim) && r_u32(&r, &b.kind) &&
+                  r_u32(&r, &axis);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_f32(&r, &b.u_min[j]);
+        for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_f32(&r, &b.u_max[j]);
+        ok = ok && r_u32(&r, &b.vertex_count) && r_u32(&r, &b.triangle_count);
+        if (!ok)
+            return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
+                               "section BORD: border %u: header truncated at byte %zu of %zu", i, r.used,
+                               size);
+        b.speed_axis = axis == 0xFFFFFFFFu ? -1 : (axis < PP_LOOKUP_MAX_DIM ? (int32_t)axis : 99);
+        uint32_t dim = dim_or_zero(b.dim);
+        if (!dim || b.vertex_count > PP_LOOKUP_MAX_BORDER_VERTICES ||
+            b.triangle_count > 2u * PP_LOOKUP_MAX_BORDER_VERTICES)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "section BORD: border %u: dimension %u, %u vertices, %u triangles", i, b.dim,
+                               b.vertex_count, b.triangle_count);
+        const void *pv = NULL, *pt = NULL;
+        if (!r_span(&r, (size_t)b.vertex_count * dim, &pv) ||
+            (b.triangle_count && !r_span(&r, (size_t)b.triangle_count * 3u, &pt)))
+            return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
+                               "section BORD: border %u: %u vertices and %u triangles do not fit in %zu "
+                               "bytes",
+                               i, b.vertex_count, b.triangle_count, size);
+        if ((size_t)bsize != r.used - start)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "section BORD: border %u: size field %u, contents take %zu bytes", i, bsize,
+                               r.used - start);
+        b.vertices = (const float *)pv;
+        b.triangles = (const uint32_t *)pt;
+        pp_diag sub = {0};
+        if (pp_lookup_border_validate(&b, &sub) != PP_OK)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section BORD: border %u: %s", i, sub.message);
+        out_borders[i] = b;
+    }
+    if (r.used != size)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "section BORD: %zu trailing bytes after the last border", size - r.used);
+    *out_count = count;
+    return PP_OK;
+}
+
+const pp_lookup_table *pp_lookup_find(const pp_lookup_table *tables, uint32_t count, uint32_t bs) {
+    for (uint32_t i = 0; tables && i < count; ++i)
+        if (tables[i].blendspace == bs) return &tables[i];
+    return NULL;
+}
+
+const pp_lookup_border *pp_lookup_border_find(const pp_lookup_border *borders, uint32_t count, uint32_t bs) {
+    for (uint32_t i = 0; borders && i < count; ++i)
+        if (borders[i].blendspace == bs) return &borders[i];
+    return NULL;
+}

@@ -1,0 +1,255 @@
+/* pp_lookup.h: the paper's lookup table (section 3.3): from user input u to blend
+ * parameters p by inverse distance weighting over measured probes, plus the border of
+ * feasible input and the speed-up for input outside it.
+ *
+ * Model
+ *   One table per blend space of dimension N (1..3). The bake places probe points p*_k on
+ *   a grid over [0,1]^N (density[j] points per axis, axis 0 varying fastest), blends the
+ *   clips at each p*_k with the runtime's own blending and measures u*_k (bake/pp_probe.h).
+ *   At run time u -> p(u) by IDW (paper eq. 1-2):
+ *     p(u) = sum_k w_k p*_k / sum_k w_k,  w_k = 1 / d(u, u*_k)^q,  and p*_k exactly when
+ *     d(u, u*_k) == 0 (the exact-hit rule; the first such probe wins).
+ *   d is the euclidean distance in *normalised* u-space: every axis j is mapped by
+ *   (u_j - u_min[j]) / (u_max[j] - u_min[j]) (its probe range; a zero range counts as 1)
+ *   so that m/s and metres weigh alike. Weights are computed stably: distances are
+ *   divided by the nearest one first, w_k = (d_min / d_k)^q <= 1, so q = 7 neither
+ *   overflows nor underflows for tiny or huge distances.
+ *   For O(1) per-frame queries the table may carry a dense grid of p resampled from the
+ *   exact IDW over the normalised box [0,1]^N (grid_size[j] samples per axis, axis 0
+ *   fastest); queries interpolate it (linear, bilinear, trilinear) after clamping the
+ *   normalised u into [0,1]. With q = 7 the IDW is close to piecewise constant with
+ *   sharp steps between neighbouring probes, so the grid must resolve the probe spacing
+ *   everywhere: a per-axis warp crowds samples where probes are dense, and in 2D a shear
+ *   maps each row of the measured axis onto its feasible extent (crouched rows are
+ *   slower than standing ones). pp_lookup_build_grid_map builds both; with the defaults
+ *   (33 x 33 probes, 384 x 384 grid) grid vs exact stays below 0.01 in p.
+ *
+ * Axes
+ *   PP_LOOKUP_AXIS_SPEED      measured ground speed (m/s) of the blend.
+ *   PP_LOOKUP_AXIS_TURN_RATE  measured yaw rate (rad/s); reserved, measured like speed.
+ *   PP_LOOKUP_AXIS_LINEAR     u given directly: p = (u - a) / (b - a) clamped to [0,1]
+ *                             (paper 3.3, e.g. phone height -> crouch). Its probes carry
+ *                             u*_k = a + p*_k (b - a); queries return the exact linear
+ *                             map for such axes (the IDW equals it at every probe).
+ *
+ * Border
+ *   The set of feasible u (the image of the blend space) is bounded by a border: 1D an
+ *   interval, 2D a simple polygon (CCW; convex hull or concave), 3D a closed triangle
+ *   mesh (outward-facing, CCW seen from outside). pp_lookup_border_project maps an input
+ *   u outside it to the nearest border point u' (nearest in the same normalised u-space)
+ *   and returns the speed factor u_vel / u'_vel (>= 1) along the speed axis: the play
+ *   rate that makes the blend at u' deliver the requested speed. Inside: u' = u, factor 1.
+ *
+ * Ownership
+ *   pp_lookup_table and pp_lookup_border are views (like pp_clip): they borrow their
+ *   arrays, from a loaded pack's section bytes (pp_lookup_parse_*, zero-copy, the bytes
+ *   must outlive the views) or from the bake's own arrays. They are immutable: share
+ *   them between threads and characters.
+ *
+ * Errors and cost
+ *   Queries validate cheap things (finite input) and return PP_ERR_INVALID_ARGUMENT
+ *   without writing outputs otherwise; they never allocate. Parsing treats bytes as
+ *   untrusted: every count, offset and index range-checked, NaN/Inf rejected,
+ *   PP_ERR_TRUNCATED / PP_ERR_CORRUPT / PP_ERR_VERSION with a message naming the field.
+ *   Byte layout: schemas/pack.md (LOOK, BORD).
+ *
+ * Usage (load once, then per frame)
+ *   pp_lookup_table tables[PP_LOOKUP_MAX_TABLES]; uint32_t n_tables;
+ *   uint64_t size; const void *look = pp_pack_section(pack, PP_SECTION_LOOKUP, &size);
+ *   if (!look || pp_lookup_parse(look, (size_t)size, tables, PP_LOOKUP_MAX_TABLES, &n_tables, &diag)) ...
+ *   const pp_lookup_table *table = pp_lookup_find(tables, n_tables, bs_index);   // same for BORD
+ *
+ *   float u[2] = {stick_speed, phone_height}, p[2];
+ *   pp_border_projection proj;
+ *   pp_lookup_border_project(border, u, &proj);       // u' and the speed factor
+ *   pp_lookup_query(table, proj.u, p);                 // dense grid, O(1)
+ *   pp_blendspace_weights(bs, p, weights, NULL);
+ *   phase = pp_sync_advance(layers, n, phase, dt, proj.speed_factor);
+ */
+#ifndef PP_LOOKUP_H
+#define PP_LOOKUP_H
+
+#include "pp_base.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PP_LOOKUP_MAX_DIM 3
+#define PP_LOOKUP_DEFAULT_POWER 7.0f
+#define PP_LOOKUP_DEFAULT_DENSITY 33u
+#define PP_LOOKUP_MAX_DENSITY 1024u        /* per axis */
+#define PP_LOOKUP_MAX_PROBES (1u << 20)
+#define PP_LOOKUP_MAX_GRID_CELLS (1u << 22)
+#define PP_LOOKUP_MAX_TABLES 64u           /* per section */
+#define PP_LOOKUP_MAX_WARP_KNOTS 4096u
+#define PP_LOOKUP_DEFAULT_WARP_KNOTS 65u
+#define PP_LOOKUP_MAX_BORDER_VERTICES (1u << 20)
+/* Cap of the speed factor. When the projected speed is ~0 (below 1e-4 m/s: a standing
+ * blend, which no play rate makes travel) the factor is 1. */
+#define PP_LOOKUP_MAX_SPEED_FACTOR 16.0f
+
+typedef enum pp_lookup_axis_kind {
+    PP_LOOKUP_AXIS_SPEED = 0,
+    PP_LOOKUP_AXIS_LINEAR = 1,
+    PP_LOOKUP_AXIS_TURN_RATE = 2,
+    PP_LOOKUP_AXIS_KIND_COUNT_
+} pp_lookup_axis_kind;
+
+typedef struct pp_lookup_axis {
+    uint32_t kind;   /* pp_lookup_axis_kind */
+    float a, b;      /* LINEAR: input range (a != b); measured axes: unused (0) */
+} pp_lookup_axis;
+
+typedef struct pp_lookup_table {
+    uint32_t blendspace;                    /* index of the blend space in the pack */
+    uint32_t dim;                           /* 1..3 */
+    pp_lookup_axis axes[PP_LOOKUP_MAX_DIM];
+    float power;                            /* q > 0 (paper: 7) */
+    uint32_t density[PP_LOOKUP_MAX_DIM];    /* probes per axis (>= 2; unused axes 1) */
+    uint32_t probe_count;                   /* product of density[0..dim) */
+    const float *probe_p;                   /* [probe_count * dim] p*_k, grid order */
+    const float *probe_u;                   /* [probe_count * dim] u*_k, raw units */
+    float u_min[PP_LOOKUP_MAX_DIM];         /* normalisation: probe range per axis */
+    float u_max[PP_LOOKUP_MAX_DIM];
+    uint32_t grid_size[PP_LOOKUP_MAX_DIM];  /* dense grid samples per axis; all 0 = none */
+    const float *grid_p;                    /* [cells * dim] or NULL */
+    /* Optional per-axis warp of the dense grid, so that its samples crowd where the
+     * probes do (slow blends are dense in u): for axis j, warp[j * warp_knots + i] is
+     * the grid coordinate (0..1) of normalised u = i / (warp_knots - 1), strictly
+     * increasing from 0 to 1, linear in between. warp_knots 0 = uniform grid. */
+    uint32_t warp_knots;
+    const float *warp;                      /* [dim * warp_knots] or NULL */
+    /* Optional shear of a 2D dense grid (NULL = none): the grid coordinate along
+     * shear_axis s is taken relative to the feasible extent at the other axis o,
+     * s' = (un_s - lo) / (hi - lo), with lo/hi = shear[2i], shear[2i+1] at grid line i
+     * of o (linear in between). Crouched rows are much slower than standing ones; the
+     * shear gives every row the full grid resolution. The warp of axis s applies to s'. */
+    int32_t shear_axis;
+    const float *shear;                     /* [2 * grid_size[other axis]] or NULL */
+} pp_lookup_table;
+
+typedef enum pp_border_kind {
+    PP_BORDER_CONVEX_HULL = 0,
+    PP_BORDER_ALPHA_SHAPE = 1,              /* concave: CGAL alpha shape of the u*_k */
+    PP_BORDER_PROBE_BOUNDARY = 2,           /* concave: image of the probe grid's boundary */
+    PP_BORDER_KIND_COUNT_
+} pp_border_kind;
+
+typedef struct pp_lookup_border {
+    uint32_t blendspace;                    /* index of the blend space in the pack */
+    uint32_t dim;                           /* 1..3 */
+    uint32_t kind;                          /* pp_border_kind (informational) */
+    int32_t speed_axis;                     /* axis the speed factor is taken on, -1 none */
+    float u_min[PP_LOOKUP_MAX_DIM];         /* normalisation (same as the table's) */
+    float u_max[PP_LOOKUP_MAX_DIM];
+    uint32_t vertex_count;                  /* 1D: 2 (lo, hi); 2D: polygon size >= 3; 3D: >= 4 */
+    const float *vertices;                  /* [vertex_count * dim] raw u units */
+    uint32_t triangle_count;                /* 3D only */
+    const uint32_t *triangles;              /* [triangle_count * 3] 3D only, else NULL */
+} pp_lookup_border;
+
+typedef struct pp_border_projection {
+    float u[PP_LOOKUP_MAX_DIM];             /* u' (== u when inside) */
+    float speed_factor;                     /* u_vel / u'_vel >= 1; 1 inside */
+    float distance;                         /* normalised distance u -> u' (0 inside) */
+    bool inside;
+} pp_border_projection;
+
+/* ---- building and checking tables ---------------------------------------------- */
+
+/* Structural check of a view: dims, counts, finite values, ranges, grid sizes, p in
+ * [0,1]. PP_OK or PP_ERR_CORRUPT with a message naming the field. */
+pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag);
+pp_result pp_lookup_border_validate(const pp_lookup_border *b, pp_diag *diag);
+
+/* Probe positions on the grid: writes product(density) * dim values, axis 0 fastest,
+ * coordinate i of an axis is i / (density - 1). Returns the probe count (0 if invalid). */
+uint32_t pp_lookup_grid_points(uint32_t dim, const uint32_t *density, float *out_p);
+/* Sets t->u_min/u_max from t->probe_u (the probe range per axis). */
+void pp_lookup_compute_range(pp_lookup_table *t);
+/* Default dense grid size per axis for a dimension (1D 1024, 2D 384, 3D 40). */
+uint32_t pp_lookup_default_grid_size(uint32_t dim);
+/* Builds a warp (see pp_lookup_table.warp) from the probes' distribution along each
+ * axis: half the grid samples follow the probes' marginal distribution, half are
+ * uniform, so no cell grows beyond twice its uniform size. t->probe_u and the range
+ * must be set. Writes dim * knots floats. knots: 2..PP_LOOKUP_MAX_WARP_KNOTS. */
+pp_result pp_lookup_build_warp(const pp_lookup_table *t, uint32_t knots, float *out_warp);
+/* Builds the dense grid's coordinate map: the warp and, for 2D tables with a measured
+ * axis, the shear (out_shear_or_null [2 * grid_size of the other axis]). t->grid_size,
+ * probes and range must be set; sets t->warp_knots/warp and t->shear_axis/shear to the
+ * given arrays. Call before pp_lookup_resample*. */
+pp_result pp_lookup_build_grid_map(pp_lookup_table *t, uint32_t knots, float *out_warp,
+                                   float *out_shear_or_null);
+/* Number of grid samples (product of grid_size[0..dim)); 0 when no grid. */
+size_t pp_lookup_grid_cell_count(const pp_lookup_table *t);
+/* Resamples the exact IDW into grid samples [first, first + count) of t's grid
+ * (t->grid_size set; t->grid_p ignored), writing count * dim floats to out. Independent
+ * ranges can be filled by different threads; the result does not depend on the split. */
+pp_result pp_lookup_resample(const pp_lookup_table *t, size_t first, size_t count, float *out);
+
+/* Faster resampling for the bake: probes bucketed in a uniform bin grid (built in the
+ * caller's scratch, size from pp_lookup_resample_scratch_size), and probes whose
+ * relative IDW weight (d_min / d)^q is below PP_LOOKUP_RESAMPLE_CUTOFF skipped: the
+ * result differs from the exact IDW by less than probe_count * cutoff (~1e-4 for
+ * 33 x 33 probes), far below the dense grid's own interpolation error. Deterministic
+ * and independent of how the samples are split between calls. */
+#define PP_LOOKUP_RESAMPLE_CUTOFF 1e-7
+size_t pp_lookup_resample_scratch_size(const pp_lookup_table *t);
+pp_result pp_lookup_resample_binned(const pp_lookup_table *t, size_t first, size_t count, float *out,
+                                    void *scratch, size_t scratch_size);
+
+/* ---- per-frame queries (never allocate) ---------------------------------------- */
+
+/* Normalised u-space coordinates of u (not clamped). */
+void pp_lookup_normalize(const pp_lookup_table *t, const float *u, float *out_un);
+/* Exact IDW over all probes (O(probe_count)). */
+pp_result pp_lookup_idw(const pp_lookup_table *t, const float *u, float *out_p);
+/* Dense grid interpolation (O(1)); PP_ERR_UNSUPPORTED when the table has no grid. */
+pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p);
+/* Grid when present, else exact IDW. */
+pp_result pp_lookup_query(const pp_lookup_table *t, const float *u, float *out_p);
+/* p of a linear axis: (u - a) / (b - a) clamped to [0,1]; and back (p -> u). */
+float pp_lookup_axis_linear_p(const pp_lookup_axis *axis, float u);
+float pp_lookup_axis_linear_u(const pp_lookup_axis *axis, float p);
+
+/* Generic stable IDW (the core of pp_lookup_idw): points [count * dim] in the space the
+ * distance is measured in, values [count * value_dim], power q. Exact hit returns the
+ * first hit's values. Writes value_dim floats. */
+pp_result pp_lookup_idw_points(uint32_t dim, uint32_t count, const float *points,
+                               uint32_t value_dim, const float *values, float q,
+                               const float *query, float *out_values);
+
+/* Is u inside (or on) the border? */
+bool pp_lookup_border_contains(const pp_lookup_border *b, const float *u);
+/* Projects u onto the border when outside (see the header comment). */
+pp_result pp_lookup_border_project(const pp_lookup_border *b, const float *u,
+                                   pp_border_projection *out);
+
+/* ---- pack sections (schemas/pack.md (LOOK, BORD)) ------------------------------------ */
+
+/* Encodes tables into a PP_SECTION_LOOKUP payload. out_or_null == NULL: only
+ * *out_size is computed. Otherwise capacity must be >= that size. Validates every table
+ * first (nothing written on failure). Output is deterministic (same views, same bytes). */
+pp_result pp_lookup_encode(const pp_lookup_table *tables, uint32_t count, void *out_or_null,
+                           size_t capacity, size_t *out_size, pp_diag *diag);
+/* Same for borders into a PP_SECTION_BORDER payload. */
+pp_result pp_lookup_border_encode(const pp_lookup_border *borders, uint32_t count,
+                                  void *out_or_null, size_t capacity, size_t *out_size,
+                                  pp_diag *diag);
+/* Zero-copy parse: fills up to capacity views pointing into bytes (4-byte aligned;
+ * pack sections are 64-byte aligned). PP_ERR_LIMIT when more tables than capacity. */
+pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_tables,
+                          uint32_t capacity, uint32_t *out_count, pp_diag *diag);
+pp_result pp_lookup_border_parse(const void *bytes, size_t size, pp_lookup_border *out_borders,
+                                 uint32_t capacity, uint32_t *out_count, pp_diag *diag);
+
+/* First table / border of blend space index bs, or NULL. */
+const pp_lookup_table *pp_lookup_find(const pp_lookup_table *tables, uint32_t count, uint32_t bs);
+const pp_lookup_border *pp_lookup_border_find(const pp_lookup_border *borders, uint32_t count,
+                                              uint32_t bs);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PP_LOOKUP_H */

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# bake_cli_test.sh BAKE SRC WORK SHARED: puppet-bake as a command.
+#  - --help / --version / usage errors and their exit codes;
+#  - bad manifests (typo'd key, unknown clip, missing file, truncated glb, NaN): the expected
+#    "file:line:col: error: ..." on stderr, exit 1, no output file, the previous pack intact,
+#    no temporary file left;
+#  - unwritable output: exit 3, nothing left behind;
+#  - a real bake (the puppet when generated, else the shared Knight; skipped when neither
+#    exists) with -j 1 and -j 2: byte-identical packs, identical reports once "timings" is
+#    dropped, a PNG plot, report keys present; an interrupted bake leaves no partial file.
+set -u
+bake=${1:?puppet-bake}; src=${2:?source dir}; work=${3:?work dir}; shared=${4:-$src/../shared}
+data="$src/tests/bake/data"
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+ok() { echo "ok   $*"; }
+rm -rf "$work"; mkdir -p "$work"
+
+# ---- usage ---------------------------------------------------------------------------
+"$bake" --help >"$work/help.txt" 2>&1; rc=$?
+{ [ $rc -eq 0 ] && grep -q "exit codes" "$work/help.txt" && grep -q -- "--report" "$work/help.txt"; } \
+  && ok "--help" || fail "--help (rc $rc)"
+"$bake" --version >"$work/version.txt" 2>&1; rc=$?
+{ [ $rc -eq 0 ] && grep -q "^puppet-bake [0-9]" "$work/version.txt"; } && ok "--version" || fail "--version (rc $rc)"
+for args in "" "only.yaml" "--frobnicate x.yaml -o x.pack" "x.yaml -o" "x.yaml -o p.pack -j 0" "a.yaml b.yaml -o p.pack"; do
+  # shellcheck disable=SC2086
+  "$bake" $args >"$work/out.txt" 2>"$work/err.txt"; rc=$?
+  { [ $rc -eq 2 ] && grep -q "usage: puppet-bake" "$work/err.txt" && [ ! -s "$work/out.txt" ]; } \
+    && ok "usage error: '$args' -> 2" || fail "usage error '$args': rc $rc"
+done
+"$bake" "$work/no_such.yaml" -o "$work/x.pack" 2>"$work/err.txt"; rc=$?
+{ [ $rc -eq 3 ] && grep -q "no_such.yaml" "$work/err.txt" && [ ! -e "$work/x.pack" ]; } \
+  && ok "missing manifest -> 3" || fail "missing manifest: rc $rc"
+
+# ---- bad manifests -------------------------------------------------------------------
+check_bad() { # file expected-prefix needle
+  local f="$data/$1" prefix="$2" needle="$3" out="$work/bad"
+  rm -rf "$out"; mkdir -p "$out"
+  printf 'PREVIOUS PACK' >"$out/prev.pack"
+  "$bake" "$f" -o "$out/prev.pack" --report "$out/report.json" --plot "$out/plot.png" -q \
+    >"$out/stdout.txt" 2>"$out/stderr.txt"
+  local rc=$?
+  local msg; msg=$(cat "$out/stderr.txt")
+  if [ $rc -ne 1 ]; then fail "$1: exit $rc, expected 1 ($msg)"; return; fi
+  case "$msg" in "$f:$prefix"*) ;; *) fail "$1: stderr does not start with '$f:$prefix': $msg"; return ;; esac
+  case "$msg" in *"$needle"*) ;; *) fail "$1: stderr lacks '$needle': $msg"; return ;; esac
+  [ "$(cat "$out/prev.pack")" = "PREVIOUS PACK" ] || { fail "$1: previous pack changed"; return; }
+  local extra; extra=$(ls -A "$out" | grep -v -x -e prev.pack -e stdout.txt -e stderr.txt)
+  [ -z "$extra" ] || { fail "$1: left files behind: $extra"; return; }
+  ok "$1 -> exit 1: $msg"
+}
+check_bad bad_typo_key.bake.yaml "9:1: error: " "unknown key 'blendspaces' at /; did you mean 'blend_spaces'?"
+check_bad bad_unknown_clip.bake.yaml "14:16: error: " "blend space 'locomotion': clip 'wlak' not found"
+check_bad bad_missing_file.bake.yaml "4:11: error: " "'no_such_character.glb' not found"
+check_bad bad_nan.bake.yaml "12:16: error: " "'idw_power' is '.nan': must be a finite number"
+check_bad bad_truncated.bake.yaml "4:11: error: " "character source"
+
+# ---- a real bake ---------------------------------------------------------------------
+manifest=""
+if [ -f "$src/content/puppet/puppet.glb" ]; then manifest="$src/content/puppet/puppet.bake.yaml"
+elif [ -f "$shared/data/kaykit-knight/Knight.glb" ]; then manifest="$data/knight.bake.yaml"; fi
+if [ -z "$manifest" ]; then
+  echo "no character to bake (puppet.glb not generated, ../shared absent): real-bake checks skipped"
+  [ $fails -eq 0 ] || exit 1
+  exit 0
+fi
+out="$work/good"; mkdir -p "$out"
+"$bake" "$manifest" -o "$out/j1.pack" --report "$out/j1.json" --plot "$out/j1.png" -j 1 >"$out/j1.out" 2>"$out/j1.err"; rc1=$?
+"$bake" "$manifest" -o "$out/j2.pack" --report "$out/j2.json" -j 2 --quiet >"$out/j2.out" 2>"$out/j2.err"; rc2=$?
+if [ $rc1 -ne 0 ] || [ $rc2 -ne 0 ]; then
+  fail "bake $manifest: rc $rc1 / $rc2: $(cat "$out/j1.err" "$out/j2.err")"
+else
+  ok "bake $manifest: $(cat "$out/j1.out")"
+  cmp -s "$out/j1.pack" "$out/j2.pack" && ok "pack byte-identical for -j 1 and -j 2" || fail "packs differ between -j 1 and -j 2"
+  sed '/"timings"/,$d' "$out/j1.json" >"$out/j1.cut"; sed '/"timings"/,$d' "$out/j2.json" >"$out/j2.cut"
+  { cmp -s "$out/j1.cut" "$out/j2.cut" && grep -q '"timings"' "$out/j1.json"; } \
+    && ok "report identical for -j 1 and -j 2 apart from timings" || fail "reports differ beyond timings"
+  for key in '"measured_speed"' '"grid_vs_exact"' '"excess_ratio"' '"contacts"' '"probe_stages"' '"hull_area"'; do
+    grep -q "$key" "$out/j1.json" || fail "report lacks $key"
+  done
+  [ "$(head -c 4 "$out/j1.png" | od -An -c | tr -d ' ')" = "211PNG" ] && ok "plot is a PNG" || fail "plot missing or not PNG"
+  [ ! -s "$out/j2.out" ] && ok "--quiet prints nothing on stdout" || fail "--quiet printed: $(cat "$out/j2.out")"
+  # stderr is not a terminal here: no progress bar in the log
+  ! grep -q '\[###' "$out/j1.err" && ok "no progress bar when stderr is not a terminal" || fail "progress bar in a pipe"
+  # unwritable output: exit 3, previous pack intact
+  cp "$out/j1.pack" "$out/keep.pack"
+  chmod 0555 "$out" 2>/dev/null
+  if [ "$(id -u)" != 0 ]; then
+    "$bake" "$manifest" -o "$out/keep.pack" -q 2>"$out/../w.err"; rc=$?
+    [ $rc -eq 3 ] && cmp -s "$out/keep.pack" "$out/j1.pack" && ok "unwritable dir -> 3, pack intact" || fail "unwritable dir: rc $rc"
+  fi
+  chmod 0755 "$out"
+  "$bake" "$manifest" -o "/nonexistent-dir/x.pack" -q 2>"$work/w.err"; rc=$?
+  [ $rc -eq 3 ] && grep -q "nonexistent-dir" "$work/w.err" && ok "missing output dir -> 3" || fail "missing output dir: rc $rc"
+  # interrupted bake: previous pack untouched (or a complete new one), no temp files
+  cp "$out/j1.pack" "$out/int.pack"
+  printf 'PREVIOUS' >"$out/int.pack"
+  "$bake" "$manifest" -o "$out/int.pack" -q -j 1 2>/dev/null & pid=$!
+  sleep 0.05; kill -INT $pid 2>/dev/null; wait $pid; rc=$?
+  if [ "$(cat "$out/int.pack")" = "PREVIOUS" ]; then
+    [ $rc -ne 0 ] && ok "interrupted bake (rc $rc): previous pack intact" || fail "interrupted bake exit 0 without writing"
+  else
+    cmp -s "$out/int.pack" "$out/j1.pack" && ok "bake finished before the interrupt: complete pack" || fail "partial pack after interrupt"
+  fi
+  left=$(ls -A "$out" | grep -v -E '^(j1|j2|keep|int)\.|^j[12]\.(cut|out|err)$')
+  [ -z "$left" ] && ok "no temporary files left" || fail "left behind: $left"
+fi
+[ $fails -eq 0 ] && echo "all CLI checks passed" || echo "$fails CLI check(s) failed"
+[ $fails -eq 0 ]

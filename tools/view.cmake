@@ -1,0 +1,110 @@
+# tools/view.cmake: puppet-view, the runtime viewer (desktop GLFW + headless EGL), and its
+# tests. Owner: view (issue 6).
+#
+#   pp_view_logic  input -> phone pose -> trace, HUD text (no GL; tested windowless)
+#   pp_view_core   scene (pack, meshes, animation / character) + GL renderer + EGL context
+#   puppet-view    the command (bin/puppet-view)
+pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
+pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+
+add_library(pp_view_logic STATIC ${CMAKE_SOURCE_DIR}/tools/view/pp_view_logic.c)
+target_include_directories(pp_view_logic PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
+target_link_libraries(pp_view_logic PUBLIC pp_runtime)
+
+add_executable(test_view_logic ${CMAKE_SOURCE_DIR}/tests/tools/view/test_view_logic.c)
+target_link_libraries(test_view_logic PRIVATE pp_view_logic pp_testsupport)
+target_compile_definitions(test_view_logic PRIVATE PP_VIEW_TMP="${CMAKE_BINARY_DIR}/test-tmp/view")
+if(TARGET pp_character)
+  target_link_libraries(test_view_logic PRIVATE pp_character)
+  target_compile_definitions(test_view_logic PRIVATE PP_VIEW_HAVE_CHARACTER=1)
+endif()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp/view)
+add_test(NAME tools/view/logic COMMAND test_view_logic WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools/view/logic PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+if(NOT EPOXY_FOUND)
+  message(STATUS "puppet-view: libepoxy not found; the viewer is not built")
+  return()
+endif()
+
+add_library(pp_view_core STATIC
+  ${CMAKE_SOURCE_DIR}/tools/view/pp_view_scene.c
+  ${CMAKE_SOURCE_DIR}/tools/view/pp_view_render.c)
+target_include_directories(pp_view_core PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
+target_link_libraries(pp_view_core PUBLIC pp_runtime PkgConfig::EPOXY)
+if(TARGET pp_runtime_draco)
+  target_link_libraries(pp_view_core PUBLIC pp_runtime_draco)
+  target_compile_definitions(pp_view_core PRIVATE PP_VIEW_HAVE_DRACO=1)
+endif()
+if(TARGET pp_character)
+  target_link_libraries(pp_view_core PUBLIC pp_character)
+  target_compile_definitions(pp_view_core PUBLIC PP_VIEW_HAVE_CHARACTER=1)
+endif()
+
+add_executable(puppet-view ${CMAKE_SOURCE_DIR}/tools/view/puppet_view.c)
+target_link_libraries(puppet-view PRIVATE pp_view_core pp_view_logic pp_image)
+if(GLFW_FOUND)
+  target_link_libraries(puppet-view PRIVATE PkgConfig::GLFW)
+  target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_GLFW=1)
+endif()
+install(TARGETS puppet-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# A pack from the test fixtures for the render tests (no bake needed).
+set(_view_tmp ${CMAKE_BINARY_DIR}/test-tmp/view)
+# GL tests run on software Mesa (llvmpipe) whatever the machine has.
+set(_view_env "LIBGL_ALWAYS_SOFTWARE=1")
+add_test(NAME tools/view/fixture-pack COMMAND pp-fixture-pack ${_view_tmp}/fixture.pack)
+set_tests_properties(tools/view/fixture-pack PROPERTIES FIXTURES_SETUP view_pack TIMEOUT 60)
+
+add_executable(test_view_render ${CMAKE_SOURCE_DIR}/tests/tools/view/test_view_render.c)
+target_link_libraries(test_view_render PRIVATE pp_view_core pp_view_logic pp_testsupport)
+target_compile_definitions(test_view_render PRIVATE PP_VIEW_PACK="${_view_tmp}/fixture.pack"
+  PP_VIEW_TMP="${_view_tmp}")
+add_test(NAME tools/view/render COMMAND test_view_render WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools/view/render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  FIXTURES_REQUIRED view_pack ENVIRONMENT "${_view_env}")
+
+# The command line: usage errors, a bad pack, headless PNG frames, determinism of the files.
+add_test(NAME tools/view/cli
+  COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/view/cli_test.sh $<TARGET_FILE:puppet-view>
+          ${_view_tmp}/fixture.pack ${_view_tmp}/cli)
+set_tests_properties(tools/view/cli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  FIXTURES_REQUIRED view_pack ENVIRONMENT "${_view_env}")
+
+# The baked puppet (Draco meshes, lookup tables) driven by a runtime character, plus the
+# state machine hot reload. Needs puppet-bake (0.4 s for the puppet) and pp_character.
+if(TARGET puppet-bake AND TARGET pp_character)
+  add_test(NAME tools/view/bake-puppet
+    COMMAND puppet-bake ${CMAKE_SOURCE_DIR}/content/puppet/puppet.bake.yaml -o ${_view_tmp}/puppet.pack)
+  set_tests_properties(tools/view/bake-puppet PROPERTIES FIXTURES_SETUP view_puppet TIMEOUT 120)
+  add_test(NAME tools/view/render-character COMMAND test_view_render ${_view_tmp}/puppet.pack
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools/view/render-character PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # The command on the full state machine (lift, drop, ragdoll, get up), headless.
+  add_test(NAME tools/view/cli-character
+    COMMAND puppet-view ${_view_tmp}/puppet.pack --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml
+            --trace ${CMAKE_SOURCE_DIR}/content/puppet/traces/drop_get_up.trace --size 96x64 --fps 15
+            --strip ${_view_tmp}/cli-character-strip.png --quiet)
+  set_tests_properties(tools/view/cli-character PROPERTIES TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # The desktop window (GLFW) under Xvfb: 30 fixed frames of a trace, exit 0 (skips without xvfb-run).
+  add_test(NAME tools/view/window
+    COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/view/window_test.sh $<TARGET_FILE:puppet-view> ${_view_tmp}/puppet.pack
+            ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_SOURCE_DIR}/content/puppet/traces/demo.trace)
+  set_tests_properties(tools/view/window PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # The HUD's stick speed at --fps 1 equals the one at 30 fps (runtime sub-steps of <= 1/60 s).
+  add_test(NAME tools/view/low-fps
+    COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/view/low_fps_test.sh $<TARGET_FILE:puppet-view> ${_view_tmp}/puppet.pack
+            ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_SOURCE_DIR}/content/puppet/traces/demo.trace)
+  set_tests_properties(tools/view/low-fps PROPERTIES TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # A state machine with a typo: exit 1 with file:line:col naming the key.
+  file(WRITE ${_view_tmp}/typo.sm.yaml "version: 1\ndefualt: locomotion\nstates:\n  locomotion: {logic: locomotion}\n")
+  add_test(NAME tools/view/cli-bad-sm
+    COMMAND sh -c "\"$1\" \"$2\" --sm \"$3\" --frames \"$4\" 2>&1; test $? -eq 1 && test ! -e \"$4\" && echo view-exit-ok"
+            sh $<TARGET_FILE:puppet-view> ${_view_tmp}/puppet.pack ${_view_tmp}/typo.sm.yaml ${_view_tmp}/bad-sm-frames)
+  set_tests_properties(tools/view/cli-bad-sm PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED view_puppet
+    PASS_REGULAR_EXPRESSION "typo.sm.yaml:2:[0-9]+: error: .*defualt.*view-exit-ok")
+endif()

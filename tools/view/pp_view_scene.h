@@ -1,0 +1,124 @@
+/* pp_view_scene.h: what puppet-view shows, without GL: the pack, its meshes, and the
+ * animation that drives them (a runtime character, or a clip / blend played directly).
+ *
+ * Content
+ *   The pack (pp_pack_load_file) gives the skeleton and clips. Meshes come from the pack's
+ *   MESH section, Draco-decoded (runtime/draco/pp_draco.h, when built with
+ *   PP_VIEW_HAVE_DRACO), LOD 0 only; a pack without meshes (e.g. pp-fixture-pack) is drawn
+ *   as generated bone boxes, one box per bone, rigidly skinned to the parent joint in the
+ *   rest pose, so any pack can be looked at.
+ *
+ * Drivers
+ *   - character (desc.sm_path set and the build has runtime/character, PP_VIEW_HAVE_CHARACTER):
+ *     each update feeds the phone sample to pp_character_update; the HUD values (state,
+ *     p, u, u', speed factor) come from its frame. The state machine file is watched
+ *     (pp_view_scene_poll_reload): when it changes and loads, the character is re-created
+ *     on the new machine at the current root position and facing; when it does not load,
+ *     the previous machine keeps running and the error is kept for the HUD.
+ *   - clip: desc.clip names a clip (default: the first clip) played in a loop at its own
+ *     duration, the root placed at desc.position / desc.yaw (plus the clip's root motion).
+ *   - blend: desc.blend names a blend space and desc.blend_p its parameters: the clips
+ *     blended with pp_sync_blend (phase-synchronised) at those weights.
+ *
+ * Ownership: the scene owns the pack, the sm def, the character and the meshes; every
+ *   pointer it hands out is valid until pp_view_scene_destroy (frame pointers until the
+ *   next update). Single-threaded.
+ */
+#ifndef PP_VIEW_SCENE_H
+#define PP_VIEW_SCENE_H
+
+#include "pp_base.h"
+#include "pp_math.h"
+#include "pp_mesh.h"
+#include "pp_pack.h"
+#include "pp_stick.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PP_VIEW_MAX_SHADOWS 8
+
+typedef struct pp_view_scene_desc {
+    const char *pack_path;
+    const char *sm_path;       /* NULL: no character (clip / blend playback) */
+    const char *clip;          /* NULL: first clip (when no sm and no blend) */
+    const char *blend;         /* blend space name (clip playback with blend_p) */
+    float blend_p[3];
+    pp_vec3 position;          /* root placement in clip / blend mode; character start */
+    float yaw;
+    bool bone_meshes;          /* force generated bone boxes even when the pack has meshes */
+} pp_view_scene_desc;
+
+typedef struct pp_view_scene pp_view_scene;
+
+/* What one update gives the renderer and the HUD. Pointers are into the scene. */
+typedef struct pp_view_scene_frame {
+    uint32_t joint_count;
+    const pp_mat4 *world;      /* [joint_count] world joint matrices */
+    const pp_mat4 *skin;       /* [joint_count] skinning matrices (world * inverse bind) */
+    pp_vec3 root, head;        /* world positions of the root joint (0) and the head joint */
+    uint32_t shadow_count;
+    pp_vec3 shadows[PP_VIEW_MAX_SHADOWS]; /* world points that cast a blob shadow */
+    float shadow_radius[PP_VIEW_MAX_SHADOWS];
+    uint32_t foot_count;
+    pp_vec3 feet[4];
+    bool foot_contact[4];
+    /* stick (character mode) */
+    bool held, pointing;
+    pp_vec3 phone, grab_point;
+    /* HUD */
+    const char *state;         /* NULL outside character mode */
+    const char *clip;          /* clip / blend name in playback mode */
+    float time_in_state;
+    uint32_t p_dim;
+    float p[3];
+    float u[2], u_projected[2];
+    bool inside;
+    float speed_factor;
+} pp_view_scene_frame;
+
+/* Loads everything; on failure *out is NULL, diag names the problem (pack, sm, clip,
+ * mesh) and nothing stays allocated. */
+pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **out, pp_diag *diag);
+void pp_view_scene_destroy(pp_view_scene *scene);
+
+/* Advances by dt with the phone sample (used by the character; ignored in playback). A
+ * rejected sample (NaN, time going back) returns PP_ERR_CORRUPT and keeps the previous
+ * frame. */
+pp_result pp_view_scene_update(pp_view_scene *scene, const pp_phone_sample *phone, float dt,
+                               pp_view_scene_frame *out, pp_diag *diag);
+
+/* Checks the state machine file's modification time; reloads on change (see top).
+ * Returns true when a reload was attempted; *out_error gets the last reload error ("" when
+ * it loaded). Cheap: one stat(). */
+bool pp_view_scene_poll_reload(pp_view_scene *scene, const char **out_error);
+
+/* Meshes to draw (skinned, bind-pose positions) and the skeleton. */
+uint32_t pp_view_scene_mesh_count(const pp_view_scene *scene);
+const pp_mesh *pp_view_scene_mesh(const pp_view_scene *scene, uint32_t index);
+bool pp_view_scene_has_pack_meshes(const pp_view_scene *scene);
+const pp_pack *pp_view_scene_pack(const pp_view_scene *scene);
+/* True when a runtime character drives the scene. */
+bool pp_view_scene_has_character(const pp_view_scene *scene);
+
+/* The 2D border of the locomotion lookup (paper Fig. 4) for the HUD inset: vertex count
+ * and vertices (raw u units, x = speed, y = height) plus the normalisation box; false when
+ * the pack has none. */
+bool pp_view_scene_border(const pp_view_scene *scene, uint32_t *out_count, const float **out_vertices,
+                          float out_min[2], float out_max[2]);
+
+/* Generated bone boxes for a skeleton (exposed for tests): one mesh, bind-pose model
+ * positions from the rest pose, normals, per-box colours, rigidly skinned. Caller frees
+ * with pp_view_bone_mesh_free. */
+pp_result pp_view_bone_mesh_build(const pp_skeleton *skeleton, pp_mesh *out, pp_diag *diag);
+void pp_view_bone_mesh_free(pp_mesh *mesh);
+
+/* Affine inverse of a matrix with bottom row 0 0 0 1 (general 3x3 part). False when
+ * singular. */
+bool pp_view_mat4_inverse_affine(const pp_mat4 *m, pp_mat4 *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

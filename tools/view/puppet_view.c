@@ -1,0 +1,751 @@
+/* puppet-view: the runtime viewer, on a desktop (GLFW) and headless (EGL surfaceless).
+ *
+ *   puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]
+ *               [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]
+ *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-hud]
+ *               [--window] [--print-hud]
+ *               [--record PATH] [--bench]
+ *               [--quiet] [--help] [--version]
+ *
+ * Headless (--frames, --video or --bench, or no display): renders at a fixed step of 1/fps
+ * from the trace's start; frame k shows the state after the update at t0 + k / fps, so the
+ * output depends only on the inputs. The runtime itself steps at most 1/60 s (a frame is
+ * split into equal sub-steps), so what the character does does not depend on --fps.
+ * --window forces the desktop path; with --frame-count N it draws N frames and exits. Frames are written as DIR/frame_NNNNN.png (atomic
+ * writes); --video pipes raw RGBA frames to ffmpeg (when on PATH) into FILE.mp4, renamed
+ * into place only when ffmpeg succeeds. Exit codes: 0 ok, 1 failure (message on stderr),
+ * 2 bad usage.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "pp_view_logic.h"
+#include "pp_view_render.h"
+#include "pp_view_scene.h"
+
+#include "pp_image.h"
+#if defined(PP_VIEW_HAVE_CHARACTER)
+#include "pp_trace.h"
+#endif
+#if defined(PP_VIEW_HAVE_GLFW)
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#endif
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct options {
+    const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip;
+    float p[3];
+    uint32_t width, height, fps, frame_count;
+    bool follow, bone_meshes, no_hud, bench, quiet, headless, window, print_hud;
+} options;
+
+/* Longest runtime step (s): the rate of the traces (60 Hz), see run_headless. */
+#define MAX_STEP_S (1.0 / 60.0)
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
+            "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
+            "                   [--camera phone|follow] [--bone-meshes] [--no-hud] [--record PATH] [--bench]\n"
+            "                   [--window] [--print-hud] [--quiet]\n"
+            "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
+            "headless (EGL, no display needed) into PNG frames or a video.\n"
+            "  --sm SM.yaml       drive a runtime character with this state machine (hot-reloaded)\n"
+            "  --trace TRACE      replay a phone trace (schemas/trace.md) instead of live input\n"
+            "  --clip NAME        without --sm: play this clip (default: the first)\n"
+            "  --blend NAME --p A,B  without --sm: play blend space NAME at parameters p\n"
+            "  --frames DIR       headless: write DIR/frame_NNNNN.png\n"
+            "  --video FILE.mp4   headless: encode with ffmpeg (must be on PATH)\n"
+            "  --strip FILE.png   headless: a contact strip of 8 frames spread over the run\n"
+            "  --size WxH         output size (default 1280x720)\n"
+            "  --fps N            frame rate and fixed update step (default 30)\n"
+            "  --frame-count N    frames to render (default: the whole trace, else 60)\n"
+            "  --camera phone|follow  the phone's view (default on a desktop) or a camera following\n"
+            "                     the puppet that also shows the phone (default headless)\n"
+            "  --bone-meshes      draw bone boxes even when the pack has meshes\n"
+            "  --no-hud           no text overlay or lookup inset\n"
+            "  --record PATH      desktop: where R writes the recorded trace (default puppet-view.trace)\n"
+            "  --bench            headless: time runtime update vs rendering and print frames per second\n"
+            "  --print-hud        headless: print each frame's HUD text on stdout (for scripts)\n"
+            "  --window           open the desktop window even with --frame-count; with --frame-count N\n"
+            "                     it draws N frames at a fixed step of 1/fps and exits (smoke test)\n"
+            "  --quiet            nothing on stdout\n"
+            "Desktop keys:\n%s",
+            pp_view_help_text());
+}
+
+static bool parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out) {
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || !end || *end || end == s || v < (long)lo || v > (long)hi) return false;
+    *out = (uint32_t)v;
+    return true;
+}
+
+static int parse_args(int argc, char **argv, options *o) {
+    memset(o, 0, sizeof *o);
+    o->width = 1280;
+    o->height = 720;
+    o->fps = 30;
+    int camera = -1;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+#define NEED_VALUE()                                                             \
+    do {                                                                         \
+        if (!v) {                                                                \
+            fprintf(stderr, "puppet-view: %s needs a value\n", a);               \
+            return 2;                                                            \
+        }                                                                        \
+        ++i;                                                                     \
+    } while (0)
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 3;
+        } else if (!strcmp(a, "--version")) {
+            printf("puppet-view %s\n", PP_VERSION_STRING);
+            return 3;
+        } else if (!strcmp(a, "--sm")) { NEED_VALUE(); o->sm = v; }
+        else if (!strcmp(a, "--trace")) { NEED_VALUE(); o->trace = v; }
+        else if (!strcmp(a, "--clip")) { NEED_VALUE(); o->clip = v; }
+        else if (!strcmp(a, "--blend")) { NEED_VALUE(); o->blend = v; }
+        else if (!strcmp(a, "--frames")) { NEED_VALUE(); o->frames = v; o->headless = true; }
+        else if (!strcmp(a, "--video")) { NEED_VALUE(); o->video = v; o->headless = true; }
+        else if (!strcmp(a, "--record")) { NEED_VALUE(); o->record = v; }
+        else if (!strcmp(a, "--strip")) { NEED_VALUE(); o->strip = v; o->headless = true; }
+        else if (!strcmp(a, "--p")) {
+            NEED_VALUE();
+            char *end = NULL;
+            const char *s = v;
+            for (int k = 0; k < 3 && *s; ++k) {
+                o->p[k] = strtof(s, &end);
+                if (end == s || !isfinite(o->p[k])) {
+                    fprintf(stderr, "puppet-view: --p wants numbers like 0.5,1 (got '%s')\n", v);
+                    return 2;
+                }
+                s = *end == ',' ? end + 1 : end;
+            }
+            if (*s) {
+                fprintf(stderr, "puppet-view: --p wants up to 3 numbers separated by commas (got '%s')\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--size")) {
+            NEED_VALUE();
+            unsigned w = 0, h = 0;
+            char tail = 0;
+            if (sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+                fprintf(stderr, "puppet-view: --size wants WxH with 16..8192 per side (got '%s')\n", v);
+                return 2;
+            }
+            o->width = w;
+            o->height = h;
+        } else if (!strcmp(a, "--fps")) {
+            NEED_VALUE();
+            if (!parse_u32(v, 1, 1000, &o->fps)) {
+                fprintf(stderr, "puppet-view: --fps wants 1..1000 (got '%s')\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--frame-count")) {
+            NEED_VALUE();
+            if (!parse_u32(v, 1, 10000000, &o->frame_count)) {
+                fprintf(stderr, "puppet-view: --frame-count wants 1..10000000 (got '%s')\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--camera")) {
+            NEED_VALUE();
+            if (!strcmp(v, "phone")) camera = 0;
+            else if (!strcmp(v, "follow")) camera = 1;
+            else {
+                fprintf(stderr, "puppet-view: --camera wants phone or follow (got '%s')\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--bone-meshes")) o->bone_meshes = true;
+        else if (!strcmp(a, "--no-hud")) o->no_hud = true;
+        else if (!strcmp(a, "--bench")) { o->bench = true; o->headless = true; }
+        else if (!strcmp(a, "--quiet")) o->quiet = true;
+        else if (!strcmp(a, "--window")) o->window = true;
+        else if (!strcmp(a, "--print-hud")) { o->print_hud = true; o->headless = true; }
+        else if (a[0] == '-' || o->pack) {
+            fprintf(stderr, "puppet-view: unexpected argument '%s' (see --help)\n", a);
+            return 2;
+        } else o->pack = a;
+#undef NEED_VALUE
+    }
+    if (!o->pack) {
+        fprintf(stderr, "puppet-view: no PACK given (see --help)\n");
+        return 2;
+    }
+    if (o->sm && (o->clip || o->blend)) {
+        fprintf(stderr, "puppet-view: --clip/--blend play without a character; drop --sm or them\n");
+        return 2;
+    }
+    if (o->window && o->headless) {
+        fprintf(stderr, "puppet-view: --window cannot be combined with --frames/--video/--strip/--bench\n");
+        return 2;
+    }
+    if (!o->headless && !o->window) {
+        const char *d = getenv("DISPLAY"), *w = getenv("WAYLAND_DISPLAY");
+        if ((!d || !*d) && (!w || !*w)) o->headless = true;
+    }
+    o->follow = camera < 0 ? o->headless : camera == 1;
+    return 0;
+}
+
+static bool on_path(const char *prog) {
+    const char *path = getenv("PATH");
+    if (!path) return false;
+    char buf[4096];
+    while (*path) {
+        size_t n = strcspn(path, ":");
+        if (n > 0 && n + strlen(prog) + 2 < sizeof buf) {
+            memcpy(buf, path, n);
+            buf[n] = '/';
+            strcpy(buf + n + 1, prog);
+            if (access(buf, X_OK) == 0) return true;
+        }
+        path += n;
+        if (*path == ':') ++path;
+    }
+    return false;
+}
+
+/* Follow camera: behind-right of the character, looking at the pelvis height. */
+static pp_view_camera follow_camera(const pp_view_scene_frame *f, pp_vec3 *smooth, bool first) {
+    pp_vec3 target = pp_v3(f->root.x, 0.6f, f->root.z);
+    if (first) *smooth = target;
+    else *smooth = pp_v3_lerp(*smooth, target, 0.08f);
+    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f, 0.9f, -1.8f));
+    return pp_view_camera_look_at(eye, *smooth, PP_PI / 3.0f);
+}
+
+static void fill_hud(pp_view_hud *h, const pp_view_scene_frame *f, const pp_view_skate *skate, float frame_ms,
+                     float update_ms, bool recording, const char *msg) {
+    memset(h, 0, sizeof *h);
+    h->state_or_null = f->state;
+    h->clip_or_null = f->clip;
+    h->time_in_state = f->time_in_state;
+    h->p_dim = f->p_dim;
+    memcpy(h->p, f->p, sizeof h->p);
+    memcpy(h->u, f->u, sizeof h->u);
+    memcpy(h->u_projected, f->u_projected, sizeof h->u_projected);
+    h->inside = f->inside;
+    h->speed_factor = f->speed_factor;
+    h->foot_skate_cm_s = pp_view_skate_mean_cm_s(skate);
+    h->frame_ms = frame_ms;
+    h->update_ms = update_ms;
+    h->held = f->held;
+    h->pointing = f->pointing;
+    h->recording = recording;
+    h->message_or_null = msg;
+}
+
+/* ---- headless ------------------------------------------------------------------------ */
+
+static int run_headless(const options *o, pp_view_scene *scene) {
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    int rc = 1;
+    pp_view_egl *egl = NULL;
+    pp_view_renderer *ren = NULL;
+    uint8_t *pixels = NULL;
+    FILE *ff = NULL;
+    char video_tmp[4096] = "";
+    pp_image strip;
+    memset(&strip, 0, sizeof strip);
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    pp_trace trace;
+    memset(&trace, 0, sizeof trace);
+    bool have_trace = false;
+#endif
+    if (o->trace) {
+#if defined(PP_VIEW_HAVE_CHARACTER)
+        if (pp_trace_load_file(o->trace, NULL, &trace, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: %s\n", d.message);
+            return 1;
+        }
+        have_trace = true;
+#else
+        fprintf(stderr, "puppet-view: --trace needs the runtime character (not in this build)\n");
+        return 1;
+#endif
+    }
+    if (o->video && !on_path("ffmpeg")) {
+        fprintf(stderr, "puppet-view: --video %s: ffmpeg is not on PATH (use --frames DIR)\n", o->video);
+        goto done;
+    }
+    if (pp_view_egl_create(&egl, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        goto done;
+    }
+    if (pp_view_renderer_create(o->width, o->height, scene, &ren, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        goto done;
+    }
+    pixels = (uint8_t *)malloc((size_t)o->width * o->height * 4);
+    if (!pixels) {
+        fprintf(stderr, "puppet-view: out of memory\n");
+        goto done;
+    }
+    if (o->frames && mkdir(o->frames, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "puppet-view: --frames %s: cannot create: %s\n", o->frames, strerror(errno));
+        goto done;
+    }
+    const double dt = 1.0 / (double)o->fps;
+    double t0 = 0.0;
+    uint32_t frames = o->frame_count ? o->frame_count : 60;
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    if (have_trace) {
+        t0 = pp_trace_start(&trace);
+        if (!o->frame_count) frames = (uint32_t)floor((pp_trace_end(&trace) - t0) / dt) + 1;
+    }
+#endif
+    if (o->video) {
+        snprintf(video_tmp, sizeof video_tmp, "%s.part", o->video);
+        char cmd[8192];
+        /* H.264 when this ffmpeg has libx264, else its built-in MPEG-4 part 2 encoder */
+        const bool x264 = system("ffmpeg -hide_banner -loglevel error -encoders 2>/dev/null | grep -q libx264") == 0;
+        snprintf(cmd, sizeof cmd,
+                 "ffmpeg -nostdin -y -loglevel error -f rawvideo -pix_fmt rgba -s %ux%u -r %u -i - "
+                 "-pix_fmt yuv420p %s -f mp4 '%s'",
+                 o->width, o->height, o->fps,
+                 x264 ? "-c:v libx264 -preset veryfast -crf 20" : "-c:v mpeg4 -q:v 3", video_tmp);
+        ff = popen(cmd, "w");
+        if (!ff) {
+            fprintf(stderr, "puppet-view: cannot start ffmpeg: %s\n", strerror(errno));
+            goto done;
+        }
+    }
+    pp_view_logic logic;
+    pp_view_logic_init(&logic, NULL);
+    pp_view_skate skate;
+    pp_view_skate_init(&skate, 1.0f);
+    double t_update = 0.0, t_render = 0.0, t_read = 0.0, t_out = 0.0, wall0 = now_s();
+    /* contact strip: 4 x 2 thumbnails at a quarter of the size */
+    const uint32_t tw = o->width / 4, th = o->height / 4;
+    strip.width = tw * 4;
+    strip.height = th * 2;
+    strip.channels = 4;
+    if (o->strip) {
+        strip.pixels = (uint8_t *)calloc((size_t)strip.width * strip.height * 4, 1);
+        if (!strip.pixels) {
+            fprintf(stderr, "puppet-view: out of memory\n");
+            goto done;
+        }
+    }
+    pp_vec3 smooth = pp_v3(0, 0, 0);
+    char hud[2048];
+    /* The runtime steps at most MAX_STEP_S whatever --fps is: the MotionStick restarts its
+     * filter (velocity 0) after a gap of more than 0.25 s, so --fps 1 without sub-steps
+     * showed u = 0 while the character was dragged along. n sub-steps per frame end at
+     * the frame's time, so frame k still shows the state at t0 + k / fps. */
+    const uint32_t substeps = (uint32_t)ceil(dt / MAX_STEP_S - 1e-9);
+    const double step = dt / (double)substeps;
+    pp_view_scene_frame f;
+    memset(&f, 0, sizeof f);
+    for (uint32_t k = 0; k < frames; ++k) {
+        const double t = t0 + (double)k * dt;
+        double a = now_s();
+        pp_phone_sample s;
+        memset(&s, 0, sizeof s);
+        for (uint32_t j = k == 0 ? substeps - 1 : 0; j < substeps; ++j) {
+            const double ts = j + 1 == substeps ? t : t - dt + (double)(j + 1) * step;
+#if defined(PP_VIEW_HAVE_CHARACTER)
+            if (have_trace) pp_trace_sample_at(&trace, ts, &s);
+            else
+#endif
+            {
+                s.time = ts;
+                s.position = logic.position;
+                s.orientation = pp_view_logic_orientation(&logic);
+                s.touch = false;
+            }
+            if (pp_view_scene_update(scene, &s, (float)step, &f, &d) != PP_OK) {
+                fprintf(stderr, "puppet-view: t = %.4f s: %s\n", ts, d.message);
+                goto done;
+            }
+            pp_view_skate_add(&skate, f.feet, f.foot_contact, f.foot_count, (float)step);
+        }
+        double b = now_s();
+        pp_view_camera cam;
+        if (o->follow) cam = follow_camera(&f, &smooth, k == 0);
+        else {
+            cam.eye = s.position;
+            cam.orientation = s.orientation;
+            cam.fov_y = PP_PI / 3.0f;
+        }
+        pp_view_hud h;
+        /* Timings are not shown in files: the frames must not depend on the machine. */
+        fill_hud(&h, &f, &skate, -1.0f, 0.0f, false, NULL);
+        pp_view_hud_format(&h, hud, sizeof hud);
+        if (o->print_hud) printf("frame %u t %.4f\n%s\n", k, t, hud);
+        pp_view_draw draw;
+        memset(&draw, 0, sizeof draw);
+        draw.hide_hud = o->no_hud;
+        draw.hud_text = hud;
+        draw.inset = true;
+        draw.draw_phone = o->follow && pp_view_scene_has_character(scene);
+        pp_view_render_frame(ren, &cam, &f, &draw);
+        pp_view_render_finish(ren);
+        double b2 = now_s();
+        pp_view_render_read(ren, pixels);
+        double c = now_s();
+        t_update += b - a;
+        t_render += b2 - b;
+        t_read += c - b2;
+        if (strip.pixels) {
+            for (uint32_t slot = 0; slot < 8; ++slot) {
+                uint32_t want = frames > 1 ? (uint32_t)((uint64_t)slot * (frames - 1) / 7) : 0;
+                if (want != k) continue;
+                uint32_t ox = (slot % 4) * tw, oy = (slot / 4) * th;
+                for (uint32_t y = 0; y < th; ++y)
+                    for (uint32_t x = 0; x < tw; ++x)
+                        memcpy(strip.pixels + (((size_t)(oy + y) * strip.width) + ox + x) * 4,
+                               pixels + (((size_t)y * 4 + 2) * o->width + (size_t)x * 4 + 2) * 4, 4);
+            }
+        }
+        if (o->frames) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/frame_%05u.png", o->frames, k);
+            pp_image img = {o->width, o->height, 4, pixels};
+            if (pp_image_write(path, &img, &d) != PP_OK) {
+                fprintf(stderr, "puppet-view: %s\n", d.message);
+                goto done;
+            }
+        }
+        if (ff && fwrite(pixels, 1, (size_t)o->width * o->height * 4, ff) != (size_t)o->width * o->height * 4) {
+            fprintf(stderr, "puppet-view: ffmpeg stopped taking frames\n");
+            goto done;
+        }
+        t_out += now_s() - c;
+        if (!o->quiet && isatty(1) && (k % 10 == 0 || k + 1 == frames)) {
+            fprintf(stdout, "\rframe %u/%u", k + 1, frames);
+            fflush(stdout);
+        }
+    }
+    if (!o->quiet && isatty(1)) fprintf(stdout, "\n");
+    if (ff) {
+        int st = pclose(ff);
+        ff = NULL;
+        if (st != 0) {
+            fprintf(stderr, "puppet-view: ffmpeg failed (status %d)\n", st);
+            goto done;
+        }
+        if (rename(video_tmp, o->video) != 0) {
+            fprintf(stderr, "puppet-view: %s: %s\n", o->video, strerror(errno));
+            goto done;
+        }
+        video_tmp[0] = '\0';
+    }
+    if (strip.pixels && pp_image_write(o->strip, &strip, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        goto done;
+    }
+    double wall = now_s() - wall0;
+    if (!o->quiet) {
+        char gl[256];
+        if (o->bench) {
+            printf("puppet-view bench: %u frames at %ux%u on %s\n", frames, o->width, o->height,
+                   pp_view_gl_description(gl, sizeof gl));
+            const double busy = t_update + t_render + t_read;
+            printf("  runtime update   %8.3f ms/frame  (%4.1f%%)\n", t_update / frames * 1e3, 100.0 * t_update / busy);
+            printf("  render (GL)      %8.3f ms/frame  (%4.1f%%)\n", t_render / frames * 1e3, 100.0 * t_render / busy);
+            printf("  readback         %8.3f ms/frame  (%4.1f%%)\n", t_read / frames * 1e3, 100.0 * t_read / busy);
+            printf("  output (png/ffmpeg/strip) %6.3f ms/frame\n", t_out / frames * 1e3);
+            printf("  frames per second: %.1f (update + render + readback), %.1f (wall, with output)\n",
+                   frames / busy, frames / wall);
+        }
+        if (o->frames) printf("frames: %s/frame_00000.png .. frame_%05u.png\n", o->frames, frames - 1);
+        if (o->video) printf("video: %s\n", o->video);
+        if (o->strip) printf("contact strip: %s\n", o->strip);
+    }
+    pp_view_logic_free(&logic);
+    rc = 0;
+done:
+    if (ff) pclose(ff);
+    if (video_tmp[0]) remove(video_tmp);
+    free(strip.pixels);
+    free(pixels);
+    pp_view_renderer_destroy(ren);
+    pp_view_egl_destroy(egl);
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    if (have_trace) pp_trace_free(&trace);
+#endif
+    return rc;
+}
+
+/* ---- desktop ------------------------------------------------------------------------- */
+
+#if defined(PP_VIEW_HAVE_GLFW)
+typedef struct desk {
+    double last_x, last_y;
+    bool have_cursor, captured;
+    float scroll;
+    bool toggle_record, toggle_help;
+} desk;
+
+static void on_scroll(GLFWwindow *w, double dx, double dy) {
+    (void)dx;
+    desk *k = (desk *)glfwGetWindowUserPointer(w);
+    k->scroll += (float)dy;
+}
+
+static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods) {
+    (void)scancode;
+    (void)mods;
+    desk *k = (desk *)glfwGetWindowUserPointer(w);
+    if (action != GLFW_PRESS) return;
+    if (key == GLFW_KEY_R) k->toggle_record = true;
+    if (key == GLFW_KEY_H) k->toggle_help = true;
+    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    if (key == GLFW_KEY_TAB) {
+        k->captured = !k->captured;
+        glfwSetInputMode(w, GLFW_CURSOR, k->captured ? GLFW_CURSOR_DISABLED : GLFW_CURSOR_NORMAL);
+    }
+}
+
+static int run_desktop(const options *o, pp_view_scene *scene) {
+    if (!glfwInit()) {
+        fprintf(stderr, "puppet-view: cannot open a window (GLFW init failed: no display?); use --frames DIR for headless\n");
+        return 1;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    GLFWwindow *win = glfwCreateWindow((int)o->width, (int)o->height, "puppet-view", NULL, NULL);
+    if (!win) {
+        glfwTerminate();
+        fprintf(stderr, "puppet-view: cannot create a GL 3.3 core window; use --frames DIR for headless\n");
+        return 1;
+    }
+    glfwMakeContextCurrent(win);
+    glfwSwapInterval(1);
+    desk k;
+    memset(&k, 0, sizeof k);
+    glfwSetWindowUserPointer(win, &k);
+    glfwSetScrollCallback(win, on_scroll);
+    glfwSetKeyCallback(win, on_key);
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    pp_view_renderer *ren = NULL;
+    int rc = 1;
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    pp_trace trace;
+    memset(&trace, 0, sizeof trace);
+    bool have_trace = false;
+#endif
+    if (pp_view_renderer_create(o->width, o->height, scene, &ren, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        goto done;
+    }
+    pp_view_logic logic;
+    pp_view_logic_desc ld;
+    memset(&ld, 0, sizeof ld);
+    /* a step back from where the traces hold the phone, looking down at the puppet */
+    ld.position = pp_v3(0.0f, 1.3f, -1.9f);
+    ld.yaw = PP_PI;
+    ld.pitch = -0.42f;
+    pp_view_logic_init(&logic, &ld);
+    pp_view_skate skate;
+    pp_view_skate_init(&skate, 1.0f);
+    /* fixed runtime step: 1/fps, split so that no step exceeds MAX_STEP_S (see run_headless) */
+    const double frame_dt = 1.0 / (double)o->fps;
+    const float dt = (float)(frame_dt / ceil(frame_dt / MAX_STEP_S - 1e-9));
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    /* --trace on the desktop: replay it (looping), the camera is the recorded phone. */
+    uint64_t replay_step = 0;
+    if (o->trace) {
+        if (pp_trace_load_file(o->trace, NULL, &trace, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: %s\n", d.message);
+            goto done;
+        }
+        have_trace = true;
+    }
+#endif
+    double acc = 0.0, last = now_s(), last_poll = last;
+    float frame_ms = 0.0f, update_ms = 0.0f;
+    pp_view_scene_frame f;
+    memset(&f, 0, sizeof f);
+    bool have_frame = false;
+    char hud[2048], msg[1024] = "";
+    pp_vec3 smooth = pp_v3(0, 0, 0);
+    /* --window --frame-count N: exactly one fixed step per drawn frame, then exit */
+    const uint32_t bounded = o->window ? o->frame_count : 0;
+    uint32_t drawn = 0;
+    while (!glfwWindowShouldClose(win) && (!bounded || drawn < bounded)) {
+        glfwPollEvents();
+        double t = now_s();
+        frame_ms = (float)((t - last) * 1e3);
+        acc += t - last;
+        last = t;
+        if (acc > 0.25) acc = 0.25;
+        if (bounded) acc = frame_dt + 0.5 * (double)dt;   /* exactly the steps of one frame */
+        double cx, cy;
+        glfwGetCursorPos(win, &cx, &cy);
+        float mdx = k.have_cursor ? (float)(cx - k.last_x) : 0.0f, mdy = k.have_cursor ? (float)(cy - k.last_y) : 0.0f;
+        k.last_x = cx;
+        k.last_y = cy;
+        k.have_cursor = true;
+        bool look = k.captured || glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+        /* fixed steps: the character and the recorded trace run at 1/fps */
+        while (acc >= dt) {
+            acc -= dt;
+            pp_view_input in;
+            memset(&in, 0, sizeof in);
+            if (look) {
+                in.mouse_dx = mdx;
+                in.mouse_dy = mdy;
+                mdx = mdy = 0.0f;
+            }
+            static const int keys[6] = {GLFW_KEY_W, GLFW_KEY_A, GLFW_KEY_S, GLFW_KEY_D, GLFW_KEY_Q, GLFW_KEY_E};
+            for (int i = 0; i < 6; ++i)
+                if (glfwGetKey(win, keys[i]) == GLFW_PRESS) in.keys_down |= 1u << i;
+            if (glfwGetKey(win, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) in.keys_down |= PP_VIEW_KEY_SHIFT;
+            in.left_button = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+            in.scroll = k.scroll;
+            k.scroll = 0.0f;
+            in.toggle_record = k.toggle_record;
+            in.toggle_help = k.toggle_help;
+            k.toggle_record = k.toggle_help = false;
+            bool was_recording = logic.recording;
+            pp_phone_sample s;
+            if (pp_view_logic_step(&logic, &in, dt, &s) == PP_ERR_OUT_OF_MEMORY)
+                snprintf(msg, sizeof msg, "recording stopped: out of memory");
+#if defined(PP_VIEW_HAVE_CHARACTER)
+            if (have_trace) {
+                const double t0 = pp_trace_start(&trace), span = pp_trace_end(&trace) - t0;
+                double tt = (double)replay_step * dt;
+                if (tt > span) {
+                    replay_step = 0;
+                    tt = 0.0;
+                }
+                pp_trace_sample_at(&trace, t0 + tt, &s);
+                /* character time must keep increasing across loops */
+                s.time = logic.time;
+                pp_view_logic_set_phone(&logic, &s);
+                logic.time = s.time;
+                ++replay_step;
+            }
+#endif
+            if (was_recording && !logic.recording) {
+                uint32_t n = 0;
+                char *text = pp_view_logic_record_stop(&logic, &n);
+                const char *path = o->record ? o->record : "puppet-view.trace";
+                if (text && pp_view_trace_write(path, text, &d) == PP_OK)
+                    snprintf(msg, sizeof msg, "recorded %u samples to %s", n, path);
+                else if (text)
+                    snprintf(msg, sizeof msg, "%s", d.message);
+                free(text);
+            }
+            double a = now_s();
+            if (pp_view_scene_update(scene, &s, dt, &f, &d) != PP_OK) snprintf(msg, sizeof msg, "%s", d.message);
+            else have_frame = true;
+            update_ms = (float)((now_s() - a) * 1e3);
+            pp_view_skate_add(&skate, f.feet, f.foot_contact, f.foot_count, dt);
+        }
+        if (t - last_poll > 0.5) {
+            last_poll = t;
+            const char *err = NULL;
+            if (pp_view_scene_poll_reload(scene, &err))
+                snprintf(msg, sizeof msg, "%s", err && err[0] ? err : "state machine reloaded");
+        }
+        if (!have_frame && bounded) {
+            fprintf(stderr, "puppet-view: %s\n", msg[0] ? msg : "the first update failed");
+            goto done;
+        }
+        if (!have_frame) continue;
+        pp_view_camera cam;
+        if (o->follow) cam = follow_camera(&f, &smooth, false);
+        else {
+            cam.eye = logic.position;
+            cam.orientation = pp_view_logic_orientation(&logic);
+            cam.fov_y = PP_PI / 3.0f;
+        }
+        pp_view_hud h;
+        fill_hud(&h, &f, &skate, frame_ms, update_ms, logic.recording, msg);
+        pp_view_hud_format(&h, hud, sizeof hud);
+        pp_view_draw draw;
+        memset(&draw, 0, sizeof draw);
+        draw.hide_hud = o->no_hud;
+        draw.hud_text = hud;
+        draw.help_text = logic.show_help ? pp_view_help_text() : NULL;
+        draw.inset = true;
+        draw.draw_phone = o->follow;
+        pp_view_render_frame(ren, &cam, &f, &draw);
+        int ww, wh;
+        glfwGetFramebufferSize(win, &ww, &wh);
+        pp_view_render_blit(ren, ww, wh);
+        glfwSwapBuffers(win);
+        ++drawn;
+    }
+    if (bounded && drawn < bounded) {
+        fprintf(stderr, "puppet-view: the window closed after %u of %u frames\n", drawn, bounded);
+        goto done;
+    }
+    if (bounded && !o->quiet) printf("window: drew %u frames (%ux%u)\n", drawn, o->width, o->height);
+    if (logic.recording) {
+        uint32_t n = 0;
+        char *text = pp_view_logic_record_stop(&logic, &n);
+        const char *path = o->record ? o->record : "puppet-view.trace";
+        if (text && pp_view_trace_write(path, text, &d) == PP_OK && !o->quiet) printf("recorded %u samples to %s\n", n, path);
+        free(text);
+    }
+    pp_view_logic_free(&logic);
+    rc = 0;
+done:
+#if defined(PP_VIEW_HAVE_CHARACTER)
+    if (have_trace) pp_trace_free(&trace);
+#endif
+    pp_view_renderer_destroy(ren);
+    glfwDestroyWindow(win);
+    glfwTerminate();
+    return rc;
+}
+#endif
+
+int main(int argc, char **argv) {
+    options o;
+    int pr = parse_args(argc, argv, &o);
+    if (pr == 3) return 0;
+    if (pr != 0) return pr;
+    pp_view_scene_desc sd;
+    memset(&sd, 0, sizeof sd);
+    sd.pack_path = o.pack;
+    sd.sm_path = o.sm;
+    sd.clip = o.clip;
+    sd.blend = o.blend;
+    memcpy(sd.blend_p, o.p, sizeof sd.blend_p);
+    sd.bone_meshes = o.bone_meshes;
+    pp_view_scene *scene = NULL;
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    if (pp_view_scene_create(&sd, &scene, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        return 1;
+    }
+    int rc;
+    if (o.headless) rc = run_headless(&o, scene);
+    else {
+#if defined(PP_VIEW_HAVE_GLFW)
+        rc = run_desktop(&o, scene);
+#else
+        fprintf(stderr, "puppet-view: built without GLFW; use --frames DIR\n");
+        rc = 1;
+#endif
+    }
+    pp_view_scene_destroy(scene);
+    return rc;
+}
