@@ -620,36 +620,24 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "lookup table %u: blend space %u missing or of "
                                "another dimension", t, tb->blendspace);
         uint32_t step = tb->probe_count > max_probes ? (tb->probe_count + max_probes - 1) / max_probes : 1;
+        pp_probe_desc pd;
+        memset(&pd, 0, sizeof pd);
+        pd.skeleton = sk;
+        pd.clips = pp_pack_clip(pack, 0);
+        pd.clip_count = clip_count;
+        pd.blendspace = bs;
+        for (uint32_t j = 0; j < tb->dim; ++j) pd.axes[j] = tb->axes[j];
+        pd.samples = samples;
+        pd.left_foot = lf;
+        pd.right_foot = rf;
         for (uint32_t k = 0; k < tb->probe_count; k += step) {
-            float w[PP_BLENDSPACE_MAX_POINTS];
-            if (pp_blendspace_weights(bs, tb->probe_p + (size_t)k * tb->dim, w, NULL) != PP_OK)
-                return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "blend space '%s': weights failed", bs->name);
-            pp_sync_clip layers[PP_BLENDSPACE_MAX_POINTS];
-            uint32_t n = 0;
-            for (uint32_t i = 0; i < bs->point_count; ++i) {
-                if (!(w[i] > 0.0f) || bs->clips[i] >= clip_count) continue;
-                layers[n].clip = pp_pack_clip(pack, bs->clips[i]);
-                layers[n].weight = w[i];
-                ++n;
-            }
-            pp_measure_desc md;
-            memset(&md, 0, sizeof md);
-            md.skeleton = sk;
-            md.layers = layers;
-            md.layer_count = n;
-            md.samples = samples;
-            md.left_foot = lf;
-            md.right_foot = rf;
-            pp_measurement m;
+            float v[PP_LOOKUP_MAX_DIM];
             pp_diag md_diag = {0};
-            r = pp_probe_measure(&md, &m, &md_diag);
+            r = pp_probe_measure_point(&pd, tb->probe_p + (size_t)k * tb->dim, v, NULL, &md_diag);
             if (r != PP_OK)
                 return pp_diag_set(diag, r, NULL, 0, 0, "blend space '%s' probe %u: %s", bs->name, k, md_diag.message);
             for (uint32_t j = 0; j < tb->dim; ++j) {
-                const pp_lookup_axis *ax = &tb->axes[j];
-                float v = ax->kind == PP_LOOKUP_AXIS_LINEAR ? pp_lookup_axis_linear_u(ax, tb->probe_p[(size_t)k * tb->dim + j])
-                          : ax->kind == PP_LOOKUP_AXIS_TURN_RATE ? m.turn_rate : m.ground_speed;
-                float e = fabsf(v - tb->probe_u[(size_t)k * tb->dim + j]);
+                float e = fabsf(v[j] - tb->probe_u[(size_t)k * tb->dim + j]);
                 if (!(e <= res.max_error)) {
                     res.max_error = e;
                     res.worst_table = t;
@@ -661,7 +649,7 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
                                        "blend space '%s' probe %u (p = %.3f%s): re-measured u[%u] = %.6g, the pack "
                                        "stores %.6g: the table does not match the clips; re-bake",
                                        bs->name, k, (double)tb->probe_p[(size_t)k * tb->dim], tb->dim > 1 ? ", ..." : "",
-                                       j, (double)v, (double)tb->probe_u[(size_t)k * tb->dim + j]);
+                                       j, (double)v[j], (double)tb->probe_u[(size_t)k * tb->dim + j]);
                 }
             }
             ++res.probes_checked;

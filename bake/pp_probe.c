@@ -323,12 +323,16 @@ typedef struct grid_shared {
     pp_diag failed_diag;
 } grid_shared;
 
-static pp_result measure_probe(grid_shared *g, scratch *s, uint32_t k, pp_diag *diag) {
-    const pp_probe_desc *d = g->d;
+/* The u* of the probe at p: blend-space weights, the clips blended with the runtime's jobs
+ * over one cycle, each axis's value. The one definition used by the grid and by
+ * pp_probe_measure_point (puppet-info --check), so a check re-measures what was baked. */
+static pp_result probe_point(const pp_probe_desc *d, uint32_t samples, scratch *s, const float *p_in,
+                             float *out_u, pp_measurement *out_m_or_null, pp_diag *diag) {
     const pp_blendspace *bs = d->blendspace;
+    const uint32_t dim = bs->dim;
     float w[PP_BLENDSPACE_MAX_POINTS];
     float p[PP_LOOKUP_MAX_DIM] = {0.0f, 0.0f, 0.0f};
-    for (uint32_t j = 0; j < g->dim; ++j) p[j] = g->p[(size_t)k * g->dim + j];
+    for (uint32_t j = 0; j < dim; ++j) p[j] = p_in[j];
     if (pp_blendspace_weights(bs, p, w, NULL) != PP_OK)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "blend space weights failed");
     pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
@@ -346,7 +350,7 @@ static pp_result measure_probe(grid_shared *g, scratch *s, uint32_t k, pp_diag *
     md.skeleton = d->skeleton;
     md.layers = layers;
     md.layer_count = n;
-    md.samples = g->samples;
+    md.samples = samples;
     md.left_foot = d->left_foot;
     md.right_foot = d->right_foot;
     uint32_t S = 0;
@@ -355,15 +359,36 @@ static pp_result measure_probe(grid_shared *g, scratch *s, uint32_t k, pp_diag *
     pp_measurement m;
     r = measure_impl(&md, s, &m, diag);
     if (r != PP_OK) return r;
-    for (uint32_t j = 0; j < g->dim; ++j) {
+    for (uint32_t j = 0; j < dim; ++j) {
         const pp_lookup_axis *a = &d->axes[j];
-        float v = a->kind == PP_LOOKUP_AXIS_LINEAR ? pp_lookup_axis_linear_u(a, p[j])
-                  : a->kind == PP_LOOKUP_AXIS_TURN_RATE ? m.turn_rate
-                                                         : m.ground_speed;
-        g->u[(size_t)k * g->dim + j] = v;
+        out_u[j] = a->kind == PP_LOOKUP_AXIS_LINEAR ? pp_lookup_axis_linear_u(a, p[j])
+                   : a->kind == PP_LOOKUP_AXIS_TURN_RATE ? m.turn_rate
+                                                          : m.ground_speed;
     }
-    if (g->m) g->m[k] = m;
+    if (out_m_or_null) *out_m_or_null = m;
     return PP_OK;
+}
+
+static pp_result measure_probe(grid_shared *g, scratch *s, uint32_t k, pp_diag *diag) {
+    return probe_point(g->d, g->samples, s, g->p + (size_t)k * g->dim, g->u + (size_t)k * g->dim,
+                       g->m ? &g->m[k] : NULL, diag);
+}
+
+pp_result pp_probe_measure_point(const pp_probe_desc *desc, const float *p, float *out_u,
+                                 pp_measurement *out_m_or_null, pp_diag *diag) {
+    pp_result r = check_probe_desc(desc, diag);
+    if (r != PP_OK) return r;
+    if (!p || !out_u) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe point: NULL p or output");
+    uint32_t S = desc->samples ? desc->samples : PP_PROBE_DEFAULT_SAMPLES;
+    if (S < PP_PROBE_MIN_SAMPLES || S > 100000u)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                           "probe point: %u samples per cycle, expected %u..100000", S, PP_PROBE_MIN_SAMPLES);
+    scratch s;
+    r = scratch_init(&s, &desc->allocator, desc->skeleton->joint_count, S, diag);
+    if (r != PP_OK) return r;
+    r = probe_point(desc, S, &s, p, out_u, out_m_or_null, diag);
+    scratch_free(&s);
+    return r;
 }
 
 static void *grid_worker(void *arg) {

@@ -143,6 +143,13 @@ typedef struct pp_probe_result {
 uint32_t pp_probe_count(const pp_probe_desc *desc);
 /* Measures the grid only: out_p, out_u [probe_count * dim], out_measurements_or_null
  * [probe_count]. Parallel over desc->threads, deterministic. */
+/* The u* of one probe at p (p-space, blend-space dim values): the weights at p, the clips
+ * blended over one synchronised cycle with the runtime's jobs, each axis's value (SPEED:
+ * ground speed, TURN_RATE: turn rate, LINEAR: the axis's u of p). The grid measures every
+ * probe through this very function, so puppet-info --check re-measures what was baked.
+ * Only desc's skeleton, clips, blendspace, axes, samples, feet and allocator matter. */
+pp_result pp_probe_measure_point(const pp_probe_desc *desc, const float *p, float *out_u,
+                                 pp_measurement *out_m_or_null, pp_diag *diag);
 pp_result pp_probe_measure_grid(const pp_probe_desc *desc, float *out_p, float *out_u,
                                 pp_measurement *out_measurements_or_null, pp_diag *diag);
 /* The whole table: measure, range, dense grid, border, statistics. On failure *out is
