@@ -119,6 +119,7 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
         pd.density[j] = ms->grid ? ms->grid : PP_MANIFEST_DEFAULT_GRID;
     }
     pd.power = ms->idw_power > 0.0f ? ms->idw_power : PP_MANIFEST_DEFAULT_IDW_POWER;
+    pd.nodal = ms->idw_nodal;
     pd.samples = d->probe_samples;
     pd.threads = d->threads ? d->threads : 1;
     pd.left_foot = d->left_foot;

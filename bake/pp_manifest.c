@@ -623,11 +623,13 @@ static int parse_point(ctx *c, const yaml_node_t *n, pp_manifest_blend_space *bs
 
 static int parse_blend_space(ctx *c, const yaml_node_t *key, const yaml_node_t *n,
                              pp_manifest_blend_space *bs) {
-    static const char *const keys[] = {"axes", "points", "grid", "idw_power", "border", NULL};
+    static const char *const keys[] = {"axes", "points", "grid", "idw_power", "idw_nodal", "border", NULL};
+    static const char *const nodals[] = {"constant", "linear", NULL};
     static const char *const borders[] = {"convex", "concave", NULL};
     bs->pos = node_pos(key);
     bs->grid = PP_MANIFEST_DEFAULT_GRID;
     bs->idw_power = PP_MANIFEST_DEFAULT_IDW_POWER;
+    bs->idw_nodal = 1u; /* linear nodal functions (pp_lookup.h) */
     if (!get_string(c, key, "blend space name", &bs->name)) return 0;
     if (!check_map(c, n, keys, "a blend space")) return 0;
     yaml_node_t *axes = find_key(c, n, "axes", NULL);
@@ -700,6 +702,13 @@ static int parse_blend_space(ctx *c, const yaml_node_t *key, const yaml_node_t *
     if ((v = find_key(c, n, "idw_power", NULL))) {
         m2 = path_push(c, "idw_power");
         if (!get_float_range(c, v, "idw_power", 0.0, 64.0, 1, &bs->idw_power)) return 0;
+        path_pop(c, m2);
+    }
+    if ((v = find_key(c, n, "idw_nodal", NULL))) {
+        m2 = path_push(c, "idw_nodal");
+        int k = 0;
+        if (!get_enum(c, v, "idw_nodal", nodals, &k)) return 0;
+        bs->idw_nodal = (uint32_t)k;
         path_pop(c, m2);
     }
     if ((v = find_key(c, n, "border", NULL))) {

@@ -98,6 +98,7 @@ typedef struct pp_manifest_blend_space {
     pp_manifest_point *points;
     uint32_t grid;                /* probes per axis, >= 2; default 33 */
     float idw_power;              /* q > 0; default 7 */
+    uint32_t idw_nodal;           /* pp_lookup_nodal: "linear" (default) or "constant" */
     pp_manifest_border border;    /* default convex */
     pp_manifest_pos pos;
 } pp_manifest_blend_space;

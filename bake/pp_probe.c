@@ -295,6 +295,8 @@ static pp_result check_probe_desc(const pp_probe_desc *d, pp_diag *diag) {
     if (!isfinite(power) || power > 64.0f || d->power < 0.0f)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: IDW power %g, expected 0 < q <= 64",
                            (double)d->power);
+    if (d->nodal >= PP_LOOKUP_NODAL_COUNT_)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown nodal kind %u", d->nodal);
     if (d->border_kind >= PP_BORDER_KIND_COUNT_)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown border kind %u",
                            d->border_kind);
@@ -726,6 +728,7 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
     t->blendspace = desc->blendspace_index;
     t->dim = dim;
     t->power = desc->power > 0.0f ? desc->power : PP_LOOKUP_DEFAULT_POWER;
+    t->nodal = desc->nodal;
     for (uint32_t j = 0; j < dim; ++j) {
         t->axes[j] = desc->axes[j];
         if (t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR) t->axes[j].a = t->axes[j].b = 0.0f;

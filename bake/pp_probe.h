@@ -95,6 +95,7 @@ typedef struct pp_probe_desc {
     pp_lookup_axis axes[PP_LOOKUP_MAX_DIM];   /* one per blend-space axis */
     uint32_t density[PP_LOOKUP_MAX_DIM];      /* probes per axis; 0 = 33 */
     float power;                   /* IDW q; 0 = 7 */
+    uint32_t nodal;                /* pp_lookup_nodal (0 = constant, the paper's form) */
     uint32_t samples;              /* per cycle; 0 = 64 */
     uint32_t threads;              /* 0 = 1 */
     int32_t left_foot, right_foot; /* -1 = unknown */

@@ -71,3 +71,13 @@ if(TARGET puppet-bake AND TARGET test_puppet)
   set_tests_properties(runtime/character/scenarios PROPERTIES FIXTURES_REQUIRED character_puppet
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# A real character (RobotExpressive from ../shared/data; skips without it): bake, speed
+# sweep scaled to its speeds, lookup against both baselines
+# (tests/runtime/character/real_sweep_test.sh).
+if(TARGET puppet-bake AND TARGET puppet-run)
+  add_test(NAME runtime/character/real_sweep
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/character/real_sweep_test.sh $<TARGET_FILE:puppet-bake>
+            $<TARGET_FILE:puppet-run> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/character/real_sweep)
+  set_tests_properties(runtime/character/real_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

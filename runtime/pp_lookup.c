@@ -5,9 +5,9 @@
 #include <math.h>
 #include <string.h>
 
-#define LOOKUP_SECTION_VERSION 1u
+#define LOOKUP_SECTION_VERSION 2u   /* v2 adds the nodal word; v1 (constant) still loads */
 #define BORDER_SECTION_VERSION 1u
-#define TABLE_HEADER_WORDS 28u
+#define TABLE_HEADER_WORDS 29u      /* v1: 28 (no nodal word) */
 #define BORDER_HEADER_WORDS 13u
 #define SECTION_HEADER_WORDS 4u
 /* p values in grids may exceed [0,1] by float rounding of the convex combination. */
@@ -78,6 +78,10 @@ pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag) {
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "lookup table of blend space %u: IDW power %g, expected 0 < q <= 64", b,
                            (double)t->power);
+    if (t->nodal >= PP_LOOKUP_NODAL_COUNT_)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: nodal kind %u, expected 0 (constant) or 1 (linear)", b,
+                           t->nodal);
     size_t probes = 1;
     for (uint32_t j = 0; j < dim; ++j) {
         if (t->density[j] < 2 || t->density[j] > PP_LOOKUP_MAX_DENSITY)
@@ -453,6 +457,81 @@ pp_result pp_lookup_build_grid_map(pp_lookup_table *t, uint32_t knots, float *ou
 /* ---------------------------------------------------------------------------------- */
 /* IDW                                                                                 */
 
+/* Linear nodal functions (pp_lookup.h, Nodal functions): G = (d un / d p)^-1 at probe k,
+ * row-major, G[a * dim + j] = d p_a / d un_j, from finite differences over the probe
+ * grid. Returns false (G unusable: constant nodal value) where the map is singular. */
+static bool probe_gradient(const pp_lookup_table *t, uint32_t k, double *G) {
+    const uint32_t dim = t->dim;
+    uint32_t idx[PP_LOOKUP_MAX_DIM] = {0, 0, 0};
+    size_t stride[PP_LOOKUP_MAX_DIM] = {1, 1, 1};
+    uint32_t rest = k;
+    for (uint32_t a = 0; a < dim; ++a) {
+        if (t->density[a] < 2) return false;
+        idx[a] = rest % t->density[a];
+        rest /= t->density[a];
+        if (a > 0) stride[a] = stride[a - 1] * t->density[a - 1];
+    }
+    double J[9] = {0}, colnorm[PP_LOOKUP_MAX_DIM] = {0, 0, 0};
+    for (uint32_t a = 0; a < dim; ++a) {
+        size_t lo = idx[a] > 0 ? k - stride[a] : k;
+        size_t hi = idx[a] + 1 < t->density[a] ? k + stride[a] : k;
+        double dp = (double)t->probe_p[hi * dim + a] - (double)t->probe_p[lo * dim + a];
+        if (!(dp > 0.0)) return false;
+        for (uint32_t j = 0; j < dim; ++j) {
+            double du = ((double)t->probe_u[hi * dim + j] - (double)t->probe_u[lo * dim + j]) *
+                        axis_scale(t->u_min, t->u_max, j);
+            J[j * dim + a] = du / dp;
+            colnorm[a] += J[j * dim + a] * J[j * dim + a];
+        }
+        colnorm[a] = sqrt(colnorm[a]);
+        if (!(colnorm[a] > 1e-9) || !isfinite(colnorm[a])) return false;
+    }
+    double scale = 1.0;
+    for (uint32_t a = 0; a < dim; ++a) scale *= colnorm[a];
+    if (dim == 1) {
+        G[0] = 1.0 / J[0];
+        return isfinite(G[0]);
+    }
+    if (dim == 2) {
+        double det = J[0] * J[3] - J[1] * J[2];
+        if (!(fabs(det) > 1e-6 * scale)) return false;
+        G[0] = J[3] / det;
+        G[1] = -J[1] / det;
+        G[2] = -J[2] / det;
+        G[3] = J[0] / det;
+        return true;
+    }
+    /* 3x3 by cofactors */
+    double c00 = J[4] * J[8] - J[5] * J[7], c01 = J[5] * J[6] - J[3] * J[8], c02 = J[3] * J[7] - J[4] * J[6];
+    double det = J[0] * c00 + J[1] * c01 + J[2] * c02;
+    if (!(fabs(det) > 1e-6 * scale)) return false;
+    double inv = 1.0 / det;
+    G[0] = c00 * inv;
+    G[1] = (J[2] * J[7] - J[1] * J[8]) * inv;
+    G[2] = (J[1] * J[5] - J[2] * J[4]) * inv;
+    G[3] = c01 * inv;
+    G[4] = (J[0] * J[8] - J[2] * J[6]) * inv;
+    G[5] = (J[2] * J[3] - J[0] * J[5]) * inv;
+    G[6] = c02 * inv;
+    G[7] = (J[1] * J[6] - J[0] * J[7]) * inv;
+    G[8] = (J[0] * J[4] - J[1] * J[3]) * inv;
+    return true;
+}
+
+/* Probe k's nodal value at normalised query q (pk_un: the probe's normalised u). */
+static void nodal_value(const pp_lookup_table *t, uint32_t k, const double *pk_un, const double *q, double *out) {
+    const uint32_t dim = t->dim;
+    for (uint32_t a = 0; a < dim; ++a) out[a] = (double)t->probe_p[(size_t)k * dim + a];
+    double G[9];
+    if (t->nodal != PP_LOOKUP_NODAL_LINEAR || !probe_gradient(t, k, G)) return;
+    for (uint32_t a = 0; a < dim; ++a) {
+        double d = 0.0;
+        for (uint32_t j = 0; j < dim; ++j) d += G[a * dim + j] * (q[j] - pk_un[j]);
+        const double cap = 2.0 / (double)(t->density[a] - 1);
+        out[a] += d > cap ? cap : (d < -cap ? -cap : d);
+    }
+}
+
 /* Relative weight (d2min / d2)^(q/2) with the common q = 7 done without pow. */
 static double rel_weight(double r, double half_q, bool q7) {
     if (q7) return r * r * r * sqrt(r);
@@ -468,6 +547,7 @@ typedef struct idw_space {
     uint32_t value_dim;
     const float *values;       /* [count * value_dim] */
     double q;
+    const pp_lookup_table *table;   /* linear nodal functions when set (value_dim == dim) */
 } idw_space;
 
 static double dist2(const idw_space *s, size_t k, const double *qn) {
@@ -507,6 +587,14 @@ static bool idw_eval(const idw_space *s, const double *qn, float *out) {
         if (r < cutoff_r) continue;
         double w = rel_weight(r, half_q, q7);
         sum_w += w;
+        if (s->table) {
+            double pk_un[PP_LOOKUP_MAX_DIM], val[PP_LOOKUP_MAX_DIM];
+            for (uint32_t j = 0; j < s->dim; ++j)
+                pk_un[j] = ((double)s->points[k * s->dim + j] - s->offset[j]) * s->scale[j];
+            nodal_value(s->table, (uint32_t)k, pk_un, qn, val);
+            for (uint32_t v = 0; v < s->value_dim; ++v) acc[v] += w * val[v];
+            continue;
+        }
         for (uint32_t v = 0; v < s->value_dim; ++v) acc[v] += w * (double)s->values[k * s->value_dim + v];
     }
     /* sum_w >= 1 (the nearest probe has weight 1) */
@@ -525,6 +613,7 @@ static void table_space(const pp_lookup_table *t, idw_space *s) {
     s->value_dim = t->dim;
     s->values = t->probe_p;
     s->q = (double)t->power;
+    s->table = t->nodal == PP_LOOKUP_NODAL_LINEAR ? t : NULL;
 }
 
 static bool query_ok(const pp_lookup_table *t, const float *u) {
@@ -751,8 +840,9 @@ static void binned_eval(const pp_lookup_table *t, const bins *bn, const double *
             if (d2 > R2) continue;
             double w = rel_weight(bq.d2min / d2, half_q, q7);
             sum_w += w;
-            const float *pk = t->probe_p + (size_t)bn->order[sl] * dim;
-            for (uint32_t j = 0; j < dim; ++j) acc[j] += w * (double)pk[j];
+            double val[PP_LOOKUP_MAX_DIM];
+            nodal_value(t, bn->order[sl], bn->pn + (size_t)sl * dim, q, val);
+            for (uint32_t j = 0; j < dim; ++j) acc[j] += w * val[j];
         }
         uint32_t j = 0;
         while (j < dim && idx[j] == hi[j]) {
@@ -862,6 +952,7 @@ pp_result pp_lookup_idw_points(uint32_t dim, uint32_t count, const float *points
     s.value_dim = value_dim;
     s.values = values;
     s.q = (double)q;
+    s.table = NULL;
     (void)idw_eval(&s, qn, out_values);
     return PP_OK;
 }
@@ -1135,6 +1226,7 @@ static void write_table(wcur *w, const pp_lookup_table *t) {
     bool sh = cells && sheared(t);
     w_u32(w, knots);
     w_u32(w, sh ? (uint32_t)t->shear_axis : 0xFFFFFFFFu);
+    w_u32(w, t->nodal);
     w_f32s(w, t->probe_p, (size_t)t->probe_count * t->dim);
     w_f32s(w, t->probe_u, (size_t)t->probe_count * t->dim);
     if (cells) w_f32s(w, t->grid_p, cells * t->dim);
@@ -1245,8 +1337,9 @@ static bool r_span(rcur *r, size_t words, const void **out) {
     return true;
 }
 
-static pp_result parse_prelude(const char *what, const void *bytes, size_t size, uint32_t expect_version,
-                               uint32_t *out_count, uint32_t capacity, rcur *r, pp_diag *diag) {
+static pp_result parse_prelude(const char *what, const void *bytes, size_t size, uint32_t min_version,
+                               uint32_t expect_version, uint32_t *out_version, uint32_t *out_count,
+                               uint32_t capacity, rcur *r, pp_diag *diag) {
     if (!host_little_endian())
         return pp_diag_set(diag, PP_ERR_UNSUPPORTED, NULL, 0, 0,
                            "section %s: zero-copy parse needs a little-endian host", what);
@@ -1262,10 +1355,11 @@ static pp_result parse_prelude(const char *what, const void *bytes, size_t size,
     if (!r_u32(r, &version) || !r_u32(r, &count) || !r_u32(r, &res0) || !r_u32(r, &res1))
         return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
                            "section %s: %zu bytes, shorter than its 16-byte header", what, size);
-    if (version != expect_version)
+    if (version < min_version || version > expect_version)
         return pp_diag_set(diag, PP_ERR_VERSION, NULL, 0, 0,
-                           "section %s: version %u, runtime expects %u: re-bake", what, version,
-                           expect_version);
+                           "section %s: version %u, runtime reads %u..%u: re-bake", what, version,
+                           min_version, expect_version);
+    *out_version = version;
     if (res0 != 0 || res1 != 0)
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section %s: reserved header words not zero",
                            what);
@@ -1285,7 +1379,9 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "section LOOK: NULL output");
     rcur r;
     uint32_t count = 0;
-    pp_result res = parse_prelude("LOOK", bytes, size, LOOKUP_SECTION_VERSION, &count, capacity, &r, diag);
+    uint32_t version = 0;
+    pp_result res = parse_prelude("LOOK", bytes, size, 1u, LOOKUP_SECTION_VERSION, &version, &count, capacity, &r,
+                                  diag);
     if (res != PP_OK) return res;
     for (uint32_t i = 0; i < count; ++i) {
         pp_lookup_table t;
@@ -1303,6 +1399,7 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
         for (uint32_t j = 0; ok && j < PP_LOOKUP_MAX_DIM; ++j) ok = r_u32(&r, &t.grid_size[j]);
         uint32_t shear_word = 0;
         ok = ok && r_u32(&r, &t.warp_knots) && r_u32(&r, &shear_word);
+        if (version >= 2u) ok = ok && r_u32(&r, &t.nodal);   /* v1 tables are constant */
         if (!ok)
             return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
                                "section LOOK: table %u: header truncated at byte %zu of %zu", i, r.used,
@@ -1370,7 +1467,9 @@ pp_result pp_lookup_border_parse(const void *bytes, size_t size, pp_lookup_borde
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "section BORD: NULL output");
     rcur r;
     uint32_t count = 0;
-    pp_result res = parse_prelude("BORD", bytes, size, BORDER_SECTION_VERSION, &count, capacity, &r, diag);
+    uint32_t version = 0;
+    pp_result res = parse_prelude("BORD", bytes, size, BORDER_SECTION_VERSION, BORDER_SECTION_VERSION, &version,
+                                  &count, capacity, &r, diag);
     if (res != PP_OK) return res;
     for (uint32_t i = 0; i < count; ++i) {
         pp_lookup_border b;

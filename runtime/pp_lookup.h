@@ -24,6 +24,20 @@
  *   slower than standing ones). pp_lookup_build_grid_map builds both; with the defaults
  *   (33 x 33 probes, 384 x 384 grid) grid vs exact stays below 0.01 in p.
  *
+ * Nodal functions (pp_lookup_table.nodal)
+ *   With a constant nodal value p*_k (eq. 1-2 as printed) and q = 7 the IDW is close to
+ *   piecewise constant: as u sweeps, p climbs in steps of one probe spacing (1/32 with
+ *   33 probes per axis) and every step is a small jump of the blend weights, which moves
+ *   planted feet. PP_LOOKUP_NODAL_LINEAR is Shepard's method with linear nodal functions
+ *   (Franke & Nielson 1980): each probe contributes its first-order Taylor expansion
+ *   p*_k + G_k (un - un*_k), where G_k = (d un / d p)^-1 at the probe is estimated from
+ *   its neighbours on the probe grid (central differences, one-sided at the edges) and
+ *   the correction is clamped to two probe spacings per axis. The interpolant keeps the
+ *   exact-hit rule and reproduces locally linear maps, so p follows u smoothly without
+ *   the steps; where the local map is singular (|det| tiny) the probe falls back to its
+ *   constant value. Same weights, same cost per grid sample (the gradient is a few
+ *   neighbour reads); the dense grid resolves it like the constant form.
+ *
  * Axes
  *   PP_LOOKUP_AXIS_SPEED      measured ground speed (m/s) of the blend.
  *   PP_LOOKUP_AXIS_TURN_RATE  measured yaw rate (rad/s); reserved, measured like speed.
@@ -96,6 +110,13 @@ typedef enum pp_lookup_axis_kind {
     PP_LOOKUP_AXIS_KIND_COUNT_
 } pp_lookup_axis_kind;
 
+/* What a probe contributes to the weighted sum (see Nodal functions at the top). */
+typedef enum pp_lookup_nodal {
+    PP_LOOKUP_NODAL_CONSTANT = 0,   /* p*_k: the paper's eq. 1-2 as printed */
+    PP_LOOKUP_NODAL_LINEAR = 1,     /* p*_k + G_k (u - u*_k), G_k from the probe grid */
+    PP_LOOKUP_NODAL_COUNT_
+} pp_lookup_nodal;
+
 typedef struct pp_lookup_axis {
     uint32_t kind;   /* pp_lookup_axis_kind */
     float a, b;      /* LINEAR: input range (a != b); measured axes: unused (0) */
@@ -106,6 +127,7 @@ typedef struct pp_lookup_table {
     uint32_t dim;                           /* 1..3 */
     pp_lookup_axis axes[PP_LOOKUP_MAX_DIM];
     float power;                            /* q > 0 (paper: 7) */
+    uint32_t nodal;                         /* pp_lookup_nodal: what each probe contributes */
     uint32_t density[PP_LOOKUP_MAX_DIM];    /* probes per axis (>= 2; unused axes 1) */
     uint32_t probe_count;                   /* product of density[0..dim) */
     const float *probe_p;                   /* [probe_count * dim] p*_k, grid order */

@@ -32,6 +32,7 @@ blend_spaces:
       - {clip: walk_crouched, at: [1, 0]}
     grid: 33
     idw_power: 7
+    idw_nodal: linear    # p* + G (u - u*): no staircase in p (constant = eq. 1-2 as printed)
     border: convex
 meshes:
   quantization: {position: 14, normal: 10, uv: 12, weight: 8}

@@ -25,6 +25,7 @@ typedef struct loco_bind {
     float thr_points[MAX_BS_POINTS * PP_BLENDSPACE_MAX_DIM];
     const pp_clip *clips[MAX_BS_POINTS];
     float turn_rate, facing_min_speed;
+    float stride_match;                  /* 0 off, else the play-rate bound r >= 1 */
 } loco_bind;
 
 typedef struct state_bind {
@@ -131,6 +132,11 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, const p
     lb->bs = pp_pack_blendspace(def->pack, (uint32_t)bi);
     lb->turn_rate = st->params.locomotion.turn_rate;
     lb->facing_min_speed = st->params.locomotion.facing_min_speed;
+    lb->stride_match = st->params.locomotion.stride_match;
+    if (lb->stride_match > 0.0f && lb->stride_match < 1.0f)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                           "state '%s' (line %d): stride_match %g: 0 (off) or a play-rate bound >= 1", st->name,
+                           st->line, (double)lb->stride_match);
     lb->table = pp_lookup_find(def->tables, def->table_count, lb->bs_index);
     if (!lb->table)
         return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
@@ -541,6 +547,61 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
 
 static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
 
+/* Weighted contact vote of foot joint j at phase (the same rule as the frame's contacts). */
+static float contact_vote(const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t j) {
+    float vote = 0.0f, wsum = 0.0f;
+    for (uint32_t i = 0; i < nl; ++i) {
+        const pp_clip *c = layers[i].clip;
+        float ratio = pp_sync_clip_ratio(c, phase);
+        wsum += layers[i].weight;
+        for (uint32_t q = 0; q < c->contact_count; ++q)
+            if (c->contacts[q].joint == j && pp_contact_active(&c->contacts[q], ratio)) {
+                vote += layers[i].weight;
+                break;
+            }
+    }
+    return wsum > 0.0f ? vote / wsum : 0.0f;
+}
+
+/* Model-space position of joint j in the blend at phase (ch->aux, ch->world as scratch). */
+static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t j) {
+    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, phase, ch->aux, ch->joint_count};
+    if (pp_sync_blend_run(&job) != PP_OK) return pp_v3(0, 0, 0);
+    pp_local_to_model_job l2m = {ch->def->skeleton, ch->aux, ch->world, ch->joint_count, NULL};
+    pp_local_to_model_run(&l2m);
+    return pp_mat4_translation(&ch->world[j]);
+}
+
+/* Stride matching (distance matching within the stance): in-place clips seldom move
+ * the planted foot at a constant speed (real clips roll heel to toe; the root moves at
+ * the stick's constant speed), so the phase step is warped to make the planted foot
+ * travel, in model space, exactly the root's distance this frame. The step stays within
+ * [1/r, r] x the nominal step (r = lb->stride_match); without a planted foot (flight,
+ * swing of both) the nominal step is kept. Averaged over a cycle the rate is the nominal
+ * one when the mapping is speed-true. Two extra blends of the pose per frame. */
+static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_clip *layers, uint32_t nl,
+                          float next, float travel) {
+    float step = next - ch->phase;
+    if (step < 0.0f) step += 1.0f;
+    if (!(step > 0.0f) || !(travel > 1e-6f)) return next;
+    int best = -1;
+    float best_vote = 0.5f;
+    for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
+        float v = contact_vote(layers, nl, ch->phase, ch->def->feet[k]);
+        if (v > best_vote) { best_vote = v; best = (int)k; }
+    }
+    if (best < 0) return next;
+    const uint32_t j = ch->def->feet[best];
+    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, j);
+    pp_vec3 b = blend_joint_model(ch, layers, nl, next, j);
+    float moved = sqrtf((b.x - a.x) * (b.x - a.x) + (b.z - a.z) * (b.z - a.z));
+    if (!(moved > 1e-7f)) return next;
+    const float r = lb->stride_match;
+    float rate = pp_clampf(travel / moved, 1.0f / r, r);
+    float ph = ch->phase + step * rate;
+    return ph - floorf(ph);
+}
+
 /* Locomotion: u -> p -> weights -> synchronised blend. Fills frame fields and the layers. */
 static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_character_frame *f,
                            pp_sync_clip *layers, uint32_t *layer_count, pp_character_profile *prof) {
@@ -621,7 +682,9 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     *layer_count = nl;
     double t1 = now(prof);
     if (prof) prof->seconds[PP_STAGE_LOOKUP] += t1 - t0;
-    ch->phase = pp_sync_advance(layers, nl, ch->phase, dt, factor);
+    float next = pp_sync_advance(layers, nl, ch->phase, dt, factor);
+    if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed * dt);
+    ch->phase = next;
     pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count};
     if (nl == 0 || pp_sync_blend_run(&job) != PP_OK)
         memcpy(ch->pose, ch->def->skeleton->rest, sizeof(pp_transform) * ch->joint_count);

@@ -4,6 +4,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -576,6 +577,156 @@ static void test_section_random_corruption(void) {
     free_table(&f);
 }
 
+
+/* Linear nodal functions (pp_lookup.h): a 1D probe table of a non-linear map u = f(p).
+ * The paper's constant form with q = 7 is a staircase in u (p climbs in probe-spacing
+ * steps); the linear form follows f^-1 within a small fraction of the spacing, keeps the
+ * exact-hit rule and has no steps. Both through the exact IDW and the dense grid. */
+static float f_1d(float p) { return 2.2f * p + 1.6f * p * p * p; }
+
+static void nodal_1d_errors(uint32_t nodal, double *max_err, double *max_step, double *true_step, bool grid) {
+    enum { N = 17, G = 1024 };
+    float p[N], u[N], gp[G], warp[PP_LOOKUP_DEFAULT_WARP_KNOTS];
+    pp_lookup_table t;
+    memset(&t, 0, sizeof t);
+    t.dim = 1;
+    t.axes[0].kind = PP_LOOKUP_AXIS_SPEED;
+    t.power = 7.0f;
+    t.nodal = nodal;
+    t.density[0] = N;
+    t.density[1] = t.density[2] = 1;
+    t.probe_count = pp_lookup_grid_points(1, t.density, p);
+    for (uint32_t k = 0; k < N; ++k) u[k] = f_1d(p[k]);
+    t.probe_p = p;
+    t.probe_u = u;
+    pp_lookup_compute_range(&t);
+    if (grid) {
+        t.grid_size[0] = G;
+        PP_CHECK_EQ_INT(pp_lookup_build_grid_map(&t, PP_LOOKUP_DEFAULT_WARP_KNOTS, warp, NULL), PP_OK);
+        size_t ss = pp_lookup_resample_scratch_size(&t);
+        void *scratch = malloc(ss);
+        PP_CHECK_EQ_INT(pp_lookup_resample_binned(&t, 0, G, gp, scratch, ss), PP_OK);
+        free(scratch);
+        t.grid_p = gp;
+    }
+    pp_diag d = {0};
+    PP_CHECK_EQ_INT(pp_lookup_validate(&t, &d), PP_OK);
+    *max_err = *max_step = *true_step = 0.0;
+    float prev = 0.0f, prev_true = 0.0f;
+    const int S = 4000;
+    for (int i = 0; i <= S; ++i) {
+        float uq = f_1d(1.0f) * (float)i / (float)S, out = 0.0f;
+        PP_CHECK_EQ_INT(pp_lookup_query(&t, &uq, &out), PP_OK);
+        /* the true inverse by bisection */
+        float lo = 0.0f, hi = 1.0f;
+        for (int it = 0; it < 40; ++it) {
+            float mid = 0.5f * (lo + hi);
+            if (f_1d(mid) < uq) lo = mid; else hi = mid;
+        }
+        float truth = 0.5f * (lo + hi);
+        double e = fabs((double)(out - truth));
+        if (e > *max_err) *max_err = e;
+        if (i > 0 && fabs((double)(out - prev)) > *max_step) *max_step = fabs((double)(out - prev));
+        if (i > 0 && fabs((double)(truth - prev_true)) > *true_step) *true_step = fabs((double)(truth - prev_true));
+        prev = out;
+        prev_true = truth;
+    }
+    /* exact hits return the probe */
+    float out = 0.0f;
+    if (!grid) {
+        PP_CHECK_EQ_INT(pp_lookup_idw(&t, &u[5], &out), PP_OK);
+        PP_CHECK(out == p[5]);
+    }
+}
+
+static void test_nodal_linear(void) {
+    double ec, sc, el, sl, ts;
+    for (int grid = 0; grid <= 1; ++grid) {
+        nodal_1d_errors(PP_LOOKUP_NODAL_CONSTANT, &ec, &sc, &ts, grid != 0);
+        nodal_1d_errors(PP_LOOKUP_NODAL_LINEAR, &el, &sl, &ts, grid != 0);
+        printf("  1D %s: constant max error %.4f, max step %.5f | linear %.4f, %.5f | true max step %.5f "
+               "(probe spacing %.4f)\n", grid ? "grid " : "exact", ec, sc, el, sl, ts, 1.0 / 16.0);
+        /* the staircase: errors of a good part of a probe spacing, slopes several times
+         * the true one between the plateaus */
+        PP_CHECK(ec > 0.15 / 16.0 && sc > 3.0 * ts);
+        PP_CHECK_MSG(el < 0.1 * ec, "linear error %.5f vs constant %.5f", el, ec);
+        PP_CHECK_MSG(sl < 0.4 * sc && sl < 2.5 * ts, "linear step %.5f vs constant %.5f, true %.5f", sl, sc, ts);
+    }
+    /* 2D, the realistic model with a linear height axis: error against the model's
+     * inverse on a fine sample inside the feasible region */
+    table_fixture fc, fl;
+    make_table(&fc, 9, 0);
+    make_table(&fl, 9, 0);
+    fl.t.nodal = PP_LOOKUP_NODAL_LINEAR;
+    double e2c = 0.0, e2l = 0.0;
+    for (int i = 1; i < 40; ++i)
+        for (int j = 0; j <= 10; ++j) {
+            float pv = (float)i / 40.0f, ph = (float)j / 10.0f, u[2], a[2], b[2];
+            speed_model(pv, ph, u);
+            PP_CHECK_EQ_INT(pp_lookup_idw(&fc.t, u, a), PP_OK);
+            PP_CHECK_EQ_INT(pp_lookup_idw(&fl.t, u, b), PP_OK);
+            e2c = fmax(e2c, fabs((double)(a[0] - pv)));
+            e2l = fmax(e2l, fabs((double)(b[0] - pv)));
+            PP_CHECK(fabsf(b[1] - ph) < 1e-5f); /* linear axis: exact map */
+        }
+    printf("  2D exact: p_vel max error constant %.4f, linear %.4f (probe spacing %.4f)\n", e2c, e2l, 1.0 / 8.0);
+    PP_CHECK_MSG(e2l < 0.25 * e2c, "2D linear %.5f vs constant %.5f", e2l, e2c);
+    /* a bad nodal kind is refused */
+    fl.t.nodal = 7;
+    pp_diag d = {0};
+    PP_CHECK_EQ_INT(pp_lookup_validate(&fl.t, &d), PP_ERR_CORRUPT);
+    PP_CHECK(strstr(d.message, "nodal") != NULL);
+    free_table(&fc);
+    free_table(&fl);
+}
+
+/* Section v2 carries the nodal word; a v1 section (no nodal word) still loads as the
+ * constant form; a nodal word out of range is corrupt. */
+static void test_lookup_section_versions(void) {
+    table_fixture f;
+    make_table(&f, 4, 5);
+    f.t.nodal = PP_LOOKUP_NODAL_LINEAR;
+    pp_diag diag = {0};
+    size_t size = 0;
+    PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, NULL, 0, &size, &diag), PP_OK);
+    uint8_t *bytes = malloc(size);
+    PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, bytes, size, &size, &diag), PP_OK);
+    uint32_t word;
+    memcpy(&word, bytes, 4);
+    PP_CHECK_EQ_INT(word, 2);
+    pp_lookup_table back[1];
+    uint32_t count = 0;
+    PP_CHECK_EQ_INT(pp_lookup_parse(bytes, size, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_LINEAR);
+    /* nodal word (entry offset 112) out of range */
+    uint8_t *c = aligned_copy(bytes, size);
+    word = 2;
+    memcpy(c + 16 + 112, &word, 4);
+    PP_CHECK_EQ_INT(pp_lookup_parse(c, size, back, 1, &count, &diag), PP_ERR_CORRUPT);
+    PP_CHECK_MSG(strstr(diag.message, "nodal") != NULL, "%s", diag.message);
+    free(c);
+    /* the same table as a v1 section: version 1, no nodal word, entry size - 4 */
+    uint8_t *v1 = aligned_copy(bytes, size);
+    memmove(v1 + 16 + 112, v1 + 16 + 116, size - (16 + 116));
+    word = 1;
+    memcpy(v1, &word, 4);
+    uint32_t esize;
+    memcpy(&esize, v1 + 16, 4);
+    esize -= 4;
+    memcpy(v1 + 16, &esize, 4);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 4, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_CONSTANT);
+    PP_CHECK_EQ_INT(back[0].probe_count, 16);
+    PP_CHECK(memcmp(back[0].probe_u, f.u, sizeof(float) * 32) == 0);
+    /* version 3 is from the future */
+    word = 3;
+    memcpy(v1, &word, 4);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 4, back, 1, &count, &diag), PP_ERR_VERSION);
+    free(v1);
+    free(bytes);
+    free_table(&f);
+}
+
 int main(void) {
     PP_RUN(test_exact_hit);
     PP_RUN(test_idw_stable_scales);
@@ -586,5 +737,7 @@ int main(void) {
     PP_RUN(test_lookup_section);
     PP_RUN(test_border_section);
     PP_RUN(test_section_random_corruption);
+    PP_RUN(test_nodal_linear);
+    PP_RUN(test_lookup_section_versions);
     return pp_test_finish();
 }

@@ -2,6 +2,11 @@
 """Generates the scenario traces of content/puppet/traces/ (format: schemas/trace.md).
 
     python3 content/puppet/traces/make_traces.py [OUTDIR]
+    python3 content/puppet/traces/make_traces.py --sweep OUT.trace V1,V2,...
+
+The second form writes a standing speed sweep for another character (speeds in m/s,
+rising then falling: 0 -> V1 -> ... -> Vn -> ... -> V1 -> 0, 1 s ramps, 2 s holds), e.g.
+for the real characters of ../shared/data, whose walk and run are faster than the puppet's.
 
 Deterministic: no randomness, fixed sample rate, fixed number formatting, so rerunning
 it reproduces the committed files byte for byte. Every scenario is a phone path: the
@@ -166,5 +171,18 @@ def main():
           33.0, sp, ht, demo_touch, lift=jump_lift(16.0, 0.3, 0.35, 0.3), side=demo_side)
 
 
+def sweep(out, levels):
+    p = Path(0.0).hold(1.0)
+    t = 1.0
+    for v in levels + levels[-2::-1] + [0.0]:
+        p = p.to(v, t + 1.0).hold(t + 3.0)
+        t += 3.0
+    write(out, "standing speed sweep %s m/s" % ", ".join("%g" % v for v in levels), t + 0.5, p,
+          Path(STAND).hold(t + 0.5), lambda x: 0.5 <= x < t + 0.2)
+
+
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 4 and sys.argv[1] == "--sweep":
+        sweep(sys.argv[2], [float(v) for v in sys.argv[3].split(",")])
+    else:
+        main()

@@ -13,8 +13,9 @@
 #include <string.h>
 
 static pp_pack *g_pack;
-static pp_sm_def *g_sm;
-static pp_character_def *g_def;
+static pp_sm_def *g_sm, *g_sm_raw;
+static pp_character_def *g_def;      /* content/puppet/traces/locomotion_only.sm.yaml */
+static pp_character_def *g_def_raw;  /* the same without stride matching: the lookup alone */
 
 static int cmp_float(const void *a, const void *b) {
     float x = *(const float *)a, y = *(const float *)b;
@@ -23,7 +24,8 @@ static int cmp_float(const void *a, const void *b) {
 
 typedef struct hold { double t0, t1; double req_sum; int n, nd, outside; double factor_sum; float del[1024]; } hold;
 
-static void replay(const char *trace, pp_mapping m, hold *holds, int nh, pp_metrics_summary *sum) {
+static void replay(const pp_character_def *def, const char *trace, pp_mapping m, hold *holds, int nh,
+                   pp_metrics_summary *sum) {
     char path[512];
     snprintf(path, sizeof path, "%s/content/puppet/traces/%s.trace", PP_SOURCE_DIR, trace);
     pp_trace tr;
@@ -33,7 +35,7 @@ static void replay(const char *trace, pp_mapping m, hold *holds, int nh, pp_metr
     memset(&cd, 0, sizeof cd);
     cd.mapping = m;
     pp_character *ch = NULL;
-    PP_CHECK_EQ_INT(pp_character_create(g_def, &cd, &ch, &d), PP_OK);
+    PP_CHECK_EQ_INT(pp_character_create(def, &cd, &ch, &d), PP_OK);
     if (!ch) return;
     pp_metrics met;
     pp_metrics_init(&met, NULL);
@@ -69,12 +71,15 @@ static double median(hold *h) {
 
 static void test_speed_sweep(void) {
     static const double spans[6][2] = {{2.5, 5}, {6.5, 9}, {10.5, 13}, {18.5, 21}, {22.5, 25}, {26.5, 29}};
-    static hold holds[PP_MAPPING_COUNT_][6];
-    pp_metrics_summary sum[PP_MAPPING_COUNT_];
+    static hold holds[PP_MAPPING_COUNT_][6], unused[6];
+    pp_metrics_summary sum[PP_MAPPING_COUNT_], raw[PP_MAPPING_COUNT_];
+    /* speeds: the lookup alone (no stride matching, which would warp the play rate
+     * towards the requested speed); skate: the machine as authored */
     for (int m = 0; m < PP_MAPPING_COUNT_; ++m) {
         memset(holds[m], 0, sizeof holds[m]);
         for (int i = 0; i < 6; ++i) { holds[m][i].t0 = spans[i][0]; holds[m][i].t1 = spans[i][1]; }
-        replay("speed_sweep", (pp_mapping)m, holds[m], 6, &sum[m]);
+        replay(g_def_raw, "speed_sweep", (pp_mapping)m, holds[m], 6, &raw[m]);
+        replay(g_def, "speed_sweep", (pp_mapping)m, unused, 0, &sum[m]);
     }
     for (int i = 0; i < 6; ++i) {
         hold *h = &holds[0][i];
@@ -90,19 +95,26 @@ static void test_speed_sweep(void) {
         printf("  %-10s skate mean %6.2f p95 %6.2f cm/s ratio %.3f | stance %6.2f cm/s | speed error %6.2f%%\n",
                pp_mapping_name((pp_mapping)m), sum[m].foot_skate_mean_cm_s, sum[m].foot_skate_p95_cm_s,
                sum[m].skating_ratio, sum[m].stance_skate_mean_cm_s, sum[m].speed_error_mean_pct);
+    printf("  without stride matching: skate mean lookup %.2f, baseline %.2f (%.2fx), thresholds %.2f cm/s\n",
+           raw[0].foot_skate_mean_cm_s, raw[1].foot_skate_mean_cm_s,
+           raw[1].foot_skate_mean_cm_s / raw[0].foot_skate_mean_cm_s, raw[2].foot_skate_mean_cm_s);
+    /* the lookup alone already does most of it */
+    PP_CHECK(raw[0].foot_skate_mean_cm_s * 4.5 <= raw[1].foot_skate_mean_cm_s);
+    PP_CHECK(raw[0].foot_skate_mean_cm_s * 3.0 <= raw[2].foot_skate_mean_cm_s);
     printf("  baseline / lookup mean skate: %.2fx (target 5x), thresholds / lookup: %.2fx\n",
            sum[1].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s,
            sum[2].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].skate_samples > 1000);
-    /* measured 4.2x on this puppet (the 5x target is not met: ramps between holds, where
-     * p steps from probe to probe, carry most of the remaining skate); assert 4x */
-    PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 4.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
+    /* the issue's target: 5x against the linear baseline (measured 5.3x with linear nodal
+     * functions and stride matching; 4.2x with the paper's constant IDW, whose staircase
+     * in p moved the planted feet during the ramps) */
+    PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 5.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
                  sum[0].foot_skate_mean_cm_s, sum[1].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s * 2.0 < sum[2].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].stance_skate_mean_cm_s * 3.0 < sum[1].stance_skate_mean_cm_s);
     PP_CHECK(sum[0].skating_ratio < sum[1].skating_ratio && sum[0].skating_ratio < sum[2].skating_ratio);
-    PP_CHECK(sum[0].speed_error_mean_pct * 5.0 < sum[1].speed_error_mean_pct);
-    PP_CHECK(sum[0].speed_error_mean_pct < sum[2].speed_error_mean_pct);
+    PP_CHECK(raw[0].speed_error_mean_pct * 5.0 < raw[1].speed_error_mean_pct);
+    PP_CHECK(raw[0].speed_error_mean_pct < raw[2].speed_error_mean_pct);
 }
 
 static void test_beyond_the_border(void) {
@@ -111,7 +123,7 @@ static void test_beyond_the_border(void) {
     h[0].t0 = 2.5; h[0].t1 = 4.0;   /* 1.4 m/s: inside */
     h[1].t0 = 5.5; h[1].t1 = 8.0;   /* 2.4 m/s: beyond the fastest run */
     pp_metrics_summary sum;
-    replay("beyond_run", PP_MAPPING_LOOKUP, h, 2, &sum);
+    replay(g_def_raw, "beyond_run", PP_MAPPING_LOOKUP, h, 2, &sum);
     PP_CHECK_EQ_INT(h[0].outside, 0);
     PP_CHECK_NEAR(h[0].factor_sum / h[0].n, 1.0, 1e-6);
     PP_CHECK_EQ_INT(h[1].outside, h[1].n);
@@ -134,10 +146,25 @@ int main(void) {
     snprintf(sm, sizeof sm, "%s/content/puppet/traces/locomotion_only.sm.yaml", PP_SOURCE_DIR);
     if (pp_sm_def_load_file(sm, NULL, &g_sm, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     if (pp_character_def_create(g_pack, g_sm, NULL, &g_def, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    /* the same machine with stride_match 0 */
+    FILE *sf = fopen(sm, "rb");
+    if (!sf) return 1;
+    static char text[16384];
+    size_t n = fread(text, 1, sizeof text - 1, sf);
+    fclose(sf);
+    text[n] = 0;
+    char *at = strstr(text, "stride_match: 1.5");
+    PP_CHECK_MSG(at != NULL, "%s: no 'stride_match: 1.5'", sm);
+    if (!at) return pp_test_finish();
+    memcpy(at, "stride_match: 0  ", 17);
+    if (pp_sm_def_load_memory(text, n, sm, NULL, &g_sm_raw, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    if (pp_character_def_create(g_pack, g_sm_raw, NULL, &g_def_raw, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     PP_RUN(test_speed_sweep);
     PP_RUN(test_beyond_the_border);
     pp_character_def_destroy(g_def);
+    pp_character_def_destroy(g_def_raw);
     pp_sm_def_destroy(g_sm);
+    pp_sm_def_destroy(g_sm_raw);
     pp_pack_destroy(g_pack);
     return pp_test_finish();
 }
