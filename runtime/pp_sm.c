@@ -68,6 +68,7 @@ static const param_spec param_specs[] = {
     {PP_SM_LOGIC_JUMP, "anticipation", P_NUM, OFF(jump.anticipation), 0.1f, NULL, 0.0f, 2.0f},
     {PP_SM_LOGIC_JUMP, "landing_time", P_NUM, OFF(jump.landing_time), 0.15f, NULL, 0.0f, 2.0f},
     {PP_SM_LOGIC_JUMP, "return_time", P_NUM, OFF(jump.return_time), 0.2f, NULL, 0.0f, 5.0f},
+    {PP_SM_LOGIC_JUMP, "stage_blend", P_NUM, OFF(jump.stage_blend), 0.08f, NULL, 0.0f, 1.0f},
     {PP_SM_LOGIC_JUMP, "max_turn_deg", P_NUM, OFF(jump.max_turn_deg), 45.0f, NULL, 1.0f, 180.0f},
     {PP_SM_LOGIC_JUMP, "turn_min_speed", P_NUM, OFF(jump.turn_min_speed), 0.3f, NULL, 0.001f, 100.0f},
     {PP_SM_LOGIC_JUMP, "stop_speed", P_NUM, OFF(jump.stop_speed), 0.15f, NULL, 0.001f, 100.0f},
@@ -98,6 +99,7 @@ struct pp_sm_def {
     pp_expr_op *code;
     const char **var_names;        /* [var_count] slot -> name */
     const char *name;
+    pp_sm_blend blend;
 };
 
 /* ---- load: scratch build ------------------------------------------------------------- */
@@ -123,6 +125,7 @@ typedef struct build {
     uint32_t slot_count, table_count;
     char pool[POOL_CAP];
     size_t pool_used;
+    pp_sm_blend blend;
     const char *name;
     uint32_t initial, dflt;
     uint16_t cand[PP_SM_MAX_STATES * PP_SM_MAX_TRANSITIONS];
@@ -611,11 +614,11 @@ static int load_transitions(build *b, const yaml_node_t *list) {
 
 static int load_document(build *b) {
     static const char *const top_keys[] = {"version", "name", "description", "initial", "default",
-                                           "constants", "states", "transitions"};
+                                           "constants", "states", "transitions", "blend"};
     yaml_node_t *root = yaml_document_get_root_node(&b->doc);
     if (!root) return errf(b, PP_ERR_SCHEMA, NULL, "the file is empty: expected a state machine (version, default, states)");
     if (expect_kind(b, root, YAML_MAPPING_NODE, "the top level") < 0) return -1;
-    if (check_keys(b, root, "top level", top_keys, 8) < 0) return -1;
+    if (check_keys(b, root, "top level", top_keys, 9) < 0) return -1;
 
     yaml_node_t *version = map_get(b, root, "version");
     if (!version) return errf(b, PP_ERR_SCHEMA, root, "missing required key 'version' (write version: 1)");
@@ -632,6 +635,14 @@ static int load_document(build *b) {
     }
     yaml_node_t *desc = map_get(b, root, "description");
     if (desc && expect_kind(b, desc, YAML_SCALAR_NODE, "description") < 0) return -1;
+    yaml_node_t *blend = map_get(b, root, "blend");
+    b->blend = PP_SM_BLEND_INERTIALIZE;
+    if (blend) {
+        if (expect_kind(b, blend, YAML_SCALAR_NODE, "blend") < 0) return -1;
+        if (seq(blend, "inertialize")) b->blend = PP_SM_BLEND_INERTIALIZE;
+        else if (seq(blend, "crossfade")) b->blend = PP_SM_BLEND_CROSSFADE;
+        else return errf(b, PP_ERR_SCHEMA, blend, "blend must be inertialize or crossfade, got '%.32s'", sval(blend));
+    }
 
     if (load_vars(b) < 0) return -1;
     yaml_node_t *constants = map_get(b, root, "constants");
@@ -784,6 +795,7 @@ static pp_result finalise(build *b, pp_sm_def **out) {
     for (uint32_t i = 0; i < b->slot_count; ++i) d->var_names[i] = rebase(b, b->table[i].name, pool);
     for (uint32_t e = 0; e < b->entry_count; ++e) d->entries[e].when = rebase(b, d->entries[e].when, pool);
     d->name = rebase(b, b->name, pool);
+    d->blend = b->blend;
     for (uint32_t s = 0; s < b->state_count; ++s) {
         pp_sm_state_info *st = &d->states[s];
         st->name = rebase(b, st->name, pool);
@@ -922,6 +934,7 @@ int32_t pp_sm_def_find_var(const pp_sm_def *def, const char *name) {
 }
 uint32_t pp_sm_def_warning_count(const pp_sm_def *def) { return def->warning_count; }
 const char *pp_sm_def_name(const pp_sm_def *def) { return def->name ? def->name : ""; }
+pp_sm_blend pp_sm_def_blend(const pp_sm_def *def) { return def->blend; }
 
 /* ---- graph --------------------------------------------------------------------------- */
 

@@ -31,7 +31,9 @@
  *   clip        clip (required), loop [false], speed [1]
  *   jump        clip ["mid_jump"], anticipation s [0.1], landing_clip ["idle_crouched"],
  *               landing_time s [0.15], return_time s [0.2], max_turn_deg [45],
- *               turn_min_speed [0.3], stop_speed [0.15], stop_time [0.25], hysteresis [0.03]
+ *               turn_min_speed [0.3], stop_speed [0.15], stop_time [0.25], hysteresis [0.03],
+ *               stage_blend s [0.08] (take-off and landing switch clips: blended like a
+ *               transition over this time)
  *   ragdoll     settle_speed m/s [0.1], settle_time s [0.5], hang_from_grab [true]
  *   get_up      face_up_clip ["get_up"], face_down_clip ["get_up"], blend_in s [0.3]
  *   Clip and blend-space names are resolved against a pack by the logic's owner.
@@ -134,7 +136,7 @@ typedef struct pp_sm_locomotion_params { const char *blendspace; float turn_rate
 typedef struct pp_sm_clip_params { const char *clip; bool loop; float speed; } pp_sm_clip_params;
 typedef struct pp_sm_jump_params {
     const char *clip, *landing_clip;
-    float anticipation, landing_time, return_time;
+    float anticipation, landing_time, return_time, stage_blend;
     float max_turn_deg, turn_min_speed, stop_speed, stop_time, hysteresis;  /* -> pp_jump_desc */
 } pp_sm_jump_params;
 typedef struct pp_sm_ragdoll_params { float settle_speed, settle_time; bool hang_from_grab; } pp_sm_ragdoll_params;
@@ -195,6 +197,13 @@ uint32_t pp_sm_def_var_count(const pp_sm_def *def);                            /
 int32_t pp_sm_def_find_var(const pp_sm_def *def, const char *name);              /* slot or -1 */
 uint32_t pp_sm_def_warning_count(const pp_sm_def *def);
 const char *pp_sm_def_name(const pp_sm_def *def);                                /* "" if unnamed */
+/* How the host blends a transition over its crossfade time (top-level key `blend`):
+ * inertialize (default): the new state's pose plays at once and the offset from the last
+ *   output pose (and its velocity) decays to zero (Bollo, GDC 2018): the old motion
+ *   carries on instead of freezing; crossfade: the last output pose is frozen and
+ *   blended into the new state's pose. */
+typedef enum pp_sm_blend { PP_SM_BLEND_INERTIALIZE = 0, PP_SM_BLEND_CROSSFADE = 1 } pp_sm_blend;
+pp_sm_blend pp_sm_def_blend(const pp_sm_def *def);
 
 /* The machine as a Graphviz graph (states as boxes, the default double-bordered, the
  * initial bold; edges labelled "[priority] condition (crossfade ms)"; any-state edges

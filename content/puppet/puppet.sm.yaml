@@ -21,6 +21,7 @@ name: puppet
 description: Walk/run/crouch through the blend space, jump, ragdoll, get up.
 initial: locomotion
 default: ragdoll
+blend: inertialize       # transitions carry the old motion on (crossfade: freeze and fade)
 
 constants:
   flick_speed: 1.2        # m/s upward stick speed that makes a grounded puppet jump

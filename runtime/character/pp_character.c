@@ -356,9 +356,21 @@ struct pp_character {
 #ifdef PP_HAVE_PHYSICS
     pp_ragdoll *ragdoll;
 #endif
-    pp_transform prev_root;      /* last frame's placement (entry velocities) */
-    bool has_prev_pose;
+    /* entry velocities (ragdoll, inertialization): at the start of an update `local` and
+     * last_root are the previous frame's output, prev_local and prev_root the one before */
+    pp_transform prev_root, last_root;
+    bool has_prev_pose, has_last;
     pp_transform *prev_local;
+    /* inertialization (pp_sm_blend): per joint, fade_from holds the rotation offset
+     * (quaternion), translation and scale offsets once inert_ready; fade_prev the source
+     * pose of the frame before the switch; fade_v the offsets' initial speeds (rotation,
+     * translation) */
+    pp_transform *fade_prev;
+    float *fade_v;
+    bool inert_ready;
+    float fade_dt;
+    float blend_t, blend_T;      /* elapsed / length of the running transition blend */
+    float stage_blend_pending;   /* > 0: a logic switched clips; blend from the next frame */
     bool clip_finished;
     bool fading;
     uint32_t joint_count;
@@ -402,7 +414,8 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     const uint32_t n = def->skeleton->joint_count;
     size_t head = (sizeof(pp_character) + 63) & ~(size_t)63;
     size_t poses = ((sizeof(pp_transform) * n) + 63) & ~(size_t)63;
-    size_t total = head + 5 * poses + sizeof(pp_mat4) * n;
+    size_t fv = ((sizeof(float) * 2 * n) + 63) & ~(size_t)63;
+    size_t total = head + 6 * poses + fv + sizeof(pp_mat4) * n;
     unsigned char *mem = (unsigned char *)pp_alloc(&a, total, 64);
     if (!mem) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
     memset(mem, 0, total);
@@ -417,7 +430,9 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     ch->fade_from = (pp_transform *)(mem + head + 2 * poses);
     ch->aux = (pp_transform *)(mem + head + 3 * poses);
     ch->prev_local = (pp_transform *)(mem + head + 4 * poses);
-    ch->world = (pp_mat4 *)(mem + head + 5 * poses);
+    ch->fade_prev = (pp_transform *)(mem + head + 5 * poses);
+    ch->fade_v = (float *)(void *)(mem + head + 6 * poses);
+    ch->world = (pp_mat4 *)(mem + head + 6 * poses + fv);
     pp_result r = pp_stick_init(&ch->stick, &desc.stick);
     if (r != PP_OK) {
         pp_free(&a, mem);
@@ -480,6 +495,19 @@ static pp_transform root_transform(const pp_character *ch) {
     return t;
 }
 
+/* Starts a transition blend of T seconds from the last output pose (ch->local, and the
+ * frame before for its velocity): state switches with a crossfade, and the stage changes
+ * inside a logic that switch clips (jump take-off and landing) so they do not pop. */
+static void start_blend(pp_character *ch, float T, float dt) {
+    memcpy(ch->fade_from, ch->local, sizeof(pp_transform) * ch->joint_count);
+    memcpy(ch->fade_prev, ch->has_prev_pose ? ch->prev_local : ch->local, sizeof(pp_transform) * ch->joint_count);
+    ch->fading = true;
+    ch->inert_ready = false;
+    ch->fade_dt = dt;
+    ch->blend_t = 0.0f;
+    ch->blend_T = T;
+}
+
 static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, float dt) {
     (void)from_ragdoll;
     (void)dt;
@@ -492,6 +520,7 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
     case PP_SM_LOGIC_JUMP: {
         const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
         ch->jump_stage = JUMP_ANTICIPATION;
+        ch->stage_blend_pending = 0.0f;
         ch->fault = PP_JUMP_OK;
         ch->jump_landed = false;
         memset(&ch->jump_desc, 0, sizeof ch->jump_desc);
@@ -537,6 +566,7 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
                 ch->root = pp_v3(g.translation.x, ch->stick.desc.floor_y, g.translation.z);
                 ch->yaw = 2.0f * atan2f(g.rotation.y, g.rotation.w);
                 memcpy(ch->fade_from, ch->aux, sizeof(pp_transform) * ch->joint_count);
+                memcpy(ch->fade_prev, ch->aux, sizeof(pp_transform) * ch->joint_count);
             }
         }
 #endif
@@ -563,13 +593,19 @@ static float contact_vote(const pp_sync_clip *layers, uint32_t nl, float phase, 
     return wsum > 0.0f ? vote / wsum : 0.0f;
 }
 
-/* Model-space position of joint j in the blend at phase (ch->aux, ch->world as scratch). */
+/* Model-space position of joint j in the blend at phase (ch->aux as scratch): the joint's
+ * origin carried up its chain of ancestors only (scale, rotate, translate). */
 static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t j) {
-    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, phase, ch->aux, ch->joint_count};
+    const pp_skeleton *sk = ch->def->skeleton;
+    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count};
     if (pp_sync_blend_run(&job) != PP_OK) return pp_v3(0, 0, 0);
-    pp_local_to_model_job l2m = {ch->def->skeleton, ch->aux, ch->world, ch->joint_count, NULL};
-    pp_local_to_model_run(&l2m);
-    return pp_mat4_translation(&ch->world[j]);
+    pp_vec3 p = ch->aux[j].translation;
+    for (int32_t a = sk->parents[j]; a >= 0; a = sk->parents[a]) {
+        const pp_transform *t = &ch->aux[a];
+        p = pp_v3_add(pp_quat_rotate(t->rotation, pp_v3(p.x * t->scale.x, p.y * t->scale.y, p.z * t->scale.z)),
+                      t->translation);
+    }
+    return p;
 }
 
 /* Stride matching (distance matching within the stance): in-place clips seldom move
@@ -719,6 +755,10 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
     const pp_vec3 tgt = ch->so.held ? ch->so.target : pp_v3_add(ch->root, pp_v3(0, ch->def->standing_height, 0));
     const pp_vec3 vel = ch->so.held ? ch->so.velocity : pp_v3(0, 0, 0);
     ch->clip_time += dt;
+    if (ch->stage_blend_pending > 0.0f) {
+        start_blend(ch, ch->stage_blend_pending, dt);
+        ch->stage_blend_pending = 0.0f;
+    }
     switch (ch->jump_stage) {
     case JUMP_ANTICIPATION:
         sample_clip(b->clip2, b->clip2->duration > 0 ? ch->clip_time / b->clip2->duration : 0.0f, ch->pose,
@@ -729,6 +769,7 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
             ch->takeoff_y = tgt.y;
             ch->air_time = 0.0f;
             ch->jump_stage = JUMP_AIR;
+            ch->stage_blend_pending = jp->stage_blend;   /* the next frame samples mid_jump */
         }
         break;
     case JUMP_AIR: {
@@ -747,6 +788,7 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
         ch->root.y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
         if (jf.landed && ch->fault == PP_JUMP_OK) {
             ch->jump_stage = JUMP_LANDING;
+            ch->stage_blend_pending = jp->stage_blend;
             ch->clip_time = 0.0f;
         }
         break;
@@ -764,6 +806,92 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
         }
         break;
     default: break;
+    }
+}
+
+/* Inertialization (Bollo, "Inertialization: High-Performance Animation Transitions in
+ * Gears of War", GDC 2018). x(t) is a quintic that starts at x0 with speed v0 (clamped to
+ * move towards 0, and t1 shortened so it does not overshoot) and reaches 0 with zero
+ * speed and acceleration at t1 <= T. */
+static float inert_quintic(float x0, float v0, float T, float t) {
+    if (!(x0 > 1e-7f) || !(T > 0.0f)) return 0.0f;
+    if (v0 > 0.0f) v0 = 0.0f;
+    float t1 = T;
+    if (v0 < 0.0f && -5.0f * x0 / v0 < t1) t1 = -5.0f * x0 / v0;
+    if (t >= t1) return 0.0f;
+    const float t12 = t1 * t1;
+    float a0 = (-8.0f * v0 * t1 - 20.0f * x0) / t12;
+    if (a0 < 0.0f) a0 = 0.0f;
+    const float A = -(a0 * t12 + 6.0f * v0 * t1 + 12.0f * x0) / (2.0f * t12 * t12 * t1);
+    const float B = (3.0f * a0 * t12 + 16.0f * v0 * t1 + 30.0f * x0) / (2.0f * t12 * t12);
+    const float C = -(3.0f * a0 * t12 + 12.0f * v0 * t1 + 20.0f * x0) / (2.0f * t12 * t1);
+    float x = (((A * t + B) * t + C) * t + 0.5f * a0) * t * t + v0 * t + x0;
+    return pp_clampf(x, 0.0f, x0);
+}
+
+static float quat_angle_axis(pp_quat q, pp_vec3 *axis) {
+    if (q.w < 0.0f) {
+        q.x = -q.x;
+        q.y = -q.y;
+        q.z = -q.z;
+        q.w = -q.w;
+    }
+    float s = sqrtf(q.x * q.x + q.y * q.y + q.z * q.z);
+    if (!(s > 1e-7f)) {
+        *axis = pp_v3(1, 0, 0);
+        return 0.0f;
+    }
+    *axis = pp_v3(q.x / s, q.y / s, q.z / s);
+    return 2.0f * atan2f(s, q.w);
+}
+
+/* First frame of a transition: offsets from the new state's pose to the last output pose
+ * and their speeds from the last two output poses (the new state's own velocity is
+ * left out, as in Bollo's formulation). */
+static void inert_start(pp_character *ch) {
+    const float inv_dt = ch->fade_dt > 0.0f ? 1.0f / ch->fade_dt : 0.0f;
+    for (uint32_t j = 0; j < ch->joint_count; ++j) {
+        const pp_transform src = ch->fade_from[j], prv = ch->fade_prev[j], dst = ch->pose[j];
+        pp_transform off;
+        off.rotation = pp_quat_mul(src.rotation, pp_quat_conjugate(dst.rotation));
+        if (off.rotation.w < 0.0f) {
+            off.rotation.x = -off.rotation.x;
+            off.rotation.y = -off.rotation.y;
+            off.rotation.z = -off.rotation.z;
+            off.rotation.w = -off.rotation.w;
+        }
+        off.translation = pp_v3_sub(src.translation, dst.translation);
+        off.scale = pp_v3_sub(src.scale, dst.scale);
+        pp_vec3 axis, vaxis;
+        float angle = quat_angle_axis(off.rotation, &axis);
+        float vangle = quat_angle_axis(pp_quat_mul(src.rotation, pp_quat_conjugate(prv.rotation)), &vaxis);
+        /* the offset angle's rate: the source's angular velocity along the offset axis */
+        ch->fade_v[2 * j] = angle > 0.0f ? pp_v3_dot(pp_v3_scale(vaxis, vangle * inv_dt), axis) : 0.0f;
+        float len = pp_v3_len(off.translation);
+        pp_vec3 vel = pp_v3_scale(pp_v3_sub(src.translation, prv.translation), inv_dt);
+        ch->fade_v[2 * j + 1] = len > 1e-7f ? pp_v3_dot(vel, pp_v3_scale(off.translation, 1.0f / len)) : 0.0f;
+        ch->fade_from[j] = off;
+    }
+    ch->inert_ready = true;
+}
+
+/* local = the decayed offsets applied to the new state's pose, t seconds into the blend. */
+static void inert_apply(pp_character *ch, float t) {
+    const float T = ch->blend_T;
+    const float s = 1.0f - smoothstep01(T > 0.0f ? t / T : 1.0f);
+    for (uint32_t j = 0; j < ch->joint_count; ++j) {
+        const pp_transform off = ch->fade_from[j], dst = ch->pose[j];
+        pp_transform out = dst;
+        pp_vec3 axis;
+        float angle = quat_angle_axis(off.rotation, &axis);
+        /* v0 is the rate of the angle; a rate that grows the offset is clamped in the quintic */
+        float a = inert_quintic(angle, ch->fade_v[2 * j], T, t);
+        if (a > 0.0f) out.rotation = pp_quat_normalize(pp_quat_mul(pp_quat_axis_angle(axis, a), dst.rotation));
+        float len = pp_v3_len(off.translation);
+        float l = inert_quintic(len, ch->fade_v[2 * j + 1], T, t);
+        if (l > 0.0f) out.translation = pp_v3_add(dst.translation, pp_v3_scale(off.translation, l / len));
+        out.scale = pp_v3_add(dst.scale, pp_v3_scale(off.scale, s));
+        ch->local[j] = out;
     }
 }
 
@@ -808,8 +936,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     if (r != PP_OK) return pp_diag_set(diag, r, NULL, 0, 0, "state machine update failed");
     if (step.changed) {
         if (step.crossfade > 0.0f) {
-            memcpy(ch->fade_from, ch->local, sizeof(pp_transform) * ch->joint_count);
-            ch->fading = true;
+            start_blend(ch, step.crossfade, dt);
         } else {
             ch->fading = false;
         }
@@ -903,10 +1030,15 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     double t3 = now(prof);
     if (prof && b->logic != PP_SM_LOGIC_LOCOMOTION)
         prof->seconds[b->logic == PP_SM_LOGIC_RAGDOLL ? PP_STAGE_PHYSICS : PP_STAGE_BLEND] += t3 - t2;
-    /* crossfade from the frozen pose */
+    /* the transition blend (pp_sm_blend); local still holds the last output */
+    memcpy(ch->prev_local, ch->local, sizeof(pp_transform) * ch->joint_count);
     float fade = pp_sm_instance_fade(&ch->sm);
-    if (ch->fading && fade < 1.0f) {
-        blend2(ch, ch->fade_from, ch->pose, smoothstep01(fade), ch->local);
+    if (ch->fading) ch->blend_t += dt;
+    if (ch->fading && ch->blend_t < ch->blend_T && pp_sm_def_blend(def->sm) == PP_SM_BLEND_INERTIALIZE) {
+        if (!ch->inert_ready) inert_start(ch);
+        inert_apply(ch, ch->blend_t);
+    } else if (ch->fading && ch->blend_t < ch->blend_T) {
+        blend2(ch, ch->fade_from, ch->pose, smoothstep01(ch->blend_t / ch->blend_T), ch->local);
     } else {
         ch->fading = false;
         memcpy(ch->local, ch->pose, sizeof(pp_transform) * ch->joint_count);
@@ -976,9 +1108,10 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     f->joint_count = ch->joint_count;
     f->world = ch->world;
     f->local = ch->local;
-    memcpy(ch->prev_local, ch->local, sizeof(pp_transform) * ch->joint_count);
-    ch->prev_root = rt;
-    ch->has_prev_pose = true;
+    ch->prev_root = ch->last_root;
+    ch->last_root = rt;
+    ch->has_prev_pose = ch->has_last;
+    ch->has_last = true;
     if (out_frame) *out_frame = *f;
     return PP_OK;
 }

@@ -28,13 +28,22 @@
  *      vertical_velocity, held, touch, ground_distance = max(0, height - standing
  *      height), plus the logic's outputs of the previous frame (clip_finished, jump_*,
  *      ragdoll_*, facing_*).
- *   3. pp_sm_update; on a change the new state's logic starts; with a crossfade the last
- *      output pose is frozen and blended into the new state's pose over the fade
- *      (smoothstep of pp_sm_instance_fade; the old logic does not keep running).
+ *   3. pp_sm_update; on a change the new state's logic starts. With a crossfade time the
+ *      switch is blended as the machine's `blend` says (pp_sm_blend): inertialize (the
+ *      default): the new state's pose plays at once and, per joint, the offset from the
+ *      last output pose (rotation, translation, scale) decays to zero over the crossfade
+ *      time with Bollo's quintic, starting with the speed the old motion had (the last
+ *      two output poses), so nothing freezes; crossfade: the last output pose is frozen
+ *      and blended into the new state's pose (smoothstep). The old logic does not keep
+ *      running. Logics that switch clips inside a state (the jump's take-off and
+ *      landing) blend the same way over the jump's stage_blend.
  *   4. logic:
  *      locomotion  u = (stick ground speed, stick height) -> pp_lookup_border_project ->
  *                  u', speed factor -> pp_lookup_query -> p -> pp_blendspace_weights ->
- *                  pp_sync_advance (dt * factor) -> pp_sync_blend_run. The root follows
+ *                  pp_sync_advance (dt * factor) [-> stride matching: with stride_match
+ *                  r >= 1 the phase step is warped within [1/r, r] so the planted foot
+ *                  travels the root's distance; two extra blends] -> pp_sync_blend_run.
+ *                  The root follows
  *                  the target on the ground; the facing turns towards the direction of
  *                  motion at turn_rate when faster than facing_min_speed, else is kept.
  *                  desc.mapping selects the two baselines replayed for the metrics:

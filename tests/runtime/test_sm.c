@@ -497,6 +497,8 @@ static void test_errors(void) {
         {BASE_HEAD BASE_STATES "transitions:\n  - from: walk\n    to: jump\n    when: |\n      held &&\n      toch\n",
          PP_ERR_NOT_FOUND, 15, 7, "did you mean 'touch'"},
         {"version: 1\n" BASE_STATES, PP_ERR_SCHEMA, 1, 1, "missing required key 'default'"},
+        {"version: 1\nblend: fade\ndefault: ragdoll\n" BASE_STATES, PP_ERR_SCHEMA, 2, 8,
+         "blend must be inertialize or crossfade, got 'fade'"},
         {BASE_HEAD BASE_STATES "transitions:\n  - from: walk\n    to: jump\n    when: !held\n", PP_ERR_PARSE, 13, 11,
          "must be quoted"},
         {BASE_HEAD "states:\n  walk: {logic: locomotion\n  ragdoll: {logic: ragdoll}\n", PP_ERR_PARSE, 5, 10, "YAML"},

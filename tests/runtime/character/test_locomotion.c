@@ -20,6 +20,11 @@ static void trace_path(const char *name, char *out, size_t cap) {
     snprintf(out, cap, "%s/content/puppet/traces/%s.trace", PP_SOURCE_DIR, name);
 }
 
+static int cmp_float_asc(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
 static pp_sm_def *load_sm(const char *text, pp_diag *d) {
     pp_sm_def *sm = NULL;
     if (pp_sm_def_load_memory(text, strlen(text), "test.sm.yaml", NULL, &sm, d) != PP_OK) return NULL;
@@ -208,6 +213,102 @@ static void test_scenarios(void) {
     }
 }
 
+
+/* Transitions (pp_sm_blend): the paper machine on jump_valid (locomotion > jump >
+ * locomotion) blended both ways. The velocity change of the pose (in the character's
+ * frame) on entering the first frame of a new state, max over joints of
+ * |x(k) - 2 x(k-1) + x(k-2)|: freezing the last pose stops every joint at once, while
+ * inertialization carries the old motion on, so it must be clearly smaller at every
+ * switch. Also reported: the peak over the blend (k-2 .. k+3), where both remove an
+ * offset of the same size in the same time. */
+static double transition_peak(const char *blend, double *overall_p50, int *switches, double *entry) {
+    size_t n = strlen(cf_sm_text);
+    char *text = malloc(n + 64);
+    const char *after = strstr(cf_sm_text, "version: 1\n");
+    PP_CHECK(after != NULL);
+    if (!after || !text) { free(text); return 0.0; }
+    size_t head = (size_t)(after - cf_sm_text) + strlen("version: 1\n");
+    memcpy(text, cf_sm_text, head);
+    int w = snprintf(text + head, 64, "blend: %s\n", blend);
+    memcpy(text + head + (size_t)w, cf_sm_text + head, n - head + 1);
+    pp_diag d = {0};
+    pp_sm_def *sm = load_sm(text, &d);
+    free(text);
+    PP_CHECK_MSG(sm != NULL, "%s", d.message);
+    if (!sm) return 0.0;
+    PP_CHECK_EQ_INT(pp_sm_def_blend(sm), strcmp(blend, "crossfade") == 0 ? PP_SM_BLEND_CROSSFADE : PP_SM_BLEND_INERTIALIZE);
+    pp_character_def *def = NULL;
+    pp_character *ch = NULL;
+    PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_OK);
+    if (def) PP_CHECK_EQ_INT(pp_character_create(def, NULL, &ch, &d), PP_OK);
+    char path[512];
+    trace_path("jump_valid", path, sizeof path);
+    pp_trace tr;
+    PP_CHECK_EQ_INT(pp_trace_load_file(path, NULL, &tr, &d), PP_OK);
+    enum { MAXF = 4096, MAXJ = 64 };
+    static pp_vec3 pos[MAXF][MAXJ];
+    static bool changed[MAXF];
+    static float acc[MAXF];
+    uint32_t frames = 0, nj = 0;
+    const double dt = 1.0 / 60.0, t0 = pp_trace_start(&tr);
+    while (ch && frames < MAXF && t0 + frames * dt <= pp_trace_end(&tr)) {
+        pp_phone_sample smp;
+        pp_trace_sample_at(&tr, t0 + frames * dt, &smp);
+        pp_character_frame f;
+        if (pp_character_update(ch, &smp, (float)dt, &f, NULL, &d) != PP_OK) { PP_CHECK(0); break; }
+        nj = f.joint_count < MAXJ ? f.joint_count : MAXJ;
+        /* in the character's frame: the pose, not the root's own travel */
+        const pp_quat inv = pp_quat_conjugate(f.root_rotation);
+        for (uint32_t j = 0; j < nj; ++j)
+            pos[frames][j] = pp_quat_rotate(inv, pp_v3_sub(pp_mat4_translation(&f.world[j]), f.root_position));
+        changed[frames] = f.state_changed;
+        ++frames;
+    }
+    double peak = 0.0;
+    *switches = 0;
+    for (int q = 0; q < 8; ++q) entry[q] = 0.0;
+    for (uint32_t k = 1; k + 1 < frames; ++k) {
+        float a = 0.0f;
+        for (uint32_t j = 0; j < nj; ++j) {
+            pp_vec3 s2 = pp_v3_add(pp_v3_sub(pos[k + 1][j], pp_v3_scale(pos[k][j], 2.0f)), pos[k - 1][j]);
+            a = fmaxf(a, pp_v3_len(s2));
+        }
+        acc[k] = a;
+    }
+    for (uint32_t k = 1; k + 1 < frames; ++k) {
+        if (!changed[k]) continue;
+        if (*switches < 8 && k >= 2) entry[*switches] = acc[k - 1];
+        ++*switches;
+        for (uint32_t q = k > 2 ? k - 2 : 1; q <= k + 3 && q + 1 < frames; ++q) peak = fmax(peak, acc[q]);
+        if (getenv("PP_DEBUG_TRANSITIONS"))
+            for (uint32_t q = k > 4 ? k - 4 : 1; q <= k + 8 && q + 1 < frames; ++q)
+                printf("    %s frame %u%s: %.2f mm\n", blend, q, q == k ? " (switch)" : "", acc[q] * 1000.0);
+    }
+    qsort(acc + 1, frames - 2, sizeof(float), cmp_float_asc);
+    *overall_p50 = acc[1 + (frames - 2) / 2];
+    pp_trace_free(&tr);
+    pp_character_destroy(ch);
+    pp_character_def_destroy(def);
+    pp_sm_def_destroy(sm);
+    return peak;
+}
+
+static void test_transitions(void) {
+    double p50_x = 0.0, p50_i = 0.0, ex[8], ei[8];
+    int sw_x = 0, sw_i = 0;
+    double x = transition_peak("crossfade", &p50_x, &sw_x, ex);
+    double i = transition_peak("inertialize", &p50_i, &sw_i, ei);
+    printf("  jump_valid: %d switches; peak |second difference| over the blends: crossfade %.2f mm, "
+           "inertialize %.2f mm (median over all frames %.2f / %.2f mm)\n", sw_x, x * 1000.0, i * 1000.0,
+           p50_x * 1000.0, p50_i * 1000.0);
+    PP_CHECK(sw_x >= 2 && sw_x == sw_i);
+    for (int k = 0; k < sw_x && k < 8; ++k) {
+        printf("  switch %d: velocity change entering the new state: crossfade %.2f mm/frame, inertialize %.2f\n", k,
+               ex[k] * 1000.0, ei[k] * 1000.0);
+        PP_CHECK_MSG(ei[k] < 0.7 * ex[k], "switch %d: inertialize %.4f vs crossfade %.4f", k, ei[k], ex[k]);
+    }
+}
+
 /* Facing: walking along +X turns the character from +Z towards +X at no more than
  * turn_rate (10 rad/s) per second; standing still keeps the facing; the root follows the
  * target on the ground. Samples made here (no trace file). */
@@ -330,6 +431,7 @@ int main(void) {
     PP_RUN(test_bind_errors);
     PP_RUN(test_speed_sweep);
     PP_RUN(test_scenarios);
+    PP_RUN(test_transitions);
     PP_RUN(test_facing_and_root);
     PP_RUN(test_rebind);
     pp_character_def_destroy(g_def);
