@@ -67,8 +67,93 @@ static rigid rigid_mul(rigid a, rigid b) {
     return r;
 }
 
-static rigid rigid_of(const pp_transform *t) {
-    rigid r = {pp_quat_normalize(t->rotation), t->translation};
+/* A joint's world frame with scale. Joint positions are exact: t goes through the full
+ * affine chain (translation, rotation, scale of every ancestor, as pp_local_to_model
+ * does), b is the world linear part (column-major 3x3, rotation * scale products). The
+ * orientation q is the product of the rotations alone: it is the joint's true world
+ * rotation whenever every ancestor's scale is uniform and positive (the case of rigs with
+ * a 0.01 or 100 scaled root), and otherwise the documented approximation (pp_ragdoll.h,
+ * "Scale"). Bodies hang off (q, t), which is rigid and in metres. */
+typedef struct frame {
+    pp_quat q;
+    pp_vec3 t;
+    float b[9];
+    float s;                       /* uniform world scale, when similar */
+    bool similar;                  /* b == s * R(q): positions by quaternion (bitwise the rigid chain at s = 1) */
+} frame;
+
+static pp_vec3 m3_apply(const float *m, pp_vec3 v) {
+    return pp_v3(m[0] * v.x + m[3] * v.y + m[6] * v.z, m[1] * v.x + m[4] * v.y + m[7] * v.z,
+                 m[2] * v.x + m[5] * v.y + m[8] * v.z);
+}
+
+/* The linear part of local (rotation * scale) applied after parent's. */
+static frame frame_mul(const frame *parent, const pp_transform *local) {
+    frame f;
+    const pp_quat lq = pp_quat_normalize(local->rotation);
+    f.q = pp_quat_normalize(pp_quat_mul(parent->q, lq));
+    if (parent->similar) f.t = pp_v3_add(parent->t, pp_quat_rotate(parent->q, pp_v3_scale(local->translation, parent->s)));
+    else f.t = pp_v3_add(parent->t, m3_apply(parent->b, local->translation));
+    const pp_vec3 ls = local->scale;
+    f.similar = parent->similar && ls.x > 0.0f && fabsf(ls.x - ls.y) <= 1e-5f * ls.x && fabsf(ls.x - ls.z) <= 1e-5f * ls.x;
+    /* a unit scale off by float rounding (blended poses average scales) counts as 1, so
+     * unscaled rigs run bitwise as the rigid chains did */
+    const float lsx = fabsf(ls.x - 1.0f) <= 1e-5f ? 1.0f : ls.x;
+    f.s = f.similar ? parent->s * lsx : 0.0f;
+    const pp_vec3 axes[3] = {pp_v3(local->scale.x, 0, 0), pp_v3(0, local->scale.y, 0), pp_v3(0, 0, local->scale.z)};
+    for (int k = 0; k < 3; ++k) {
+        pp_vec3 c = m3_apply(parent->b, pp_quat_rotate(lq, axes[k]));
+        f.b[3 * k] = c.x;
+        f.b[3 * k + 1] = c.y;
+        f.b[3 * k + 2] = c.z;
+    }
+    return f;
+}
+
+/* The frame of a character placement (or of a root's parent: the identity). */
+static frame frame_of(const pp_transform *t_or_null) {
+    static const float id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    frame f = {pp_quat_identity(), {0.0f, 0.0f, 0.0f}, {0}, 1.0f, true};
+    memcpy(f.b, id, sizeof id);
+    if (!t_or_null) return f;
+    /* a placement is rotation + translation: its scale is ignored (as documented). The
+     * rotation is normalised once, as the rigid chains always were (bitwise the same). */
+    f.q = pp_quat_normalize(t_or_null->rotation);
+    f.t = t_or_null->translation;
+    for (int k = 0; k < 3; ++k) {
+        pp_vec3 c = pp_quat_rotate(f.q, pp_v3(k == 0 ? 1.0f : 0.0f, k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f));
+        f.b[3 * k] = c.x;
+        f.b[3 * k + 1] = c.y;
+        f.b[3 * k + 2] = c.z;
+    }
+    return f;
+}
+
+/* Solves b x = v (x in the frame's local units); false when b is singular. */
+static bool m3_solve(const float *m, pp_vec3 v, pp_vec3 *out) {
+    const pp_vec3 c0 = pp_v3(m[0], m[1], m[2]), c1 = pp_v3(m[3], m[4], m[5]), c2 = pp_v3(m[6], m[7], m[8]);
+    const pp_vec3 x01 = pp_v3_cross(c0, c1), x12 = pp_v3_cross(c1, c2), x20 = pp_v3_cross(c2, c0);
+    const float det = pp_v3_dot(c0, x12);
+    const float l0 = pp_v3_len(c0), l1 = pp_v3_len(c1), l2 = pp_v3_len(c2);
+    if (!(fabsf(det) > 1e-9f * l0 * l1 * l2) || !(fabsf(det) > 1e-30f)) return false;
+    /* inverse rows are the cross products over det */
+    *out = pp_v3(pp_v3_dot(x12, v) / det, pp_v3_dot(x20, v) / det, pp_v3_dot(x01, v) / det);
+    return true;
+}
+
+/* true when b is a rotation times a positive uniform scale (within 1e-3 relative). */
+static bool m3_similar(const float *m) {
+    const pp_vec3 c0 = pp_v3(m[0], m[1], m[2]), c1 = pp_v3(m[3], m[4], m[5]), c2 = pp_v3(m[6], m[7], m[8]);
+    const float l0 = pp_v3_len(c0), l1 = pp_v3_len(c1), l2 = pp_v3_len(c2);
+    const float lmax = fmaxf(l0, fmaxf(l1, l2)), lmin = fminf(l0, fminf(l1, l2));
+    if (!(lmin > 0.0f) || lmax > lmin * 1.001f) return false;
+    const float tol = 1e-3f * lmax * lmax;
+    if (fabsf(pp_v3_dot(c0, c1)) > tol || fabsf(pp_v3_dot(c1, c2)) > tol || fabsf(pp_v3_dot(c2, c0)) > tol) return false;
+    return pp_v3_dot(c0, pp_v3_cross(c1, c2)) > 0.0f;
+}
+
+static rigid rigid_of_frame(const frame *f) {
+    rigid r = {f->q, f->t};
     return r;
 }
 
@@ -188,6 +273,28 @@ static bool is_motion_root(const char *name) {
     return has_any(s, words);
 }
 
+/* Rig helpers that are not body parts: IK targets and poles, controls, attachment slots.
+ * "IK" counts as a word: "ik" between non-letters ("ik_foot", "foot.ik"), or capital "IK"
+ * not inside a capitalised word ("kneeIK.l", "IK-foot"; not "SPIKE"). */
+static bool is_helper(const char *name) {
+    char s[96];
+    size_t n = 0;
+    for (; name && name[n] && n + 1 < sizeof s; ++n) s[n] = (char)tolower((unsigned char)name[n]);
+    s[n] = '\0';
+    static const char *const words[] = {"pole", "target", "control", "ctrl", "slot", "socket", NULL};
+    if (has_any(s, words)) return true;
+    for (size_t i = 0; i + 1 < n; ++i) {
+        if (s[i] != 'i' || s[i + 1] != 'k') continue;
+        const bool before = i == 0 || !isalpha((unsigned char)s[i - 1]);
+        const bool after = !isalpha((unsigned char)s[i + 2]);
+        const bool caps = name[i] == 'I' && name[i + 1] == 'K';
+        const bool caps_before = i > 0 && isupper((unsigned char)name[i - 1]);
+        const bool caps_after = isupper((unsigned char)name[i + 2]) != 0;
+        if ((before && after) || (caps && !caps_before && !caps_after)) return true;
+    }
+    return false;
+}
+
 /* ---- definition ------------------------------------------------------------------- */
 
 typedef struct body_def {
@@ -202,18 +309,54 @@ typedef struct body_def {
     pp_vec3 anchor;                /* joint origin at the build pose */
     pp_vec3 twist_axis, flex_axis; /* model space at the build pose */
     uint32_t depth;
+    bool leaf;                     /* no child joint: the bone length was guessed */
 } body_def;
+
+/* Capsule frames of a body moving joint frame m whose bone (joint -> capsule end, model
+ * space, metres) is bone; radius must be set. */
+static void shape_body(body_def *b, const frame *m, pp_vec3 bone, pp_vec3 forward, float density) {
+    const float len = pp_v3_len(bone);
+    const pp_vec3 dir = pp_v3_scale(bone, 1.0f / len);
+    const float r = b->radius;
+    b->length = len;
+    b->half_extent = 0.5f * len + r;
+    b->mass = density * (PP_PI * r * r * len + 4.0f / 3.0f * PP_PI * r * r * r);
+    b->build_q = quat_from_z(dir);
+    b->build_p = pp_v3_add(m->t, pp_v3_scale(bone, 0.5f));
+    pp_quat inv = pp_quat_conjugate(m->q);
+    b->off_q = pp_quat_normalize(pp_quat_mul(inv, b->build_q));
+    b->off_t = pp_quat_rotate(inv, pp_v3_sub(b->build_p, m->t));
+    b->anchor = m->t;
+    b->twist_axis = dir;
+    pp_vec3 flex = pp_v3_cross(forward, dir);
+    if (pp_v3_len(flex) < 0.2f) flex = pp_v3_cross(pp_v3(0.0f, 1.0f, 0.0f), forward); /* bone along forward: lateral */
+    flex = pp_v3_sub(flex, pp_v3_scale(dir, pp_v3_dot(flex, dir)));
+    if (pp_v3_len(flex) < 1e-4f) flex = pp_v3_cross(dir, fabsf(dir.x) < 0.9f ? pp_v3(1, 0, 0) : pp_v3(0, 1, 0));
+    b->flex_axis = pp_v3_normalize(flex);
+}
+
+/* true when body i's parent chain reaches body root (bounded: the chain is a tree). */
+static bool in_tree(const body_def *bodies, uint32_t nb, int32_t i, int32_t root) {
+    for (uint32_t k = 0; k <= nb && i >= 0; ++k) {
+        if (i == root) return true;
+        i = bodies[i].parent_body;
+    }
+    return false;
+}
 
 struct pp_ragdoll_def {
     pp_allocator allocator;
     uint32_t joint_count, body_count;
     int16_t *parents;              /* [joint_count] */
     int32_t *joint_body;           /* [joint_count] */
+    pp_vec3 *build_scale;          /* [joint_count] local scales of the build pose */
     body_def bodies[PP_RAGDOLL_MAX_BODIES];
     uint64_t collide[PP_RAGDOLL_MAX_BODIES]; /* bit b set: self collision with body b */
+    int32_t root_body;             /* the pelvis: the free body with the most descendants */
     int32_t chest_body;
     pp_vec3 forward_local[2];      /* character forward in the root / chest capsule frames */
     float total_mass;
+    uint32_t nonuniform_count;     /* joints whose world scale at the build pose is not uniform */
 };
 
 static size_t align_up(size_t v, size_t a) { return (v + a - 1) & ~(a - 1); }
@@ -252,8 +395,10 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
     off = align_up(off + n * sizeof(int16_t), 16);
     const size_t off_jb = off;
     off = align_up(off + n * sizeof(int32_t), 16);
+    const size_t off_scale = off;
+    off = align_up(off + n * sizeof(pp_vec3), 16);
     const size_t off_model = off;
-    off = align_up(off + n * sizeof(rigid), 16);
+    off = align_up(off + n * sizeof(frame), 16);
     const size_t off_tmp = off;           /* per joint: override index (int32) */
     off += n * sizeof(int32_t);
     pp_allocator alloc = pp_allocator_resolve(&desc->allocator);
@@ -265,7 +410,9 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
     def->joint_count = n;
     def->parents = (int16_t *)(void *)(mem + off_parents);
     def->joint_body = (int32_t *)(void *)(mem + off_jb);
-    rigid *model = (rigid *)(void *)(mem + off_model);
+    def->build_scale = (pp_vec3 *)(void *)(mem + off_scale);
+    for (uint32_t j = 0; j < n; ++j) def->build_scale[j] = pose[j].scale;
+    frame *model = (frame *)(void *)(mem + off_model);
     int32_t *ovr = (int32_t *)(void *)(mem + off_tmp);
     memcpy(def->parents, sk->parents, n * sizeof(int16_t));
 
@@ -295,12 +442,19 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         ovr[j] = (int32_t)i;
     }
 
-    /* build pose, model space, and the skeleton's size */
+    /* build pose in model space with every scale applied (true positions, metres), and
+     * the skeleton's size */
     pp_vec3 lo = pp_v3(INFINITY, INFINITY, INFINITY), hi = pp_v3(-INFINITY, -INFINITY, -INFINITY);
+    const frame identity = frame_of(NULL);
+    def->nonuniform_count = 0;
     for (uint32_t j = 0; j < n; ++j) {
-        rigid l = rigid_of(&pose[j]);
-        model[j] = sk->parents[j] < 0 ? l : rigid_mul(model[sk->parents[j]], l);
+        model[j] = frame_mul(sk->parents[j] < 0 ? &identity : &model[sk->parents[j]], &pose[j]);
+        if (!m3_similar(model[j].b)) ++def->nonuniform_count;
         pp_vec3 p = model[j].t;
+        if (!v3_finite(p)) {
+            res = pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "ragdoll def: joint '%s' is not finite in model space (scales too large?)", sk->joint_names[j]);
+            goto fail;
+        }
         lo = pp_v3(fminf(lo.x, p.x), fminf(lo.y, p.y), fminf(lo.z, p.z));
         hi = pp_v3(fmaxf(hi.x, p.x), fmaxf(hi.y, p.y), fmaxf(hi.z, p.z));
     }
@@ -318,10 +472,19 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         const pp_ragdoll_joint_override *o = ovr[j] >= 0 ? &desc->overrides[ovr[j]] : NULL;
         const char *name = sk->joint_names[j];
         float parent_len = parent >= 0 ? pp_v3_len(pp_v3_sub(model[j].t, model[parent].t)) : 0.0f;
+        const limb lb = classify(name);
         bool body = true;
-        if (parent < 0 && is_motion_root(name)) body = false;
+        /* motion roots: by name, or a root that is no body part lying on the floor (a rig
+         * root such as Blender's "Bone" carrying the hierarchy and the IK controls) */
+        if (parent < 0 && (is_motion_root(name) || (lb == L_OTHER && model[j].t.y - lo.y < 0.1f * size))) body = false;
         if (parent >= 0 && parent_len < min_len) body = false;
-        if (classify(name) == L_FINGER) body = false; /* too light to simulate stably */
+        if (lb == L_FINGER) body = false; /* too light to simulate stably */
+        if (is_helper(name)) body = false;
+        /* a sibling at the same place (within a tenth of min_bone_length) already has a
+         * body (three palms on one wrist) */
+        for (uint32_t c = 0; body && parent >= 0 && c < j; ++c)
+            if (sk->parents[c] == parent && def->joint_body[c] >= 0 && pp_v3_len(pp_v3_sub(model[c].t, model[j].t)) < 0.1f * min_len)
+                body = false;
         if (o && o->kind == PP_RAGDOLL_JOINT_NONE) body = false;
         if (o && o->kind != PP_RAGDOLL_JOINT_NONE && o->kind != PP_RAGDOLL_JOINT_AUTO) body = true;
         if (!body) continue;
@@ -337,25 +500,23 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         int32_t child = -1;
         float best = -INFINITY;
         for (uint32_t c = j + 1; c < n; ++c) {
-            if (sk->parents[c] != (int16_t)j) continue;
+            if (sk->parents[c] != (int16_t)j || is_helper(sk->joint_names[c])) continue;
             pp_vec3 d = pp_v3_sub(model[c].t, model[j].t);
             float len = pp_v3_len(d);
             if (len < min_len) continue;
             float al = pp_v3_dot(pp_v3_scale(d, 1.0f / len), in_dir);
             if (al > best) { best = al; child = (int32_t)c; }
         }
-        const limb lb = classify(name);
         pp_vec3 bone;
         if (child >= 0) bone = pp_v3_sub(model[child].t, model[j].t);
         else if (lb == L_FOOT) bone = pp_v3_scale(forward, fmaxf(0.3f * parent_len, min_len)); /* toeless foot points forward */
         else bone = pp_v3_scale(in_dir, fmaxf(0.5f * parent_len, min_len));
         const float len = pp_v3_len(bone);
-        const pp_vec3 dir = pp_v3_scale(bone, 1.0f / len);
         const limb_info *li = &limb_table[lb];
 
         body_def *b = &def->bodies[nb];
         b->joint = (int32_t)j;
-        b->length = len;
+        b->leaf = child < 0;
         float r = li->radius_frac > 0.0f ? li->radius_frac * size : pp_clampf(0.25f * len, 0.005f, 0.1f * size);
         if (desc->radii_or_null && desc->radii_or_null[j] > 0.0f) r = desc->radii_or_null[j];
         if (o && o->radius > 0.0f) r = o->radius;
@@ -364,8 +525,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
             res = pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "ragdoll def: joint '%s': capsule radius %g m outside [0.001, 10]", name, (double)r);
             goto fail;
         }
-        b->half_extent = 0.5f * len + r;
-        b->mass = density * (PP_PI * r * r * len + 4.0f / 3.0f * PP_PI * r * r * r);
+        shape_body(b, &model[j], bone, forward, density);
         /* parent body: the nearest ancestor that has one */
         int32_t a = parent;
         while (a >= 0 && def->joint_body[a] < 0) a = sk->parents[a];
@@ -378,19 +538,6 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
             b->lo[k] = o && o->set_limits ? o->lo[k] : li->lo[k] * RD_DEG;
             b->hi[k] = o && o->set_limits ? o->hi[k] : li->hi[k] * RD_DEG;
         }
-        /* frames */
-        b->build_q = quat_from_z(dir);
-        b->build_p = pp_v3_add(model[j].t, pp_v3_scale(bone, 0.5f));
-        pp_quat inv = pp_quat_conjugate(model[j].q);
-        b->off_q = pp_quat_normalize(pp_quat_mul(inv, b->build_q));
-        b->off_t = pp_quat_rotate(inv, pp_v3_sub(b->build_p, model[j].t));
-        b->anchor = model[j].t;
-        b->twist_axis = dir;
-        pp_vec3 flex = pp_v3_cross(forward, dir);
-        if (pp_v3_len(flex) < 0.2f) flex = pp_v3_cross(pp_v3(0.0f, 1.0f, 0.0f), forward); /* bone along forward: lateral */
-        flex = pp_v3_sub(flex, pp_v3_scale(dir, pp_v3_dot(flex, dir)));
-        if (pp_v3_len(flex) < 1e-4f) flex = pp_v3_cross(dir, fabsf(dir.x) < 0.9f ? pp_v3(1, 0, 0) : pp_v3(0, 1, 0));
-        b->flex_axis = pp_v3_normalize(flex);
         def->joint_body[j] = (int32_t)nb;
         ++nb;
     }
@@ -399,6 +546,47 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         goto fail;
     }
     def->body_count = nb;
+
+    /* The root body: the free body (no ancestor body) with the most descendant bodies.
+     * Other free bodies hang off a rig root (Blender IK rigs parent the feet to it): each
+     * is joined, at its joint, to the nearest body of the root's tree; when that body is
+     * a leaf whose guessed bone points at it (a shin with the foot elsewhere), the leaf's
+     * capsule is stretched to reach it. */
+    {
+        uint32_t below[PP_RAGDOLL_MAX_BODIES] = {0};
+        for (uint32_t i = nb; i-- > 0;)
+            if (def->bodies[i].parent_body >= 0) below[def->bodies[i].parent_body] += below[i] + 1u;
+        def->root_body = -1;
+        for (uint32_t i = 0; i < nb; ++i)
+            if (def->bodies[i].parent_body < 0 && (def->root_body < 0 || below[i] > below[def->root_body])) def->root_body = (int32_t)i;
+        for (uint32_t i = 0; i < nb; ++i) {
+            body_def *b = &def->bodies[i];
+            if (b->parent_body >= 0 || (int32_t)i == def->root_body) continue;
+            int32_t near = -1;
+            float best = 0.25f * size;
+            for (uint32_t k = 0; k < nb; ++k) {
+                const body_def *c = &def->bodies[k];
+                if (k == i || !in_tree(def->bodies, nb, (int32_t)k, def->root_body)) continue;
+                float d = point_segment_distance(b->anchor, c->anchor, pp_v3_add(c->anchor, pp_v3_scale(c->twist_axis, c->length)));
+                if (d < best) { best = d; near = (int32_t)k; }
+            }
+            if (near < 0) continue; /* far from everything: stays a free body */
+            body_def *c = &def->bodies[near];
+            pp_vec3 reach = pp_v3_sub(b->anchor, c->anchor);
+            if (c->leaf && pp_v3_dot(reach, c->twist_axis) > c->length && pp_v3_dot(pp_v3_normalize(reach), c->twist_axis) > 0.7f) {
+                const frame *cm = &model[c->joint];
+                shape_body(c, cm, reach, forward, density);
+                c->leaf = false;
+            }
+            const int32_t bj = b->joint;
+            const pp_ragdoll_joint_override *o = ovr[bj] >= 0 ? &desc->overrides[ovr[bj]] : NULL;
+            b->parent_body = near;
+            b->kind = o && o->kind != PP_RAGDOLL_JOINT_AUTO ? o->kind : limb_table[classify(sk->joint_names[bj])].kind;
+        }
+        for (uint32_t pass = 0; pass < nb; ++pass) /* depths after the re-parenting */
+            for (uint32_t i = 0; i < nb; ++i)
+                def->bodies[i].depth = def->bodies[i].parent_body >= 0 ? def->bodies[def->bodies[i].parent_body].depth + 1u : 0u;
+    }
 
     float total = 0.0f;
     for (uint32_t i = 0; i < nb; ++i) total += def->bodies[i].mass;
@@ -432,7 +620,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
     }
 
     /* torso bodies for facing: the root body and the deepest torso body named chest-like */
-    def->chest_body = 0;
+    def->chest_body = def->root_body;
     {
         int32_t best = -1;
         uint32_t best_depth = 0;
@@ -442,7 +630,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         }
         if (best >= 0) def->chest_body = best;
     }
-    def->forward_local[0] = pp_quat_rotate(pp_quat_conjugate(def->bodies[0].build_q), forward);
+    def->forward_local[0] = pp_quat_rotate(pp_quat_conjugate(def->bodies[def->root_body].build_q), forward);
     def->forward_local[1] = pp_quat_rotate(pp_quat_conjugate(def->bodies[def->chest_body].build_q), forward);
     *out_def = def;
     return PP_OK;
@@ -460,6 +648,8 @@ void pp_ragdoll_def_destroy(pp_ragdoll_def *def) {
 uint32_t pp_ragdoll_def_body_count(const pp_ragdoll_def *def) { return def ? def->body_count : 0u; }
 uint32_t pp_ragdoll_def_joint_count(const pp_ragdoll_def *def) { return def ? def->joint_count : 0u; }
 float pp_ragdoll_def_total_mass(const pp_ragdoll_def *def) { return def ? def->total_mass : 0.0f; }
+int32_t pp_ragdoll_def_root_body(const pp_ragdoll_def *def) { return def ? def->root_body : -1; }
+uint32_t pp_ragdoll_def_nonuniform_count(const pp_ragdoll_def *def) { return def ? def->nonuniform_count : 0u; }
 
 int32_t pp_ragdoll_def_joint_body(const pp_ragdoll_def *def, uint32_t joint) {
     return def && joint < def->joint_count ? def->joint_body[joint] : -1;
@@ -505,9 +695,9 @@ struct pp_ragdoll {
     pp_vec3 target_from, target_goal;
     unsigned long seed;
     uint32_t contact_count;
-    rigid entry_world;
+    pp_transform entry_world;      /* placement given at enter (identity when none) */
     pp_transform *entry_local;     /* [joint_count] */
-    rigid *scratch;                /* [2 * joint_count] */
+    frame *scratch;                /* [2 * joint_count] */
 };
 
 static void near_callback(void *data, dGeomID g1, dGeomID g2) {
@@ -590,7 +780,7 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
     const size_t off_local = off;
     off = align_up(off + n * sizeof(pp_transform), 16);
     const size_t off_scratch = off;
-    off = align_up(off + 2u * n * sizeof(rigid), 16);
+    off = align_up(off + 2u * n * sizeof(frame), 16);
     const size_t off_boxes = off;
     off += desc->box_count * sizeof(dGeomID);
     pp_allocator alloc = pp_allocator_resolve(&desc->allocator);
@@ -605,7 +795,7 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
     r->allocator = alloc;
     r->def = def;
     r->entry_local = (pp_transform *)(void *)(mem + off_local);
-    r->scratch = (rigid *)(void *)(mem + off_scratch);
+    r->scratch = (frame *)(void *)(mem + off_scratch);
     r->boxes = (dGeomID *)(void *)(mem + off_boxes);
     r->box_count = desc->box_count;
     r->h = h;
@@ -616,7 +806,7 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
     r->facing_threshold = facing;
     r->ground_y = desc->ground_y;
     r->grabbed = -1;
-    r->entry_world.q = pp_quat_identity();
+    r->entry_world = pp_transform_identity();
 
     r->world = dWorldCreate();
     r->space = dSimpleSpaceCreate(0);
@@ -731,11 +921,18 @@ static bool pose_ok(const pp_transform *p, uint32_t n, uint32_t *bad) {
     return true;
 }
 
-static void world_chain(const pp_ragdoll_def *def, const pp_transform *local, rigid world, rigid *out) {
+/* World frames of a local pose under a placement, with the build pose's scales (the
+ * rig's own, e.g. a 0.01 root: true positions in metres); see pp_ragdoll.h, "Scale". */
+static frame chain_mul(const pp_ragdoll_def *def, const frame *parent, const pp_transform *local, uint32_t j) {
+    pp_transform l = *local;
+    l.scale = def->build_scale[j];
+    return frame_mul(parent, &l);
+}
+
+static void world_chain(const pp_ragdoll_def *def, const pp_transform *local, const frame *world, frame *out) {
     for (uint32_t j = 0; j < def->joint_count; ++j) {
-        rigid l = rigid_of(&local[j]);
         int32_t p = def->parents[j];
-        out[j] = rigid_mul(p >= 0 ? out[p] : world, l);
+        out[j] = chain_mul(def, p >= 0 ? &out[p] : world, &local[j], j);
     }
 }
 
@@ -756,24 +953,23 @@ pp_result pp_ragdoll_enter(pp_ragdoll *r, const pp_ragdoll_enter_desc *e, pp_dia
     if (moving && !(isfinite(e->dt) && e->dt > 0.0f))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "ragdoll enter: dt = %g, must be finite and > 0 with a previous pose", (double)e->dt);
 
-    rigid w_now = {pp_quat_identity(), pp_v3(0, 0, 0)};
-    if (e->world_or_null) w_now = rigid_of(e->world_or_null);
-    rigid w_prev = e->world_prev_or_null ? rigid_of(e->world_prev_or_null) : w_now;
-    rigid *now = r->scratch, *prev = r->scratch + n;
-    world_chain(def, e->local, w_now, now);
-    world_chain(def, e->local_prev_or_null ? e->local_prev_or_null : e->local, w_prev, prev);
+    const frame w_now = frame_of(e->world_or_null);
+    const frame w_prev = e->world_prev_or_null ? frame_of(e->world_prev_or_null) : w_now;
+    frame *now = r->scratch, *prev = r->scratch + n;
+    world_chain(def, e->local, &w_now, now);
+    world_chain(def, e->local_prev_or_null ? e->local_prev_or_null : e->local, &w_prev, prev);
 
     pp_ragdoll_release(r);
     for (uint32_t i = 0; i < def->body_count; ++i) {
         const body_def *b = &def->bodies[i];
         rigid off = {b->off_q, b->off_t};
-        rigid bn = rigid_mul(now[b->joint], off);
+        rigid bn = rigid_mul(rigid_of_frame(&now[b->joint]), off);
         set_body(r->body[i], bn.t, bn.q);
         dBodySetForce(r->body[i], 0, 0, 0);
         dBodySetTorque(r->body[i], 0, 0, 0);
         pp_vec3 v = pp_v3(0, 0, 0), w = pp_v3(0, 0, 0);
         if (moving) {
-            rigid bp = rigid_mul(prev[b->joint], off);
+            rigid bp = rigid_mul(rigid_of_frame(&prev[b->joint]), off);
             float inv_dt = 1.0f / e->dt;
             v = pp_v3_scale(pp_v3_sub(bn.t, bp.t), inv_dt);
             pp_quat dq = pp_quat_mul(bn.q, pp_quat_conjugate(bp.q));
@@ -788,7 +984,7 @@ pp_result pp_ragdoll_enter(pp_ragdoll *r, const pp_ragdoll_enter_desc *e, pp_dia
         dBodyEnable(r->body[i]);
     }
     memcpy(r->entry_local, e->local, n * sizeof(pp_transform));
-    r->entry_world = w_now;
+    r->entry_world = e->world_or_null ? *e->world_or_null : pp_transform_identity();
     dJointGroupEmpty(r->contacts);
     r->accum = 0.0;
     r->time = 0.0;
@@ -968,7 +1164,7 @@ void pp_ragdoll_get_state(const pp_ragdoll *r, pp_ragdoll_state *out) {
     out->com = pp_v3((float)(c[0] / m), (float)(c[1] / m), (float)(c[2] / m));
     out->com_velocity = pp_v3((float)(cv[0] / m), (float)(cv[1] / m), (float)(cv[2] / m));
     out->lowest_point = lowest;
-    pp_vec3 f0 = pp_quat_rotate(body_rotation(r->body[0]), def->forward_local[0]);
+    pp_vec3 f0 = pp_quat_rotate(body_rotation(r->body[def->root_body]), def->forward_local[0]);
     pp_vec3 f1 = pp_quat_rotate(body_rotation(r->body[def->chest_body]), def->forward_local[1]);
     out->facing_dot = pp_clampf(0.5f * (f0.y + f1.y), -1.0f, 1.0f);
     out->facing = out->facing_dot > r->facing_threshold ? PP_RAGDOLL_FACING_UP
@@ -985,26 +1181,32 @@ pp_result pp_ragdoll_read_pose(const pp_ragdoll *r, const pp_transform *world_or
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "ragdoll read_pose: room for %u joints, %u needed", joint_count, n);
     if (world_or_null && !transform_ok(world_or_null))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "ragdoll read_pose: world placement is not finite");
-    rigid world = world_or_null ? rigid_of(world_or_null) : r->entry_world;
-    rigid *w = r->scratch; /* scratch is instance memory; reading is not reentrant per instance */
+    const frame world = frame_of(world_or_null ? world_or_null : &r->entry_world);
+    frame *w = r->scratch; /* scratch is instance memory; reading is not reentrant per instance */
     for (uint32_t j = 0; j < n; ++j) {
         const int32_t p = def->parents[j];
-        const rigid parent = p >= 0 ? w[p] : world;
+        const frame *parent = p >= 0 ? &w[p] : &world;
         pp_transform l = r->entry_local[j];
         const int32_t bi = def->joint_body[j];
         if (bi >= 0) {
             const body_def *b = &def->bodies[bi];
             pp_quat bq = body_rotation(r->body[bi]);
             pp_quat jq = pp_quat_normalize(pp_quat_mul(bq, pp_quat_conjugate(b->off_q)));
-            pp_quat ipq = pp_quat_conjugate(parent.q);
-            l.rotation = pp_quat_normalize(pp_quat_mul(ipq, jq));
+            l.rotation = pp_quat_normalize(pp_quat_mul(pp_quat_conjugate(parent->q), jq));
             if (p < 0 || def->joint_body[p] < 0) {
+                /* the body places the joint (metres, world); the local translation is in the
+                 * parent's scaled units: solve through its linear part (a singular parent
+                 * keeps the entered translation) */
                 pp_vec3 jt = pp_v3_sub(body_position(r->body[bi]), pp_quat_rotate(jq, b->off_t));
-                l.translation = pp_quat_rotate(ipq, pp_v3_sub(jt, parent.t));
+                pp_vec3 lt;
+                if (parent->similar && parent->s > 0.0f)
+                    l.translation = pp_v3_scale(pp_quat_rotate(pp_quat_conjugate(parent->q), pp_v3_sub(jt, parent->t)), 1.0f / parent->s);
+                else if (m3_solve(parent->b, pp_v3_sub(jt, parent->t), &lt))
+                    l.translation = lt;
             }
         }
         out[j] = l;
-        w[j] = rigid_mul(parent, rigid_of(&l));
+        w[j] = chain_mul(def, parent, &l, j);
     }
     return PP_OK;
 }
@@ -1013,10 +1215,10 @@ void pp_ragdoll_ground_frame(const pp_ragdoll *r, pp_transform *out) {
     *out = pp_transform_identity();
     if (!r || !r->entered) return;
     const pp_ragdoll_def *def = r->def;
-    pp_vec3 root = body_position(r->body[0]);
+    pp_vec3 root = body_position(r->body[def->root_body]);
     pp_vec3 d = pp_v3_sub(body_position(r->body[def->chest_body]), root);
-    if (def->chest_body == 0 || d.x * d.x + d.z * d.z < 1e-6f)
-        d = pp_quat_rotate(body_rotation(r->body[0]), pp_v3(0, 0, 1));
+    if (def->chest_body == def->root_body || d.x * d.x + d.z * d.z < 1e-6f)
+        d = pp_quat_rotate(body_rotation(r->body[def->root_body]), pp_v3(0, 0, 1));
     float yaw = d.x * d.x + d.z * d.z > 1e-12f ? atan2f(d.x, d.z) : 0.0f;
     out->rotation = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
     out->translation = pp_v3(root.x, r->ground_y, root.z);

@@ -12,12 +12,21 @@
  *   neutral: straight legs, T- or A-pose, because joint limits are angles from it):
  *   - Bodies: a capsule per bone, from a joint to its primary child (the child most in
  *     line with the incoming bone); a leaf joint gets a capsule along its incoming bone,
- *     half as long (a leaf foot: along forward, 0.3 of the shin). No body for: skeleton roots whose name contains "root", "armature" or
- *     "reference" (motion roots), joints closer than min_bone_length to their parent
- *     (fingers, twist helpers: they keep their animated local transform), and joints an
- *     override marks PP_RAGDOLL_JOINT_NONE. Radii from desc.radii_or_null (e.g. measured
- *     from the skinned mesh) or from a per-limb fraction of the skeleton's size; mass =
- *     density * capsule volume (optionally rescaled to total_mass).
+ *     half as long (a leaf foot: along forward, 0.3 of the shin). No body for: skeleton
+ *     roots whose name contains "root", "armature" or "reference", or that are no body
+ *     part by name and lie on the floor (within 10% of the skeleton's size of its lowest
+ *     joint: rig roots such as Blender's "Bone"); rig helpers by name (IK as a word,
+ *     "pole", "target", "control", "ctrl", "slot", "socket"); fingers; joints closer than
+ *     min_bone_length to their parent (twist helpers), or within a tenth of it of a
+ *     sibling that has a body (three palms on one wrist); and joints an override marks
+ *     PP_RAGDOLL_JOINT_NONE. They keep their animated local transform. The root body is
+ *     the free body with the most descendants (the pelvis); any other free body (a foot
+ *     parented to the rig root, as Blender IK rigs do) is joined at its joint to the
+ *     nearest body of the root's tree within a quarter of the skeleton's size, and a leaf
+ *     whose guessed bone points at it is stretched to reach it (the shin to that foot).
+ *     Radii from desc.radii_or_null (e.g. measured from the skinned mesh) or from a
+ *     per-limb fraction of the skeleton's size; mass = density * capsule volume
+ *     (optionally rescaled to total_mass). All in metres, scales applied (see Scale).
  *   - Joints to the nearest ancestor body, chosen by name: knee/shin/calf/lowerleg/"leg"
  *     and elbow/forearm/lowerarm are hinges (axis = forward x bone at the build pose);
  *     everything else is a ball joint with an Euler angular motor limiting flexion (about
@@ -32,13 +41,38 @@
  *   Instances on different threads run correctly, but ODE's solver seed is process-global,
  *   so bitwise reproducibility holds for instances stepped from one thread at a time.
  *
+ * Scale
+ *   Joints may carry scale (glTF rigs often put 0.01 or 100 on a root or armature joint
+ *   with translations in the other unit). Everything physical is in metres: model-space
+ *   joint positions go through the full chain of translation, rotation and scale (as
+ *   pp_local_to_model does), so capsule lengths, radii, masses and min_bone_length are
+ *   the same for a rig and its rescaled twin. Entering and reading back use the build
+ *   pose's scales with the pose's rotations and translations: the bodies are rigid
+ *   copies of the build pose, so scale animation (squash and stretch) cannot move them
+ *   and is ignored for the bodies (kept in the read-back pose); a rig whose poses carry
+ *   its rest scales (the usual case, and every glTF rig with a scaled root) round-trips
+ *   exactly. A joint's orientation is the product of the rotations along its chain; that
+ *   is its true world rotation whenever every ancestor's scale is uniform and positive.
+ *   pp_ragdoll_read_pose keeps each joint's local translation and scale from the entered
+ *   pose and writes rotations only, except the local translation of a body whose parent
+ *   joint has no body (the pelvis), which is solved through the parent's world linear
+ *   part (so it is in the parent's units: x100 under a 0.01 root; a singular parent keeps
+ *   the entered value).
+ *   Non-uniform (or mirroring) world scale: positions at the build pose and at enter stay
+ *   exact (bodies are placed on the true joints of the build scales), but bodies are
+ *   rigid: once the joints rotate, a bone under a non-uniformly scaled ancestor no longer
+ *   has the length the pose would give it, so the read-back pose (which keeps the local
+ *   translations) and the bodies drift apart by up to the anisotropy times the bone
+ *   length. Such joints are counted by pp_ragdoll_def_nonuniform_count (0 for ordinary
+ *   rigs); bake the scale away when that matters.
+ *
  * Conventions: +Y up, metres, seconds; the character faces desc.forward (default +Z) in
  *   the build pose. ODE is double precision; poses in and out are float pp_transform.
  *
  * Entering (no pop)
  *   pp_ragdoll_enter takes the local pose of this frame and of the previous frame plus
- *   the character's world placement for both (rigid chains are built inside: scales are
- *   ignored for the bodies, kept for the read-back). Each body starts exactly at this
+ *   the character's world placement for both (rotation and translation; world frames are
+ *   built inside with the build pose's scales, see Scale). Each body starts exactly at this
  *   frame's pose with the linear and angular velocity of the finite difference to the
  *   previous frame: momentum carries over. Entering resets the simulation (grab released,
  *   clocks zeroed, contacts dropped, random seed reset) so the same inputs give the same
@@ -62,9 +96,10 @@
  *   settled: not held, and the fastest body's speed (centre speed plus angular speed
  *   times its half extent), low-passed with a 0.15 s time constant so that solver/contact
  *   jitter does not reset it, below settle_speed for settle_time. Entering starts the
- *   filter at 0, so settle_time is also the least time before settled. facing: the mean of the pelvis (root
- *   body) and chest forward axes dotted with world up: > facing_threshold lies on its
- *   back (PP_RAGDOLL_FACING_UP), < -facing_threshold on its front (FACING_DOWN).
+ *   filter at 0, so settle_time is also the least time before settled. facing: the mean
+ *   of the pelvis (root body) and chest forward axes dotted with world up: above
+ *   facing_threshold it lies on its back (PP_RAGDOLL_FACING_UP), below -facing_threshold
+ *   on its front (FACING_DOWN).
  *
  * Errors: pp_result + pp_diag. Bad arguments (NaN/Inf anywhere, dt <= 0 with a previous
  *   pose, a grab while not entered) are PP_ERR_INVALID_ARGUMENT and change nothing; a
@@ -142,7 +177,7 @@ typedef struct pp_ragdoll_def pp_ragdoll_def;
 
 typedef struct pp_ragdoll_body_info {
     int32_t joint;                 /* skeleton joint the body moves */
-    int32_t parent_body;           /* -1 for the root body */
+    int32_t parent_body;           /* -1 for the root body (and a free body nothing is near) */
     pp_ragdoll_joint_kind kind;    /* joint to the parent body (NONE for the root body) */
     float radius, length, mass;    /* capsule radius, axis length joint->end (m), kg */
     float lo[3], hi[3];            /* limits in use */
@@ -154,6 +189,11 @@ void pp_ragdoll_def_destroy(pp_ragdoll_def *def);
 uint32_t pp_ragdoll_def_body_count(const pp_ragdoll_def *def);
 uint32_t pp_ragdoll_def_joint_count(const pp_ragdoll_def *def);
 float pp_ragdoll_def_total_mass(const pp_ragdoll_def *def);
+/* Joints whose world scale at the build pose is not a positive uniform scale (see "Scale"
+ * above); 0 for ordinary rigs, including those with a uniformly scaled root. */
+uint32_t pp_ragdoll_def_nonuniform_count(const pp_ragdoll_def *def);
+/* The root body (the pelvis: facing and the ground frame use it). */
+int32_t pp_ragdoll_def_root_body(const pp_ragdoll_def *def);
 /* Body index of a joint, or -1 (no body). */
 int32_t pp_ragdoll_def_joint_body(const pp_ragdoll_def *def, uint32_t joint);
 /* false when body is out of range. */

@@ -155,7 +155,7 @@ def main():
 
     # drop and get up: lift, release in the air, wait
     write(os.path.join(out, "drop_get_up.trace"), "lift, release in the air (drop), settle and get up",
-          8.0, Path(0.0).hold(8.0), Path(STAND).hold(1.5).to(STAND + 0.5, 3.0).hold(8.0), grab(0.5, 3.5))
+          10.0, Path(0.0).hold(10.0), Path(STAND).hold(1.5).to(STAND + 0.5, 3.0).hold(10.0), grab(0.5, 3.5))
 
     # the combined demo (scripts/demo.sh renders it): walk, run, crouched walk, a valid jump,
     # lift and hold (ragdoll), drop and get up, then grab again and walk off.
