@@ -179,18 +179,12 @@ static inline void store_joint(pp_transform *restrict o, float qx, float qy, flo
     o->scale.z = sz;
 }
 
-pp_result pp_sync_blend_run(const pp_sync_blend_job *job) {
-    if (!pp_sync_blend_validate(job)) return PP_ERR_INVALID_ARGUMENT;
-    const pp_skeleton *sk = job->skeleton;
-    const uint32_t n = sk->joint_count;
-    layer_rows rows[PP_SYNC_MAX_LAYERS];
+/* The per-layer rows of the bracketing frames; returns the row count (0: all weights 0). */
+static uint32_t sync_rows(const pp_sync_blend_job *job, layer_rows *rows) {
     uint32_t count = 0;
     float total = 0.0f;
     for (uint32_t i = 0; i < job->layer_count; ++i) total += job->layers[i].weight;
-    if (!(total > 0.0f)) {
-        memcpy(job->output, sk->rest, (size_t)n * sizeof(pp_transform));
-        return PP_OK;
-    }
+    if (!(total > 0.0f)) return 0;
     const float inv_total = 1.0f / total;
     const float phase = wrap01(job->phase);
     for (uint32_t i = 0; i < job->layer_count; ++i) {
@@ -213,9 +207,44 @@ pp_result pp_sync_blend_run(const pp_sync_blend_job *job) {
         rows[count].wb = w * a;
         ++count;
     }
+    return count;
+}
+
+pp_result pp_sync_blend_run(const pp_sync_blend_job *job) {
+    if (!pp_sync_blend_validate(job)) return PP_ERR_INVALID_ARGUMENT;
+    const pp_skeleton *sk = job->skeleton;
+    const uint32_t n = sk->joint_count;
+    layer_rows rows[PP_SYNC_MAX_LAYERS];
+    const uint32_t count = sync_rows(job, rows);
+    if (!count) {
+        memcpy(job->output, sk->rest, (size_t)n * sizeof(pp_transform));
+        return PP_OK;
+    }
     pp_transform *restrict out = job->output;
     const pp_transform *rest = sk->rest;
     for (uint32_t j = 0; j < n; ++j) {
+        float qx = 0, qy = 0, qz = 0, qw = 0, tx = 0, ty = 0, tz = 0, sx = 0, sy = 0, sz = 0;
+        for (uint32_t k = 0; k < count; ++k) PP_ACCUMULATE_LAYER(rows[k], j);
+        store_joint(&out[j], qx, qy, qz, qw, tx, ty, tz, sx, sy, sz, &rest[j]);
+    }
+    return PP_OK;
+}
+
+pp_result pp_sync_blend_joints_run(const pp_sync_blend_job *job, const uint16_t *joints, uint32_t joint_count) {
+    if (!pp_sync_blend_validate(job) || (joint_count && !joints)) return PP_ERR_INVALID_ARGUMENT;
+    const pp_skeleton *sk = job->skeleton;
+    for (uint32_t i = 0; i < joint_count; ++i)
+        if (joints[i] >= sk->joint_count) return PP_ERR_INVALID_ARGUMENT;
+    layer_rows rows[PP_SYNC_MAX_LAYERS];
+    const uint32_t count = sync_rows(job, rows);
+    pp_transform *restrict out = job->output;
+    const pp_transform *rest = sk->rest;
+    for (uint32_t i = 0; i < joint_count; ++i) {
+        const uint32_t j = joints[i];
+        if (!count) {
+            out[j] = rest[j];
+            continue;
+        }
         float qx = 0, qy = 0, qz = 0, qw = 0, tx = 0, ty = 0, tz = 0, sx = 0, sy = 0, sz = 0;
         for (uint32_t k = 0; k < count; ++k) PP_ACCUMULATE_LAYER(rows[k], j);
         store_joint(&out[j], qx, qy, qz, qw, tx, ty, tz, sx, sy, sz, &rest[j]);

@@ -83,6 +83,10 @@ typedef struct pp_sync_blend_job {
 
 bool pp_sync_blend_validate(const pp_sync_blend_job *job);
 pp_result pp_sync_blend_run(const pp_sync_blend_job *job);
+/* The same for a subset of joints only (e.g. one leg's chain): writes output[joints[i]]
+ * for each i, bitwise what pp_sync_blend_run writes there; other entries are untouched.
+ * PP_ERR_INVALID_ARGUMENT for a joint index out of range. */
+pp_result pp_sync_blend_joints_run(const pp_sync_blend_job *job, const uint16_t *joints, uint32_t joint_count);
 
 /* Blended root velocity of synchronised layers at phase: the weighted average of each
  * clip's root-motion velocity and yaw rate, each clip's displacement taken per unit of its

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define FOOT_CHAIN_MAX 32u   /* joints from a foot up to its root */
 #define MAX_BS_POINTS PP_BLENDSPACE_MAX_POINTS
 
 typedef struct loco_bind {
@@ -49,6 +50,9 @@ struct pp_character_def {
     float standing_height;
     uint32_t foot_count;
     uint32_t feet[PP_CHARACTER_MAX_FEET];
+    /* each foot's chain, root first (stride matching blends only these joints) */
+    uint16_t foot_chain[PP_CHARACTER_MAX_FEET][FOOT_CHAIN_MAX];
+    uint32_t foot_chain_len[PP_CHARACTER_MAX_FEET];
     pp_aabb local_bounds;                /* around the root, rest pose, symmetric in x/z */
     int32_t ragdoll_state;               /* first ragdoll state (its params configure the physics), -1 */
     char warning[512];
@@ -252,6 +256,13 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
                     def->feet[def->foot_count++] = j;
             }
         }
+    for (uint32_t f = 0; f < def->foot_count; ++f) {
+        uint32_t len = 0;
+        for (int32_t j = (int32_t)def->feet[f]; j >= 0 && len < FOOT_CHAIN_MAX; j = sk->parents[j]) ++len;
+        def->foot_chain_len[f] = len;
+        int32_t j = (int32_t)def->feet[f];
+        for (uint32_t i = len; i-- > 0; j = sk->parents[j]) def->foot_chain[f][i] = (uint16_t)j;
+    }
     /* rest pose in model space: bounds and the pelvis height */
     {
         pp_mat4 *m = (pp_mat4 *)pp_alloc(&a, sizeof(pp_mat4) * sk->joint_count, 64);
@@ -593,12 +604,15 @@ static float contact_vote(const pp_sync_clip *layers, uint32_t nl, float phase, 
     return wsum > 0.0f ? vote / wsum : 0.0f;
 }
 
-/* Model-space position of joint j in the blend at phase (ch->aux as scratch): the joint's
- * origin carried up its chain of ancestors only (scale, rotate, translate). */
-static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t j) {
+/* Model-space position of foot k in the blend at phase (ch->aux as scratch): only the
+ * foot's chain is blended, and the foot's origin is carried up it (scale, rotate,
+ * translate). */
+static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t k) {
     const pp_skeleton *sk = ch->def->skeleton;
+    const uint32_t j = ch->def->feet[k];
     pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count};
-    if (pp_sync_blend_run(&job) != PP_OK) return pp_v3(0, 0, 0);
+    if (pp_sync_blend_joints_run(&job, ch->def->foot_chain[k], ch->def->foot_chain_len[k]) != PP_OK)
+        return pp_v3(0, 0, 0);
     pp_vec3 p = ch->aux[j].translation;
     for (int32_t a = sk->parents[j]; a >= 0; a = sk->parents[a]) {
         const pp_transform *t = &ch->aux[a];
@@ -627,9 +641,9 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
         if (v > best_vote) { best_vote = v; best = (int)k; }
     }
     if (best < 0) return next;
-    const uint32_t j = ch->def->feet[best];
-    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, j);
-    pp_vec3 b = blend_joint_model(ch, layers, nl, next, j);
+    if (ch->def->foot_chain_len[best] >= FOOT_CHAIN_MAX) return next;   /* chain too deep: no matching */
+    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, (uint32_t)best);
+    pp_vec3 b = blend_joint_model(ch, layers, nl, next, (uint32_t)best);
     float moved = sqrtf((b.x - a.x) * (b.x - a.x) + (b.z - a.z) * (b.z - a.z));
     if (!(moved > 1e-7f)) return next;
     const float r = lb->stride_match;

@@ -216,6 +216,46 @@ static pp_clip shifted_copy(const pp_clip *src, uint32_t shift, float duration, 
     return c;
 }
 
+
+/* pp_sync_blend_joints_run writes exactly what the full job writes, for the listed joints
+ * only; others are untouched; bad indices are refused. */
+static void test_sync_blend_joint_subset(void) {
+    pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 67, .seed = 5});
+    if (!f) { PP_CHECK(f != NULL); return; }
+    const pp_skeleton *sk = &f->skeleton;
+    static const uint16_t chain[] = {0, 3, 17, 40, 66};
+    for (int it = 0; it < 50; ++it) {
+        pp_sync_clip layers[3];
+        uint32_t count = 1u + (uint32_t)(it % 3);
+        for (uint32_t i = 0; i < count; ++i) {
+            layers[i].clip = &f->clips[(uint32_t)(it + (int)i) % f->clip_count];
+            layers[i].weight = 0.2f + 0.3f * (float)i;
+        }
+        float phase = (float)it / 50.0f;
+        pp_transform full[67], part[67];
+        memset(part, 0xAB, sizeof part);
+        pp_sync_blend_job job = {sk, layers, count, phase, full, 67};
+        PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
+        job.output = part;
+        PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, chain, 5), PP_OK);
+        for (int j = 0; j < 67; ++j) {
+            bool listed = j == 0 || j == 3 || j == 17 || j == 40 || j == 66;
+            uint8_t marker[sizeof(pp_transform)];
+            memset(marker, 0xAB, sizeof marker);
+            if (listed) PP_CHECK(memcmp(&part[j], &full[j], sizeof(pp_transform)) == 0);
+            else PP_CHECK(memcmp(&part[j], marker, sizeof marker) == 0);
+        }
+    }
+    pp_transform out[67];
+    pp_sync_clip one = {&f->clips[0], 1.0f};
+    pp_sync_blend_job job = {sk, &one, 1, 0.3f, out, 67};
+    static const uint16_t bad[] = {1, 67};
+    PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, bad, 2), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, NULL, 1), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, NULL, 0), PP_OK);
+    pp_fixture_destroy(f);
+}
+
 static void test_phase_sync_markers(void) {
     pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 41});
     if (!f) { PP_CHECK(f != NULL); return; }
@@ -573,6 +613,7 @@ static void test_fixture_feet_analytic(void) {
 
 int main(void) {
     PP_RUN(test_blend_weights);
+    PP_RUN(test_sync_blend_joint_subset);
     PP_RUN(test_blend_sign_fix);
     PP_RUN(test_blend_zero_weight_and_validation);
     PP_RUN(test_sync_duration_and_advance);
