@@ -60,6 +60,7 @@ static const param_spec param_specs[] = {
     {PP_SM_LOGIC_LOCOMOTION, "turn_rate", P_NUM, OFF(locomotion.turn_rate), 10.0f, NULL, 0.0f, 1000.0f},
     {PP_SM_LOGIC_LOCOMOTION, "facing_min_speed", P_NUM, OFF(locomotion.facing_min_speed), 0.1f, NULL, 0.0f, 100.0f},
     {PP_SM_LOGIC_LOCOMOTION, "stride_match", P_NUM, OFF(locomotion.stride_match), 0.0f, NULL, 0.0f, 8.0f},
+    {PP_SM_LOGIC_LOCOMOTION, "foot_ik", P_BOOL, OFF(locomotion.foot_ik), 0.0f, NULL, 0, 1},
     {PP_SM_LOGIC_CLIP, "clip", P_STR, OFF(clip.clip), 0, NULL, 0, 0},
     {PP_SM_LOGIC_CLIP, "loop", P_BOOL, OFF(clip.loop), 0.0f, NULL, 0, 1},
     {PP_SM_LOGIC_CLIP, "speed", P_NUM, OFF(clip.speed), 1.0f, NULL, 0.0f, 100.0f},

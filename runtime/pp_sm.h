@@ -27,7 +27,8 @@
  *
  * Logics and their params (pp_sm_logic; defaults in brackets)
  *   locomotion  blendspace ["locomotion"], turn_rate rad/s [10], facing_min_speed m/s [0.1],
- *               stride_match [0 = off; r >= 1: play rate within [1/r, r] x nominal]
+ *               stride_match [0 = off; r >= 1: play rate within [1/r, r] x nominal],
+ *               foot_ik [false: lock planted feet with two-bone IK (pp_ik.h)]
  *   clip        clip (required), loop [false], speed [1]
  *   jump        clip ["mid_jump"], anticipation s [0.1], landing_clip ["idle_crouched"],
  *               landing_time s [0.15], return_time s [0.2], max_turn_deg [45],
@@ -132,7 +133,11 @@ typedef enum pp_sm_logic {
 
 const char *pp_sm_logic_name(pp_sm_logic logic);  /* "locomotion", ...; NULL out of range */
 
-typedef struct pp_sm_locomotion_params { const char *blendspace; float turn_rate, facing_min_speed, stride_match; } pp_sm_locomotion_params;
+typedef struct pp_sm_locomotion_params {
+    const char *blendspace;
+    float turn_rate, facing_min_speed, stride_match;
+    bool foot_ik;
+} pp_sm_locomotion_params;
 typedef struct pp_sm_clip_params { const char *clip; bool loop; float speed; } pp_sm_clip_params;
 typedef struct pp_sm_jump_params {
     const char *clip, *landing_clip;

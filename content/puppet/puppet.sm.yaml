@@ -37,6 +37,7 @@ states:
       turn_rate: 10           # rad/s towards the direction of motion
       facing_min_speed: 0.1   # below this the facing is kept
       stride_match: 1.5       # within a stance, warp the play rate (x 1/1.5 .. 1.5) so the planted foot keeps pace with the root
+      foot_ik: true           # lock planted feet where they landed (two-bone IK), let go at toe-off
 
   jump:
     description: Anticipation squat, take-off, mid-jump following the parabola apex, landing crouch.

@@ -1,6 +1,7 @@
 /* pp_character.c: binding a pack to a state machine, and the per-frame character update
  * (see pp_character.h). */
 #include "pp_character.h"
+#include "pp_ik.h"
 
 #ifdef PP_HAVE_PHYSICS
 #include "pp_ragdoll.h"
@@ -12,6 +13,7 @@
 #include <string.h>
 
 #define FOOT_CHAIN_MAX 32u   /* joints from a foot up to its root */
+#define PP_CHARACTER_IK_MAX_JOINTS 1024u  /* skeleton limit (pack SKEL) */
 #define MAX_BS_POINTS PP_BLENDSPACE_MAX_POINTS
 
 typedef struct loco_bind {
@@ -27,6 +29,7 @@ typedef struct loco_bind {
     const pp_clip *clips[MAX_BS_POINTS];
     float turn_rate, facing_min_speed;
     float stride_match;                  /* 0 off, else the play-rate bound r >= 1 */
+    bool foot_ik;                        /* lock planted feet with two-bone IK */
 } loco_bind;
 
 typedef struct state_bind {
@@ -53,6 +56,10 @@ struct pp_character_def {
     /* each foot's chain, root first (stride matching blends only these joints) */
     uint16_t foot_chain[PP_CHARACTER_MAX_FEET][FOOT_CHAIN_MAX];
     uint32_t foot_chain_len[PP_CHARACTER_MAX_FEET];
+    /* foot IK: the foot's parent (knee) and grandparent (hip) form a leg with bones of
+     * non-zero length; false for rigs whose feet are IK targets parented elsewhere */
+    bool leg_ok[PP_CHARACTER_MAX_FEET];
+    float leg_length[PP_CHARACTER_MAX_FEET];
     pp_aabb local_bounds;                /* around the root, rest pose, symmetric in x/z */
     int32_t ragdoll_state;               /* first ragdoll state (its params configure the physics), -1 */
     char warning[512];
@@ -72,7 +79,7 @@ const char *pp_mapping_name(pp_mapping m) {
 
 const char *pp_character_stage_name(pp_character_stage s) {
     static const char *const n[PP_STAGE_COUNT_] = {"stick+context", "state machine", "lookup", "blend",
-                                                   "local-to-model", "physics"};
+                                                   "local-to-model", "physics", "foot IK"};
     return (unsigned)s < PP_STAGE_COUNT_ ? n[s] : "?";
 }
 
@@ -137,6 +144,7 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, const p
     lb->turn_rate = st->params.locomotion.turn_rate;
     lb->facing_min_speed = st->params.locomotion.facing_min_speed;
     lb->stride_match = st->params.locomotion.stride_match;
+    lb->foot_ik = st->params.locomotion.foot_ik;
     if (lb->stride_match > 0.0f && lb->stride_match < 1.0f)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                            "state '%s' (line %d): stride_match %g: 0 (off) or a play-rate bound >= 1", st->name,
@@ -262,6 +270,25 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         def->foot_chain_len[f] = len;
         int32_t j = (int32_t)def->feet[f];
         for (uint32_t i = len; i-- > 0; j = sk->parents[j]) def->foot_chain[f][i] = (uint16_t)j;
+        /* a leg: foot <- knee <- hip, measured in the rest pose's model space */
+        def->leg_ok[f] = false;
+        if (len >= 3 && len < FOOT_CHAIN_MAX) {
+            pp_vec3 pos[FOOT_CHAIN_MAX];
+            pp_quat rot = pp_quat_identity();
+            pp_vec3 scl = pp_v3(1, 1, 1), p = pp_v3(0, 0, 0);
+            for (uint32_t i = 0; i < len; ++i) {
+                const pp_transform *t = &sk->rest[def->foot_chain[f][i]];
+                p = pp_v3_add(p, pp_quat_rotate(rot, pp_v3_mul(scl, t->translation)));
+                rot = pp_quat_mul(rot, t->rotation);
+                scl = pp_v3_mul(scl, t->scale);
+                pos[i] = p;
+            }
+            float thigh = pp_v3_len(pp_v3_sub(pos[len - 2], pos[len - 3]));
+            float shin = pp_v3_len(pp_v3_sub(pos[len - 1], pos[len - 2]));
+            def->leg_length[f] = thigh + shin;
+            def->leg_ok[f] = thigh > 1e-4f * def->leg_length[f] + 1e-6f && shin > 1e-4f * def->leg_length[f] + 1e-6f &&
+                             fminf(thigh, shin) > 0.2f * fmaxf(thigh, shin);
+        }
     }
     /* rest pose in model space: bounds and the pelvis height */
     {
@@ -387,6 +414,13 @@ struct pp_character {
     uint32_t joint_count;
     pp_transform *pose, *local, *fade_from, *aux;
     pp_mat4 *world;
+    /* foot IK: lock position while planted, offset decaying after release */
+    bool foot_locked[PP_CHARACTER_MAX_FEET];
+    pp_vec3 foot_lock[PP_CHARACTER_MAX_FEET], foot_release_offset[PP_CHARACTER_MAX_FEET];
+    float foot_release_t[PP_CHARACTER_MAX_FEET], foot_release_v[PP_CHARACTER_MAX_FEET];
+    bool foot_released_early[PP_CHARACTER_MAX_FEET];     /* let go at toe-off, label still on */
+    bool foot_had_prev;                                  /* prev_foot_* hold last frame's feet */
+    pp_vec3 prev_foot_final[PP_CHARACTER_MAX_FEET], prev_foot_anim[PP_CHARACTER_MAX_FEET];
     pp_vec3 prev_foot_model[PP_CHARACTER_MAX_FEET];
     bool prev_foot_contact[PP_CHARACTER_MAX_FEET];
     bool has_prev_feet;
@@ -909,6 +943,120 @@ static void inert_apply(pp_character *ch, float t) {
     }
 }
 
+/* Foot locking (locomotion foot_ik): a foot that touches down (contact label carried by
+ * phase) is locked where it landed, on the ground plane; its height keeps following
+ * the animation. While locked, two-bone IK on hip-knee-foot keeps it there with the
+ * foot's animated orientation; when the leg cannot reach (the lock is more than 0.995 of
+ * the leg away), the lock slides to the reachable point. When the contact ends the
+ * offset from the animated foot decays over FOOT_RELEASE seconds (smoothstep). The
+ * skinned pose and frame.world are the IK'd pose; frame.foot_world stays the animation's
+ * (the mapping comparisons), frame.foot_world_final is the output. */
+#define FOOT_RELEASE 0.15f
+static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform *rt, const pp_mat4 *root_m, float dt) {
+    const pp_character_def *def = ch->def;
+    const pp_skeleton *sk = def->skeleton;
+    bool changed = false;
+    for (uint32_t k = 0; k < def->foot_count && k < PP_CHARACTER_MAX_FEET; ++k) {
+        if (!def->leg_ok[k]) continue;
+        const pp_vec3 anim = f->foot_world[k];
+        pp_vec3 target;
+        /* a planted foot whose heel rises (toe-off: more than 3% of the leg above where it
+         * was locked) is let go before the label ends */
+        if (!f->foot_contact[k]) ch->foot_released_early[k] = false;   /* a new contact may lock again */
+        const bool planted = f->foot_contact[k] && !ch->foot_released_early[k] &&
+                             !(ch->foot_locked[k] && anim.y - ch->foot_lock[k].y > 0.03f * def->leg_length[k]);
+        if (planted) {
+            if (!ch->foot_locked[k]) {
+                ch->foot_locked[k] = true;
+                /* continue from where the output foot is: the last frame's offset from the
+                 * animation (a release may still be decaying) carried onto this frame */
+                pp_vec3 off = pp_v3_sub(ch->prev_foot_final[k], ch->prev_foot_anim[k]);
+                if (!ch->foot_had_prev) off = pp_v3(0, 0, 0);
+                ch->foot_lock[k] = pp_v3_add(anim, pp_v3(off.x, 0.0f, off.z));
+                ch->foot_release_offset[k] = pp_v3(0, 0, 0);
+            }
+            target = pp_v3(ch->foot_lock[k].x, anim.y, ch->foot_lock[k].z);
+        } else {
+            if (ch->foot_locked[k]) {
+                /* the offset from the animation decays like an inertialized transition
+                 * (pp_character.c inert_quintic), starting with the speed that keeps the
+                 * output foot still at the release */
+                ch->foot_locked[k] = false;
+                ch->foot_release_offset[k] = pp_v3_sub(ch->prev_foot_final[k], anim);
+                ch->foot_release_offset[k].y = 0.0f;
+                ch->foot_release_t[k] = 0.0f;
+                float len = pp_v3_len(ch->foot_release_offset[k]);
+                pp_vec3 vel = pp_v3_scale(pp_v3_sub(anim, ch->prev_foot_anim[k]), dt > 0.0f ? 1.0f / dt : 0.0f);
+                ch->foot_release_v[k] =
+                    len > 1e-7f ? -pp_v3_dot(vel, pp_v3_scale(ch->foot_release_offset[k], 1.0f / len)) : 0.0f;
+                if (ch->foot_release_v[k] < 0.0f) ch->foot_release_v[k] = 0.0f; /* never drag against the swing */
+                ch->foot_released_early[k] = f->foot_contact[k];
+            }
+            ch->foot_release_t[k] += dt;
+            float len = pp_v3_len(ch->foot_release_offset[k]);
+            float x = inert_quintic(len, ch->foot_release_v[k], FOOT_RELEASE, ch->foot_release_t[k]);
+            if (!(x > 0.0f) || !(len > 0.0f)) {
+                ch->foot_release_offset[k] = pp_v3(0, 0, 0);
+                continue;
+            }
+            target = pp_v3_add(anim, pp_v3_scale(ch->foot_release_offset[k], x / len));
+        }
+        if (pp_v3_len(pp_v3_sub(target, anim)) < 1e-5f) continue;
+        /* world rotations along the chain (uniform scale: rotations compose as quaternions) */
+        const uint32_t len = def->foot_chain_len[k];
+        const uint16_t *chain = def->foot_chain[k];
+        pp_quat g = rt->rotation, g_hip_parent = rt->rotation, g_hip = g, g_knee = g, g_foot = g;
+        for (uint32_t i = 0; i < len; ++i) {
+            g = pp_quat_mul(g, ch->local[chain[i]].rotation);
+            if (i == len - 4) g_hip_parent = g;
+            if (i == len - 3) g_hip = g;
+            if (i == len - 2) g_knee = g;
+            if (i == len - 1) g_foot = g;
+        }
+        const uint32_t hip = chain[len - 3], knee = chain[len - 2], foot = chain[len - 1];
+        pp_vec3 fwd = pp_quat_rotate(rt->rotation, pp_v3(0, 0, 1));
+        float reach_err = 0.0f;
+        pp_ik_two_bone_job ik = {pp_mat4_translation(&ch->world[hip]), pp_mat4_translation(&ch->world[knee]),
+                                 anim, g_hip, g_knee, g_foot, g_hip_parent, target, fwd, 0.995f, true,
+                                 &ch->local[hip].rotation, &ch->local[knee].rotation, &ch->local[foot].rotation};
+        if (pp_ik_two_bone(&ik, &reach_err) != PP_OK) continue;
+        changed = true;
+        if (reach_err > 0.0f && f->foot_contact[k]) {
+            /* slide the lock to the reachable point along the line from the hip */
+            pp_vec3 hp = ik.a, d = pp_v3_sub(target, hp);
+            float l = pp_v3_len(d);
+            if (l > 0.0f) {
+                pp_vec3 reach = pp_v3_add(hp, pp_v3_scale(d, (l - reach_err) / l));
+                ch->foot_lock[k].x = reach.x;
+                ch->foot_lock[k].z = reach.z;
+            }
+        }
+    }
+    if (!changed) return;
+    /* local-to-model of the legs' subtrees only (parents precede children) */
+    uint8_t dirty[PP_CHARACTER_IK_MAX_JOINTS];
+    const uint32_t n = ch->joint_count < PP_CHARACTER_IK_MAX_JOINTS ? ch->joint_count : PP_CHARACTER_IK_MAX_JOINTS;
+    memset(dirty, 0, n);
+    uint32_t first = n;
+    for (uint32_t k = 0; k < def->foot_count; ++k)
+        if (def->leg_ok[k]) {
+            uint32_t hip = def->foot_chain[k][def->foot_chain_len[k] - 3];
+            if (hip < n) {
+                dirty[hip] = 1;
+                if (hip < first) first = hip;
+            }
+        }
+    for (uint32_t j = first; j < n; ++j) {
+        const int32_t p = sk->parents[j];
+        if (!dirty[j] && !(p >= 0 && dirty[p])) continue;
+        dirty[j] = 1;
+        pp_mat4 l = pp_mat4_from_transform(&ch->local[j]);
+        if (p >= 0) pp_mat4_mul(&ch->world[j], &ch->world[p], &l);
+        else pp_mat4_mul(&ch->world[j], root_m, &l);
+    }
+    for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = pp_mat4_translation(&ch->world[def->feet[k]]);
+}
+
 pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, float dt,
                               pp_character_frame *out_frame, pp_character_profile *prof, pp_diag *diag) {
     if (!(dt > 0.0f) || !pp_isfinitef(dt))
@@ -1109,6 +1257,20 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         pp_vec3 d = pp_v3_sub(stance_model, stance_prev);
         f->delivered_speed = sqrtf(d.x * d.x + d.z * d.z) / dt;
     }
+    for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = f->foot_world[k];
+    if (b->logic == PP_SM_LOGIC_LOCOMOTION && def->locos[b->loco].foot_ik && f->foot_count > 0) {
+        double t5 = now(prof);
+        foot_ik(ch, f, &rt, &root_m, dt);
+        if (prof) prof->seconds[PP_STAGE_FOOT_IK] += now(prof) - t5;
+    } else {
+        for (uint32_t k = 0; k < PP_CHARACTER_MAX_FEET; ++k) ch->foot_locked[k] = false;
+        memset(ch->foot_release_offset, 0, sizeof ch->foot_release_offset);
+    }
+    for (uint32_t k = 0; k < def->foot_count; ++k) {
+        ch->prev_foot_final[k] = f->foot_world_final[k];
+        ch->prev_foot_anim[k] = f->foot_world[k];
+    }
+    ch->foot_had_prev = f->foot_count > 0;
     f->time = sample->time;
     f->state = state;
     f->state_name = pp_sm_def_state(def->sm, state)->name;
@@ -1199,8 +1361,12 @@ pp_result pp_metrics_add(pp_metrics *m, const pp_character_frame *f, float dt) {
             pp_vec3 d = pp_v3_sub(f->foot_world[k], m->prev_foot[k]);
             float s = sqrtf(d.x * d.x + d.z * d.z) / dt;
             if (!push(&m->allocator_, &m->skate, &m->skate_count, &m->skate_cap, s)) m->oom = true;
+            pp_vec3 e = pp_v3_sub(f->foot_world_final[k], m->prev_final[k]);
+            float sf = sqrtf(e.x * e.x + e.z * e.z) / dt;
+            if (!push(&m->allocator_, &m->final, &m->final_count, &m->final_cap, sf)) m->oom = true;
         }
         m->prev_foot[k] = f->foot_world[k];
+        m->prev_final[k] = f->foot_world_final[k];
         m->prev_contact[k] = f->foot_contact[k];
     }
     if (m->has_prev && f->stance_foot >= 0 && f->stance_foot == m->prev_stance) {
@@ -1251,6 +1417,8 @@ pp_result pp_metrics_finish(pp_metrics *m, pp_metrics_summary *out) {
     out->stance_skate_mean_cm_s = mean_of(m->stance, m->stance_count) * 100.0;
     out->stance_skating_ratio = m->stance_count ? (double)sfast / (double)m->stance_count : 0.0;
     out->stance_skate_p95_cm_s = p95_of(m->stance, m->stance_count) * 100.0;
+    out->final_skate_mean_cm_s = mean_of(m->final, m->final_count) * 100.0;
+    out->final_skate_p95_cm_s = p95_of(m->final, m->final_count) * 100.0;
     out->speed_error_mean_pct = mean_of(m->speed, m->speed_count);
     out->speed_error_p95_pct = p95_of(m->speed, m->speed_count);
     out->speed_error_inside_pct = m->err_in_n ? m->err_in_sum / (double)m->err_in_n : 0.0;
@@ -1265,5 +1433,6 @@ void pp_metrics_free(pp_metrics *m) {
     pp_free(&m->allocator_, m->skate);
     pp_free(&m->allocator_, m->speed);
     pp_free(&m->allocator_, m->stance);
+    pp_free(&m->allocator_, m->final);
     memset(m, 0, sizeof *m);
 }

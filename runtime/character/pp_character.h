@@ -69,6 +69,15 @@
  *                  it lies on its front) plays once, blending in from that pose over
  *                  blend_in; clip_finished at its end.
  *   5. local-to-model with the root transform: world-space joint matrices.
+ *   6. foot IK (locomotion foot_ik): a foot that touches down is locked where it landed
+ *      (its height follows the animation) and held there by two-bone IK (pp_ik.h) on
+ *      foot-knee-hip, keeping the foot's animated orientation; it is let go at toe-off
+ *      (heel 3% of the leg above the lock) or when the label ends, and the offset decays
+ *      like an inertialized transition over 0.15 s. Out of reach (0.995 of the leg) the
+ *      lock slides. Legs whose foot is not the child of a knee (IK-rig feet parented to
+ *      the root, as in RobotExpressive) are left alone. frame.foot_world is the
+ *      animation's foot (the metrics compare mappings on it), frame.foot_world_final and
+ *      frame.world the output.
  *
  * Errors: bad input samples (NaN, time going back) are rejected by the stick: the update
  *   returns PP_ERR_CORRUPT with the stick's message and the character keeps its state.
@@ -168,7 +177,8 @@ typedef struct pp_character_frame {
     pp_quat root_rotation;
     /* feet (contacts carried from the blended clips by phase; none outside locomotion) */
     uint32_t foot_count;
-    pp_vec3 foot_world[PP_CHARACTER_MAX_FEET];
+    pp_vec3 foot_world[PP_CHARACTER_MAX_FEET];        /* the animation's (before foot IK) */
+    pp_vec3 foot_world_final[PP_CHARACTER_MAX_FEET];  /* the output pose's (after foot IK) */
     bool foot_contact[PP_CHARACTER_MAX_FEET];
     int32_t stance_foot;       /* the lowest foot in contact (index into foot_*), -1 none */
     /* jump */
@@ -184,6 +194,7 @@ typedef struct pp_character_frame {
 typedef enum pp_character_stage {
     PP_STAGE_STICK = 0, PP_STAGE_SM, PP_STAGE_LOOKUP, PP_STAGE_BLEND, PP_STAGE_LOCAL_TO_MODEL,
     PP_STAGE_PHYSICS,          /* the ragdoll state's logic (ODE steps + pose read-back) */
+    PP_STAGE_FOOT_IK,          /* foot locking: two-bone IK and the legs' local-to-model */
     PP_STAGE_COUNT_
 } pp_character_stage;
 const char *pp_character_stage_name(pp_character_stage s);
@@ -225,6 +236,10 @@ typedef struct pp_metrics_summary {
     double stance_skate_mean_cm_s, stance_skate_p95_cm_s, stance_skating_ratio;
     double speed_error_mean_pct, speed_error_p95_pct;
     double speed_error_inside_pct, speed_error_outside_pct;  /* by border side */
+    /* foot skate of the output pose (frame.foot_world_final, after foot IK; the same as
+     * foot_skate_* when the machine does not lock feet). The figures above measure the
+     * animation before IK: they compare the mappings. */
+    double final_skate_mean_cm_s, final_skate_p95_cm_s;
     uint64_t skate_samples, speed_samples, speed_samples_outside;
 } pp_metrics_summary;
 
@@ -233,6 +248,8 @@ typedef struct pp_metrics {
     float *skate; size_t skate_count, skate_cap;
     float *speed; size_t speed_count, speed_cap;
     float *stance; size_t stance_count, stance_cap;
+    float *final; size_t final_count, final_cap;
+    pp_vec3 prev_final[PP_CHARACTER_MAX_FEET];
     int32_t prev_stance;
     pp_vec3 prev_stance_pos;
     double err_in_sum, err_out_sum; uint64_t err_in_n, err_out_n;

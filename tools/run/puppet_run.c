@@ -161,10 +161,11 @@ static void json_metrics(strbuf *b, const char *name, const pp_metrics_summary *
               "  \"%s\": {\"foot_skate_mean_cm_s\": %.4f, \"foot_skate_p95_cm_s\": %.4f, \"skating_ratio\": %.4f, "
               "\"speed_error_mean_pct\": %.4f, \"speed_error_p95_pct\": %.4f, \"speed_error_inside_pct\": %.4f, "
               "\"speed_error_outside_pct\": %.4f, \"stance_skate_mean_cm_s\": %.4f, \"stance_skate_p95_cm_s\": %.4f, "
-              "\"stance_skating_ratio\": %.4f, \"skate_samples\": %llu, \"speed_samples\": %llu}%s\n",
+              "\"stance_skating_ratio\": %.4f, \"final_skate_mean_cm_s\": %.4f, \"final_skate_p95_cm_s\": %.4f, "
+              "\"skate_samples\": %llu, \"speed_samples\": %llu}%s\n",
               name, s->foot_skate_mean_cm_s, s->foot_skate_p95_cm_s, s->skating_ratio, s->speed_error_mean_pct,
               s->speed_error_p95_pct, s->speed_error_inside_pct, s->speed_error_outside_pct, s->stance_skate_mean_cm_s,
-              s->stance_skate_p95_cm_s, s->stance_skating_ratio,
+              s->stance_skate_p95_cm_s, s->stance_skating_ratio, s->final_skate_mean_cm_s, s->final_skate_p95_cm_s,
               (unsigned long long)s->skate_samples, (unsigned long long)s->speed_samples, last ? "" : ",");
 }
 
@@ -316,15 +317,16 @@ int main(int argc, char **argv) {
         printf("%s: %u samples, %.2f s, dt %.4f s; states: %s\n", trace_path, trace.sample_count,
                pp_trace_end(&trace) - pp_trace_start(&trace), dt, res[0].states);
         if (want_metrics) {
-            printf("  %-11s %11s %10s %8s %12s %11s %10s %10s\n", "mapping", "skate mean", "skate p95", "skating",
-                   "stance mean", "stance p95", "speed err", "speed err");
-            printf("  %-11s %11s %10s %8s %12s %11s %10s %10s\n", "", "cm/s", "cm/s", "ratio", "cm/s", "cm/s",
-                   "mean %", "p95 %");
+            printf("  %-11s %11s %10s %8s %12s %11s %10s %10s %10s\n", "mapping", "skate mean", "skate p95", "skating",
+                   "stance mean", "stance p95", "speed err", "speed err", "after IK");
+            printf("  %-11s %11s %10s %8s %12s %11s %10s %10s %10s\n", "", "cm/s", "cm/s", "ratio", "cm/s", "cm/s",
+                   "mean %", "p95 %", "cm/s");
             for (int m = 0; m < PP_MAPPING_COUNT_; ++m) {
                 const pp_metrics_summary *s = &res[m].metrics;
-                printf("  %-11s %11.2f %10.2f %8.3f %12.2f %11.2f %10.2f %10.2f\n", pp_mapping_name((pp_mapping)m),
+                printf("  %-11s %11.2f %10.2f %8.3f %12.2f %11.2f %10.2f %10.2f %10.2f\n", pp_mapping_name((pp_mapping)m),
                        s->foot_skate_mean_cm_s, s->foot_skate_p95_cm_s, s->skating_ratio, s->stance_skate_mean_cm_s,
-                       s->stance_skate_p95_cm_s, s->speed_error_mean_pct, s->speed_error_p95_pct);
+                       s->stance_skate_p95_cm_s, s->speed_error_mean_pct, s->speed_error_p95_pct,
+                       s->final_skate_mean_cm_s);
             }
             double l = res[0].metrics.foot_skate_mean_cm_s;
             double ls = res[0].metrics.stance_skate_mean_cm_s;

@@ -9,7 +9,7 @@ constants:
 states:
   locomotion:
     logic: locomotion
-    params: {blendspace: locomotion, turn_rate: 10, facing_min_speed: 0.1, stride_match: 1.5}
+    params: {blendspace: locomotion, turn_rate: 10, facing_min_speed: 0.1, stride_match: 1.5, foot_ik: true}
   ragdoll:
     logic: ragdoll
     params: {settle_speed: 0.1, settle_time: 0.5, hang_from_grab: true}

@@ -13,9 +13,10 @@
 #include <string.h>
 
 static pp_pack *g_pack;
-static pp_sm_def *g_sm, *g_sm_raw;
+static pp_sm_def *g_sm, *g_sm_raw, *g_sm_noik;
 static pp_character_def *g_def;      /* content/puppet/traces/locomotion_only.sm.yaml */
 static pp_character_def *g_def_raw;  /* the same without stride matching: the lookup alone */
+static pp_character_def *g_def_noik; /* the machine as authored without foot IK */
 
 static int cmp_float(const void *a, const void *b) {
     float x = *(const float *)a, y = *(const float *)b;
@@ -24,8 +25,11 @@ static int cmp_float(const void *a, const void *b) {
 
 typedef struct hold { double t0, t1; double req_sum; int n, nd, outside; double factor_sum; float del[1024]; } hold;
 
+enum { JERK_JOINTS = 64 };
 static void replay(const pp_character_def *def, const char *trace, pp_mapping m, hold *holds, int nh,
-                   pp_metrics_summary *sum) {
+                   pp_metrics_summary *sum, double *jerk_or_null) {
+    static pp_vec3 hist[3][JERK_JOINTS];
+    double jerk = 0.0;
     char path[512];
     snprintf(path, sizeof path, "%s/content/puppet/traces/%s.trace", PP_SOURCE_DIR, trace);
     pp_trace tr;
@@ -48,6 +52,18 @@ static void replay(const pp_character_def *def, const char *trace, pp_mapping m,
         if (pp_character_update(ch, &s, (float)dt, &f, NULL, &d) != PP_OK) { PP_CHECK(0); break; }
         PP_CHECK(strcmp(f.state_name, "locomotion") == 0);
         if (k) pp_metrics_add(&met, &f, (float)dt);
+        /* largest second difference of a joint in the character's frame (pops) */
+        const uint32_t nj = f.joint_count < JERK_JOINTS ? f.joint_count : JERK_JOINTS;
+        const pp_quat inv = pp_quat_conjugate(f.root_rotation);
+        for (uint32_t j = 0; j < nj; ++j) {
+            hist[0][j] = hist[1][j];
+            hist[1][j] = hist[2][j];
+            hist[2][j] = pp_quat_rotate(inv, pp_v3_sub(pp_mat4_translation(&f.world[j]), f.root_position));
+            if (k >= 2) {
+                pp_vec3 a = pp_v3_add(pp_v3_sub(hist[2][j], pp_v3_scale(hist[1][j], 2.0f)), hist[0][j]);
+                jerk = fmax(jerk, (double)pp_v3_len(a));
+            }
+        }
         for (int i = 0; i < nh; ++i)
             if (s.time >= holds[i].t0 && s.time < holds[i].t1) {
                 holds[i].req_sum += f.requested_speed;
@@ -58,6 +74,7 @@ static void replay(const pp_character_def *def, const char *trace, pp_mapping m,
             }
     }
     PP_CHECK_EQ_INT(pp_metrics_finish(&met, sum), PP_OK);
+    if (jerk_or_null) *jerk_or_null = jerk;
     pp_metrics_free(&met);
     pp_character_destroy(ch);
     pp_trace_free(&tr);
@@ -78,8 +95,8 @@ static void test_speed_sweep(void) {
     for (int m = 0; m < PP_MAPPING_COUNT_; ++m) {
         memset(holds[m], 0, sizeof holds[m]);
         for (int i = 0; i < 6; ++i) { holds[m][i].t0 = spans[i][0]; holds[m][i].t1 = spans[i][1]; }
-        replay(g_def_raw, "speed_sweep", (pp_mapping)m, holds[m], 6, &raw[m]);
-        replay(g_def, "speed_sweep", (pp_mapping)m, unused, 0, &sum[m]);
+        replay(g_def_raw, "speed_sweep", (pp_mapping)m, holds[m], 6, &raw[m], NULL);
+        replay(g_def, "speed_sweep", (pp_mapping)m, unused, 0, &sum[m], NULL);
     }
     for (int i = 0; i < 6; ++i) {
         hold *h = &holds[0][i];
@@ -117,13 +134,39 @@ static void test_speed_sweep(void) {
     PP_CHECK(raw[0].speed_error_mean_pct < raw[2].speed_error_mean_pct);
 }
 
+
+/* Foot IK (foot_ik in locomotion_only.sm.yaml): the skate figures above measure the
+ * animation; the output pose's planted feet stay put with the lookup, while the
+ * baselines' legs cannot reach and their locks slide. The IK must not add pops: the
+ * largest second difference of a joint stays within 2x of the same run without IK. */
+static void test_foot_ik(void) {
+    pp_metrics_summary s[PP_MAPPING_COUNT_], n0;
+    double jerk_ik = 0.0, jerk_no = 0.0, j2;
+    hold none[1];
+    for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
+        replay(g_def, "speed_sweep", (pp_mapping)m, none, 0, &s[m], m == 0 ? &jerk_ik : &j2);
+    replay(g_def_noik, "speed_sweep", PP_MAPPING_LOOKUP, none, 0, &n0, &jerk_no);
+    printf("  after foot IK: lookup %.2f cm/s (animation %.2f), baseline %.2f (%.1fx), thresholds %.2f (%.1fx)\n",
+           s[0].final_skate_mean_cm_s, s[0].foot_skate_mean_cm_s, s[1].final_skate_mean_cm_s,
+           s[1].final_skate_mean_cm_s / fmax(s[0].final_skate_mean_cm_s, 1e-6), s[2].final_skate_mean_cm_s,
+           s[2].final_skate_mean_cm_s / fmax(s[0].final_skate_mean_cm_s, 1e-6));
+    printf("  largest joint second difference: %.1f mm with foot IK, %.1f mm without\n", jerk_ik * 1000.0,
+           jerk_no * 1000.0);
+    PP_CHECK(n0.final_skate_mean_cm_s == n0.foot_skate_mean_cm_s);   /* no IK: output == animation */
+    PP_CHECK(s[0].final_skate_mean_cm_s < 0.3 * s[0].foot_skate_mean_cm_s);
+    PP_CHECK(s[0].final_skate_mean_cm_s < 1.5);
+    PP_CHECK(s[0].final_skate_mean_cm_s * 5.0 < s[1].final_skate_mean_cm_s);
+    PP_CHECK(s[0].final_skate_mean_cm_s < s[2].final_skate_mean_cm_s);
+    PP_CHECK_MSG(jerk_ik < 2.0 * jerk_no, "foot IK pops: %.4f vs %.4f", jerk_ik, jerk_no);
+}
+
 static void test_beyond_the_border(void) {
     hold h[2];
     memset(h, 0, sizeof h);
     h[0].t0 = 2.5; h[0].t1 = 4.0;   /* 1.4 m/s: inside */
     h[1].t0 = 5.5; h[1].t1 = 8.0;   /* 2.4 m/s: beyond the fastest run */
     pp_metrics_summary sum;
-    replay(g_def_raw, "beyond_run", PP_MAPPING_LOOKUP, h, 2, &sum);
+    replay(g_def_raw, "beyond_run", PP_MAPPING_LOOKUP, h, 2, &sum, NULL);
     PP_CHECK_EQ_INT(h[0].outside, 0);
     PP_CHECK_NEAR(h[0].factor_sum / h[0].n, 1.0, 1e-6);
     PP_CHECK_EQ_INT(h[1].outside, h[1].n);
@@ -159,12 +202,24 @@ int main(void) {
     memcpy(at, "stride_match: 0  ", 17);
     if (pp_sm_def_load_memory(text, n, sm, NULL, &g_sm_raw, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     if (pp_character_def_create(g_pack, g_sm_raw, NULL, &g_def_raw, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    /* and the machine as authored without foot IK */
+    memcpy(at, "stride_match: 1.5", 17);
+    char *ik = strstr(text, "foot_ik: true");
+    PP_CHECK_MSG(ik != NULL, "%s: no 'foot_ik: true'", sm);
+    if (!ik) return pp_test_finish();
+    memmove(ik + 14, ik + 13, n - (size_t)(ik + 13 - text) + 1);   /* "true" -> "false" */
+    memcpy(ik, "foot_ik: false", 14);
+    if (pp_sm_def_load_memory(text, n + 1, sm, NULL, &g_sm_noik, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    if (pp_character_def_create(g_pack, g_sm_noik, NULL, &g_def_noik, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     PP_RUN(test_speed_sweep);
+    PP_RUN(test_foot_ik);
     PP_RUN(test_beyond_the_border);
     pp_character_def_destroy(g_def);
     pp_character_def_destroy(g_def_raw);
+    pp_character_def_destroy(g_def_noik);
     pp_sm_def_destroy(g_sm);
     pp_sm_def_destroy(g_sm_raw);
+    pp_sm_def_destroy(g_sm_noik);
     pp_pack_destroy(g_pack);
     return pp_test_finish();
 }
