@@ -523,7 +523,7 @@ pp_result pp_view_scene_update(pp_view_scene *s, const pp_phone_sample *phone, f
         f->grab_point = so->grab_point;
         f->foot_count = cf.foot_count > 4 ? 4 : cf.foot_count;
         for (uint32_t i = 0; i < f->foot_count; ++i) {
-            f->feet[i] = cf.foot_world[i];
+            f->feet[i] = cf.foot_world_final[i];
             f->foot_contact[i] = cf.foot_contact[i];
         }
         s->last_root = cf.root_position;
