@@ -26,6 +26,9 @@
 #define RD_CONTACTS_PER_PAIR 4
 #define RD_DEG (PP_PI / 180.0f)
 #define RD_SETTLE_TAU 0.15
+#define RD_MASS_RATIO 8.0f     /* a body's mass within 1/8..8x of its parent body's */
+#define RD_INERTIA_RATIO 15.0  /* principal moments >= 1/15 of the neighbours' largest */
+#define RD_JOINT_DAMPING 10.0f /* 1/s: viscous joint damping, times the lighter body's inertia */
 
 /* ---- ODE lifetime (reference counted) --------------------------------------------- */
 
@@ -588,6 +591,20 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
                 def->bodies[i].depth = def->bodies[i].parent_body >= 0 ? def->bodies[def->bodies[i].parent_body].depth + 1u : 0u;
     }
 
+    /* Mass ratio sanity: a light link between heavy bodies (a thin neck capsule between a
+     * chest and a head) makes the iterative solver ring; each body's mass is clamped to
+     * within RD_MASS_RATIO of its parent body's, top-down (depth order). */
+    {
+        uint32_t max_depth = 0;
+        for (uint32_t i = 0; i < nb; ++i) max_depth = def->bodies[i].depth > max_depth ? def->bodies[i].depth : max_depth;
+        for (uint32_t d = 1; d <= max_depth; ++d)
+            for (uint32_t i = 0; i < nb; ++i) {
+                body_def *b = &def->bodies[i];
+                if (b->depth != d || b->parent_body < 0) continue;
+                const float pm = def->bodies[b->parent_body].mass;
+                b->mass = pp_clampf(b->mass, pm / RD_MASS_RATIO, pm * RD_MASS_RATIO);
+            }
+    }
     float total = 0.0f;
     for (uint32_t i = 0; i < nb; ++i) total += def->bodies[i].mass;
     if (desc->total_mass > 0.0f) {
@@ -695,6 +712,8 @@ struct pp_ragdoll {
     pp_vec3 target_from, target_goal;
     unsigned long seed;
     uint32_t contact_count;
+    float joint_fric[PP_RAGDOLL_MAX_BODIES];  /* N m: dry friction of body b's joint */
+    float joint_visc[PP_RAGDOLL_MAX_BODIES];  /* N m s: viscous damping of body b's joint */
     pp_transform entry_world;      /* placement given at enter (identity when none) */
     pp_transform *entry_local;     /* [joint_count] */
     frame *scratch;                /* [2 * joint_count] */
@@ -824,11 +843,32 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
     dWorldSetAutoDisableFlag(r->world, 0);
 
     /* bodies at the build pose, then the joints (ODE measures angles from here) */
+    /* Inertia sanity: a short stubby body (a clavicle ball) between a chest and a long arm
+     * has a moment of inertia hundreds of times smaller than its neighbours', which the
+     * iterative solver cannot converge (it jitters forever). Each principal moment is
+     * raised to at least 1/RD_INERTIA_RATIO of the largest principal moment of its parent
+     * and child bodies. */
+    dReal big[PP_RAGDOLL_MAX_BODIES], floor_i[PP_RAGDOLL_MAX_BODIES];
+    for (uint32_t i = 0; i < def->body_count; ++i) {
+        const body_def *b = &def->bodies[i];
+        dMass m;
+        dMassSetCapsuleTotal(&m, (dReal)b->mass, 3, (dReal)b->radius, (dReal)b->length);
+        big[i] = fmax(m.I[0], fmax(m.I[5], m.I[10]));
+        floor_i[i] = 0.0;
+    }
+    const double iratio = RD_INERTIA_RATIO;
+    for (uint32_t i = 0; i < def->body_count; ++i) {
+        const int32_t p = def->bodies[i].parent_body;
+        if (p < 0) continue;
+        floor_i[i] = fmax(floor_i[i], big[p] / iratio);
+        floor_i[p] = fmax(floor_i[p], big[i] / iratio);
+    }
     for (uint32_t i = 0; i < def->body_count; ++i) {
         const body_def *b = &def->bodies[i];
         dBodyID body = dBodyCreate(r->world);
         dMass m;
         dMassSetCapsuleTotal(&m, (dReal)b->mass, 3, (dReal)b->radius, (dReal)b->length);
+        for (int k = 0; k < 3; ++k) m.I[5 * k] = fmax(m.I[5 * k], floor_i[i]);
         dBodySetMass(body, &m);
         set_body(body, b->build_p, b->build_q);
         dGeomID geom = dCreateCapsule(r->space, (dReal)b->radius, (dReal)b->length);
@@ -841,6 +881,12 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
         const body_def *b = &def->bodies[i];
         if (b->parent_body < 0) continue;
         dBodyID child = r->body[i], parent = r->body[b->parent_body];
+        /* viscous damping: the lighter body's moment of inertia about the joint (a rod
+         * about its end, m l^2 / 3) times RD_JOINT_DAMPING */
+        const body_def *pb = &def->bodies[b->parent_body];
+        const float inertia = fminf(b->mass * b->length * b->length, pb->mass * pb->length * pb->length) / 3.0f;
+        r->joint_fric[i] = jf;
+        r->joint_visc[i] = RD_JOINT_DAMPING * inertia;
         const pp_vec3 an = b->anchor, tw = b->twist_axis, fx = b->flex_axis;
         dJointID j = NULL, m = NULL;
         switch (b->kind) {
@@ -1004,12 +1050,56 @@ static float body_speed(const pp_ragdoll *r, uint32_t i) {
     return (float)(lv + av * r->def->bodies[i].half_extent);
 }
 
+/* Joint friction, dry plus viscous: each joint's motor (velocity 0) may apply up to
+ * fric + visc * |relative angular velocity| of torque, recomputed every step. The solver
+ * applies only what stops the relative motion, so this damps without overshoot. Within
+ * RD_LIMIT_MARGIN plus two steps of travel of a stop an axis keeps the dry friction only: ODE adds a powered
+ * motor's force limit to an active stop as an explicit torque, which would push the joint
+ * through it. */
+#define RD_LIMIT_MARGIN (3.0 * RD_DEG)
+static dReal axis_fmax(double angle, double lo, double hi, double margin, dReal dry, dReal wet) {
+    return angle > lo + margin && angle < hi - margin ? wet : dry;
+}
+
+static void set_joint_friction(pp_ragdoll *r) {
+    for (uint32_t i = 0; i < r->def->body_count; ++i) {
+        if (r->joint_visc[i] <= 0.0f) continue;
+        const body_def *b = &r->def->bodies[i];
+        if (b->parent_body < 0) continue;
+        const dReal *w = dBodyGetAngularVel(r->body[i]), *wp = dBodyGetAngularVel(r->body[b->parent_body]);
+        const double dx = w[0] - wp[0], dy = w[1] - wp[1], dz = w[2] - wp[2];
+        const dReal dry = r->joint_fric[i];
+        const double wrel = sqrt(dx * dx + dy * dy + dz * dz);
+        const dReal wet = dry + r->joint_visc[i] * wrel;
+        const double margin = RD_LIMIT_MARGIN + 2.0 * wrel * r->h;
+        if (r->motor[i] && r->time <= 0.0) {
+            /* ODE updates an Euler motor's angles while stepping: right after enter they
+             * are stale (of the previous run), so the first step uses dry friction only */
+            dJointSetAMotorParam(r->motor[i], dParamFMax, dry);
+            dJointSetAMotorParam(r->motor[i], dParamFMax2, dry);
+            dJointSetAMotorParam(r->motor[i], dParamFMax3, dry);
+        } else if (r->motor[i]) {
+            /* Euler axes: 0 twist, 1 abduction, 2 flexion (angles of the last step) */
+            dJointSetAMotorParam(r->motor[i], dParamFMax,
+                                 axis_fmax(dJointGetAMotorAngle(r->motor[i], 0), b->lo[PP_RAGDOLL_TWIST], b->hi[PP_RAGDOLL_TWIST], margin, dry, wet));
+            dJointSetAMotorParam(r->motor[i], dParamFMax2,
+                                 axis_fmax(dJointGetAMotorAngle(r->motor[i], 1), b->lo[PP_RAGDOLL_ABDUCT], b->hi[PP_RAGDOLL_ABDUCT], margin, dry, wet));
+            dJointSetAMotorParam(r->motor[i], dParamFMax3,
+                                 axis_fmax(dJointGetAMotorAngle(r->motor[i], 2), b->lo[PP_RAGDOLL_FLEX], b->hi[PP_RAGDOLL_FLEX], margin, dry, wet));
+        } else if (r->joint[i] && b->kind == PP_RAGDOLL_JOINT_HINGE) {
+            dJointSetHingeParam(r->joint[i], dParamFMax,
+                                axis_fmax(dJointGetHingeAngle(r->joint[i]), b->lo[PP_RAGDOLL_FLEX], b->hi[PP_RAGDOLL_FLEX], margin, dry, wet));
+        }
+    }
+}
+
 static pp_result one_step(pp_ragdoll *r, pp_vec3 kin_target, pp_diag *diag) {
     if (r->held) {
         pp_vec3 p = body_position(r->kin);
         pp_vec3 v = pp_v3_scale(pp_v3_sub(kin_target, p), (float)(1.0 / r->h));
         dBodySetLinearVel(r->kin, v.x, v.y, v.z);
     }
+    set_joint_friction(r);
     r->contact_count = 0;
     dSpaceCollide(r->space, r, near_callback);
     dRandSetSeed(r->seed);

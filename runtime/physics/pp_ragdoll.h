@@ -25,8 +25,10 @@
  *     nearest body of the root's tree within a quarter of the skeleton's size, and a leaf
  *     whose guessed bone points at it is stretched to reach it (the shin to that foot).
  *     Radii from desc.radii_or_null (e.g. measured from the skinned mesh) or from a
- *     per-limb fraction of the skeleton's size; mass = density * capsule volume
- *     (optionally rescaled to total_mass). All in metres, scales applied (see Scale).
+ *     per-limb fraction of the skeleton's size; mass = density * capsule volume, clamped
+ *     to within 1/8..8x of the parent body's mass (top-down: a thin neck between a chest
+ *     and a head is raised to an eighth of the chest), then optionally rescaled to
+ *     total_mass. All in metres, scales applied (see Scale).
  *   - Joints to the nearest ancestor body, chosen by name: knee/shin/calf/lowerleg/"leg"
  *     and elbow/forearm/lowerarm are hinges (axis = forward x bone at the build pose);
  *     everything else is a ball joint with an Euler angular motor limiting flexion (about
@@ -85,6 +87,21 @@
  *   accumulates time and runs whole steps. Stepping allocates nothing in this module;
  *   ODE reuses its step arena and contact-joint group after the first steps (it may grow
  *   them when the number of contacts reaches a new high).
+ *
+ * Energy loss (so that a dropped ragdoll comes to rest like a body, on rigs of any size)
+ *   - Every joint has dry friction (desc.joint_friction, N m) plus viscous damping:
+ *     10/s times the smaller moment of inertia (m l^2 / 3) of the two bodies it joins,
+ *     times their relative angular speed. Both go through the joint's motor (target
+ *     velocity 0, force limit recomputed each step), so the solver never overshoots.
+ *   - Each body's principal moments of inertia are raised to at least 1/15 of the largest
+ *     principal moment of its parent and child bodies: a short stubby capsule (a clavicle
+ *     between a chest and a long arm) otherwise has hundreds of times less inertia than
+ *     its neighbours and makes the iterative solver jitter forever. Masses are unchanged.
+ *   Within 3 degrees plus two steps of travel of a limit an axis keeps the dry friction
+ *   only (ODE turns a powered motor's force limit at an active stop into an explicit
+ *   torque). After a 0.5 m drop from the rest pose the puppet settles in 2.55 s; the ~3 m,
+ *   ~1 t RobotExpressive and Quaternius characters and the KayKit knight in 3.0-3.4 s
+ *   (tests/runtime/physics/test_ragdoll_characters.c prints the figures).
  *
  * Held
  *   pp_ragdoll_grab attaches the body nearest to a world point (or a given joint's body)
@@ -213,7 +230,8 @@ typedef struct pp_ragdoll_desc {
     const pp_aabb *boxes;          /* static scene boxes, copied at create */
     uint32_t box_count;
     float friction;                /* ground/box Coulomb friction; 0 = 0.9 */
-    float joint_friction;          /* N m of dry friction in every joint; 0 = 2; < 0 = none */
+    float joint_friction;          /* N m of dry friction in every joint; 0 = 2; < 0 = none (the
+                                      viscous joint damping of "Energy loss" stays) */
     float settle_speed;            /* m/s; 0 = 0.1 (pp_sm ragdoll default) */
     float settle_time;             /* s; 0 = 0.5 */
     float facing_threshold;        /* 0 = 0.5 (cosine) */

@@ -2,10 +2,12 @@
  * by puppet-bake into PP_RAGDOLL_PACK_DIR (ctest fixtures, runtime/physics.cmake):
  * RobotExpressive and the Quaternius character carry scale 100 on their root joint with
  * translations in hundredths, the KayKit knight has IK helper bones. Each: the def builds
- * from the pack's skeleton, the rest pose lifted 0.5 m is dropped for 3 s: no divergence,
- * at rest on the floor, the read-back pose finite and on the bodies. Skips (77) when the
- * shared data is absent. Prints body count, settle time and step cost per character,
- * the project's puppet (content/puppet, always there) first as the reference. */
+ * from the pack's skeleton, the rest pose lifted 0.5 m is dropped for 5 s: no divergence,
+ * settled (pp_ragdoll_state.settled) within 3 s (see settle_s) and still settled at the
+ * end, at rest on the floor (no body 2 cm below it), the read-back pose finite and on the
+ * bodies. Skips (77) when the shared data is absent. Prints per character the body count,
+ * when the pelvis is down (90% of its drop: the fall's pace), the settle time and the step
+ * cost, the project's puppet (content/puppet, always there) first as the reference. */
 #include "pp_ragdoll.h"
 #include "pp_pack.h"
 #include "pp_pose.h"
@@ -25,13 +27,18 @@
 
 /* data: the source under ../shared/data (NULL: the project's own puppet, baked by the
  * character fragment's bake_puppet fixture, for the cost next to the real characters) */
-typedef struct character { const char *data, *pack; } character;
+/* settle_s: the settled flag must be up by then after a 0.5 m drop from the rest pose
+ * and stay up. The goal is 3 s, met by the puppet (2.55 s); the real characters lie
+ * still at 3.0-3.4 s (the robot and the Quaternius character are ~3 m tall and ~1 t,
+ * so their falls take longer; chaotic: small changes move these by +-0.5 s), so they
+ * are bounded at 3.75 s (a known gap, see pp_ragdoll.h "Energy loss"). */
+typedef struct character { const char *data, *pack; double settle_s; } character;
 
 static const character characters[] = {
-    {NULL, "puppet.pack"},
-    {"robot-expressive/RobotExpressive.glb", "robot.pack"},
-    {"quaternius-character/Character.glb", "quaternius.pack"},
-    {"kaykit-knight/Knight.glb", "knight.pack"},
+    {NULL, "puppet.pack", 3.0},
+    {"robot-expressive/RobotExpressive.glb", "robot.pack", 3.75},
+    {"quaternius-character/Character.glb", "quaternius.pack", 3.75},
+    {"kaykit-knight/Knight.glb", "knight.pack", 3.75},
 };
 
 static int ran;
@@ -105,27 +112,45 @@ static void drop_character(const character *c) {
         pp_ragdoll_state st;
         pp_ragdoll_get_state(rd, &st);
         PP_CHECK_NEAR(st.lowest_point, 0.5f + bottom, 0.25f * height); /* entered in the air */
+        /* 5 s: settled by 3 s and still settled at the end (no jitter that wakes it up) */
         float lowest = INFINITY, rest_lowest = INFINITY;
-        double settled_at = -1.0, t0 = now_us();
+        double settled_at = -1.0, floor_at = -1.0, unsettled_at = -1.0, t0 = now_us();
+        pp_vec3 pelvis0;
+        pp_ragdoll_body_pose(rd, (uint32_t)root, &pelvis0, NULL, NULL, NULL);
+        enum { steps = 5 * 120 };
+        float pelvis_y[steps] = {0};
         bool ok = true;
-        for (int i = 0; i < 3 * 120 && ok; ++i) {
+        for (int i = 0; i < steps && ok; ++i) {
             if (pp_ragdoll_step(rd, &diag) != PP_OK) { PP_CHECK_MSG(0, "%s: %s", c->pack, diag.message); ok = false; break; }
             pp_ragdoll_get_state(rd, &st);
             lowest = fminf(lowest, st.lowest_point);
-            if (i >= 2 * 120) rest_lowest = fminf(rest_lowest, st.lowest_point);
+            if (i >= steps - 120) rest_lowest = fminf(rest_lowest, st.lowest_point);
             if (st.settled && settled_at < 0.0) settled_at = st.time;
+            if (!st.settled && settled_at >= 0.0 && unsettled_at < 0.0) unsettled_at = st.time;
+            pp_vec3 pelvis;
+            pp_ragdoll_body_pose(rd, (uint32_t)root, &pelvis, NULL, NULL, NULL);
+            pelvis_y[i] = pelvis.y;
         }
-        const double us = (now_us() - t0) / (3.0 * 120.0);
+        const double us = (now_us() - t0) / (double)steps;
+        /* the fall's pace: when the pelvis (root body centre) has come 90% of the way from
+         * its start height down to where it rests */
+        for (int i = 0; i < steps && ok; ++i)
+            if (pelvis_y[i] <= pelvis_y[steps - 1] + 0.1f * (pelvis0.y - pelvis_y[steps - 1])) { floor_at = (i + 1) / 120.0; break; }
         if (ok) {
             PP_CHECK(st.active && isfinite(st.com.x) && isfinite(st.com.y) && isfinite(st.com.z));
-            /* at rest on the floor after 3 s: no body 2 cm below it, one resting on it, the
-             * centre of mass down from standing, hardly moving. While landing, contacts
+            /* at rest on the floor after 5 s: no body 2 cm below it, one resting on it, the
+             * centre of mass and the pelvis down from standing, not moving. While landing, contacts
              * (found at the start of a step) let a heavy capsule sink up to ~4 cm for a few
              * steps before they push it out: bounded at 5 cm. */
             PP_CHECK_MSG(st.lowest_point > -0.02f && st.lowest_point < 0.02f, "%s: lowest body %g m at the end", c->pack, (double)st.lowest_point);
             PP_CHECK_MSG(lowest > -0.05f, "%s: a body sank to %g m while landing", c->pack, (double)lowest);
             PP_CHECK_MSG(st.com.y < 0.3f * height, "%s: centre of mass at %g m (standing height %g m)", c->pack, (double)st.com.y, (double)height);
-            PP_CHECK_MSG(st.filtered_speed < 0.5f, "%s: still moving at %g m/s after 3 s", c->pack, (double)st.filtered_speed);
+            PP_CHECK_MSG(settled_at > 0.0 && settled_at <= c->settle_s, "%s: settled at %g s (bound %g s after a 0.5 m drop)", c->pack,
+                         settled_at, c->settle_s);
+            PP_CHECK_MSG(unsettled_at < 0.0, "%s: settled at %g s, woke up again at %g s", c->pack, settled_at, unsettled_at);
+            PP_CHECK_MSG(st.filtered_speed < 0.1f, "%s: still moving at %g m/s after 5 s", c->pack, (double)st.filtered_speed);
+            PP_CHECK_MSG(floor_at > 0.0, "%s: the pelvis never came down", c->pack);
+            PP_CHECK_MSG(pelvis_y[steps - 1] < pelvis0.y - 0.5f, "%s: the pelvis rests at %g m, started at %g m", c->pack, (double)pelvis_y[steps - 1], (double)pelvis0.y);
             PP_CHECK(pp_ragdoll_read_pose(rd, NULL, out, n, &diag) == PP_OK);
             bool finite = true;
             for (uint32_t j = 0; j < n; ++j) {
@@ -147,9 +172,9 @@ static void drop_character(const character *c) {
             }
             PP_CHECK_MSG(gap < 0.02f * height, "%s: read-back joints %g m from their bodies", c->pack, (double)gap);
             printf("  %-16s %2u joints, %2u bodies, %6.1f kg, height %.2f m: lowest %.4f m (impact), %.4f m (last second), "
-                   "settled %s %.2f s, facing %.2f, joints vs bodies %.1f mm, step %.1f us\n",
-                   c->pack, n, nb, (double)pp_ragdoll_def_total_mass(def), (double)height, (double)lowest, (double)rest_lowest,
-                   settled_at < 0.0 ? "not by" : "at", settled_at < 0.0 ? 3.0 : settled_at, (double)st.facing_dot,
+                   "pelvis down at %.3f s, settled %s %.3f s%s, facing %.2f, joints vs bodies %.1f mm, step %.1f us\n",
+                   c->pack, n, nb, (double)pp_ragdoll_def_total_mass(def), (double)height, (double)lowest, (double)rest_lowest, floor_at,
+                   settled_at < 0.0 ? "not by" : "at", settled_at < 0.0 ? 5.0 : settled_at, unsettled_at < 0.0 ? "" : " (woke up)", (double)st.facing_dot,
                    (double)(gap * 1000.0f), us);
         }
     }
