@@ -13,6 +13,7 @@
 #include <string.h>
 
 #define FOOT_CHAIN_MAX 32u   /* joints from a foot up to its root */
+#define JUMP_MIN_ARC_TIME 0.3f  /* s: mid_jump's ratio runs 0 -> 1 no faster than this */
 #define PP_CHARACTER_IK_MAX_JOINTS 1024u  /* skeleton limit (pack SKEL) */
 #define MAX_BS_POINTS PP_BLENDSPACE_MAX_POINTS
 
@@ -385,6 +386,7 @@ struct pp_character {
     pp_jump_desc jump_desc;
     pp_vec3 takeoff_root;
     float air_time, takeoff_y;
+    float jump_ratio;            /* mid_jump's ratio: monotonic, rate-limited */
     pp_jump_fault fault;
     bool jump_landed;
     /* ragdoll */
@@ -829,7 +831,12 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
         float ratio;
         if (!jf.descending) ratio = 0.5f * pp_clampf((tgt.y - ch->takeoff_y) / (apex - ch->takeoff_y), 0.0f, 1.0f);
         else ratio = 0.5f + 0.5f * pp_clampf(1.0f - (tgt.y - ground_y) / fmaxf(ch->jump.max_y - ground_y, 1e-3f), 0.0f, 1.0f);
-        sample_clip(b->clip, ratio, ch->pose, ch->joint_count);
+        /* the arc only moves forward, and at most through the whole clip in JUMP_MIN_ARC_TIME:
+         * the apex fitted from the first few air frames is noisy and would flick the pose */
+        if (ch->air_time <= dt) ch->jump_ratio = 0.0f;
+        float step = dt / JUMP_MIN_ARC_TIME;
+        ch->jump_ratio = pp_clampf(ratio, ch->jump_ratio, ch->jump_ratio + step);
+        sample_clip(b->clip, ch->jump_ratio, ch->pose, ch->joint_count);
         float s = jp->return_time > 0.0f ? smoothstep01(ch->air_time / jp->return_time) : 1.0f;
         ch->root.x = ch->takeoff_root.x + (tgt.x - ch->takeoff_root.x) * s;
         ch->root.z = ch->takeoff_root.z + (tgt.z - ch->takeoff_root.z) * s;

@@ -51,7 +51,9 @@
  *                  (clips placed at their own measured speed pp_clip.speed).
  *      jump        anticipation squat (landing clip) for `anticipation` s, then take-off:
  *                  pp_jump_begin, pp_jump_update each frame; mid_jump's ratio follows the
- *                  height between take-off and the fitted apex; the root returns to the
+ *                  height between take-off and the fitted apex (only forward, and through
+ *                  the whole clip in no less than 0.3 s: the apex fitted from the first air
+ *                  frames is noisy); take-off and landing blend over stage_blend; the root returns to the
  *                  stick over return_time; landed -> landing crouch for landing_time ->
  *                  jump_landed. A fault clears jump_valid (the machine goes ragdoll).
  *      clip        plays the clip (loop or once -> clip_finished).

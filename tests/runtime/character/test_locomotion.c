@@ -221,6 +221,7 @@ static void test_scenarios(void) {
  * inertialization carries the old motion on, so it must be clearly smaller at every
  * switch. Also reported: the peak over the blend (k-2 .. k+3), where both remove an
  * offset of the same size in the same time. */
+static double g_run_max; /* the largest second difference over the whole run (take-off, landing) */
 static double transition_peak(const char *blend, double *overall_p50, int *switches, double *entry) {
     size_t n = strlen(cf_sm_text);
     char *text = malloc(n + 64);
@@ -274,6 +275,7 @@ static double transition_peak(const char *blend, double *overall_p50, int *switc
             a = fmaxf(a, pp_v3_len(s2));
         }
         acc[k] = a;
+        if (a > g_run_max) g_run_max = a;
     }
     for (uint32_t k = 1; k + 1 < frames; ++k) {
         if (!changed[k]) continue;
@@ -296,8 +298,15 @@ static double transition_peak(const char *blend, double *overall_p50, int *switc
 static void test_transitions(void) {
     double p50_x = 0.0, p50_i = 0.0, ex[8], ei[8];
     int sw_x = 0, sw_i = 0;
+    g_run_max = 0.0;
     double x = transition_peak("crossfade", &p50_x, &sw_x, ex);
+    g_run_max = 0.0;
     double i = transition_peak("inertialize", &p50_i, &sw_i, ei);
+    /* take-off and landing switch clips inside the jump (stage_blend) and mid_jump's ratio
+     * is rate-limited: the take-off alone was a 370 mm second difference without them;
+     * the whole run's largest is 142 mm now */
+    printf("  jump_valid: largest second difference over the run %.1f mm\n", g_run_max * 1000.0);
+    PP_CHECK_MSG(g_run_max < 0.2, "a pop of %.1f mm", g_run_max * 1000.0);
     printf("  jump_valid: %d switches; peak |second difference| over the blends: crossfade %.2f mm, "
            "inertialize %.2f mm (median over all frames %.2f / %.2f mm)\n", sw_x, x * 1000.0, i * 1000.0,
            p50_x * 1000.0, p50_i * 1000.0);
