@@ -1228,22 +1228,10 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     const pp_quat inv = pp_quat_conjugate(rt.rotation);
     int stance = -1;            /* the lowest contact foot: what the probes measure */
     pp_vec3 stance_model = pp_v3(0, 0, 0), stance_prev = pp_v3(0, 0, 0);
-    float wsum = 0.0f;
-    for (uint32_t i = 0; i < layer_count; ++i) wsum += layers[i].weight;
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        float vote = 0.0f;
-        for (uint32_t i = 0; i < layer_count; ++i) {
-            const pp_clip *c = layers[i].clip;
-            float ratio = pp_sync_clip_ratio(c, ch->phase);
-            for (uint32_t q = 0; q < c->contact_count; ++q)
-                if (c->contacts[q].joint == j && pp_contact_active(&c->contacts[q], ratio)) {
-                    vote += layers[i].weight;
-                    break;
-                }
-        }
-        f->foot_contact[k] = wsum > 0.0f && vote > 0.5f * wsum && !ch->fading;
+        f->foot_contact[k] = contact_vote(layers, layer_count, ch->phase, j) > 0.5f && !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
         if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
             (stance < 0 || model.y < stance_model.y)) {
