@@ -120,6 +120,7 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
     }
     pd.power = ms->idw_power > 0.0f ? ms->idw_power : PP_MANIFEST_DEFAULT_IDW_POWER;
     pd.nodal = ms->idw_nodal;
+    pd.sync = ms->sync;
     pd.samples = d->probe_samples;
     pd.threads = d->threads ? d->threads : 1;
     pd.left_foot = d->left_foot;
@@ -631,6 +632,7 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
         pd.samples = samples;
         pd.left_foot = lf;
         pd.right_foot = rf;
+        pd.sync = tb->sync; /* re-measure the way the table was measured */
         for (uint32_t k = 0; k < tb->probe_count; k += step) {
             float v[PP_LOOKUP_MAX_DIM];
             pp_diag md_diag = {0};

@@ -623,13 +623,15 @@ static int parse_point(ctx *c, const yaml_node_t *n, pp_manifest_blend_space *bs
 
 static int parse_blend_space(ctx *c, const yaml_node_t *key, const yaml_node_t *n,
                              pp_manifest_blend_space *bs) {
-    static const char *const keys[] = {"axes", "points", "grid", "idw_power", "idw_nodal", "border", NULL};
+    static const char *const keys[] = {"axes", "points", "grid", "idw_power", "idw_nodal", "sync", "border", NULL};
     static const char *const nodals[] = {"constant", "linear", NULL};
+    static const char *const syncs[] = {"phase", "contacts", NULL};
     static const char *const borders[] = {"convex", "concave", NULL};
     bs->pos = node_pos(key);
     bs->grid = PP_MANIFEST_DEFAULT_GRID;
     bs->idw_power = PP_MANIFEST_DEFAULT_IDW_POWER;
     bs->idw_nodal = 1u; /* linear nodal functions (pp_lookup.h) */
+    bs->sync = 1u;      /* registration by contact events (pp_pose.h) */
     if (!get_string(c, key, "blend space name", &bs->name)) return 0;
     if (!check_map(c, n, keys, "a blend space")) return 0;
     yaml_node_t *axes = find_key(c, n, "axes", NULL);
@@ -709,6 +711,13 @@ static int parse_blend_space(ctx *c, const yaml_node_t *key, const yaml_node_t *
         int k = 0;
         if (!get_enum(c, v, "idw_nodal", nodals, &k)) return 0;
         bs->idw_nodal = (uint32_t)k;
+        path_pop(c, m2);
+    }
+    if ((v = find_key(c, n, "sync", NULL))) {
+        m2 = path_push(c, "sync");
+        int k = 0;
+        if (!get_enum(c, v, "sync", syncs, &k)) return 0;
+        bs->sync = (uint32_t)k;
         path_pop(c, m2);
     }
     if ((v = find_key(c, n, "border", NULL))) {

@@ -99,6 +99,7 @@ typedef struct pp_manifest_blend_space {
     uint32_t grid;                /* probes per axis, >= 2; default 33 */
     float idw_power;              /* q > 0; default 7 */
     uint32_t idw_nodal;           /* pp_lookup_nodal: "linear" (default) or "constant" */
+    uint32_t sync;                /* pp_sync_mode: "contacts" (default) or "phase" */
     pp_manifest_border border;    /* default convex */
     pp_manifest_pos pos;
 } pp_manifest_blend_space;

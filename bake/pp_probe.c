@@ -80,27 +80,13 @@ static float median(float *v, uint32_t n) {
     return (n & 1u) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* Stance vote of one foot at a shared phase: 1 in contact, 0 not, 2 no labels. */
-static uint8_t contact_vote(const pp_sync_clip *layers, uint32_t count, int32_t foot, float phase) {
-    double in = 0.0, known = 0.0;
-    for (uint32_t i = 0; i < count; ++i) {
-        const pp_clip *c = layers[i].clip;
-        double w = (double)layers[i].weight;
-        if (!(w > 0.0) || !c->contacts) continue;
-        float r = phase + c->sync_phase;
-        r -= floorf(r);
-        bool labelled = false, active = false;
-        for (uint32_t k = 0; k < c->contact_count; ++k) {
-            if ((int32_t)c->contacts[k].joint != foot) continue;
-            labelled = true;
-            if (pp_contact_active(&c->contacts[k], r)) active = true;
-        }
-        if (!labelled) continue;
-        known += w;
-        if (active) in += w;
-    }
-    if (!(known > 0.0)) return 2;
-    return in > 0.5 * known ? 1 : 0;
+/* Stance vote of one foot at a shared phase: 1 in contact, 0 not, 2 no labels
+ * (pp_sync_contact_share, the runtime's definition). */
+static uint8_t contact_vote(const pp_sync_clip *layers, uint32_t count, pp_sync_mode mode, int32_t foot,
+                            float phase) {
+    float share = pp_sync_contact_share(layers, count, phase, mode, (uint32_t)foot);
+    if (share < 0.0f) return 2;
+    return share > 0.5f ? 1 : 0;
 }
 
 static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measurement *out, pp_diag *diag) {
@@ -126,13 +112,13 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
     for (uint32_t i = 0; i < S; ++i) {
         float phase = (float)((double)i / (double)S);
         if (root_motion) {
-            pp_root_velocity rv = pp_sync_root_velocity(d->layers, d->layer_count, phase);
+            pp_root_velocity rv = pp_sync_root_velocity_mode(d->layers, d->layer_count, phase, d->sync);
             vx += (double)rv.linear.x;
             vz += (double)rv.linear.z;
             yaw += (double)rv.yaw_rate;
         }
         if (!feet) continue;
-        pp_sync_blend_job bj = {sk, d->layers, d->layer_count, phase, s->local, s->joints};
+        pp_sync_blend_job bj = {sk, d->layers, d->layer_count, phase, s->local, s->joints, d->sync};
         if (pp_sync_blend_run(&bj) != PP_OK)
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                                "probe measurement: the runtime's blend job refused the layers (clip joint "
@@ -147,7 +133,7 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
         for (int f = 0; f < 2; ++f) {
             int32_t j = f == 0 ? d->left_foot : d->right_foot;
             s->feet[2 * i + (uint32_t)f] = pp_mat4_translation(&s->model[j]);
-            s->contact[2 * i + (uint32_t)f] = contact_vote(d->layers, d->layer_count, j, phase);
+            s->contact[2 * i + (uint32_t)f] = contact_vote(d->layers, d->layer_count, d->sync, j, phase);
         }
     }
     if (root_motion) {
@@ -297,6 +283,8 @@ static pp_result check_probe_desc(const pp_probe_desc *d, pp_diag *diag) {
                            (double)d->power);
     if (d->nodal >= PP_LOOKUP_NODAL_COUNT_)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown nodal kind %u", d->nodal);
+    if (d->sync >= PP_SYNC_MODE_COUNT_)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown sync mode %u", d->sync);
     if (d->border_kind >= PP_BORDER_KIND_COUNT_)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown border kind %u",
                            d->border_kind);
@@ -355,6 +343,7 @@ static pp_result probe_point(const pp_probe_desc *d, uint32_t samples, scratch *
     md.samples = samples;
     md.left_foot = d->left_foot;
     md.right_foot = d->right_foot;
+    md.sync = d->sync;
     uint32_t S = 0;
     pp_result r = check_measure_desc(&md, &S, diag);
     if (r != PP_OK) return r;
@@ -729,6 +718,7 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
     t->dim = dim;
     t->power = desc->power > 0.0f ? desc->power : PP_LOOKUP_DEFAULT_POWER;
     t->nodal = desc->nodal;
+    t->sync = desc->sync;
     for (uint32_t j = 0; j < dim; ++j) {
         t->axes[j] = desc->axes[j];
         if (t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR) t->axes[j].a = t->axes[j].b = 0.0f;

@@ -67,6 +67,7 @@ typedef struct pp_measure_desc {
     uint32_t samples;             /* per cycle; 0 = PP_PROBE_DEFAULT_SAMPLES; < 60 fails */
     int32_t left_foot, right_foot;/* joint indices, -1 = unknown (no foot measurement) */
     pp_allocator allocator;       /* scratch (zero = libc) */
+    pp_sync_mode sync;            /* how the layers are put in step (zero: PP_SYNC_PHASE) */
 } pp_measure_desc;
 
 typedef struct pp_measurement {
@@ -96,6 +97,7 @@ typedef struct pp_probe_desc {
     uint32_t density[PP_LOOKUP_MAX_DIM];      /* probes per axis; 0 = 33 */
     float power;                   /* IDW q; 0 = 7 */
     uint32_t nodal;                /* pp_lookup_nodal (0 = constant, the paper's form) */
+    uint32_t sync;                 /* pp_sync_mode the probes are measured with (0 = phase) */
     uint32_t samples;              /* per cycle; 0 = 64 */
     uint32_t threads;              /* 0 = 1 */
     int32_t left_foot, right_foot; /* -1 = unknown */

@@ -280,6 +280,7 @@ pp_result pp_report_json(const pp_bake_result *r, const pp_report_info *info, ch
             uint_array(&b, "density", t->density, t->dim);
             num(&b, "idw_power", t->power);
             kstr(&b, "idw_nodal", t->nodal == PP_LOOKUP_NODAL_LINEAR ? "linear" : "constant");
+            kstr(&b, "sync", t->sync == PP_SYNC_CONTACTS ? "contacts" : "phase");
             num_array(&b, "u_min", t->u_min, t->dim);
             num_array(&b, "u_max", t->u_max, t->dim);
             open_(&b, "measured_by", "{");

@@ -1,13 +1,14 @@
 /* pp_lookup.c: IDW lookup tables, dense grids, borders and their pack sections. */
 #include "pp_lookup.h"
 #include "pp_math.h"
+#include "pp_pose.h"
 
 #include <math.h>
 #include <string.h>
 
-#define LOOKUP_SECTION_VERSION 2u   /* v2 adds the nodal word; v1 (constant) still loads */
+#define LOOKUP_SECTION_VERSION 3u   /* v3 adds the sync word, v2 the nodal word; v1 and v2 still load */
 #define BORDER_SECTION_VERSION 1u
-#define TABLE_HEADER_WORDS 29u      /* v1: 28 (no nodal word) */
+#define TABLE_HEADER_WORDS 30u      /* v2: 29 (no sync word), v1: 28 (no nodal word) */
 #define BORDER_HEADER_WORDS 13u
 #define SECTION_HEADER_WORDS 4u
 /* p values in grids may exceed [0,1] by float rounding of the convex combination. */
@@ -82,6 +83,10 @@ pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag) {
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "lookup table of blend space %u: nodal kind %u, expected 0 (constant) or 1 (linear)", b,
                            t->nodal);
+    if (t->sync >= PP_SYNC_MODE_COUNT_)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: sync mode %u, expected 0 (phase) or 1 (contacts)", b,
+                           t->sync);
     size_t probes = 1;
     for (uint32_t j = 0; j < dim; ++j) {
         if (t->density[j] < 2 || t->density[j] > PP_LOOKUP_MAX_DENSITY)
@@ -1227,6 +1232,7 @@ static void write_table(wcur *w, const pp_lookup_table *t) {
     w_u32(w, knots);
     w_u32(w, sh ? (uint32_t)t->shear_axis : 0xFFFFFFFFu);
     w_u32(w, t->nodal);
+    w_u32(w, t->sync);
     w_f32s(w, t->probe_p, (size_t)t->probe_count * t->dim);
     w_f32s(w, t->probe_u, (size_t)t->probe_count * t->dim);
     if (cells) w_f32s(w, t->grid_p, cells * t->dim);
@@ -1400,6 +1406,7 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
         uint32_t shear_word = 0;
         ok = ok && r_u32(&r, &t.warp_knots) && r_u32(&r, &shear_word);
         if (version >= 2u) ok = ok && r_u32(&r, &t.nodal);   /* v1 tables are constant */
+        if (version >= 3u) ok = ok && r_u32(&r, &t.sync);    /* v1, v2 tables are phase-synced */
         if (!ok)
             return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
                                "section LOOK: table %u: header truncated at byte %zu of %zu", i, r.used,

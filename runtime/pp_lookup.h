@@ -128,6 +128,7 @@ typedef struct pp_lookup_table {
     pp_lookup_axis axes[PP_LOOKUP_MAX_DIM];
     float power;                            /* q > 0 (paper: 7) */
     uint32_t nodal;                         /* pp_lookup_nodal: what each probe contributes */
+    uint32_t sync;                          /* pp_sync_mode the probes were measured with */
     uint32_t density[PP_LOOKUP_MAX_DIM];    /* probes per axis (>= 2; unused axes 1) */
     uint32_t probe_count;                   /* product of density[0..dim) */
     const float *probe_p;                   /* [probe_count * dim] p*_k, grid order */

@@ -88,6 +88,178 @@ float pp_sync_clip_ratio(const pp_clip *clip, float phase) {
     return wrap01(phase + clip->sync_phase);
 }
 
+/* ---- Registration by contact events (PP_SYNC_CONTACTS) ---- */
+
+#define SYNC_MAX_FEET 2
+#define SYNC_MAX_EVENTS (2 * SYNC_MAX_FEET)
+#define SYNC_MIN_GAP 1e-3f
+
+typedef struct sync_events {
+    uint32_t count;
+    uint32_t key[SYNC_MAX_EVENTS]; /* foot slot * 2 + (1 = lift-off); slot: joint order of first contact */
+    uint32_t joint[SYNC_MAX_EVENTS];
+    float at[SYNC_MAX_EVENTS];     /* local phase frac(ratio - sync_phase), increasing, at[0] = 0 */
+} sync_events;
+
+static float contact_length(const pp_contact *c) {
+    float l = c->end - c->start;
+    return l < 0.0f ? l + 1.0f : l;
+}
+
+static bool contact_full(const pp_contact *c) { return contact_length(c) >= 0.999f; }
+
+/* The clip's markers: per foot (the first SYNC_MAX_FEET contact joints) its longest
+ * contact's touchdown and lift-off; a foot planted throughout has none. count 0 when the
+ * markers are unusable (none at the sync marker, or closer than SYNC_MIN_GAP). */
+static void clip_events(const pp_clip *c, sync_events *ev) {
+    ev->count = 0;
+    if (!c || !c->contacts || c->contact_count == 0) return;
+    uint32_t joints[SYNC_MAX_FEET], nj = 0;
+    for (uint32_t q = 0; q < c->contact_count; ++q) {
+        uint32_t j = c->contacts[q].joint, k = 0;
+        while (k < nj && joints[k] != j) ++k;
+        if (k == nj && nj < SYNC_MAX_FEET) joints[nj++] = j;
+    }
+    sync_events e = {0};
+    for (uint32_t k = 0; k < nj; ++k) {
+        int best = -1;
+        bool full = false;
+        for (uint32_t q = 0; q < c->contact_count; ++q) {
+            const pp_contact *ct = &c->contacts[q];
+            if (ct->joint != joints[k]) continue;
+            if (!pp_isfinitef(ct->start) || !pp_isfinitef(ct->end)) return;
+            if (contact_full(ct)) full = true;
+            else if (best < 0 || contact_length(ct) > contact_length(&c->contacts[best])) best = (int)q;
+        }
+        if (full || best < 0) continue;
+        const float ends[2] = {c->contacts[best].start, c->contacts[best].end};
+        for (uint32_t u = 0; u < 2; ++u) {
+            float at = wrap01(ends[u] - c->sync_phase);
+            if (at > 1.0f - 1e-4f) at = 0.0f;
+            e.key[e.count] = k * 2u + u;
+            e.joint[e.count] = joints[k];
+            e.at[e.count] = at;
+            e.count++;
+        }
+    }
+    /* insertion sort by phase */
+    for (uint32_t a = 1; a < e.count; ++a)
+        for (uint32_t b = a; b > 0 && e.at[b] < e.at[b - 1]; --b) {
+            float t = e.at[b]; e.at[b] = e.at[b - 1]; e.at[b - 1] = t;
+            uint32_t x = e.key[b]; e.key[b] = e.key[b - 1]; e.key[b - 1] = x;
+            x = e.joint[b]; e.joint[b] = e.joint[b - 1]; e.joint[b - 1] = x;
+        }
+    if (e.count == 0 || e.at[0] > 1e-4f) return;
+    e.at[0] = 0.0f;
+    for (uint32_t a = 1; a < e.count; ++a)
+        if (e.at[a] - e.at[a - 1] < SYNC_MIN_GAP) return;
+    if (e.count > 1 && e.at[e.count - 1] > 1.0f - SYNC_MIN_GAP) return;
+    *ev = e;
+}
+
+/* ev with only its touchdowns (downs_only) or as is. */
+static void filter_events(const sync_events *in, bool downs_only, sync_events *out) {
+    out->count = 0;
+    for (uint32_t a = 0; a < in->count; ++a) {
+        if (downs_only && (in->key[a] & 1u)) continue;
+        out->key[out->count] = in->joint[a] * 2u + (in->key[a] & 1u); /* match layers by joint */
+        out->joint[out->count] = in->joint[a];
+        out->at[out->count] = in->at[a];
+        out->count++;
+    }
+}
+
+void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
+                    float *out_ratio, float *out_slope_or_null) {
+    if (!layers || !out_ratio) return;
+    if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
+    const float ph = pp_isfinitef(phase) ? wrap01(phase) : 0.0f;
+    for (uint32_t i = 0; i < count; ++i) {
+        out_ratio[i] = layers[i].clip ? wrap01(ph + layers[i].clip->sync_phase) : 0.0f;
+        if (out_slope_or_null) out_slope_or_null[i] = 1.0f;
+    }
+    if (mode != PP_SYNC_CONTACTS || count < 2) return;
+    sync_events raw[PP_SYNC_MAX_LAYERS], ev[PP_SYNC_MAX_LAYERS];
+    int lead = -1;
+    uint32_t with = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+        raw[i].count = 0;
+        if (!layers[i].clip || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
+        clip_events(layers[i].clip, &raw[i]);
+        if (raw[i].count == 0) continue;
+        ++with;
+        if (lead < 0 || layers[i].weight > layers[lead].weight) lead = (int)i;
+    }
+    if (with < 2) return;   /* one stepping layer: its own timing is the shared one */
+    bool ok = false;
+    for (int pass = 0; pass < 2 && !ok; ++pass) {
+        filter_events(&raw[lead], pass == 1, &ev[lead]);
+        ok = ev[lead].count >= 2;
+        for (uint32_t i = 0; i < count && ok; ++i) {
+            if (raw[i].count == 0 || (int)i == lead) continue;
+            filter_events(&raw[i], pass == 1, &ev[i]);
+            if (ev[i].count != ev[lead].count) ok = false;
+            for (uint32_t a = 0; a < ev[i].count && ok; ++a)
+                if (ev[i].key[a] != ev[lead].key[a]) ok = false;
+        }
+    }
+    if (!ok) return;
+    const uint32_t K = ev[lead].count;
+    double E[SYNC_MAX_EVENTS + 1] = {0}, wsum = 0.0;
+    for (uint32_t i = 0; i < count; ++i) {
+        if (raw[i].count == 0) continue;
+        const double w = (double)layers[i].weight;
+        wsum += w;
+        for (uint32_t a = 0; a < K; ++a) E[a] += w * (double)ev[i].at[a];
+    }
+    for (uint32_t a = 0; a < K; ++a) E[a] /= wsum;
+    E[0] = 0.0;
+    E[K] = 1.0;
+    uint32_t k = 0;
+    while (k + 1 < K && (double)ph >= E[k + 1]) ++k;
+    for (uint32_t i = 0; i < count; ++i) {
+        if (raw[i].count == 0) continue;
+        const double a0 = (double)ev[i].at[k], a1 = k + 1 < K ? (double)ev[i].at[k + 1] : 1.0;
+        const double span = E[k + 1] - E[k];
+        const double slope = span > 1e-9 ? (a1 - a0) / span : 1.0;
+        const double local = a0 + ((double)ph - E[k]) * slope;
+        out_ratio[i] = wrap01((float)(local + (double)layers[i].clip->sync_phase));
+        if (out_slope_or_null) out_slope_or_null[i] = (float)slope;
+    }
+}
+
+float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
+                            uint32_t joint) {
+    if (!layers) return -1.0f;
+    if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
+    float ratio[PP_SYNC_MAX_LAYERS];
+    pp_sync_ratios(layers, count, phase, mode, ratio, NULL);
+    bool stepping = false;
+    if (mode == PP_SYNC_CONTACTS)
+        for (uint32_t i = 0; i < count && !stepping; ++i) {
+            const pp_clip *c = layers[i].clip;
+            if (!c || !c->contacts || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
+            for (uint32_t q = 0; q < c->contact_count; ++q)
+                if (c->contacts[q].joint == joint && !contact_full(&c->contacts[q])) stepping = true;
+        }
+    double in = 0.0, known = 0.0;
+    for (uint32_t i = 0; i < count; ++i) {
+        const pp_clip *c = layers[i].clip;
+        if (!c || !c->contacts || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
+        bool labelled = false, active = false, full = false;
+        for (uint32_t q = 0; q < c->contact_count; ++q) {
+            if (c->contacts[q].joint != joint) continue;
+            labelled = true;
+            if (contact_full(&c->contacts[q])) full = true;
+            if (pp_contact_active(&c->contacts[q], ratio[i])) active = true;
+        }
+        if (!labelled || (stepping && full)) continue;
+        known += (double)layers[i].weight;
+        if (active) in += (double)layers[i].weight;
+    }
+    return known > 0.0 ? (float)(in / known) : -1.0f;
+}
+
 float pp_sync_duration(const pp_sync_clip *layers, uint32_t count) {
     if (!layers) return 0.0f;
     double wd = 0.0, w = 0.0;
@@ -186,7 +358,8 @@ static uint32_t sync_rows(const pp_sync_blend_job *job, layer_rows *rows) {
     for (uint32_t i = 0; i < job->layer_count; ++i) total += job->layers[i].weight;
     if (!(total > 0.0f)) return 0;
     const float inv_total = 1.0f / total;
-    const float phase = wrap01(job->phase);
+    float ratio[PP_SYNC_MAX_LAYERS];
+    pp_sync_ratios(job->layers, job->layer_count, job->phase, job->mode, ratio, NULL);
     for (uint32_t i = 0; i < job->layer_count; ++i) {
         const pp_sync_clip *l = &job->layers[i];
         if (!(l->weight > 0.0f)) continue;
@@ -195,7 +368,7 @@ static uint32_t sync_rows(const pp_sync_blend_job *job, layer_rows *rows) {
         uint32_t i0 = 0, i1 = 0;
         float a = 0.0f;
         if (c->frame_count > 1) {
-            float t = wrap01(phase + c->sync_phase) * (float)(c->frame_count - 1);
+            float t = ratio[i] * (float)(c->frame_count - 1);
             i0 = (uint32_t)t;
             if (i0 > c->frame_count - 2) i0 = c->frame_count - 2;
             i1 = i0 + 1;
@@ -253,9 +426,16 @@ pp_result pp_sync_blend_joints_run(const pp_sync_blend_job *job, const uint16_t 
 }
 
 pp_root_velocity pp_sync_root_velocity(const pp_sync_clip *layers, uint32_t count, float phase) {
+    return pp_sync_root_velocity_mode(layers, count, phase, PP_SYNC_PHASE);
+}
+
+pp_root_velocity pp_sync_root_velocity_mode(const pp_sync_clip *layers, uint32_t count, float phase,
+                                            pp_sync_mode mode) {
     pp_root_velocity v = {{0.0f, 0.0f, 0.0f}, 0.0f};
     float d = pp_sync_duration(layers, count);
-    if (!(d > 0.0f) || !pp_isfinitef(phase)) return v;
+    if (!(d > 0.0f) || !pp_isfinitef(phase) || count > PP_SYNC_MAX_LAYERS) return v;
+    float ratio[PP_SYNC_MAX_LAYERS], slope[PP_SYNC_MAX_LAYERS];
+    pp_sync_ratios(layers, count, phase, mode, ratio, slope);
     double total = 0.0, vx = 0.0, vy = 0.0, vz = 0.0, vyaw = 0.0;
     for (uint32_t i = 0; i < count; ++i) {
         const pp_sync_clip *l = &layers[i];
@@ -263,7 +443,7 @@ pp_root_velocity pp_sync_root_velocity(const pp_sync_clip *layers, uint32_t coun
         total += (double)l->weight;
         const pp_clip *c = l->clip;
         if (!(c->flags & PP_CLIP_ROOT_MOTION) || !c->root_motion || c->frame_count < 2) continue;
-        float t = wrap01(phase + c->sync_phase) * (float)(c->frame_count - 1);
+        float t = ratio[i] * (float)(c->frame_count - 1);
         uint32_t i0 = (uint32_t)t;
         if (i0 > c->frame_count - 2) i0 = c->frame_count - 2;
         float a = pp_clampf(t - (float)i0, 0.0f, 1.0f);
@@ -276,7 +456,7 @@ pp_root_velocity pp_sync_root_velocity(const pp_sync_clip *layers, uint32_t coun
         double yaw = (double)s0->yaw + ((double)s1->yaw - (double)s0->yaw) * (double)a;
         double cy = cos(yaw), sy = sin(yaw);
         double lx = dx * cy - dz * sy, lz = dx * sy + dz * cy; /* R(-yaw) */
-        double w = (double)l->weight;
+        double w = (double)l->weight * (double)slope[i];
         vx += w * lx;
         vy += w * dy;
         vz += w * lz;

@@ -65,6 +65,34 @@ typedef struct pp_sync_clip { const pp_clip *clip; float weight; } pp_sync_clip;
 /* The ratio at which clip plays for shared phase: frac(phase + clip->sync_phase). */
 float pp_sync_clip_ratio(const pp_clip *clip, float phase);
 
+/* How layers are put in step (a lookup table records the mode its probes were measured
+ * with, so runtime and bake agree):
+ *   PP_SYNC_PHASE     one marker: layer i plays at frac(phase + sync_phase_i) (above).
+ *   PP_SYNC_CONTACTS  registration by contact events (Kovar & Gleicher's registration
+ *       curves with the events as keys, UE's sync markers): every foot's touchdown and
+ *       lift-off (the ends of its longest contact) are markers. The blend places each
+ *       marker at the weight-averaged phase of the layers' markers, and each layer's
+ *       ratio is piecewise linear in the shared phase between markers, so all layers
+ *       plant and lift each foot at the same instant even when their duty factors differ
+ *       (a walk's stance is 40% of its cycle, a run's 17%). Layers agree on markers only
+ *       when they have them in the same cyclic order: otherwise only the touchdowns are
+ *       used, and failing that only the sync marker (= PP_SYNC_PHASE). A layer without
+ *       markers (an idle, both feet planted throughout) plays at frac(phase + sync_phase).
+ *       Contacts of the blend (pp_sync_contact_share) ignore layers that plant a foot for
+ *       the whole cycle while another layer steps with it: the stepping layers decide. */
+typedef enum pp_sync_mode { PP_SYNC_PHASE = 0, PP_SYNC_CONTACTS = 1, PP_SYNC_MODE_COUNT_ } pp_sync_mode;
+
+/* Each layer's clip ratio at shared phase and d ratio / d phase (slope; 1 in PP_SYNC_PHASE).
+ * out_slope_or_null may be NULL. Layers with weight <= 0 get frac(phase + sync_phase), 1. */
+void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
+                    float *out_ratio, float *out_slope_or_null);
+
+/* Weighted share, in [0,1], of the layers whose clip has joint in contact at phase
+ * (layers without a contact label for the joint do not vote; PP_SYNC_CONTACTS also skips
+ * layers that plant it throughout when another layer steps). -1 when no layer votes. */
+float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
+                            uint32_t joint);
+
 /* Blended cycle duration (seconds); 0 when the total weight is 0. */
 float pp_sync_duration(const pp_sync_clip *layers, uint32_t count);
 /* Returns the new phase in [0,1). speed_factor scales play rate (paper 3.3 speed-up). */
@@ -79,6 +107,7 @@ typedef struct pp_sync_blend_job {
     float phase;                   /* shared phase in [0,1) (wrapped if outside) */
     pp_transform *output;          /* [output_count >= joint_count] */
     uint32_t output_count;
+    pp_sync_mode mode;             /* zero: PP_SYNC_PHASE */
 } pp_sync_blend_job;
 
 bool pp_sync_blend_validate(const pp_sync_blend_job *job);
@@ -98,6 +127,10 @@ pp_result pp_sync_blend_joints_run(const pp_sync_blend_job *job, const uint16_t 
  * is 0 or phase is not finite. */
 typedef struct pp_root_velocity { pp_vec3 linear; float yaw_rate; } pp_root_velocity;
 pp_root_velocity pp_sync_root_velocity(const pp_sync_clip *layers, uint32_t count, float phase);
+/* The same with the layers registered by mode (each clip's displacement per unit of its
+ * ratio times its slope d ratio / d phase). */
+pp_root_velocity pp_sync_root_velocity_mode(const pp_sync_clip *layers, uint32_t count, float phase,
+                                            pp_sync_mode mode);
 
 /* ---- Local to model ----------------------------------------------------------------
  * model[i] = model[parent[i]] * local[i] (roots: root_or_null * local[i], or local[i]).

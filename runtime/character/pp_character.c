@@ -376,6 +376,7 @@ struct pp_character {
     pp_vec3 root;
     float yaw;
     float phase;                 /* locomotion */
+    pp_sync_mode layers_sync;    /* how this frame's layers are put in step (their table's) */
     float p_smoothing;
     float p_smoothed[PP_BLENDSPACE_MAX_DIM];
     bool has_p;
@@ -625,19 +626,9 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
 static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
 
 /* Weighted contact vote of foot joint j at phase (the same rule as the frame's contacts). */
-static float contact_vote(const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t j) {
-    float vote = 0.0f, wsum = 0.0f;
-    for (uint32_t i = 0; i < nl; ++i) {
-        const pp_clip *c = layers[i].clip;
-        float ratio = pp_sync_clip_ratio(c, phase);
-        wsum += layers[i].weight;
-        for (uint32_t q = 0; q < c->contact_count; ++q)
-            if (c->contacts[q].joint == j && pp_contact_active(&c->contacts[q], ratio)) {
-                vote += layers[i].weight;
-                break;
-            }
-    }
-    return wsum > 0.0f ? vote / wsum : 0.0f;
+static float contact_vote(const pp_sync_clip *layers, uint32_t nl, pp_sync_mode mode, float phase, uint32_t j) {
+    float share = pp_sync_contact_share(layers, nl, phase, mode, j);
+    return share > 0.0f ? share : 0.0f;
 }
 
 /* Model-space position of foot k in the blend at phase (ch->aux as scratch): only the
@@ -646,7 +637,7 @@ static float contact_vote(const pp_sync_clip *layers, uint32_t nl, float phase, 
 static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t k) {
     const pp_skeleton *sk = ch->def->skeleton;
     const uint32_t j = ch->def->feet[k];
-    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count};
+    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count, ch->layers_sync};
     if (pp_sync_blend_joints_run(&job, ch->def->foot_chain[k], ch->def->foot_chain_len[k]) != PP_OK)
         return pp_v3(0, 0, 0);
     pp_vec3 p = ch->aux[j].translation;
@@ -673,7 +664,7 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     int best = -1;
     float best_vote = 0.5f;
     for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
-        float v = contact_vote(layers, nl, ch->phase, ch->def->feet[k]);
+        float v = contact_vote(layers, nl, ch->layers_sync, ch->phase, ch->def->feet[k]);
         if (v > best_vote) { best_vote = v; best = (int)k; }
     }
     if (best < 0) return next;
@@ -766,12 +757,13 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     for (uint32_t i = 0; i < lb->bs->point_count && nl < PP_SYNC_MAX_LAYERS; ++i)
         if (weights[i] > 1e-6f) layers[nl++] = (pp_sync_clip){lb->clips[i], weights[i]};
     *layer_count = nl;
+    ch->layers_sync = (pp_sync_mode)t->sync;
     double t1 = now(prof);
     if (prof) prof->seconds[PP_STAGE_LOOKUP] += t1 - t0;
     float next = pp_sync_advance(layers, nl, ch->phase, dt, factor);
     if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed * dt);
     ch->phase = next;
-    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count};
+    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count, ch->layers_sync};
     if (nl == 0 || pp_sync_blend_run(&job) != PP_OK)
         memcpy(ch->pose, ch->def->skeleton->rest, sizeof(pp_transform) * ch->joint_count);
     if (prof) prof->seconds[PP_STAGE_BLEND] += now(prof) - t1;
@@ -1127,6 +1119,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     const state_bind *b = &def->states[state];
     pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
     uint32_t layer_count = 0;
+    ch->layers_sync = PP_SYNC_PHASE;
     switch (b->logic) {
     case PP_SM_LOGIC_LOCOMOTION:
         run_locomotion(ch, &def->locos[b->loco], dt, f, layers, &layer_count, prof);
@@ -1231,7 +1224,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        f->foot_contact[k] = contact_vote(layers, layer_count, ch->phase, j) > 0.5f && !ch->fading;
+        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->phase, j) > 0.5f && !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
         if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
             (stance < 0 || model.y < stance_model.y)) {

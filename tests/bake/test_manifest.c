@@ -1,6 +1,8 @@
 /* test_manifest.c: the bake manifest loader: contents, defaults, and compiler-grade
  * errors (code, file:line:col, key path, did-you-mean, name resolution). */
 #include "pp_manifest.h"
+#include "pp_lookup.h"
+#include "pp_pose.h"
 #include "pp_test.h"
 
 #include <stdlib.h>
@@ -58,6 +60,7 @@ static const char *full =
     "      - {clip: run, at: [1, 1]}\n"
     "    grid: 17\n"
     "    idw_power: 5\n"
+    "    sync: phase\n"
     "    border: concave\n"
     "  line:\n"
     "    axes: [{name: speed, kind: measured, measure: speed}]\n"
@@ -105,10 +108,12 @@ static void test_full_manifest(void) {
     PP_CHECK_NEAR(bs->axes[1].range[1], 1.2, 1e-6);
     PP_CHECK(bs->points[1].clip == 1 && bs->points[1].at[0] == 0.5f && bs->points[1].at[1] == 1.0f);
     PP_CHECK(bs->grid == 17 && bs->idw_power == 5.0f && bs->border == PP_MANIFEST_BORDER_CONCAVE);
+    PP_CHECK(bs->sync == PP_SYNC_PHASE);
     /* defaults */
     const pp_manifest_blend_space *b2 = &m->blend_spaces[1];
     PP_CHECK(b2->dim == 1 && b2->grid == PP_MANIFEST_DEFAULT_GRID);
     PP_CHECK(b2->idw_power == PP_MANIFEST_DEFAULT_IDW_POWER && b2->border == PP_MANIFEST_BORDER_CONVEX);
+    PP_CHECK(b2->sync == PP_SYNC_CONTACTS && b2->idw_nodal == PP_LOOKUP_NODAL_LINEAR);
     PP_CHECK(m->meshes.enabled == 1 && m->meshes.position_bits == 12 && m->meshes.uv_bits == 10);
     PP_CHECK(m->meshes.normal_bits == 10 && m->meshes.weight_bits == 8);
     PP_CHECK(m->snowball.enabled == 1 && m->snowball.levels == 2);
@@ -234,6 +239,9 @@ static void test_errors(void) {
     snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured}]\n"
              "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n    border: round\n", head);
     expect_error(buf, PP_ERR_SCHEMA, 7, 13, "must be one of convex, concave");
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured}]\n"
+             "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n    sync: contact\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 7, 11, "'sync' is 'contact'; did you mean 'contacts'?");
     snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured}]\n"
              "    points: [{clip: idle, at: [0]}, {clip: sprint, at: [1]}]\n", head);
     expect_error(buf, PP_ERR_NOT_FOUND, 6, 44, "clip 'sprint' not found; clips are idle, walk");

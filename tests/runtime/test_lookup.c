@@ -1,5 +1,6 @@
 /* test_lookup.c: IDW lookup tables, dense grids, borders and their pack sections. */
 #include "pp_lookup.h"
+#include "pp_pose.h"
 #include "pp_test.h"
 
 #include <float.h>
@@ -680,12 +681,25 @@ static void test_nodal_linear(void) {
     free_table(&fl);
 }
 
-/* Section v2 carries the nodal word; a v1 section (no nodal word) still loads as the
- * constant form; a nodal word out of range is corrupt. */
+/* Section v3 carries the nodal word (entry offset 112) and the sync word (116); a v2
+ * section (no sync word) loads as phase-synced, a v1 section (neither) as constant and
+ * phase-synced; either word out of range is corrupt; version 4 is from the future. */
+static uint8_t *drop_word(const uint8_t *bytes, size_t size, size_t entry_off, uint32_t version) {
+    uint8_t *c = aligned_copy(bytes, size);
+    memmove(c + 16 + entry_off, c + 16 + entry_off + 4, size - (16 + entry_off + 4));
+    memcpy(c, &version, 4);
+    uint32_t esize;
+    memcpy(&esize, c + 16, 4);
+    esize -= 4;
+    memcpy(c + 16, &esize, 4);
+    return c;
+}
+
 static void test_lookup_section_versions(void) {
     table_fixture f;
     make_table(&f, 4, 5);
     f.t.nodal = PP_LOOKUP_NODAL_LINEAR;
+    f.t.sync = PP_SYNC_CONTACTS;
     pp_diag diag = {0};
     size_t size = 0;
     PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, NULL, 0, &size, &diag), PP_OK);
@@ -693,36 +707,40 @@ static void test_lookup_section_versions(void) {
     PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, bytes, size, &size, &diag), PP_OK);
     uint32_t word;
     memcpy(&word, bytes, 4);
-    PP_CHECK_EQ_INT(word, 2);
+    PP_CHECK_EQ_INT(word, 3);
     pp_lookup_table back[1];
     uint32_t count = 0;
     PP_CHECK_EQ_INT(pp_lookup_parse(bytes, size, back, 1, &count, &diag), PP_OK);
     PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_LINEAR);
-    /* nodal word (entry offset 112) out of range */
-    uint8_t *c = aligned_copy(bytes, size);
-    word = 2;
-    memcpy(c + 16 + 112, &word, 4);
-    PP_CHECK_EQ_INT(pp_lookup_parse(c, size, back, 1, &count, &diag), PP_ERR_CORRUPT);
-    PP_CHECK_MSG(strstr(diag.message, "nodal") != NULL, "%s", diag.message);
-    free(c);
-    /* the same table as a v1 section: version 1, no nodal word, entry size - 4 */
-    uint8_t *v1 = aligned_copy(bytes, size);
-    memmove(v1 + 16 + 112, v1 + 16 + 116, size - (16 + 116));
-    word = 1;
-    memcpy(v1, &word, 4);
-    uint32_t esize;
-    memcpy(&esize, v1 + 16, 4);
-    esize -= 4;
-    memcpy(v1 + 16, &esize, 4);
-    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 4, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_CONTACTS);
+    /* nodal word (entry offset 112) and sync word (116) out of range */
+    for (int k = 0; k < 2; ++k) {
+        uint8_t *c = aligned_copy(bytes, size);
+        word = 2;
+        memcpy(c + 16 + 112 + 4 * k, &word, 4);
+        PP_CHECK_EQ_INT(pp_lookup_parse(c, size, back, 1, &count, &diag), PP_ERR_CORRUPT);
+        PP_CHECK_MSG(strstr(diag.message, k ? "sync" : "nodal") != NULL, "%s", diag.message);
+        free(c);
+    }
+    /* the same table as a v2 section: no sync word */
+    uint8_t *v2 = drop_word(bytes, size, 116, 2);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v2, size - 4, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_LINEAR);
+    PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_PHASE);
+    PP_CHECK(memcmp(back[0].probe_u, f.u, sizeof(float) * 32) == 0);
+    /* and as a v1 section: neither word */
+    uint8_t *v1 = drop_word(v2, size - 4, 112, 1);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 8, back, 1, &count, &diag), PP_OK);
     PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_CONSTANT);
+    PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_PHASE);
     PP_CHECK_EQ_INT(back[0].probe_count, 16);
     PP_CHECK(memcmp(back[0].probe_u, f.u, sizeof(float) * 32) == 0);
-    /* version 3 is from the future */
-    word = 3;
+    /* version 4 is from the future */
+    word = 4;
     memcpy(v1, &word, 4);
-    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 4, back, 1, &count, &diag), PP_ERR_VERSION);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 8, back, 1, &count, &diag), PP_ERR_VERSION);
     free(v1);
+    free(v2);
     free(bytes);
     free_table(&f);
 }

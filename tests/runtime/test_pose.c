@@ -181,7 +181,7 @@ static void test_fused_matches_reference(void) {
         layers[0].weight += 0.01f;
         float phase = (float)rand() / (float)RAND_MAX;
         pp_transform fused[67], ref[67];
-        pp_sync_blend_job job = {sk, layers, count, phase, fused, 67};
+        pp_sync_blend_job job = {sk, layers, count, phase, fused, 67, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
         reference_blend(sk, layers, count, phase, ref);
         for (int j = 0; j < 67; ++j) {
@@ -234,7 +234,7 @@ static void test_sync_blend_joint_subset(void) {
         float phase = (float)it / 50.0f;
         pp_transform full[67], part[67];
         memset(part, 0xAB, sizeof part);
-        pp_sync_blend_job job = {sk, layers, count, phase, full, 67};
+        pp_sync_blend_job job = {sk, layers, count, phase, full, 67, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
         job.output = part;
         PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, chain, 5), PP_OK);
@@ -248,7 +248,7 @@ static void test_sync_blend_joint_subset(void) {
     }
     pp_transform out[67];
     pp_sync_clip one = {&f->clips[0], 1.0f};
-    pp_sync_blend_job job = {sk, &one, 1, 0.3f, out, 67};
+    pp_sync_blend_job job = {sk, &one, 1, 0.3f, out, 67, PP_SYNC_PHASE};
     static const uint16_t bad[] = {1, 67};
     PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, bad, 2), PP_ERR_INVALID_ARGUMENT);
     PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, NULL, 1), PP_ERR_INVALID_ARGUMENT);
@@ -272,7 +272,7 @@ static void test_phase_sync_markers(void) {
         float phase = (float)i / 50.0f;
         pp_transform alone[41], mixed[41];
         pp_sync_clip one[1] = {{walk, 1.0f}}, two[2] = {{walk, 0.4f}, {&other, 0.6f}};
-        pp_sync_blend_job j1 = {sk, one, 1, phase, alone, 41}, j2 = {sk, two, 2, phase, mixed, 41};
+        pp_sync_blend_job j1 = {sk, one, 1, phase, alone, 41, PP_SYNC_PHASE}, j2 = {sk, two, 2, phase, mixed, 41, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&j1), PP_OK);
         PP_CHECK_EQ_INT(pp_sync_blend_run(&j2), PP_OK);
         for (int j = 0; j < 41; ++j) {
@@ -292,7 +292,7 @@ static pp_vec3 blended_left_foot(const pp_fixture *f, const pp_sync_clip *layers
     pp_transform local[41];
     pp_mat4 model[41];
     if (synced) {
-        pp_sync_blend_job job = {sk, layers, count, phase, local, 41};
+        pp_sync_blend_job job = {sk, layers, count, phase, local, 41, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
     } else {
         static pp_transform scratch[3][41];
@@ -390,13 +390,13 @@ static void test_fused_sign_fix(void) {
         float phase = ((float)i + 0.37f) / 40.0f;
         pp_sync_clip a[2] = {{walk, 0.6f}, {run, 0.4f}}, b[2] = {{&fw, 0.6f}, {run, 0.4f}};
         pp_transform pa[24], pb[24];
-        pp_sync_blend_job ja = {&f->skeleton, a, 2, phase, pa, 24}, jb = {&f->skeleton, b, 2, phase, pb, 24};
+        pp_sync_blend_job ja = {&f->skeleton, a, 2, phase, pa, 24, PP_SYNC_PHASE}, jb = {&f->skeleton, b, 2, phase, pb, 24, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&ja), PP_OK);
         PP_CHECK_EQ_INT(pp_sync_blend_run(&jb), PP_OK);
         for (int j = 0; j < 24; ++j) PP_CHECK_NEAR(fabsf(pp_quat_dot(pa[j].rotation, pb[j].rotation)), 1.0, 1e-6);
         /* and with the flipped clip first (the reference hemisphere of the sum changes) */
         pp_sync_clip c[2] = {{run, 0.4f}, {&fw, 0.6f}};
-        pp_sync_blend_job jc = {&f->skeleton, c, 2, phase, pb, 24};
+        pp_sync_blend_job jc = {&f->skeleton, c, 2, phase, pb, 24, PP_SYNC_PHASE};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&jc), PP_OK);
         for (int j = 0; j < 24; ++j) PP_CHECK_NEAR(fabsf(pp_quat_dot(pa[j].rotation, pb[j].rotation)), 1.0, 1e-6);
     }
@@ -410,7 +410,7 @@ static void test_sync_blend_zero_and_validation(void) {
     const pp_skeleton *sk = &f->skeleton;
     pp_transform out[24];
     pp_sync_clip layers[2] = {{&f->clips[1], 0.0f}, {&f->clips[2], 0.0f}};
-    pp_sync_blend_job job = {sk, layers, 2, 0.3f, out, 24};
+    pp_sync_blend_job job = {sk, layers, 2, 0.3f, out, 24, PP_SYNC_PHASE};
     PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
     PP_CHECK(memcmp(out, sk->rest, sizeof out) == 0);
 
@@ -611,6 +611,177 @@ static void test_fixture_feet_analytic(void) {
     }
 }
 
+/* A clip with contacts only (ratios and contact shares read nothing else). */
+static pp_clip contact_clip(const pp_contact *c, uint32_t n, float sync_phase) {
+    pp_clip k;
+    memset(&k, 0, sizeof k);
+    k.name = "c";
+    k.duration = 1.0f;
+    k.frame_count = 2;
+    k.contacts = c;
+    k.contact_count = n;
+    k.sync_phase = sync_phase;
+    return k;
+}
+
+/* PP_SYNC_CONTACTS: two gaits with the same event order (touchdown L, lift-off L,
+ * touchdown R, lift-off R) but other duty factors. Every marker lands at the weighted
+ * mean of the layers' markers, ratios are continuous and increase through the cycle, and
+ * the blend's contacts switch at once for both layers. */
+static void test_sync_registration(void) {
+    const pp_contact ca[2] = {{1, 0.0f, 0.40f}, {2, 0.50f, 0.80f}};       /* walk-like: 40% stance */
+    const pp_contact cb[2] = {{1, 0.20f, 0.37f}, {2, 0.70f, 0.84f}};      /* run-like: 17% stance */
+    pp_clip a = contact_clip(ca, 2, 0.0f), b = contact_clip(cb, 2, 0.20f);
+    pp_sync_clip layers[2] = {{&a, 1.0f}, {&b, 1.0f}};
+    float r[2], sl[2];
+    /* markers: a at 0, .40, .50, .80; b (relative to its sync) at 0, .17, .50, .64 */
+    const float E1 = 0.285f, E2 = 0.5f, E3 = 0.72f;
+    pp_sync_ratios(layers, 2, E1, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(r[0], 0.40, 1e-5);
+    PP_CHECK_NEAR(r[1], 0.37, 1e-5);
+    pp_sync_ratios(layers, 2, E3, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(r[0], 0.80, 1e-5);
+    PP_CHECK_NEAR(r[1], 0.84, 1e-5);
+    pp_sync_ratios(layers, 2, 0.1f, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(sl[0], 0.40 / E1, 1e-4);
+    PP_CHECK_NEAR(sl[1], 0.17 / E1, 1e-4);
+    PP_CHECK_NEAR(r[0], 0.1 * 0.40 / E1, 1e-5);
+    /* continuous and increasing over the cycle (unwrapped from each sync marker) */
+    float prev[2] = {0.0f, 0.0f};
+    for (int i = 0; i <= 1000; ++i) {
+        float ph = (float)i / 1000.0f;
+        if (i == 1000) ph = 0.99999f;
+        pp_sync_ratios(layers, 2, ph, PP_SYNC_CONTACTS, r, sl);
+        for (int k = 0; k < 2; ++k) {
+            float u = r[k] - layers[k].clip->sync_phase;
+            if (u < -1e-6f) u += 1.0f;
+            PP_CHECK_MSG(u >= prev[k] - 1e-5f && u - prev[k] < 0.01f, "layer %d at %g: %g after %g", k,
+                         (double)ph, (double)u, (double)prev[k]);
+            PP_CHECK(sl[k] > 0.0f);
+            prev[k] = u;
+        }
+    }
+    /* contacts switch together: just before lift-off both layers stand, just after neither */
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 2, E1 - 0.01f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 2, E1 + 0.01f, PP_SYNC_CONTACTS, 1), 0.0, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 2, E2 + 0.01f, PP_SYNC_CONTACTS, 2), 1.0, 1e-6);
+    /* phase sync at the same instant: the run has lifted its foot, the walk has not */
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 2, E1 - 0.01f, PP_SYNC_PHASE, 1), 0.5, 1e-6);
+    /* weights move the markers: all on a, a's own timing */
+    layers[1].weight = 0.0f;
+    pp_sync_ratios(layers, 2, 0.33f, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(r[0], 0.33, 1e-6);
+    PP_CHECK_NEAR(sl[0], 1.0, 1e-6);
+    /* PP_SYNC_PHASE is frac(phase + sync_phase) */
+    layers[1].weight = 1.0f;
+    pp_sync_ratios(layers, 2, 0.9f, PP_SYNC_PHASE, r, sl);
+    PP_CHECK_NEAR(r[0], pp_sync_clip_ratio(&a, 0.9f), 1e-7);
+    PP_CHECK_NEAR(r[1], pp_sync_clip_ratio(&b, 0.9f), 1e-7);
+    PP_CHECK_NEAR(sl[1], 1.0, 1e-7);
+    /* another event order (double support: touchdown L, lift-off R, touchdown R, lift-off
+     * L): only the touchdowns are matched */
+    const pp_contact cd[2] = {{1, 0.0f, 0.60f}, {2, 0.45f, 0.10f}};
+    pp_clip d = contact_clip(cd, 2, 0.0f);
+    pp_sync_clip mixed[2] = {{&a, 1.0f}, {&d, 1.0f}};
+    pp_sync_ratios(mixed, 2, 0.475f, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(r[0], 0.50, 1e-5);
+    PP_CHECK_NEAR(r[1], 0.45, 1e-5);
+    pp_sync_ratios(mixed, 2, 0.2f, PP_SYNC_CONTACTS, r, sl);
+    PP_CHECK_NEAR(r[0], 0.2 * 0.50 / 0.475, 1e-5);
+}
+
+/* An idle plants both feet throughout: with a stepping layer in the blend it does not
+ * vote (the stepping layer decides); alone, or under PP_SYNC_PHASE, it does. Layers with
+ * no label for a foot never vote; no vote at all is -1. */
+static void test_sync_contact_share(void) {
+    const pp_contact cw[2] = {{1, 0.0f, 0.40f}, {2, 0.50f, 0.90f}};
+    const pp_contact ci[2] = {{1, 0.0f, 1.0f}, {2, 0.0f, 1.0f}};
+    pp_clip walk = contact_clip(cw, 2, 0.0f), idle = contact_clip(ci, 2, 0.0f), bare = contact_clip(NULL, 0, 0.0f);
+    pp_sync_clip layers[3] = {{&walk, 0.2f}, {&idle, 0.8f}, {&bare, 5.0f}};
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1), 0.0, 1e-6); /* walk swings */
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.2f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_PHASE, 1), 0.8, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers + 1, 2, 0.6f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers + 2, 1, 0.6f, PP_SYNC_CONTACTS, 1), -1.0, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 7), -1.0, 1e-6);
+    /* the idle has no markers: it plays at frac(phase + sync_phase) */
+    float r[3];
+    pp_sync_ratios(layers, 3, 0.6f, PP_SYNC_CONTACTS, r, NULL);
+    PP_CHECK_NEAR(r[1], 0.6, 1e-6);
+}
+
+/* The fused blend under PP_SYNC_CONTACTS is the reference blend at pp_sync_ratios. */
+static void test_sync_contacts_blend(void) {
+    pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 41, .seed = 5});
+    if (!f) { PP_CHECK(f != NULL); return; }
+    const pp_skeleton *sk = &f->skeleton;
+    /* the run's right foot lands at 0.6 of its cycle, the walk's at 0.5 */
+    pp_clip run = f->clips[2];
+    const pp_contact rc[2] = {{(uint32_t)f->left_foot, 0.0f, 0.3f}, {(uint32_t)f->right_foot, 0.6f, 0.9f}};
+    run.contacts = rc;
+    run.contact_count = 2;
+    pp_sync_clip layers[3] = {{&f->clips[0], 0.3f}, {&f->clips[1], 0.5f}, {&run, 0.4f}};
+    float worst = 0.0f, moved = 0.0f;
+    for (int i = 0; i < 64; ++i) {
+        float phase = (float)i / 64.0f;
+        pp_transform fused[41], ref[41], plain[41];
+        pp_sync_blend_job job = {sk, layers, 3, phase, fused, 41, PP_SYNC_CONTACTS};
+        PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
+        pp_sync_blend_job pj = {sk, layers, 3, phase, plain, 41, PP_SYNC_PHASE};
+        PP_CHECK_EQ_INT(pp_sync_blend_run(&pj), PP_OK);
+        float r[3];
+        pp_sync_ratios(layers, 3, phase, PP_SYNC_CONTACTS, r, NULL);
+        pp_transform scratch[3][41];
+        pp_blend_layer bl[3];
+        for (int k = 0; k < 3; ++k) {
+            pp_sample_job sj = {layers[k].clip, r[k], scratch[k], 41};
+            PP_CHECK_EQ_INT(pp_sample_run(&sj), PP_OK);
+            bl[k].pose = scratch[k];
+            bl[k].weight = layers[k].weight;
+        }
+        pp_blend_job bj = {bl, 3, sk->rest, 41, ref};
+        PP_CHECK_EQ_INT(pp_blend_run(&bj), PP_OK);
+        for (int j = 0; j < 41; ++j) {
+            float d = pp_v3_len(pp_v3_sub(fused[j].translation, ref[j].translation));
+            if (d > worst) worst = d;
+            float m = pp_v3_len(pp_v3_sub(fused[j].translation, plain[j].translation)) +
+                      (1.0f - fabsf(pp_quat_dot(fused[j].rotation, plain[j].rotation)));
+            if (m > moved) moved = m;
+        }
+    }
+    PP_CHECK_MSG(worst < 1e-5f, "fused vs reference at the registered ratios: %g", (double)worst);
+    PP_CHECK_MSG(moved > 1e-3f, "registration changed nothing (%g): walk and run stances differ", (double)moved);
+    pp_fixture_destroy(f);
+}
+
+/* Root motion under registration: the ratio runs faster or slower between markers, and
+ * the velocity follows (times d ratio / d phase), so a cycle still covers each clip's
+ * distance: the cycle-mean velocity equals the phase-synced one. */
+static void test_sync_contacts_root_velocity(void) {
+    pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 24, .root_motion = 1});
+    if (!f) { PP_CHECK(f != NULL); return; }
+    pp_clip run = f->clips[2];
+    const pp_contact rc[2] = {{(uint32_t)f->left_foot, 0.0f, 0.3f}, {(uint32_t)f->right_foot, 0.6f, 0.9f}};
+    run.contacts = rc;
+    run.contact_count = 2;
+    pp_sync_clip layers[2] = {{&f->clips[1], 0.6f}, {&run, 0.4f}};
+    double mc = 0.0, mp = 0.0, spread = 0.0;
+    const int N = 4000;
+    for (int i = 0; i < N; ++i) {
+        float ph = ((float)i + 0.5f) / (float)N;
+        pp_root_velocity c = pp_sync_root_velocity_mode(layers, 2, ph, PP_SYNC_CONTACTS);
+        pp_root_velocity p = pp_sync_root_velocity_mode(layers, 2, ph, PP_SYNC_PHASE);
+        mc += c.linear.z / N;
+        mp += p.linear.z / N;
+        spread = fmax(spread, fabs((double)c.linear.z - (double)p.linear.z));
+    }
+    PP_CHECK_MSG(fabs(mc - mp) < 2e-3 * fabs(mp), "cycle means: registered %g, phase %g", mc, mp);
+    PP_CHECK_MSG(spread > 1e-3, "registration did not change the velocity profile (%g)", spread);
+    pp_root_velocity a = pp_sync_root_velocity(layers, 2, 0.3f), b = pp_sync_root_velocity_mode(layers, 2, 0.3f, PP_SYNC_PHASE);
+    PP_CHECK(a.linear.z == b.linear.z && a.yaw_rate == b.yaw_rate);
+    pp_fixture_destroy(f);
+}
+
 int main(void) {
     PP_RUN(test_blend_weights);
     PP_RUN(test_sync_blend_joint_subset);
@@ -626,5 +797,9 @@ int main(void) {
     PP_RUN(test_local_to_model_hand);
     PP_RUN(test_skinning);
     PP_RUN(test_fixture_feet_analytic);
+    PP_RUN(test_sync_registration);
+    PP_RUN(test_sync_contact_share);
+    PP_RUN(test_sync_contacts_blend);
+    PP_RUN(test_sync_contacts_root_velocity);
     return pp_test_finish();
 }

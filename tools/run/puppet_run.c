@@ -67,13 +67,15 @@ static double clock_now(void *user) {
 static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]\n"
-            "                  [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet]\n"
+            "                  [--metrics-json PATH] [--mapping NAME] [--dt SECONDS] [--bench N] [--quiet]\n"
             "Replays a phone trace (schemas/trace.md) through a character of PACK driven by the\n"
             "state machine SM.yaml, at a fixed timestep.\n"
             "  --out PATH           frames as JSON lines (time, state, p, u, u', speed factor,\n"
             "                       root transform, joint positions); written atomically\n"
             "  --metrics            foot skate and speed error for lookup, baseline, thresholds\n"
             "  --metrics-json PATH  the same as JSON {lookup, baseline, thresholds}\n"
+            "  --mapping NAME       the u -> p map whose frames --out writes: lookup (default),\n"
+            "                       baseline or thresholds\n"
             "  --dt SECONDS         fixed timestep (default 1/60)\n"
             "  --bench N            time N characters on the trace, per stage\n"
             "  --quiet              no summary on stdout\n"
@@ -241,6 +243,7 @@ static int bench(const pp_character_def *def, const pp_trace *trace, double dt, 
 int main(int argc, char **argv) {
     const char *pack_path = NULL, *sm_path = NULL, *trace_path = NULL, *out_path = NULL, *mjson = NULL;
     bool metrics = false, quiet = false;
+    pp_mapping out_mapping = PP_MAPPING_LOOKUP;
     double dt = 1.0 / 60.0;
     long bench_n = 0;
     for (int i = 1; i < argc; ++i) {
@@ -254,6 +257,17 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--trace") && has_next) trace_path = argv[++i];
         else if (!strcmp(a, "--out") && has_next) out_path = argv[++i];
         else if (!strcmp(a, "--metrics-json") && has_next) mjson = argv[++i];
+        else if (!strcmp(a, "--mapping") && has_next) {
+            const char *name = argv[++i];
+            int found = -1;
+            for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
+                if (!strcmp(name, pp_mapping_name((pp_mapping)m))) found = m;
+            if (found < 0) {
+                fprintf(stderr, "puppet-run: --mapping takes lookup, baseline or thresholds, not '%s'\n", name);
+                return 2;
+            }
+            out_mapping = (pp_mapping)found;
+        }
         else if (!strcmp(a, "--dt") && has_next) {
             char *e;
             dt = strtod(argv[++i], &e);
@@ -297,11 +311,11 @@ int main(int argc, char **argv) {
         goto done;
     }
     run_result res[PP_MAPPING_COUNT_];
-    if (replay(def, &trace, dt, PP_MAPPING_LOOKUP, out_path ? &frames : NULL, &res[0], &d) != PP_OK) goto done;
     const bool want_metrics = metrics || mjson;
-    if (want_metrics)
-        for (int m = 1; m < PP_MAPPING_COUNT_; ++m)
-            if (replay(def, &trace, dt, (pp_mapping)m, NULL, &res[m], &d) != PP_OK) goto done;
+    for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
+        if ((m == 0 || want_metrics || m == (int)out_mapping) &&
+            replay(def, &trace, dt, (pp_mapping)m, out_path && m == (int)out_mapping ? &frames : NULL, &res[m], &d) != PP_OK)
+            goto done;
     if (frames.oom || js.oom) { pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory"); goto done; }
     if (mjson) {
         sb_printf(&js, "{\n");

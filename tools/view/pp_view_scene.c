@@ -47,6 +47,7 @@ struct pp_view_scene {
     const pp_clip *clip;
     const pp_blendspace *bs;
     pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
+    pp_sync_mode sync;                /* the blend space's lookup table's (PP_SYNC_PHASE without one) */
     uint32_t layer_count;
     double ratio;                  /* clip mode: unwrapped ratio */
     float phase;                   /* blend mode */
@@ -393,6 +394,16 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
             goto fail;
         }
         s->bs = pp_pack_blendspace(s->pack, (uint32_t)bi);
+        /* blend as the runtime does: with the sync mode its lookup table was measured with */
+        uint64_t lsize = 0;
+        const void *look = pp_pack_section(s->pack, PP_SECTION_LOOKUP, &lsize);
+        pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
+        uint32_t ntables = 0;
+        s->sync = PP_SYNC_PHASE;
+        if (look && pp_lookup_parse(look, (size_t)lsize, tables, PP_LOOKUP_MAX_TABLES, &ntables, NULL) == PP_OK) {
+            const pp_lookup_table *t = pp_lookup_find(tables, ntables, (uint32_t)bi);
+            if (t) s->sync = (pp_sync_mode)t->sync;
+        }
         float w[PP_BLENDSPACE_MAX_POINTS];
         r = pp_blendspace_weights(s->bs, desc->blend_p, w, NULL);
         if (r != PP_OK) {
@@ -547,12 +558,12 @@ pp_result pp_view_scene_update(pp_view_scene *s, const pp_phone_sample *phone, f
         pp_local_to_model_run(&lj);
         f->clip = c->name;
     } else {
-        pp_root_velocity v = pp_sync_root_velocity(s->layers, s->layer_count, s->phase);
+        pp_root_velocity v = pp_sync_root_velocity_mode(s->layers, s->layer_count, s->phase, s->sync);
         s->blend_root = pp_v3_add(s->blend_root,
                                   pp_v3_scale(pp_quat_rotate(pp_quat_axis_angle(pp_v3(0, 1, 0), s->blend_yaw), v.linear), dt));
         s->blend_yaw += v.yaw_rate * dt;
         s->phase = pp_sync_advance(s->layers, s->layer_count, s->phase, dt, 1.0f);
-        pp_sync_blend_job bj = {s->skeleton, s->layers, s->layer_count, s->phase, s->local, s->joint_count};
+        pp_sync_blend_job bj = {s->skeleton, s->layers, s->layer_count, s->phase, s->local, s->joint_count, s->sync};
         pp_sync_blend_run(&bj);
         pp_mat4 root = root_matrix(s->blend_root, s->blend_yaw);
         pp_local_to_model_job lj = {s->skeleton, s->local, s->world, s->joint_count, &root};
