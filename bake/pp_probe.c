@@ -118,7 +118,7 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
             yaw += (double)rv.yaw_rate;
         }
         if (!feet) continue;
-        pp_sync_blend_job bj = {sk, d->layers, d->layer_count, phase, s->local, s->joints, d->sync};
+        pp_sync_blend_job bj = {sk, d->layers, d->layer_count, phase, s->local, s->joints, d->sync, NULL};
         if (pp_sync_blend_run(&bj) != PP_OK)
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                                "probe measurement: the runtime's blend job refused the layers (clip joint "

@@ -90,16 +90,8 @@ float pp_sync_clip_ratio(const pp_clip *clip, float phase) {
 
 /* ---- Registration by contact events (PP_SYNC_CONTACTS) ---- */
 
-#define SYNC_MAX_FEET 2
-#define SYNC_MAX_EVENTS (2 * SYNC_MAX_FEET)
+#define SYNC_MAX_FEET (PP_SYNC_MAX_MARKERS / 2)
 #define SYNC_MIN_GAP 1e-3f
-
-typedef struct sync_events {
-    uint32_t count;
-    uint32_t key[SYNC_MAX_EVENTS]; /* foot slot * 2 + (1 = lift-off); slot: joint order of first contact */
-    uint32_t joint[SYNC_MAX_EVENTS];
-    float at[SYNC_MAX_EVENTS];     /* local phase frac(ratio - sync_phase), increasing, at[0] = 0 */
-} sync_events;
 
 static float contact_length(const pp_contact *c) {
     float l = c->end - c->start;
@@ -108,11 +100,12 @@ static float contact_length(const pp_contact *c) {
 
 static bool contact_full(const pp_contact *c) { return contact_length(c) >= 0.999f; }
 
-/* The clip's markers: per foot (the first SYNC_MAX_FEET contact joints) its longest
- * contact's touchdown and lift-off; a foot planted throughout has none. count 0 when the
- * markers are unusable (none at the sync marker, or closer than SYNC_MIN_GAP). */
-static void clip_events(const pp_clip *c, sync_events *ev) {
-    ev->count = 0;
+/* Per foot (the first SYNC_MAX_FEET contact joints) its longest contact's touchdown and
+ * lift-off; a foot planted throughout has none. count 0 when the markers are unusable
+ * (none at the sync marker, or closer than SYNC_MIN_GAP). */
+void pp_sync_markers_of(const pp_clip *c, pp_sync_markers *out) {
+    if (!out) return;
+    out->count = 0;
     if (!c || !c->contacts || c->contact_count == 0) return;
     uint32_t joints[SYNC_MAX_FEET], nj = 0;
     for (uint32_t q = 0; q < c->contact_count; ++q) {
@@ -120,7 +113,8 @@ static void clip_events(const pp_clip *c, sync_events *ev) {
         while (k < nj && joints[k] != j) ++k;
         if (k == nj && nj < SYNC_MAX_FEET) joints[nj++] = j;
     }
-    sync_events e = {0};
+    pp_sync_markers e;
+    memset(&e, 0, sizeof e);
     for (uint32_t k = 0; k < nj; ++k) {
         int best = -1;
         bool full = false;
@@ -131,13 +125,12 @@ static void clip_events(const pp_clip *c, sync_events *ev) {
             if (contact_full(ct)) full = true;
             else if (best < 0 || contact_length(ct) > contact_length(&c->contacts[best])) best = (int)q;
         }
-        if (full || best < 0) continue;
+        if (full || best < 0 || joints[k] > UINT32_MAX / 2u - 1u) continue;
         const float ends[2] = {c->contacts[best].start, c->contacts[best].end};
         for (uint32_t u = 0; u < 2; ++u) {
             float at = wrap01(ends[u] - c->sync_phase);
             if (at > 1.0f - 1e-4f) at = 0.0f;
-            e.key[e.count] = k * 2u + u;
-            e.joint[e.count] = joints[k];
+            e.key[e.count] = joints[k] * 2u + u;
             e.at[e.count] = at;
             e.count++;
         }
@@ -147,23 +140,21 @@ static void clip_events(const pp_clip *c, sync_events *ev) {
         for (uint32_t b = a; b > 0 && e.at[b] < e.at[b - 1]; --b) {
             float t = e.at[b]; e.at[b] = e.at[b - 1]; e.at[b - 1] = t;
             uint32_t x = e.key[b]; e.key[b] = e.key[b - 1]; e.key[b - 1] = x;
-            x = e.joint[b]; e.joint[b] = e.joint[b - 1]; e.joint[b - 1] = x;
         }
     if (e.count == 0 || e.at[0] > 1e-4f) return;
     e.at[0] = 0.0f;
     for (uint32_t a = 1; a < e.count; ++a)
         if (e.at[a] - e.at[a - 1] < SYNC_MIN_GAP) return;
     if (e.count > 1 && e.at[e.count - 1] > 1.0f - SYNC_MIN_GAP) return;
-    *ev = e;
+    *out = e;
 }
 
-/* ev with only its touchdowns (downs_only) or as is. */
-static void filter_events(const sync_events *in, bool downs_only, sync_events *out) {
+/* m with only its touchdowns (downs_only) or as is. */
+static void filter_markers(const pp_sync_markers *in, bool downs_only, pp_sync_markers *out) {
     out->count = 0;
-    for (uint32_t a = 0; a < in->count; ++a) {
+    for (uint32_t a = 0; a < in->count && a < PP_SYNC_MAX_MARKERS; ++a) {
         if (downs_only && (in->key[a] & 1u)) continue;
-        out->key[out->count] = in->joint[a] * 2u + (in->key[a] & 1u); /* match layers by joint */
-        out->joint[out->count] = in->joint[a];
+        out->key[out->count] = in->key[a];
         out->at[out->count] = in->at[a];
         out->count++;
     }
@@ -173,31 +164,44 @@ void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_
                     float *out_ratio, float *out_slope_or_null) {
     if (!layers || !out_ratio) return;
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
+    pp_sync_markers m[PP_SYNC_MAX_LAYERS];
+    for (uint32_t i = 0; i < count; ++i) {
+        m[i].count = 0;
+        if (mode == PP_SYNC_CONTACTS && count > 1 && weight_ok(layers[i].weight) && layers[i].weight > 0.0f)
+            pp_sync_markers_of(layers[i].clip, &m[i]);
+    }
+    pp_sync_ratios_markers(layers, m, count, phase, mode, out_ratio, out_slope_or_null);
+}
+
+void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *markers, uint32_t count,
+                            float phase, pp_sync_mode mode, float *out_ratio, float *out_slope_or_null) {
+    if (!layers || !out_ratio) return;
+    if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
     const float ph = pp_isfinitef(phase) ? wrap01(phase) : 0.0f;
     for (uint32_t i = 0; i < count; ++i) {
         out_ratio[i] = layers[i].clip ? wrap01(ph + layers[i].clip->sync_phase) : 0.0f;
         if (out_slope_or_null) out_slope_or_null[i] = 1.0f;
     }
-    if (mode != PP_SYNC_CONTACTS || count < 2) return;
-    sync_events raw[PP_SYNC_MAX_LAYERS], ev[PP_SYNC_MAX_LAYERS];
+    if (mode != PP_SYNC_CONTACTS || count < 2 || !markers) return;
+    pp_sync_markers ev[PP_SYNC_MAX_LAYERS];
+    bool has[PP_SYNC_MAX_LAYERS];
     int lead = -1;
     uint32_t with = 0;
     for (uint32_t i = 0; i < count; ++i) {
-        raw[i].count = 0;
-        if (!layers[i].clip || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
-        clip_events(layers[i].clip, &raw[i]);
-        if (raw[i].count == 0) continue;
+        has[i] = layers[i].clip && weight_ok(layers[i].weight) && layers[i].weight > 0.0f &&
+                 markers[i].count >= 2 && markers[i].count <= PP_SYNC_MAX_MARKERS;
+        if (!has[i]) continue;
         ++with;
         if (lead < 0 || layers[i].weight > layers[lead].weight) lead = (int)i;
     }
     if (with < 2) return;   /* one stepping layer: its own timing is the shared one */
     bool ok = false;
     for (int pass = 0; pass < 2 && !ok; ++pass) {
-        filter_events(&raw[lead], pass == 1, &ev[lead]);
+        filter_markers(&markers[lead], pass == 1, &ev[lead]);
         ok = ev[lead].count >= 2;
         for (uint32_t i = 0; i < count && ok; ++i) {
-            if (raw[i].count == 0 || (int)i == lead) continue;
-            filter_events(&raw[i], pass == 1, &ev[i]);
+            if (!has[i] || (int)i == lead) continue;
+            filter_markers(&markers[i], pass == 1, &ev[i]);
             if (ev[i].count != ev[lead].count) ok = false;
             for (uint32_t a = 0; a < ev[i].count && ok; ++a)
                 if (ev[i].key[a] != ev[lead].key[a]) ok = false;
@@ -205,9 +209,9 @@ void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_
     }
     if (!ok) return;
     const uint32_t K = ev[lead].count;
-    double E[SYNC_MAX_EVENTS + 1] = {0}, wsum = 0.0;
+    double E[PP_SYNC_MAX_MARKERS + 1] = {0}, wsum = 0.0;
     for (uint32_t i = 0; i < count; ++i) {
-        if (raw[i].count == 0) continue;
+        if (!has[i]) continue;
         const double w = (double)layers[i].weight;
         wsum += w;
         for (uint32_t a = 0; a < K; ++a) E[a] += w * (double)ev[i].at[a];
@@ -218,7 +222,7 @@ void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_
     uint32_t k = 0;
     while (k + 1 < K && (double)ph >= E[k + 1]) ++k;
     for (uint32_t i = 0; i < count; ++i) {
-        if (raw[i].count == 0) continue;
+        if (!has[i]) continue;
         const double a0 = (double)ev[i].at[k], a1 = k + 1 < K ? (double)ev[i].at[k + 1] : 1.0;
         const double span = E[k + 1] - E[k];
         const double slope = span > 1e-9 ? (a1 - a0) / span : 1.0;
@@ -234,6 +238,13 @@ float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float ph
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
     float ratio[PP_SYNC_MAX_LAYERS];
     pp_sync_ratios(layers, count, phase, mode, ratio, NULL);
+    return pp_sync_contact_share_ratios(layers, count, ratio, mode, joint);
+}
+
+float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, const float *ratio,
+                                   pp_sync_mode mode, uint32_t joint) {
+    if (!layers || !ratio) return -1.0f;
+    if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
     bool stepping = false;
     if (mode == PP_SYNC_CONTACTS)
         for (uint32_t i = 0; i < count && !stepping; ++i) {
@@ -289,6 +300,9 @@ bool pp_sync_blend_validate(const pp_sync_blend_job *job) {
     if (!pp_isfinitef(job->phase)) return false;
     if (job->layer_count > PP_SYNC_MAX_LAYERS) return false;
     if (job->layer_count > 0 && !job->layers) return false;
+    if ((unsigned)job->mode >= PP_SYNC_MODE_COUNT_) return false;
+    for (uint32_t i = 0; job->ratios && i < job->layer_count; ++i)
+        if (!(job->ratios[i] >= 0.0f && job->ratios[i] <= 1.0f)) return false;
     float total = 0.0f;
     for (uint32_t i = 0; i < job->layer_count; ++i) {
         const pp_sync_clip *l = &job->layers[i];
@@ -358,8 +372,12 @@ static uint32_t sync_rows(const pp_sync_blend_job *job, layer_rows *rows) {
     for (uint32_t i = 0; i < job->layer_count; ++i) total += job->layers[i].weight;
     if (!(total > 0.0f)) return 0;
     const float inv_total = 1.0f / total;
-    float ratio[PP_SYNC_MAX_LAYERS];
-    pp_sync_ratios(job->layers, job->layer_count, job->phase, job->mode, ratio, NULL);
+    float own[PP_SYNC_MAX_LAYERS];
+    const float *ratio = job->ratios;
+    if (!ratio) {
+        pp_sync_ratios(job->layers, job->layer_count, job->phase, job->mode, own, NULL);
+        ratio = own;
+    }
     for (uint32_t i = 0; i < job->layer_count; ++i) {
         const pp_sync_clip *l = &job->layers[i];
         if (!(l->weight > 0.0f)) continue;

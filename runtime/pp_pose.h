@@ -87,11 +87,30 @@ typedef enum pp_sync_mode { PP_SYNC_PHASE = 0, PP_SYNC_CONTACTS = 1, PP_SYNC_MOD
 void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                     float *out_ratio, float *out_slope_or_null);
 
+/* A clip's markers for PP_SYNC_CONTACTS (what pp_sync_ratios derives from its contacts
+ * on every call): keys joint * 2 + (1 for lift-off), phases relative to sync_phase in
+ * increasing order, the first at 0. count 0: no usable markers (no contacts, feet planted
+ * throughout, or markers closer than 1e-3 of a cycle). Data: compute once per clip. */
+#define PP_SYNC_MAX_MARKERS 4
+typedef struct pp_sync_markers {
+    uint32_t count;
+    uint32_t key[PP_SYNC_MAX_MARKERS];
+    float at[PP_SYNC_MAX_MARKERS];
+} pp_sync_markers;
+void pp_sync_markers_of(const pp_clip *clip, pp_sync_markers *out);
+/* pp_sync_ratios with the layers' markers given (markers[i] = pp_sync_markers_of(layer i)). */
+void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *markers, uint32_t count,
+                            float phase, pp_sync_mode mode, float *out_ratio, float *out_slope_or_null);
+
 /* Weighted share, in [0,1], of the layers whose clip has joint in contact at phase
  * (layers without a contact label for the joint do not vote; PP_SYNC_CONTACTS also skips
  * layers that plant it throughout when another layer steps). -1 when no layer votes. */
 float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                             uint32_t joint);
+/* The same from the layers' ratios (pp_sync_ratios at that phase), so that a caller that
+ * asks several questions about one phase registers the layers once. */
+float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, const float *ratios,
+                                   pp_sync_mode mode, uint32_t joint);
 
 /* Blended cycle duration (seconds); 0 when the total weight is 0. */
 float pp_sync_duration(const pp_sync_clip *layers, uint32_t count);
@@ -108,6 +127,8 @@ typedef struct pp_sync_blend_job {
     pp_transform *output;          /* [output_count >= joint_count] */
     uint32_t output_count;
     pp_sync_mode mode;             /* zero: PP_SYNC_PHASE */
+    const float *ratios;           /* optional [layer_count]: pp_sync_ratios(layers, phase, mode)
+                                      computed by the caller (NULL: the job computes them) */
 } pp_sync_blend_job;
 
 bool pp_sync_blend_validate(const pp_sync_blend_job *job);

@@ -28,6 +28,7 @@ typedef struct loco_bind {
     pp_blendspace thresholds;            /* clips at their own measured speed */
     float thr_points[MAX_BS_POINTS * PP_BLENDSPACE_MAX_DIM];
     const pp_clip *clips[MAX_BS_POINTS];
+    pp_sync_markers markers[MAX_BS_POINTS]; /* each clip's, for PP_SYNC_CONTACTS */
     float turn_rate, facing_min_speed;
     float stride_match;                  /* 0 off, else the play-rate bound r >= 1 */
     bool foot_ik;                        /* lock planted feet with two-bone IK */
@@ -173,6 +174,7 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, const p
         if (lb->bs->clips[i] >= cc)
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "blend space '%s': clip index out of range", name);
         lb->clips[i] = pp_pack_clip(def->pack, lb->bs->clips[i]);
+        pp_sync_markers_of(lb->clips[i], &lb->markers[i]);
         if (lb->clips[i]->speed > lb->clip_speed_max) lb->clip_speed_max = lb->clips[i]->speed;
     }
     lb->linear_u_max = lb->speed_axis >= 0 ? lb->table->u_max[lb->speed_axis] : 0.0f;
@@ -377,6 +379,8 @@ struct pp_character {
     float yaw;
     float phase;                 /* locomotion */
     pp_sync_mode layers_sync;    /* how this frame's layers are put in step (their table's) */
+    float ratios[PP_SYNC_MAX_LAYERS]; /* this frame's layers' clip ratios at phase */
+    pp_sync_markers markers[PP_SYNC_MAX_LAYERS]; /* this frame's layers' markers */
     float p_smoothing;
     float p_smoothed[PP_BLENDSPACE_MAX_DIM];
     bool has_p;
@@ -626,18 +630,20 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
 static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
 
 /* Weighted contact vote of foot joint j at phase (the same rule as the frame's contacts). */
-static float contact_vote(const pp_sync_clip *layers, uint32_t nl, pp_sync_mode mode, float phase, uint32_t j) {
-    float share = pp_sync_contact_share(layers, nl, phase, mode, j);
+static float contact_vote(const pp_sync_clip *layers, uint32_t nl, pp_sync_mode mode, const float *ratios,
+                          uint32_t j) {
+    float share = pp_sync_contact_share_ratios(layers, nl, ratios, mode, j);
     return share > 0.0f ? share : 0.0f;
 }
 
 /* Model-space position of foot k in the blend at phase (ch->aux as scratch): only the
  * foot's chain is blended, and the foot's origin is carried up it (scale, rotate,
  * translate). */
-static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase, uint32_t k) {
+static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase,
+                                 const float *ratios, uint32_t k) {
     const pp_skeleton *sk = ch->def->skeleton;
     const uint32_t j = ch->def->feet[k];
-    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count, ch->layers_sync};
+    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count, ch->layers_sync, ratios};
     if (pp_sync_blend_joints_run(&job, ch->def->foot_chain[k], ch->def->foot_chain_len[k]) != PP_OK)
         return pp_v3(0, 0, 0);
     pp_vec3 p = ch->aux[j].translation;
@@ -663,14 +669,17 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     if (!(step > 0.0f) || !(travel > 1e-6f)) return next;
     int best = -1;
     float best_vote = 0.5f;
+    float rc[PP_SYNC_MAX_LAYERS], rn[PP_SYNC_MAX_LAYERS];
+    pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, rc, NULL);
     for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
-        float v = contact_vote(layers, nl, ch->layers_sync, ch->phase, ch->def->feet[k]);
+        float v = contact_vote(layers, nl, ch->layers_sync, rc, ch->def->feet[k]);
         if (v > best_vote) { best_vote = v; best = (int)k; }
     }
     if (best < 0) return next;
     if (ch->def->foot_chain_len[best] >= FOOT_CHAIN_MAX) return next;   /* chain too deep: no matching */
-    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, (uint32_t)best);
-    pp_vec3 b = blend_joint_model(ch, layers, nl, next, (uint32_t)best);
+    pp_sync_ratios_markers(layers, ch->markers, nl, next, ch->layers_sync, rn, NULL);
+    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, rc, (uint32_t)best);
+    pp_vec3 b = blend_joint_model(ch, layers, nl, next, rn, (uint32_t)best);
     float moved = sqrtf((b.x - a.x) * (b.x - a.x) + (b.z - a.z) * (b.z - a.z));
     if (!(moved > 1e-7f)) return next;
     const float r = lb->stride_match;
@@ -755,7 +764,10 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     ch->has_p = true;
     uint32_t nl = 0;
     for (uint32_t i = 0; i < lb->bs->point_count && nl < PP_SYNC_MAX_LAYERS; ++i)
-        if (weights[i] > 1e-6f) layers[nl++] = (pp_sync_clip){lb->clips[i], weights[i]};
+        if (weights[i] > 1e-6f) {
+            ch->markers[nl] = lb->markers[i];
+            layers[nl++] = (pp_sync_clip){lb->clips[i], weights[i]};
+        }
     *layer_count = nl;
     ch->layers_sync = (pp_sync_mode)t->sync;
     double t1 = now(prof);
@@ -763,7 +775,9 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     float next = pp_sync_advance(layers, nl, ch->phase, dt, factor);
     if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed * dt);
     ch->phase = next;
-    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count, ch->layers_sync};
+    pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, ch->ratios, NULL);
+    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count, ch->layers_sync,
+                             ch->ratios};
     if (nl == 0 || pp_sync_blend_run(&job) != PP_OK)
         memcpy(ch->pose, ch->def->skeleton->rest, sizeof(pp_transform) * ch->joint_count);
     if (prof) prof->seconds[PP_STAGE_BLEND] += now(prof) - t1;
@@ -1224,7 +1238,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->phase, j) > 0.5f && !ch->fading;
+        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->ratios, j) > 0.5f && !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
         if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
             (stance < 0 || model.y < stance_model.y)) {

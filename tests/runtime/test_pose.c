@@ -181,7 +181,7 @@ static void test_fused_matches_reference(void) {
         layers[0].weight += 0.01f;
         float phase = (float)rand() / (float)RAND_MAX;
         pp_transform fused[67], ref[67];
-        pp_sync_blend_job job = {sk, layers, count, phase, fused, 67, PP_SYNC_PHASE};
+        pp_sync_blend_job job = {sk, layers, count, phase, fused, 67, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
         reference_blend(sk, layers, count, phase, ref);
         for (int j = 0; j < 67; ++j) {
@@ -234,7 +234,7 @@ static void test_sync_blend_joint_subset(void) {
         float phase = (float)it / 50.0f;
         pp_transform full[67], part[67];
         memset(part, 0xAB, sizeof part);
-        pp_sync_blend_job job = {sk, layers, count, phase, full, 67, PP_SYNC_PHASE};
+        pp_sync_blend_job job = {sk, layers, count, phase, full, 67, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
         job.output = part;
         PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, chain, 5), PP_OK);
@@ -248,7 +248,7 @@ static void test_sync_blend_joint_subset(void) {
     }
     pp_transform out[67];
     pp_sync_clip one = {&f->clips[0], 1.0f};
-    pp_sync_blend_job job = {sk, &one, 1, 0.3f, out, 67, PP_SYNC_PHASE};
+    pp_sync_blend_job job = {sk, &one, 1, 0.3f, out, 67, PP_SYNC_PHASE, NULL};
     static const uint16_t bad[] = {1, 67};
     PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, bad, 2), PP_ERR_INVALID_ARGUMENT);
     PP_CHECK_EQ_INT(pp_sync_blend_joints_run(&job, NULL, 1), PP_ERR_INVALID_ARGUMENT);
@@ -272,7 +272,7 @@ static void test_phase_sync_markers(void) {
         float phase = (float)i / 50.0f;
         pp_transform alone[41], mixed[41];
         pp_sync_clip one[1] = {{walk, 1.0f}}, two[2] = {{walk, 0.4f}, {&other, 0.6f}};
-        pp_sync_blend_job j1 = {sk, one, 1, phase, alone, 41, PP_SYNC_PHASE}, j2 = {sk, two, 2, phase, mixed, 41, PP_SYNC_PHASE};
+        pp_sync_blend_job j1 = {sk, one, 1, phase, alone, 41, PP_SYNC_PHASE, NULL}, j2 = {sk, two, 2, phase, mixed, 41, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&j1), PP_OK);
         PP_CHECK_EQ_INT(pp_sync_blend_run(&j2), PP_OK);
         for (int j = 0; j < 41; ++j) {
@@ -292,7 +292,7 @@ static pp_vec3 blended_left_foot(const pp_fixture *f, const pp_sync_clip *layers
     pp_transform local[41];
     pp_mat4 model[41];
     if (synced) {
-        pp_sync_blend_job job = {sk, layers, count, phase, local, 41, PP_SYNC_PHASE};
+        pp_sync_blend_job job = {sk, layers, count, phase, local, 41, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
     } else {
         static pp_transform scratch[3][41];
@@ -390,13 +390,13 @@ static void test_fused_sign_fix(void) {
         float phase = ((float)i + 0.37f) / 40.0f;
         pp_sync_clip a[2] = {{walk, 0.6f}, {run, 0.4f}}, b[2] = {{&fw, 0.6f}, {run, 0.4f}};
         pp_transform pa[24], pb[24];
-        pp_sync_blend_job ja = {&f->skeleton, a, 2, phase, pa, 24, PP_SYNC_PHASE}, jb = {&f->skeleton, b, 2, phase, pb, 24, PP_SYNC_PHASE};
+        pp_sync_blend_job ja = {&f->skeleton, a, 2, phase, pa, 24, PP_SYNC_PHASE, NULL}, jb = {&f->skeleton, b, 2, phase, pb, 24, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&ja), PP_OK);
         PP_CHECK_EQ_INT(pp_sync_blend_run(&jb), PP_OK);
         for (int j = 0; j < 24; ++j) PP_CHECK_NEAR(fabsf(pp_quat_dot(pa[j].rotation, pb[j].rotation)), 1.0, 1e-6);
         /* and with the flipped clip first (the reference hemisphere of the sum changes) */
         pp_sync_clip c[2] = {{run, 0.4f}, {&fw, 0.6f}};
-        pp_sync_blend_job jc = {&f->skeleton, c, 2, phase, pb, 24, PP_SYNC_PHASE};
+        pp_sync_blend_job jc = {&f->skeleton, c, 2, phase, pb, 24, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&jc), PP_OK);
         for (int j = 0; j < 24; ++j) PP_CHECK_NEAR(fabsf(pp_quat_dot(pa[j].rotation, pb[j].rotation)), 1.0, 1e-6);
     }
@@ -410,7 +410,7 @@ static void test_sync_blend_zero_and_validation(void) {
     const pp_skeleton *sk = &f->skeleton;
     pp_transform out[24];
     pp_sync_clip layers[2] = {{&f->clips[1], 0.0f}, {&f->clips[2], 0.0f}};
-    pp_sync_blend_job job = {sk, layers, 2, 0.3f, out, 24, PP_SYNC_PHASE};
+    pp_sync_blend_job job = {sk, layers, 2, 0.3f, out, 24, PP_SYNC_PHASE, NULL};
     PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
     PP_CHECK(memcmp(out, sk->rest, sizeof out) == 0);
 
@@ -725,9 +725,9 @@ static void test_sync_contacts_blend(void) {
     for (int i = 0; i < 64; ++i) {
         float phase = (float)i / 64.0f;
         pp_transform fused[41], ref[41], plain[41];
-        pp_sync_blend_job job = {sk, layers, 3, phase, fused, 41, PP_SYNC_CONTACTS};
+        pp_sync_blend_job job = {sk, layers, 3, phase, fused, 41, PP_SYNC_CONTACTS, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
-        pp_sync_blend_job pj = {sk, layers, 3, phase, plain, 41, PP_SYNC_PHASE};
+        pp_sync_blend_job pj = {sk, layers, 3, phase, plain, 41, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&pj), PP_OK);
         float r[3];
         pp_sync_ratios(layers, 3, phase, PP_SYNC_CONTACTS, r, NULL);

@@ -76,7 +76,7 @@ static void do_blend(const config *c) {
     pp_blend_run(&bj);
 }
 static void do_fused(const config *c, float phase) {
-    pp_sync_blend_job job = {c->sk, c->layers, c->layer_count, phase, g_buf.local, MAX_J, PP_SYNC_PHASE};
+    pp_sync_blend_job job = {c->sk, c->layers, c->layer_count, phase, g_buf.local, MAX_J, PP_SYNC_PHASE, NULL};
     pp_sync_blend_run(&job);
 }
 static void do_l2m(const config *c) {

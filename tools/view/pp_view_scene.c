@@ -563,7 +563,7 @@ pp_result pp_view_scene_update(pp_view_scene *s, const pp_phone_sample *phone, f
                                   pp_v3_scale(pp_quat_rotate(pp_quat_axis_angle(pp_v3(0, 1, 0), s->blend_yaw), v.linear), dt));
         s->blend_yaw += v.yaw_rate * dt;
         s->phase = pp_sync_advance(s->layers, s->layer_count, s->phase, dt, 1.0f);
-        pp_sync_blend_job bj = {s->skeleton, s->layers, s->layer_count, s->phase, s->local, s->joint_count, s->sync};
+        pp_sync_blend_job bj = {s->skeleton, s->layers, s->layer_count, s->phase, s->local, s->joint_count, s->sync, NULL};
         pp_sync_blend_run(&bj);
         pp_mat4 root = root_matrix(s->blend_root, s->blend_yaw);
         pp_local_to_model_job lj = {s->skeleton, s->local, s->world, s->joint_count, &root};
