@@ -35,6 +35,7 @@ typedef struct scratch {
     pp_vec3 *feet;         /* [samples * 2] foot positions in the root frame */
     uint8_t *contact;      /* [samples * 2] 1 = stance by labels, 0 = not, 2 = unknown */
     float *speeds;         /* [samples * 2] */
+    int8_t *stance;        /* [samples] the stance foot (0 left, 1 right) or -1 */
     void *block;
 } scratch;
 
@@ -44,6 +45,18 @@ static void scratch_free(scratch *s) {
 }
 
 static size_t up64(size_t v) { return (v + 63u) & ~(size_t)63u; }
+
+static int cmp_float(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median of v[0..n) (sorts v). */
+static float median(float *v, uint32_t n) {
+    if (!n) return 0.0f;
+    qsort(v, n, sizeof(float), cmp_float);
+    return (n & 1u) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+}
 
 static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints, uint32_t samples,
                               pp_diag *diag) {
@@ -56,7 +69,8 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
     size_t o_feet = up64(o_model + sizeof(pp_mat4) * joints);
     size_t o_contact = up64(o_feet + sizeof(pp_vec3) * 2u * samples);
     size_t o_speeds = up64(o_contact + 2u * samples);
-    size_t total = up64(o_speeds + sizeof(float) * 2u * samples);
+    size_t o_stance = up64(o_speeds + sizeof(float) * 2u * samples);
+    size_t total = up64(o_stance + (size_t)samples);
     unsigned char *b = pp_alloc(&s->alloc, total, 64);
     if (!b) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "probe measurement: out of memory");
     s->block = b;
@@ -65,19 +79,8 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
     s->feet = (pp_vec3 *)(void *)(b + o_feet);
     s->contact = b + o_contact;
     s->speeds = (float *)(void *)(b + o_speeds);
+    s->stance = (int8_t *)(void *)(b + o_stance);
     return PP_OK;
-}
-
-static int cmp_float(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
-}
-
-/* Median of v[0..n) (sorts v). */
-static float median(float *v, uint32_t n) {
-    if (!n) return 0.0f;
-    qsort(v, n, sizeof(float), cmp_float);
-    return (n & 1u) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* Stance vote of one foot at a shared phase: 1 in contact, 0 not, 2 no labels
@@ -145,7 +148,6 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
     if (feet) {
         uint32_t n = 0;
         for (uint32_t i = 0; i < S; ++i) {
-            uint32_t ip = (i + S - 1) % S, in = (i + 1) % S;
             int best = -1;
             for (int f = 0; f < 2; ++f) {
                 uint8_t c = s->contact[2 * i + (uint32_t)f];
@@ -155,7 +157,14 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
                 if (!stance) continue;
                 if (best < 0 || s->feet[2 * i + (uint32_t)f].y < s->feet[2 * i + (uint32_t)best].y) best = f;
             }
-            if (best < 0) continue;
+            s->stance[i] = (int8_t)best;
+        }
+        /* central differences only where the same foot stands at both neighbours: at a
+         * touchdown or a lift-off the difference would straddle the swing */
+        for (uint32_t i = 0; i < S; ++i) {
+            uint32_t ip = (i + S - 1) % S, in = (i + 1) % S;
+            int best = s->stance[i];
+            if (best < 0 || s->stance[ip] != best || s->stance[in] != best) continue;
             pp_vec3 a = s->feet[2 * ip + (uint32_t)best], b = s->feet[2 * in + (uint32_t)best];
             double dx = (double)b.x - (double)a.x, dz = (double)b.z - (double)a.z;
             s->speeds[n++] = (float)(sqrt(dx * dx + dz * dz) / (2.0 * dt));

@@ -11,9 +11,12 @@
  *     in place, so that is relative to the travelling root; the root joint, often the
  *     bobbing hips, is not used as the reference). The
  *     stance foot at a sample is the foot in contact (contact labels of the layers,
- *     carried by phase, weighted vote) or, without labels, the lower foot. The result
- *     is the median of those speeds over the contact samples (robust to lift-off and
- *     plant transitions);
+ *     carried by phase, pp_sync_contact_share > 0.5) or, without labels, the lower foot.
+ *     A sample's speed is the central difference of its neighbours, taken only where
+ *     the same foot stands at both (at a touchdown or a lift-off the difference would
+ *     straddle the swing; the runtime's delivered speed likewise needs the foot in
+ *     contact in both frames). The result is the median of those speeds over the
+ *     contact samples (robust to the heel strike and toe-off ends of a real stance);
  *   - neither (no feet, no root motion, or a standing blend): 0.
  * Turn rate is the blended root yaw rate.
  *

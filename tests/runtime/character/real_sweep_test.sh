@@ -6,13 +6,16 @@
 # (content/puppet/traces/locomotion_only.sm.yaml: stride matching 1.5, foot IK). Every
 # mapping runs the same runtime; only u -> p differs. Measured (mean foot skate of the
 # animation, cm/s; lookup / baseline / thresholds):
-#   KayKit Knight   0.4-2.5 m/s   3.92 / 19.21 (4.9x) / 4.69 (1.2x); after foot IK 0.01 / 10.56 / 0.15
-#   KayKit medium   0.4-2.5 m/s   3.50 / 13.35 (3.8x) / 3.70 (1.06x); after foot IK 0.21 / 7.02 / 0.14
-#   Quaternius      0.8-3.8 m/s  10.39 / 20.06 (1.9x) / 17.57 (1.7x); no leg chain for the IK
-#   RobotExpressive 1.5-5.8 m/s  16.99 / 17.33 (1.0x) / 36.27 (2.1x); no leg chain for the IK
-# The bounds below sit under those figures with a margin. The RobotExpressive pack must
-# also have a monotone speed curve (registration by contact events; 0.875 of its probe
-# steps rose with phase sync). Skips (77) when ../shared/data is absent.
+#   KayKit Knight   0.4-2.5 m/s   3.86 / 21.77 (5.6x) / 4.98 (1.3x); after foot IK 0.01 / 12.88 / 0.25
+#   KayKit medium   0.4-2.5 m/s   3.25 / 17.29 (5.3x) / 3.68 (1.13x); after foot IK 0.07 / 9.94 / 0.22
+#   Quaternius      0.8-3.8 m/s   9.56 / 25.56 (2.7x) / 19.01 (2.0x); no leg chain for the IK
+#   RobotExpressive 1.5-5.8 m/s  16.94 / 17.33 (1.0x) / 36.41 (2.1x); no leg chain for the IK
+# The Knight carries the issue's target (5x against the baseline, better than
+# thresholds) and its delivered speed, the median per hold, must be within 4% of the
+# requested one (measured within 2.9%). The other bounds sit under the figures with a
+# margin. The RobotExpressive pack must also have a monotone speed curve (registration by
+# contact events; 0.875 of its probe steps rose with phase sync). Skips (77) when
+# ../shared/data is absent.
 set -euo pipefail
 bake=$1 run=$2 src=$3 work=$4
 data="$src/../shared/data"
@@ -24,7 +27,8 @@ sm="$src/content/puppet/traces/locomotion_only.sm.yaml"
 sweep() {
   "$bake" "$src/tests/bake/data/$2" -o "$work/$1.pack" -j 2 -q --report "$work/$1.report.json"
   python3 "$src/content/puppet/traces/make_traces.py" --sweep "$work/$1.trace" "$3"
-  "$run" "$work/$1.pack" --sm "$sm" --trace "$work/$1.trace" --metrics --metrics-json "$work/$1.json"
+  "$run" "$work/$1.pack" --sm "$sm" --trace "$work/$1.trace" --metrics --metrics-json "$work/$1.json" \
+      --out "$work/$1.jsonl"
 }
 
 check() { # NAME: python bounds on $work/NAME.json (m) and the bake report (rep)
@@ -45,14 +49,31 @@ PY
 }
 
 sweep knight knight.bake.yaml 0.4,1,1.7,2.5
-check knight "look * 4.0 <= base; look < thr; fl < 0.1; fl * 20 < fb; fl < ft"
+check knight "look * 5.0 <= base; look * 1.15 < thr; fl < 0.1; fl * 20 < fb; fl < ft"
+# delivered speed per hold (the sweep's holds: levels up and back down, 2 s each after a
+# 1 s ramp; the last 1.5 s of each)
+python3 - "$work/knight.jsonl" 0.4,1,1.7,2.5 <<'PY'
+import json, statistics, sys
+frames = [json.loads(l) for l in open(sys.argv[1])]
+levels = [float(v) for v in sys.argv[2].split(",")]
+ok = True
+for i, lv in enumerate(levels + levels[-2::-1]):
+    t0, t1 = 2.5 + 3 * i, 4.0 + 3 * i
+    d = [f["delivered_speed"] for f in frames if t0 <= f["t"] < t1 and f["delivered_speed"] is not None]
+    r = [f["requested_speed"] for f in frames if t0 <= f["t"] < t1]
+    req, med = sum(r) / len(r), statistics.median(d)
+    err = 100.0 * (med - req) / req
+    print("knight hold %.1f m/s: requested %.3f, delivered %.3f (%+.1f%%), %d samples" % (lv, req, med, err, len(d)))
+    ok = ok and abs(err) <= 4.0 and len(d) > 20 and all(f["inside"] for f in frames if t0 <= f["t"] < t1)
+sys.exit(0 if ok else 1)
+PY
 if [[ -f $data/kaykit-rig-medium/mannequin/manny_med_mod.gltf ]]; then
   sweep kaykit kaykit_medium.bake.yaml 0.4,1,1.7,2.5
-  check kaykit "look * 3.0 <= base; look < thr; fl < 0.3 * look; fl * 10 < fb"
+  check kaykit "look * 4.5 <= base; look < thr; fl < 0.3 * look; fl * 10 < fb"
 fi
 if [[ -f $data/quaternius-character/Character.glb ]]; then
   sweep quaternius quaternius.bake.yaml 0.8,1.8,2.8,3.8
-  check quaternius "look * 1.5 <= base; look * 1.4 <= thr"
+  check quaternius "look * 2.2 <= base; look * 1.6 <= thr"
 fi
 if [[ -f $data/robot-expressive/RobotExpressive.glb ]]; then
   sweep robot robot.bake.yaml 1.5,3,4.5,5.8

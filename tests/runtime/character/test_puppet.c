@@ -123,7 +123,7 @@ static void test_speed_sweep(void) {
            sum[2].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].skate_samples > 1000);
     /* The issue's target is 5x against the linear baseline, every mapping with the same
-     * runtime (stride matching, contact model). Measured 3.5x (1.93 vs 6.67 cm/s) since
+     * runtime (stride matching, contact model). Measured 3.4x (1.96 vs 6.67 cm/s) since
      * blends put their clips in step by contact events and an idle no longer holds a
      * stepping foot "in contact" (pp_pose.h, PP_SYNC_CONTACTS): that cut the lookup's
      * skate by a third and the baselines' by more than half (15.7 -> 6.7; their idle-heavy
