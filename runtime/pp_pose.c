@@ -245,15 +245,8 @@ float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, c
                                    pp_sync_mode mode, uint32_t joint) {
     if (!layers || !ratio) return -1.0f;
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
-    bool stepping = false;
-    if (mode == PP_SYNC_CONTACTS)
-        for (uint32_t i = 0; i < count && !stepping; ++i) {
-            const pp_clip *c = layers[i].clip;
-            if (!c || !c->contacts || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
-            for (uint32_t q = 0; q < c->contact_count; ++q)
-                if (c->contacts[q].joint == joint && !contact_full(&c->contacts[q])) stepping = true;
-        }
-    double in = 0.0, known = 0.0;
+    /* one pass: totals with and without the layers that plant the joint throughout */
+    double in = 0.0, known = 0.0, in_step = 0.0, known_step = 0.0;
     for (uint32_t i = 0; i < count; ++i) {
         const pp_clip *c = layers[i].clip;
         if (!c || !c->contacts || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
@@ -264,10 +257,17 @@ float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, c
             if (contact_full(&c->contacts[q])) full = true;
             if (pp_contact_active(&c->contacts[q], ratio[i])) active = true;
         }
-        if (!labelled || (stepping && full)) continue;
-        known += (double)layers[i].weight;
-        if (active) in += (double)layers[i].weight;
+        if (!labelled) continue;
+        const double w = (double)layers[i].weight;
+        known += w;
+        if (active) in += w;
+        if (!full) {
+            known_step += w;
+            if (active) in_step += w;
+        }
     }
+    if (mode == PP_SYNC_CONTACTS && known_step >= (double)PP_SYNC_STEP_SHARE * known && known_step > 0.0)
+        return (float)(in_step / known_step);
     return known > 0.0 ? (float)(in / known) : -1.0f;
 }
 

@@ -79,7 +79,13 @@ float pp_sync_clip_ratio(const pp_clip *clip, float phase);
  *       used, and failing that only the sync marker (= PP_SYNC_PHASE). A layer without
  *       markers (an idle, both feet planted throughout) plays at frac(phase + sync_phase).
  *       Contacts of the blend (pp_sync_contact_share) ignore layers that plant a foot for
- *       the whole cycle while another layer steps with it: the stepping layers decide. */
+ *       the whole cycle while layers that step with it weigh at least PP_SYNC_STEP_SHARE
+ *       of the votes: the stepping layers decide. (A weighted vote counting an idle as
+ *       "planted" held the swinging foot of a 70% idle + 30% walk blend in contact while
+ *       it lifted 30% of the walk's swing height; below the share the swing is too small
+ *       to lift the foot off the ground by the bake's own contact criterion, whose default
+ *       height band is 0.25 of a foot's height range.) */
+#define PP_SYNC_STEP_SHARE 0.25f
 typedef enum pp_sync_mode { PP_SYNC_PHASE = 0, PP_SYNC_CONTACTS = 1, PP_SYNC_MODE_COUNT_ } pp_sync_mode;
 
 /* Each layer's clip ratio at shared phase and d ratio / d phase (slope; 1 in PP_SYNC_PHASE).
@@ -104,7 +110,8 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
 
 /* Weighted share, in [0,1], of the layers whose clip has joint in contact at phase
  * (layers without a contact label for the joint do not vote; PP_SYNC_CONTACTS also skips
- * layers that plant it throughout when another layer steps). -1 when no layer votes. */
+ * layers that plant it throughout when the layers that step with it weigh at least
+ * PP_SYNC_STEP_SHARE of the votes). -1 when no layer votes. */
 float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                             uint32_t joint);
 /* The same from the layers' ratios (pp_sync_ratios at that phase), so that a caller that

@@ -690,17 +690,24 @@ static void test_sync_registration(void) {
     PP_CHECK_NEAR(r[0], 0.2 * 0.50 / 0.475, 1e-5);
 }
 
-/* An idle plants both feet throughout: with a stepping layer in the blend it does not
- * vote (the stepping layer decides); alone, or under PP_SYNC_PHASE, it does. Layers with
+/* An idle plants both feet throughout: with a stepping layer of at least
+ * PP_SYNC_STEP_SHARE of the weight it does not vote (the stepping layer decides); alone,
+ * beside a lighter stepping layer, or under PP_SYNC_PHASE, it does. Layers with
  * no label for a foot never vote; no vote at all is -1. */
 static void test_sync_contact_share(void) {
     const pp_contact cw[2] = {{1, 0.0f, 0.40f}, {2, 0.50f, 0.90f}};
     const pp_contact ci[2] = {{1, 0.0f, 1.0f}, {2, 0.0f, 1.0f}};
     pp_clip walk = contact_clip(cw, 2, 0.0f), idle = contact_clip(ci, 2, 0.0f), bare = contact_clip(NULL, 0, 0.0f);
-    pp_sync_clip layers[3] = {{&walk, 0.2f}, {&idle, 0.8f}, {&bare, 5.0f}};
+    pp_sync_clip layers[3] = {{&walk, 0.3f}, {&idle, 0.7f}, {&bare, 5.0f}};
     PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1), 0.0, 1e-6); /* walk swings */
     PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.2f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
-    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_PHASE, 1), 0.8, 1e-6);
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_PHASE, 1), 0.7, 1e-6);
+    /* a stepping layer under PP_SYNC_STEP_SHARE hardly lifts the foot: everyone votes */
+    layers[0].weight = 0.2f;
+    layers[1].weight = 0.8f;
+    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1), 0.8, 1e-6);
+    layers[0].weight = 0.3f;
+    layers[1].weight = 0.7f;
     PP_CHECK_NEAR(pp_sync_contact_share(layers + 1, 2, 0.6f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
     PP_CHECK_NEAR(pp_sync_contact_share(layers + 2, 1, 0.6f, PP_SYNC_CONTACTS, 1), -1.0, 1e-6);
     PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 7), -1.0, 1e-6);

@@ -115,7 +115,7 @@ static void test_speed_sweep(void) {
     printf("  without stride matching: skate mean lookup %.2f, baseline %.2f (%.2fx), thresholds %.2f cm/s\n",
            raw[0].foot_skate_mean_cm_s, raw[1].foot_skate_mean_cm_s,
            raw[1].foot_skate_mean_cm_s / raw[0].foot_skate_mean_cm_s, raw[2].foot_skate_mean_cm_s);
-    /* the mapping alone (no stride matching for any): measured 4.7x and 3.4x */
+    /* the mapping alone (no stride matching for any): measured 4.7x and 3.8x */
     PP_CHECK(raw[0].foot_skate_mean_cm_s * 4.0 <= raw[1].foot_skate_mean_cm_s);
     PP_CHECK(raw[0].foot_skate_mean_cm_s * 3.0 <= raw[2].foot_skate_mean_cm_s);
     printf("  baseline / lookup mean skate: %.2fx (target 5x), thresholds / lookup: %.2fx\n",
@@ -123,11 +123,11 @@ static void test_speed_sweep(void) {
            sum[2].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].skate_samples > 1000);
     /* The issue's target is 5x against the linear baseline, every mapping with the same
-     * runtime (stride matching, contact model). Measured 3.4x (1.96 vs 6.67 cm/s) since
-     * blends put their clips in step by contact events and an idle no longer holds a
-     * stepping foot "in contact" (pp_pose.h, PP_SYNC_CONTACTS): that cut the lookup's
-     * skate by a third and the baselines' by more than half (15.7 -> 6.7; their idle-heavy
-     * blends had both feet labelled planted through the swing). 5.3x before. */
+     * runtime (stride matching, contact model). Measured 3.9x (2.10 vs 8.11 cm/s), 5.3x
+     * (2.97 vs 15.74) before blends put their clips in step by contact events and an
+     * idle stopped holding a foot "in contact" that a walk of more than PP_SYNC_STEP_SHARE
+     * of the weight swings (pp_pose.h, PP_SYNC_CONTACTS): the baselines' idle-heavy blends
+     * had both feet labelled planted through the swing. Thresholds: 2.8x. */
     PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 3.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
                  sum[0].foot_skate_mean_cm_s, sum[1].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s * 1.6 < sum[2].foot_skate_mean_cm_s);
@@ -141,10 +141,11 @@ static void test_speed_sweep(void) {
 
 
 /* Foot IK (foot_ik in locomotion_only.sm.yaml): the skate figures above measure the
- * animation; the output pose's planted feet stay put (lookup 0.22 cm/s from 1.93; the
- * baseline 0.30 from 6.67: with contacts that follow the stepping clips its locks hold
- * too), the lookup's best of the three. The IK must not add pops: the largest second
- * difference of a joint stays within 2x of the same run without IK. */
+ * animation; the output pose's planted feet stay put with the lookup (0.24 cm/s from
+ * 2.10), while the baselines' locks slide: their idle-heavy blends lock a foot the walk
+ * is swinging, and the leg cannot follow (baseline 2.85, thresholds 3.43). The IK must
+ * not add pops: the largest second difference of a joint stays within 2x of the same
+ * run without IK. */
 static void test_foot_ik(void) {
     pp_metrics_summary s[PP_MAPPING_COUNT_], n0;
     double jerk_ik = 0.0, jerk_no = 0.0, j2;
@@ -161,10 +162,8 @@ static void test_foot_ik(void) {
     PP_CHECK(n0.final_skate_mean_cm_s == n0.foot_skate_mean_cm_s);   /* no IK: output == animation */
     PP_CHECK(s[0].final_skate_mean_cm_s < 0.3 * s[0].foot_skate_mean_cm_s);
     PP_CHECK(s[0].final_skate_mean_cm_s < 1.5);
-    PP_CHECK(s[0].final_skate_mean_cm_s < s[1].final_skate_mean_cm_s);
-    PP_CHECK(s[0].final_skate_mean_cm_s < s[2].final_skate_mean_cm_s);
-    for (int m = 1; m < PP_MAPPING_COUNT_; ++m)
-        PP_CHECK(s[m].final_skate_mean_cm_s < 0.3 * s[m].foot_skate_mean_cm_s);
+    PP_CHECK(s[0].final_skate_mean_cm_s * 5.0 < s[1].final_skate_mean_cm_s);
+    PP_CHECK(s[0].final_skate_mean_cm_s * 5.0 < s[2].final_skate_mean_cm_s);
     PP_CHECK_MSG(jerk_ik < 2.0 * jerk_no, "foot IK pops: %.4f vs %.4f", jerk_ik, jerk_no);
 }
 
