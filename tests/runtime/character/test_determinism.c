@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #define TMP PP_BINARY_DIR "/test-tmp/character/"
 
@@ -102,6 +103,38 @@ static void test_puppet_run(void) {
                  strstr(a, "\"skating_ratio\"") && strstr(a, "\"speed_error_mean_pct\""));
     free(a);
     free(b);
+}
+
+/* --mapping writes another mapping's frames: the same states and times, other poses;
+ * an unknown name is a usage error that writes nothing. */
+static void test_puppet_run_mapping(void) {
+    char args[1536];
+    snprintf(args, sizeof args,
+             "'%sdet.pack' --sm '%sdet.sm.yaml' --trace '%s/content/puppet/traces/jump_valid.trace' --out "
+             "'%sframes_base.jsonl' --mapping baseline --quiet",
+             TMP, TMP, PP_SOURCE_DIR, TMP);
+    PP_CHECK_EQ_INT(run(args), 0);
+    char *a = NULL, *b = NULL;
+    long na = file_bytes(TMP "frames0.jsonl", &a), nb = file_bytes(TMP "frames_base.jsonl", &b);
+    PP_CHECK(na > 10000 && nb > 10000);
+    if (na > 0 && nb > 0) PP_CHECK(na != nb || memcmp(a, b, (size_t)na) != 0);
+    if (b) PP_CHECK(strstr(b, "\"state\":\"jump\"") != NULL);
+    free(a);
+    free(b);
+    remove(TMP "never.jsonl");
+    snprintf(args, sizeof args,
+             "'%sdet.pack' --sm '%sdet.sm.yaml' --trace '%s/content/puppet/traces/jump_valid.trace' --out "
+             "'%snever.jsonl' --mapping linear 2> '%sbad.err'",
+             TMP, TMP, PP_SOURCE_DIR, TMP, TMP);
+    int rc = run(args);
+    PP_CHECK(rc != 0 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    FILE *f = fopen(TMP "never.jsonl", "rb");
+    PP_CHECK(f == NULL);
+    if (f) fclose(f);
+    char *err = NULL;
+    if (file_bytes(TMP "bad.err", &err) > 0)
+        PP_CHECK_MSG(strstr(err, "--mapping takes lookup, baseline or thresholds, not 'linear'") != NULL, "%s", err);
+    free(err);
 }
 
 static void test_failed_runs_write_nothing(void) {
@@ -200,6 +233,7 @@ int main(void) {
     if (pp_character_def_create(g_pack.pack, g_sm, NULL, &g_def, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     PP_RUN(test_in_process);
     PP_RUN(test_puppet_run);
+    PP_RUN(test_puppet_run_mapping);
     PP_RUN(test_failed_runs_write_nothing);
     PP_RUN(test_allocation_failures);
     pp_character_def_destroy(g_def);
