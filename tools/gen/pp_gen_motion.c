@@ -405,9 +405,9 @@ static pp_result make_idle(pp_gen_character *c, const rig *r, const char *name, 
                 p.arm_swing[s] = -0.75f + 0.03f * sinf(w + (s ? 1.5f : 0.0f));
                 p.arm_out[s] = 0.22f;
                 p.elbow[s] = 0.55f + 0.05f * breath;
-                p.foot_x[s] = 0.095f * side;
-                p.foot_z[s] = 0.03f;
-                p.foot_yaw[s] = 0.12f * side;
+                /* the feet stay where the standing idle plants them: a height blend
+                 * between the two idles must not slide them */
+                (void)side;
             }
         }
         ik_report rep;
