@@ -84,12 +84,12 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
 }
 
 /* Stance vote of one foot at a shared phase: 1 in contact, 0 not, 2 no labels
- * (pp_sync_contact_share, the runtime's definition). */
+ * (pp_sync_contact_share above pp_sync_contact_threshold, the runtime's definition). */
 static uint8_t contact_vote(const pp_sync_clip *layers, uint32_t count, pp_sync_mode mode, int32_t foot,
                             float phase) {
     float share = pp_sync_contact_share(layers, count, phase, mode, (uint32_t)foot);
     if (share < 0.0f) return 2;
-    return share > 0.5f ? 1 : 0;
+    return share > pp_sync_contact_threshold(mode) ? 1 : 0;
 }
 
 static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measurement *out, pp_diag *diag) {

@@ -232,6 +232,10 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
     }
 }
 
+float pp_sync_contact_threshold(pp_sync_mode mode) {
+    return mode == PP_SYNC_CONTACTS ? 1.0f - PP_SYNC_LIFT_SHARE : 0.5f;
+}
+
 float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                             uint32_t joint) {
     if (!layers) return -1.0f;
@@ -245,29 +249,21 @@ float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, c
                                    pp_sync_mode mode, uint32_t joint) {
     if (!layers || !ratio) return -1.0f;
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
-    /* one pass: totals with and without the layers that plant the joint throughout */
-    double in = 0.0, known = 0.0, in_step = 0.0, known_step = 0.0;
+    (void)mode; /* the share is the same in both modes; the threshold is not */
+    double in = 0.0, known = 0.0;
     for (uint32_t i = 0; i < count; ++i) {
         const pp_clip *c = layers[i].clip;
         if (!c || !c->contacts || !weight_ok(layers[i].weight) || !(layers[i].weight > 0.0f)) continue;
-        bool labelled = false, active = false, full = false;
+        bool labelled = false, active = false;
         for (uint32_t q = 0; q < c->contact_count; ++q) {
             if (c->contacts[q].joint != joint) continue;
             labelled = true;
-            if (contact_full(&c->contacts[q])) full = true;
             if (pp_contact_active(&c->contacts[q], ratio[i])) active = true;
         }
         if (!labelled) continue;
-        const double w = (double)layers[i].weight;
-        known += w;
-        if (active) in += w;
-        if (!full) {
-            known_step += w;
-            if (active) in_step += w;
-        }
+        known += (double)layers[i].weight;
+        if (active) in += (double)layers[i].weight;
     }
-    if (mode == PP_SYNC_CONTACTS && known_step >= (double)PP_SYNC_STEP_SHARE * known && known_step > 0.0)
-        return (float)(in_step / known_step);
     return known > 0.0 ? (float)(in / known) : -1.0f;
 }
 

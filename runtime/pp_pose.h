@@ -78,14 +78,16 @@ float pp_sync_clip_ratio(const pp_clip *clip, float phase);
  *       when they have them in the same cyclic order: otherwise only the touchdowns are
  *       used, and failing that only the sync marker (= PP_SYNC_PHASE). A layer without
  *       markers (an idle, both feet planted throughout) plays at frac(phase + sync_phase).
- *       Contacts of the blend (pp_sync_contact_share) ignore layers that plant a foot for
- *       the whole cycle while layers that step with it weigh at least PP_SYNC_STEP_SHARE
- *       of the votes: the stepping layers decide. (A weighted vote counting an idle as
- *       "planted" held the swinging foot of a 70% idle + 30% walk blend in contact while
- *       it lifted 30% of the walk's swing height; below the share the swing is too small
- *       to lift the foot off the ground by the bake's own contact criterion, whose default
- *       height band is 0.25 of a foot's height range.) */
-#define PP_SYNC_STEP_SHARE 0.25f
+ *       A foot of the blend is in contact when the layers that have it in the air weigh
+ *       less than PP_SYNC_LIFT_SHARE of the layers that label it (contact share above
+ *       pp_sync_contact_threshold = 0.75; PP_SYNC_PHASE keeps the majority, 0.5). A layer
+ *       in its swing lifts the blended foot by about its weight times its own lift, and
+ *       from a quarter of the weight on that leaves the band the bake itself calls
+ *       "low" (contact_height, 0.25 of a foot's height range by default). A majority
+ *       vote held the swinging foot of a 70% idle + 30% walk blend, or of a 55% walk +
+ *       45% run blend whose lift-offs cannot be registered, "in contact" while it was
+ *       2-3 cm in the air. */
+#define PP_SYNC_LIFT_SHARE 0.25f
 typedef enum pp_sync_mode { PP_SYNC_PHASE = 0, PP_SYNC_CONTACTS = 1, PP_SYNC_MODE_COUNT_ } pp_sync_mode;
 
 /* Each layer's clip ratio at shared phase and d ratio / d phase (slope; 1 in PP_SYNC_PHASE).
@@ -109,9 +111,9 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
                             float phase, pp_sync_mode mode, float *out_ratio, float *out_slope_or_null);
 
 /* Weighted share, in [0,1], of the layers whose clip has joint in contact at phase
- * (layers without a contact label for the joint do not vote; PP_SYNC_CONTACTS also skips
- * layers that plant it throughout when the layers that step with it weigh at least
- * PP_SYNC_STEP_SHARE of the votes). -1 when no layer votes. */
+ * (layers without a contact label for the joint do not vote); -1 when no layer votes.
+ * The foot is in contact when the share exceeds pp_sync_contact_threshold(mode). */
+float pp_sync_contact_threshold(pp_sync_mode mode);
 float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                             uint32_t joint);
 /* The same from the layers' ratios (pp_sync_ratios at that phase), so that a caller that

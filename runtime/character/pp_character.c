@@ -668,7 +668,7 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     if (step < 0.0f) step += 1.0f;
     if (!(step > 0.0f) || !(travel > 1e-6f)) return next;
     int best = -1;
-    float best_vote = 0.5f;
+    float best_vote = pp_sync_contact_threshold(ch->layers_sync);
     float rc[PP_SYNC_MAX_LAYERS], rn[PP_SYNC_MAX_LAYERS];
     pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, rc, NULL);
     for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
@@ -1238,7 +1238,9 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->ratios, j) > 0.5f && !ch->fading;
+        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->ratios, j) >
+                                 pp_sync_contact_threshold(ch->layers_sync) &&
+                             !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
         if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
             (stance < 0 || model.y < stance_model.y)) {

@@ -690,24 +690,26 @@ static void test_sync_registration(void) {
     PP_CHECK_NEAR(r[0], 0.2 * 0.50 / 0.475, 1e-5);
 }
 
-/* An idle plants both feet throughout: with a stepping layer of at least
- * PP_SYNC_STEP_SHARE of the weight it does not vote (the stepping layer decides); alone,
- * beside a lighter stepping layer, or under PP_SYNC_PHASE, it does. Layers with
- * no label for a foot never vote; no vote at all is -1. */
+/* Shares are weighted votes of the labelled layers (an idle votes "planted" throughout,
+ * layers without a label for the foot do not vote, -1 when none does); the contact
+ * threshold is 0.5 under PP_SYNC_PHASE and 1 - PP_SYNC_LIFT_SHARE under
+ * PP_SYNC_CONTACTS: a walk of 30% in its swing takes a 70% idle's foot off the ground,
+ * one of 20% does not. */
 static void test_sync_contact_share(void) {
     const pp_contact cw[2] = {{1, 0.0f, 0.40f}, {2, 0.50f, 0.90f}};
     const pp_contact ci[2] = {{1, 0.0f, 1.0f}, {2, 0.0f, 1.0f}};
     pp_clip walk = contact_clip(cw, 2, 0.0f), idle = contact_clip(ci, 2, 0.0f), bare = contact_clip(NULL, 0, 0.0f);
+    const float tc = pp_sync_contact_threshold(PP_SYNC_CONTACTS), tp = pp_sync_contact_threshold(PP_SYNC_PHASE);
+    PP_CHECK_NEAR(tc, 1.0 - PP_SYNC_LIFT_SHARE, 1e-7);
+    PP_CHECK_NEAR(tp, 0.5, 1e-7);
     pp_sync_clip layers[3] = {{&walk, 0.3f}, {&idle, 0.7f}, {&bare, 5.0f}};
-    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1), 0.0, 1e-6); /* walk swings */
+    float s = pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1); /* walk swings */
+    PP_CHECK_NEAR(s, 0.7, 1e-6);
+    PP_CHECK(!(s > tc) && s > tp);
     PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.2f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
-    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_PHASE, 1), 0.7, 1e-6);
-    /* a stepping layer under PP_SYNC_STEP_SHARE hardly lifts the foot: everyone votes */
     layers[0].weight = 0.2f;
     layers[1].weight = 0.8f;
-    PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1), 0.8, 1e-6);
-    layers[0].weight = 0.3f;
-    layers[1].weight = 0.7f;
+    PP_CHECK(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 1) > tc);
     PP_CHECK_NEAR(pp_sync_contact_share(layers + 1, 2, 0.6f, PP_SYNC_CONTACTS, 1), 1.0, 1e-6);
     PP_CHECK_NEAR(pp_sync_contact_share(layers + 2, 1, 0.6f, PP_SYNC_CONTACTS, 1), -1.0, 1e-6);
     PP_CHECK_NEAR(pp_sync_contact_share(layers, 3, 0.6f, PP_SYNC_CONTACTS, 7), -1.0, 1e-6);

@@ -115,7 +115,7 @@ static void test_speed_sweep(void) {
     printf("  without stride matching: skate mean lookup %.2f, baseline %.2f (%.2fx), thresholds %.2f cm/s\n",
            raw[0].foot_skate_mean_cm_s, raw[1].foot_skate_mean_cm_s,
            raw[1].foot_skate_mean_cm_s / raw[0].foot_skate_mean_cm_s, raw[2].foot_skate_mean_cm_s);
-    /* the mapping alone (no stride matching for any): measured 5.3x and 4.2x */
+    /* the mapping alone (no stride matching for any): measured 5.5x and 4.4x */
     PP_CHECK(raw[0].foot_skate_mean_cm_s * 4.5 <= raw[1].foot_skate_mean_cm_s);
     PP_CHECK(raw[0].foot_skate_mean_cm_s * 3.0 <= raw[2].foot_skate_mean_cm_s);
     printf("  baseline / lookup mean skate: %.2fx (target 5x), thresholds / lookup: %.2fx\n",
@@ -123,13 +123,13 @@ static void test_speed_sweep(void) {
            sum[2].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].skate_samples > 1000);
     /* The issue's target is 5x against the linear baseline, every mapping with the same
-     * runtime (stride matching, contact model). Measured 4.4x (1.79 vs 7.93 cm/s), 5.3x
-     * (2.97 vs 15.74) before blends put their clips in step by contact events and an
-     * idle stopped holding a foot "in contact" that a walk of more than PP_SYNC_STEP_SHARE
-     * of the weight swings (pp_pose.h, PP_SYNC_CONTACTS): the baselines' idle-heavy blends
-     * had both feet labelled planted through the swing. Thresholds: 3.2x. What is left of
-     * the lookup's skate is mostly in the speed ramps: stopping blends the walk's planted
-     * feet into the idle's stance. */
+     * runtime (stride matching, contact model). Measured 4.7x (1.69 vs 7.88 cm/s), 5.3x
+     * (2.97 vs 15.74) before blends put their clips in step by contact events and a foot
+     * counted as planted only while the layers that swing it weigh less than
+     * PP_SYNC_LIFT_SHARE (pp_pose.h): the baselines' idle-heavy blends had both feet
+     * labelled planted through the swing. Thresholds: 3.3x. What is left of the lookup's
+     * skate is mostly in the speed ramps: stopping blends the walk's planted feet into
+     * the idle's stance. */
     PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 4.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
                  sum[0].foot_skate_mean_cm_s, sum[1].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s * 2.5 < sum[2].foot_skate_mean_cm_s);
@@ -143,9 +143,9 @@ static void test_speed_sweep(void) {
 
 
 /* Foot IK (foot_ik in locomotion_only.sm.yaml): the skate figures above measure the
- * animation; the output pose's planted feet stay put with the lookup (0.33 cm/s from
- * 1.79), while the baselines' locks slide: their idle-heavy blends lock a foot the walk
- * is swinging, and the leg cannot follow (baseline 3.15, thresholds 3.92). The IK must
+ * animation; the output pose's planted feet stay put with the lookup (0.22 cm/s from
+ * 1.69), while the baselines' locks slide: their idle-heavy blends lock a foot the walk
+ * is swinging, and the leg cannot follow (baseline 3.08, thresholds 3.65). The IK must
  * not add pops: the largest second difference of a joint stays within 2x of the same
  * run without IK. */
 static void test_foot_ik(void) {
