@@ -658,10 +658,13 @@ static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, u
 /* Stride matching (distance matching within the stance): in-place clips seldom move
  * the planted foot at a constant speed (real clips roll heel to toe; the root moves at
  * the stick's constant speed), so the phase step is warped to make the planted foot
- * travel, in model space, exactly the root's distance this frame. The step stays within
+ * travel, in model space, exactly the root's distance this frame. The foot moves for two
+ * reasons: the phase step (scaled by the rate) and the change of the blend weights since
+ * the last frame (while the speed changes, the same phase of another blend puts the foot
+ * elsewhere); the rate solves |weight drift + rate * step| = travel. It stays within
  * [1/r, r] x the nominal step (r = lb->stride_match); without a planted foot (flight,
  * swing of both) the nominal step is kept. Averaged over a cycle the rate is the nominal
- * one when the mapping is speed-true. Two extra blends of the pose per frame. */
+ * one when the mapping is speed-true. Two extra blends of the foot's chain per frame. */
 static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_clip *layers, uint32_t nl,
                           float next, float travel) {
     float step = next - ch->phase;
@@ -680,10 +683,22 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     pp_sync_ratios_markers(layers, ch->markers, nl, next, ch->layers_sync, rn, NULL);
     pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, rc, (uint32_t)best);
     pp_vec3 b = blend_joint_model(ch, layers, nl, next, rn, (uint32_t)best);
-    float moved = sqrtf((b.x - a.x) * (b.x - a.x) + (b.z - a.z) * (b.z - a.z));
-    if (!(moved > 1e-7f)) return next;
+    /* the foot moves by the phase step (b - a, scaled by the rate) and by the change of
+     * the blend weights since the last frame (a - where it was): solve
+     * |w + rate * s| = travel for the rate, w the weight term, s the step term */
+    const float sx = b.x - a.x, sz = b.z - a.z;
+    const float A = sx * sx + sz * sz;
+    if (!(A > 1e-14f)) return next;
+    float wx = 0.0f, wz = 0.0f;
+    if (ch->has_prev_feet && ch->prev_foot_contact[best] && !ch->fading) {
+        wx = a.x - ch->prev_foot_model[best].x;
+        wz = a.z - ch->prev_foot_model[best].z;
+    }
+    const float B = 2.0f * (wx * sx + wz * sz), C = wx * wx + wz * wz - travel * travel;
+    const float disc = B * B - 4.0f * A * C;
+    float rate = disc >= 0.0f ? (-B + sqrtf(disc)) / (2.0f * A) : -B / (2.0f * A);
     const float r = lb->stride_match;
-    float rate = pp_clampf(travel / moved, 1.0f / r, r);
+    rate = pp_clampf(rate, 1.0f / r, r);
     float ph = ch->phase + step * rate;
     return ph - floorf(ph);
 }

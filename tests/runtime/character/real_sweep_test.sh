@@ -6,13 +6,13 @@
 # (content/puppet/traces/locomotion_only.sm.yaml: stride matching 1.5, foot IK). Every
 # mapping runs the same runtime; only u -> p differs. Measured (mean foot skate of the
 # animation, cm/s; lookup / baseline / thresholds):
-#   KayKit Knight   0.4-2.5 m/s   4.52 / 28.41 (6.3x) / 5.59 (1.24x); after foot IK 0.38 / 23.65 / 0.57
-#   KayKit medium   0.4-2.5 m/s   4.15 / 24.97 (6.0x) / 4.59 (1.11x); after foot IK 0.53 / 19.86 / 0.64
-#   Quaternius      0.8-3.8 m/s   9.90 / 24.97 (2.5x) / 14.60 (1.47x); no leg chain for the IK
-#   RobotExpressive 1.5-5.8 m/s  18.26 / 18.88 (1.0x) / 37.11 (2.0x); no leg chain for the IK
+#   KayKit Knight   0.4-2.5 m/s   4.00 / 28.40 (7.1x) / 5.16 (1.29x); after foot IK 0.49 / 23.72 / 0.64
+#   KayKit medium   0.4-2.5 m/s   3.44 / 24.74 (7.2x) / 3.98 (1.16x); after foot IK 0.48 / 19.90 / 0.62
+#   Quaternius      0.8-3.8 m/s   8.17 / 24.17 (3.0x) / 12.67 (1.55x); no leg chain for the IK
+#   RobotExpressive 1.5-5.8 m/s  15.40 / 16.32 (1.06x) / 36.25 (2.35x); no leg chain for the IK
 # The Knight carries the issue's target (5x against the baseline, better than
 # thresholds) and its delivered speed, the median per hold, must be within 4% of the
-# requested one (measured within 2.4%). The other bounds sit under the figures with a
+# requested one (measured within 0.7%). The other bounds sit under the figures with a
 # margin. The RobotExpressive pack must also have a monotone speed curve (registration by
 # contact events; 0.875 of its probe steps rose with phase sync). Skips (77) when
 # ../shared/data is absent.
@@ -49,7 +49,7 @@ PY
 }
 
 sweep knight knight.bake.yaml 0.4,1,1.7,2.5
-check knight "look * 5.0 <= base; look * 1.15 < thr; fl < 0.2 * look; fl * 20 < fb; fl < ft"
+check knight "look * 6.0 <= base; look * 1.15 < thr; fl < 0.2 * look; fl * 20 < fb; fl < ft"
 # delivered speed per hold (the sweep's holds: levels up and back down, 2 s each after a
 # 1 s ramp; the last 1.5 s of each)
 python3 - "$work/knight.jsonl" 0.4,1,1.7,2.5 <<'PY'
@@ -69,13 +69,13 @@ sys.exit(0 if ok else 1)
 PY
 if [[ -f $data/kaykit-rig-medium/mannequin/manny_med_mod.gltf ]]; then
   sweep kaykit kaykit_medium.bake.yaml 0.4,1,1.7,2.5
-  check kaykit "look * 4.5 <= base; look < thr; fl < 0.3 * look; fl * 10 < fb"
+  check kaykit "look * 6.0 <= base; look * 1.05 < thr; fl < 0.3 * look; fl * 10 < fb"
 fi
 if [[ -f $data/quaternius-character/Character.glb ]]; then
   sweep quaternius quaternius.bake.yaml 0.8,1.8,2.8,3.8
-  check quaternius "look * 2.2 <= base; look * 1.3 <= thr"
+  check quaternius "look * 2.5 <= base; look * 1.35 <= thr"
 fi
 if [[ -f $data/robot-expressive/RobotExpressive.glb ]]; then
   sweep robot robot.bake.yaml 1.5,3,4.5,5.8
-  check robot "look <= 1.05 * base; look * 1.8 <= thr; mono == 1.0; m['lookup']['speed_error_mean_pct'] < m['thresholds']['speed_error_mean_pct']"
+  check robot "look <= base; look * 2.0 <= thr; mono == 1.0; m['lookup']['speed_error_mean_pct'] < m['thresholds']['speed_error_mean_pct']"
 fi

@@ -122,19 +122,17 @@ static void test_speed_sweep(void) {
            sum[1].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s,
            sum[2].foot_skate_mean_cm_s / sum[0].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].skate_samples > 1000);
-    /* The issue's target is 5x against the linear baseline, every mapping with the same
-     * runtime (stride matching, contact model). Measured 4.7x (1.69 vs 7.88 cm/s), 5.3x
-     * (2.97 vs 15.74) before blends put their clips in step by contact events and a foot
-     * counted as planted only while the layers that swing it weigh less than
-     * PP_SYNC_LIFT_SHARE (pp_pose.h): the baselines' idle-heavy blends had both feet
-     * labelled planted through the swing. Thresholds: 3.3x. What is left of the lookup's
-     * skate is mostly in the speed ramps: stopping blends the walk's planted feet into
-     * the idle's stance. */
-    PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 4.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
+    /* The issue's target: 5x against the linear baseline, every mapping with the same
+     * runtime (stride matching, contact model). Measured 5.4x (1.45 vs 7.80 cm/s). It
+     * was 5.3x (2.97 vs 15.74) when a majority vote held the swinging foot of the
+     * baselines' idle-heavy blends "planted"; with the contact rule of PP_SYNC_CONTACTS
+     * (pp_pose.h) it fell to 4.7x, until stride matching counted the planted foot's
+     * drift from the changing blend weights as well as the phase step. Thresholds: 3.8x. */
+    PP_CHECK_MSG(sum[0].foot_skate_mean_cm_s * 5.0 <= sum[1].foot_skate_mean_cm_s, "lookup %.2f vs baseline %.2f",
                  sum[0].foot_skate_mean_cm_s, sum[1].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s * 2.5 < sum[2].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].stance_skate_mean_cm_s * 3.0 < sum[1].stance_skate_mean_cm_s);
-    PP_CHECK(sum[0].foot_skate_mean_cm_s < 2.5);
+    PP_CHECK(sum[0].foot_skate_mean_cm_s < 1.8);
     /* skating frames (contact foot above 0.5 m/s) are rare for all three (~0.1-0.2%) */
     PP_CHECK(sum[0].skating_ratio < 0.005);
     PP_CHECK(raw[0].speed_error_mean_pct * 5.0 < raw[1].speed_error_mean_pct);
@@ -143,9 +141,9 @@ static void test_speed_sweep(void) {
 
 
 /* Foot IK (foot_ik in locomotion_only.sm.yaml): the skate figures above measure the
- * animation; the output pose's planted feet stay put with the lookup (0.22 cm/s from
- * 1.69), while the baselines' locks slide: their idle-heavy blends lock a foot the walk
- * is swinging, and the leg cannot follow (baseline 3.08, thresholds 3.65). The IK must
+ * animation; the output pose's planted feet stay put with the lookup (0.15 cm/s from
+ * 1.45), while the baselines' locks slide: their idle-heavy blends lock a foot the walk
+ * is swinging, and the leg cannot follow (baseline 4.08, thresholds 3.19). The IK must
  * not add pops: the largest second difference of a joint stays within 2x of the same
  * run without IK. */
 static void test_foot_ik(void) {
