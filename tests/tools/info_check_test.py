@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """info_check_test.py BAKE INFO SRC WORK: `puppet-info --check` re-measures probes.
 
-Bakes the default puppet, checks that `puppet-info --check` accepts the pack, then shifts the
+Bakes the default puppet, checks that `puppet-info --check` accepts the pack and that the summary
+names each lookup table's nodal functions and sync mode, then shifts the
 stored u* of the first LOOK table (recomputing the section and table CRC-32C, so only the
 re-measurement can notice) and checks that --check now fails, exit 1, naming the table.
 Layout: schemas/pack.md (header, section table, LOOK entry)."""
@@ -32,6 +33,11 @@ def main():
     if r.returncode == 0: print("ok   --check accepts the baked pack")
     else: print("FAIL --check on a good pack:", r.returncode, r.stderr); fails += 1
 
+    r = subprocess.run([info, pack], capture_output=True, text=True)
+    if r.returncode == 0 and "nodal linear, sync contacts" in r.stdout:
+        print("ok   the summary names the table's nodal functions and sync mode")
+    else: print("FAIL summary:", r.returncode, r.stdout[-400:]); fails += 1
+
     b = bytearray(open(pack, "rb").read())
     count, = struct.unpack_from("<I", b, 32)
     look = None
@@ -43,12 +49,16 @@ def main():
     if look is None:
         print("FAIL no LOOK section in the baked pack"); return 1
     e, off, size = look
+    version, = struct.unpack_from("<I", b, off)
+    header = {1: 112, 2: 116, 3: 120}.get(version)
+    if header is None:
+        print("FAIL LOOK section version", version); return 1
     dim, = struct.unpack_from("<I", b, off + 16 + 8)
     probes, = struct.unpack_from("<I", b, off + 16 + 64)
     # probe_u (after probe_p), axis 0 (the measured speed axis): shift every probe by
     # 5 cm/s, a table that is consistent in itself but no longer what the clips do
     for k in range(probes):
-        at = off + 16 + 112 + probes * dim * 4 + k * dim * 4
+        at = off + 16 + header + probes * dim * 4 + k * dim * 4
         u, = struct.unpack_from("<f", b, at)
         struct.pack_into("<f", b, at, u + 0.05)
     struct.pack_into("<I", b, e + 24, crc32c(bytes(b[off:off + size])))
@@ -56,14 +66,14 @@ def main():
     bad = os.path.join(work, "tampered.pack")
     open(bad, "wb").write(b)
     r = subprocess.run([info, "--check", bad], capture_output=True, text=True)
-    if r.returncode == 1 and r.stderr.strip():
+    if r.returncode == 1 and "re-measured" in r.stderr:
         print("ok   --check rejects a tampered probe table:", r.stderr.strip().splitlines()[-1])
     else:
         print("FAIL --check on a tampered table: rc", r.returncode, r.stderr); fails += 1
     r = subprocess.run([info, bad], capture_output=True, text=True)
     if r.returncode == 0: print("ok   the tampered pack still loads (the loader checks bytes, --check checks content)")
     else: print("FAIL tampered pack does not load:", r.stderr); fails += 1
-    print("%d passed, %d failed" % (3 - fails, fails))
+    print("%d passed, %d failed" % (4 - fails, fails))
     return 1 if fails else 0
 
 sys.exit(main())

@@ -7,6 +7,8 @@
  * Exit codes: 0 success, 1 the pack is invalid or unreadable, 2 usage error.
  */
 #include "pp_pack.h"
+#include "pp_lookup.h"
+#include "pp_pose.h"
 #ifdef PP_HAVE_BAKE_CHECK
 #include "pp_bake.h"
 #endif
@@ -70,6 +72,21 @@ static double clip_fps(const pp_clip *c) {
     return (c->frame_count > 1 && c->duration > 0.0f) ? (double)(c->frame_count - 1) / (double)c->duration : 0.0;
 }
 
+/* The pack's lookup tables (a view into its LOOK section; count 0 without one or when it
+ * does not parse: --check reports that). */
+typedef struct tables { pp_lookup_table t[PP_LOOKUP_MAX_TABLES]; uint32_t count; } tables;
+
+static void load_tables(const pp_pack *pk, tables *out) {
+    out->count = 0;
+    uint64_t size = 0;
+    const void *look = pp_pack_section(pk, PP_SECTION_LOOKUP, &size);
+    if (look && pp_lookup_parse(look, (size_t)size, out->t, PP_LOOKUP_MAX_TABLES, &out->count, NULL) != PP_OK)
+        out->count = 0;
+}
+
+static const char *sync_name(uint32_t s) { return s == PP_SYNC_CONTACTS ? "contacts" : "phase"; }
+static const char *nodal_name(uint32_t n) { return n == PP_LOOKUP_NODAL_LINEAR ? "linear" : "constant"; }
+
 static void print_text(const pp_pack *pk, const char *path, size_t file_size) {
     char tn[5];
     printf("%s: PuppetPhone pack, format %u, %zu bytes\n", path, PP_PACK_FORMAT_VERSION, file_size);
@@ -105,10 +122,22 @@ static void print_text(const pp_pack *pk, const char *path, size_t file_size) {
                sk->joint_names[c->root_joint]);
     }
     uint32_t nb = pp_pack_blendspace_count(pk);
+    tables tb;
+    load_tables(pk, &tb);
     printf("\nblend spaces (%u)\n", nb);
     for (uint32_t i = 0; i < nb; ++i) {
         const pp_blendspace *b = pp_pack_blendspace(pk, i);
         printf("  %s: %uD, %u points, %u simplices\n", b->name, b->dim, b->point_count, b->simplex_count);
+        const pp_lookup_table *t = pp_lookup_find(tb.t, tb.count, i);
+        if (t) {
+            printf("    lookup: %u probes (", t->probe_count);
+            for (uint32_t d = 0; d < t->dim; ++d) printf("%s%u", d ? " x " : "", t->density[d]);
+            printf("), IDW q %g, nodal %s, sync %s, u range", (double)t->power, nodal_name(t->nodal),
+                   sync_name(t->sync));
+            for (uint32_t d = 0; d < t->dim; ++d)
+                printf(" [%.3g, %.3g]", (double)t->u_min[d], (double)t->u_max[d]);
+            printf("%s\n", t->grid_p ? ", dense grid" : "");
+        }
         for (uint32_t k = 0; k < b->point_count; ++k) {
             printf("    (");
             for (uint32_t d = 0; d < b->dim; ++d)
@@ -174,6 +203,8 @@ static void print_json(const pp_pack *pk, const char *path, size_t file_size) {
         printf("}");
     }
     printf("\n  ],\n  \"blend_spaces\": [");
+    tables tb;
+    load_tables(pk, &tb);
     for (uint32_t i = 0; i < pp_pack_blendspace_count(pk); ++i) {
         const pp_blendspace *b = pp_pack_blendspace(pk, i);
         printf("%s\n    {\"name\": ", i ? "," : "");
@@ -189,7 +220,17 @@ static void print_json(const pp_pack *pk, const char *path, size_t file_size) {
             }
             printf("]}");
         }
-        printf("]}");
+        printf("]");
+        const pp_lookup_table *t = pp_lookup_find(tb.t, tb.count, i);
+        if (t) {
+            printf(", \"lookup\": {\"probes\": %u, \"density\": [", t->probe_count);
+            for (uint32_t d = 0; d < t->dim; ++d) printf("%s%u", d ? ", " : "", t->density[d]);
+            printf("], \"idw_power\": ");
+            json_num((double)t->power);
+            printf(", \"nodal\": \"%s\", \"sync\": \"%s\", \"grid\": %s}", nodal_name(t->nodal), sync_name(t->sync),
+                   t->grid_p ? "true" : "false");
+        }
+        printf("}");
     }
     printf("\n  ]\n}\n");
 }
