@@ -242,14 +242,13 @@ float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float ph
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
     float ratio[PP_SYNC_MAX_LAYERS];
     pp_sync_ratios(layers, count, phase, mode, ratio, NULL);
-    return pp_sync_contact_share_ratios(layers, count, ratio, mode, joint);
+    return pp_sync_contact_share_ratios(layers, count, ratio, joint);
 }
 
 float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, const float *ratio,
-                                   pp_sync_mode mode, uint32_t joint) {
+                                   uint32_t joint) {
     if (!layers || !ratio) return -1.0f;
     if (count > PP_SYNC_MAX_LAYERS) count = PP_SYNC_MAX_LAYERS;
-    (void)mode; /* the share is the same in both modes; the threshold is not */
     double in = 0.0, known = 0.0;
     for (uint32_t i = 0; i < count; ++i) {
         const pp_clip *c = layers[i].clip;

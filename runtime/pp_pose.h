@@ -116,10 +116,10 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
 float pp_sync_contact_threshold(pp_sync_mode mode);
 float pp_sync_contact_share(const pp_sync_clip *layers, uint32_t count, float phase, pp_sync_mode mode,
                             uint32_t joint);
-/* The same from the layers' ratios (pp_sync_ratios at that phase), so that a caller that
- * asks several questions about one phase registers the layers once. */
+/* The same from the layers' ratios (pp_sync_ratios at that phase, in either mode), so that
+ * a caller that asks several questions about one phase registers the layers once. */
 float pp_sync_contact_share_ratios(const pp_sync_clip *layers, uint32_t count, const float *ratios,
-                                   pp_sync_mode mode, uint32_t joint);
+                                   uint32_t joint);
 
 /* Blended cycle duration (seconds); 0 when the total weight is 0. */
 float pp_sync_duration(const pp_sync_clip *layers, uint32_t count);

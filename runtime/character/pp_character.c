@@ -629,10 +629,10 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
 
 static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
 
-/* Weighted contact vote of foot joint j at phase (the same rule as the frame's contacts). */
-static float contact_vote(const pp_sync_clip *layers, uint32_t nl, pp_sync_mode mode, const float *ratios,
-                          uint32_t j) {
-    float share = pp_sync_contact_share_ratios(layers, nl, ratios, mode, j);
+/* Weighted contact vote of foot joint j at the layers' ratios, 0 without labels; in
+ * contact above pp_sync_contact_threshold (the frame's contacts and stride matching). */
+static float contact_vote(const pp_sync_clip *layers, uint32_t nl, const float *ratios, uint32_t j) {
+    float share = pp_sync_contact_share_ratios(layers, nl, ratios, j);
     return share > 0.0f ? share : 0.0f;
 }
 
@@ -675,7 +675,7 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     float rc[PP_SYNC_MAX_LAYERS], rn[PP_SYNC_MAX_LAYERS];
     pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, rc, NULL);
     for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
-        float v = contact_vote(layers, nl, ch->layers_sync, rc, ch->def->feet[k]);
+        float v = contact_vote(layers, nl, rc, ch->def->feet[k]);
         if (v > best_vote) { best_vote = v; best = (int)k; }
     }
     if (best < 0) return next;
@@ -1253,7 +1253,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        f->foot_contact[k] = contact_vote(layers, layer_count, ch->layers_sync, ch->ratios, j) >
+        f->foot_contact[k] = contact_vote(layers, layer_count, ch->ratios, j) >
                                  pp_sync_contact_threshold(ch->layers_sync) &&
                              !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
