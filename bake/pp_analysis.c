@@ -2,6 +2,7 @@
 #include "pp_analysis.h"
 
 #include <ctype.h>
+#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -187,8 +188,12 @@ pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                            "clip '%s': %u joints, %u frames; skeleton has %u joints", cname,
                            clip->joint_count, clip->frame_count, sk->joint_count);
-    if (desc->left_foot >= (int32_t)sk->joint_count || desc->right_foot >= (int32_t)sk->joint_count)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "analysis: foot joint out of range");
+    if (desc->foot_count > PP_MAX_FEET)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "analysis: %u feet (limit %u)",
+                           desc->foot_count, PP_MAX_FEET);
+    for (uint32_t k = 0; k < desc->foot_count; ++k)
+        if (desc->feet[k] < -1 || desc->feet[k] >= (int32_t)sk->joint_count)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "analysis: foot joint out of range");
     pp_analysis_desc d = *desc;
     if (!(d.contact_height > 0.0f)) d.contact_height = PP_ANALYSIS_DEFAULT_CONTACT_HEIGHT;
     if (!(d.contact_speed > 0.0f)) d.contact_speed = PP_ANALYSIS_DEFAULT_CONTACT_SPEED;
@@ -219,14 +224,23 @@ pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_
             r = pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                             "clip '%s': local-to-model failed at frame %u", cname, i);
     }
-    int32_t feet[2] = {d.left_foot, d.right_foot};
-    for (int side = 0; side < 2 && r == PP_OK; ++side) {
+    const uint32_t per_foot = d.foot_count ? PP_ANALYSIS_MAX_CONTACTS / d.foot_count : 0;
+    pp_vec3 travel = pp_v3(0, 0, 0);
+    uint32_t travel_n = 0;
+    for (uint32_t side = 0; side < d.foot_count && r == PP_OK; ++side) {
+        const int32_t *feet = d.feet;
         if (feet[side] < 0) continue;
         run runs[PP_ANALYSIS_MAX_CONTACTS];
-        uint32_t rc = PP_ANALYSIS_MAX_CONTACTS - out->contact_count;
-        if (rc > PP_ANALYSIS_MAX_CONTACTS / 2 && side == 0) rc = PP_ANALYSIS_MAX_CONTACTS / 2;
+        uint32_t rc = per_foot;
         foot_contacts(&d, clip, model, (uint32_t)feet[side], n, loop, dt, scratch, flags,
                       &out->feet[side], runs, &rc);
+        /* direction of travel: the planted foot's velocity (scratch: vx at n, vz at 2n) */
+        for (uint32_t i = 0; i < n; ++i)
+            if (flags[i] && !out->feet[side].planted) {
+                travel.x += scratch[n + i];
+                travel.z += scratch[2 * (size_t)n + i];
+                ++travel_n;
+            }
         uint32_t longest = 0, longest_len = 0;
         for (uint32_t k = 0; k < rc; ++k) {
             pp_contact *c = &out->contacts[out->contact_count++];
@@ -252,6 +266,15 @@ pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_
     pp_free(&d.allocator, model);
     pp_free(&d.allocator, scratch);
     if (r != PP_OK) return r;
+    if (clip->root_motion && (clip->flags & PP_CLIP_ROOT_MOTION) && clip->frame_count > 1 && clip->duration > 0.0f) {
+        pp_vec3 disp = pp_v3_sub(clip->root_motion[clip->frame_count - 1].position, clip->root_motion[0].position);
+        travel = pp_v3(disp.x / clip->duration, 0.0f, disp.z / clip->duration);
+    } else if (travel_n) {
+        /* the ground moves backwards under a planted foot of an in-place clip */
+        travel = pp_v3(-travel.x / (float)travel_n, 0.0f, -travel.z / (float)travel_n);
+    }
+    out->travel_speed = sqrtf(travel.x * travel.x + travel.z * travel.z);
+    out->travel_dir = out->travel_speed > 1e-6f ? pp_v3_scale(travel, 1.0f / out->travel_speed) : pp_v3(0, 0, 0);
 
     /* speed: measured like a probe, with the contacts just found */
     pp_clip tmp = *clip;
@@ -260,7 +283,7 @@ pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_
     memset(&m, 0, sizeof m);
     if (clip->frame_count > 1 && clip->duration > 0.0f) {
         pp_diag md = {0};
-        r = pp_probe_measure_clip(sk, &tmp, d.left_foot, d.right_foot, &m, &md);
+        r = pp_probe_measure_clip(sk, &tmp, d.feet, d.foot_count, &m, &md);
         if (r != PP_OK)
             return pp_diag_set(diag, r, NULL, 0, 0, "clip '%s': speed measurement failed: %s", cname,
                                md.message);
@@ -294,18 +317,19 @@ pp_result pp_analysis_contact_speeds(const pp_analysis_desc *desc, const pp_clip
     if (!m) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
     double root_sum = 0.0, foot_sum = 0.0;
     uint32_t frames = 0;
-    int32_t feet[2] = {desc->left_foot, desc->right_foot};
+    const int32_t *feet = desc->feet;
+    const uint32_t nf = desc->foot_count < PP_MAX_FEET ? desc->foot_count : PP_MAX_FEET;
     for (uint32_t i = 1; i + 1 < fc; ++i) {
         float ratio = (float)i / (float)(fc - 1);
-        int active[2] = {0, 0};
+        int active[PP_MAX_FEET] = {0};
         for (uint32_t k = 0; k < a->contact_count; ++k)
-            for (int s = 0; s < 2; ++s)
+            for (uint32_t s = 0; s < nf; ++s)
                 if (feet[s] >= 0 && a->contacts[k].joint == (uint32_t)feet[s] &&
                     pp_contact_active(&a->contacts[k], ratio))
                     active[s] = 1;
         /* only the middle of each contact: heel strike and toe-off move the ankle */
         for (uint32_t k = 0; k < a->contact_count; ++k)
-            for (int s = 0; s < 2; ++s)
+            for (uint32_t s = 0; s < nf; ++s)
                 if (active[s] && a->contacts[k].joint == (uint32_t)feet[s] && pp_contact_active(&a->contacts[k], ratio)) {
                     float st = a->contacts[k].start, en = a->contacts[k].end;
                     float len = en >= st ? en - st : en + 1.0f - st;
@@ -313,7 +337,9 @@ pp_result pp_analysis_contact_speeds(const pp_analysis_desc *desc, const pp_clip
                     if (off < 0.0f) off += 1.0f;
                     if (off < 0.25f * len || off > 0.75f * len) active[s] = 0;
                 }
-        if (!active[0] && !active[1]) continue;
+        int any = 0;
+        for (uint32_t s = 0; s < nf; ++s) any |= active[s];
+        if (!any) continue;
         for (uint32_t q = 0; q < 3; q += 2) {
             pp_local_to_model_job job = {sk, clip->frames + (size_t)(i - 1 + q) * jc, m + (size_t)q * jc, jc, NULL};
             pp_local_to_model_run(&job);
@@ -328,7 +354,7 @@ pp_result pp_analysis_contact_speeds(const pp_analysis_desc *desc, const pp_clip
         float yaw = clip->root_motion ? clip->root_motion[i].yaw : 0.0f;
         pp_quat q = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
         float best_world = INFINITY, best_rel = 0.0f;
-        for (int s = 0; s < 2; ++s) {
+        for (uint32_t s = 0; s < nf; ++s) {
             if (!active[s]) continue;
             /* the ankle rolls over heel and toe: the foot joint and its children (toes) are
              * candidate ground points; the one that moves least is the planted one */
@@ -358,4 +384,236 @@ pp_result pp_analysis_contact_speeds(const pp_analysis_desc *desc, const pp_clip
     }
     *out_frames = frames;
     return PP_OK;
+}
+
+/* ---- feet from the clips -------------------------------------------------------- */
+
+pp_result pp_analysis_joint_lows(const pp_skeleton *sk, const pp_clip *clips, uint32_t clip_count, pp_mat4 *scratch,
+                                 float *out_low, float *out_ground, pp_diag *diag) {
+    if (!sk || !scratch || !out_low || !out_ground || (clip_count && !clips))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "joint heights: NULL argument");
+    const uint32_t jc = sk->joint_count;
+    for (uint32_t j = 0; j < jc; ++j) out_low[j] = INFINITY;
+    uint32_t frames_seen = 0;
+    for (uint32_t c = 0; c < clip_count; ++c) {
+        const pp_clip *cl = &clips[c];
+        if (cl->joint_count != jc || !cl->frames) continue;
+        for (uint32_t f = 0; f < cl->frame_count; ++f) {
+            pp_local_to_model_job job = {sk, cl->frames + (size_t)f * jc, scratch, jc, NULL};
+            if (pp_local_to_model_run(&job) != PP_OK) continue;
+            float ry = cl->root_motion && (cl->flags & PP_CLIP_ROOT_MOTION) ? cl->root_motion[f].position.y : 0.0f;
+            for (uint32_t j = 0; j < jc; ++j) {
+                float y = pp_mat4_translation(&scratch[j]).y + ry;
+                if (y < out_low[j]) out_low[j] = y;
+            }
+            ++frames_seen;
+        }
+    }
+    if (!frames_seen) {
+        pp_local_to_model_job rj = {sk, sk->rest, scratch, jc, NULL};
+        if (pp_local_to_model_run(&rj) != PP_OK)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "joint heights: rest pose local-to-model failed");
+        for (uint32_t j = 0; j < jc; ++j) out_low[j] = pp_mat4_translation(&scratch[j]).y;
+    }
+    float ground = INFINITY;
+    for (uint32_t j = 0; j < jc; ++j) ground = fminf(ground, out_low[j]);
+    *out_ground = ground;
+    return PP_OK;
+}
+
+static int cmp_float_asc(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+#define DETECT_MAX_FRAMES 4096u
+#define DETECT_MAX_LEAVES 64u
+
+pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, uint32_t clip_count,
+                                  const uint8_t *deform_or_null, const int32_t *hint_or_null, uint32_t hint_count,
+                                  pp_feet_report *out, pp_diag *diag) {
+    if (!sk || !out || (clip_count && !clips) || sk->joint_count == 0)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "detect feet: NULL argument");
+    memset(out, 0, sizeof *out);
+    const uint32_t jc = sk->joint_count;
+    /* frames to look at: every frame of the clips, evenly thinned past DETECT_MAX_FRAMES */
+    uint64_t total = 0;
+    for (uint32_t c = 0; c < clip_count; ++c)
+        if (clips[c].joint_count == jc && clips[c].frames) total += clips[c].frame_count;
+    const uint32_t step = total > DETECT_MAX_FRAMES ? (uint32_t)((total + DETECT_MAX_FRAMES - 1) / DETECT_MAX_FRAMES) : 1u;
+    const uint32_t cap = total ? (uint32_t)(total / step + clip_count + 1) : 1u;
+    pp_allocator al = pp_allocator_resolve(NULL);
+    size_t hbytes = 0;
+    if (!pp_size_mul((size_t)cap, (size_t)jc * sizeof(float), &hbytes))
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "detect feet: too many frames");
+    float *hts = (float *)pp_alloc(&al, hbytes, 64);          /* [frame][joint] heights */
+    pp_mat4 *model = (pp_mat4 *)pp_alloc(&al, sizeof(pp_mat4) * jc, 64);
+    float *tmp = (float *)pp_alloc(&al, sizeof(float) * (cap > jc ? cap : jc) * 2u, 64);
+    float *rest_y = (float *)pp_alloc(&al, sizeof(float) * jc, 64);
+    uint32_t *children = (uint32_t *)pp_alloc(&al, sizeof(uint32_t) * jc, 64);
+    if (!hts || !model || !tmp || !rest_y || !children) {
+        pp_free(&al, hts); pp_free(&al, model); pp_free(&al, tmp); pp_free(&al, rest_y); pp_free(&al, children);
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "detect feet: out of memory");
+    }
+    pp_result r = PP_OK;
+    pp_local_to_model_job rj = {sk, sk->rest, model, jc, NULL};
+    if (pp_local_to_model_run(&rj) != PP_OK)
+        r = pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "detect feet: rest pose local-to-model failed");
+    float rmin = INFINITY, rmax = -INFINITY;
+    for (uint32_t j = 0; r == PP_OK && j < jc; ++j) {
+        rest_y[j] = pp_mat4_translation(&model[j]).y;
+        children[j] = 0;
+        rmin = fminf(rmin, rest_y[j]);
+        rmax = fmaxf(rmax, rest_y[j]);
+    }
+    /* children that deform the mesh (control and IK bones of a rig are not feet) */
+    for (uint32_t j = 0; r == PP_OK && j < jc; ++j)
+        if (sk->parents[j] >= 0 && (!deform_or_null || deform_or_null[j])) children[sk->parents[j]]++;
+    uint32_t nfr = 0;
+    for (uint32_t c = 0; r == PP_OK && c < clip_count; ++c) {
+        const pp_clip *cl = &clips[c];
+        if (cl->joint_count != jc || !cl->frames) continue;
+        for (uint32_t f = 0; f < cl->frame_count && nfr < cap; f += step) {
+            pp_local_to_model_job job = {sk, cl->frames + (size_t)f * jc, model, jc, NULL};
+            if (pp_local_to_model_run(&job) != PP_OK) continue;
+            float ry = cl->root_motion && (cl->flags & PP_CLIP_ROOT_MOTION) ? cl->root_motion[f].position.y : 0.0f;
+            for (uint32_t j = 0; j < jc; ++j) hts[(size_t)nfr * jc + j] = pp_mat4_translation(&model[j]).y + ry;
+            ++nfr;
+        }
+    }
+    if (r == PP_OK && nfr == 0) { /* no clip: the rest pose */
+        memcpy(hts, rest_y, sizeof(float) * jc);
+        nfr = 1;
+    }
+    pp_local_to_model_run(&rj);
+    /* the ground: the lowest point of a typical frame (the 25th percentile of the per-frame
+     * minima), so that a hand swinging through the floor in a few frames does not set it */
+    float ground = 0.0f;
+    if (r == PP_OK) {
+        for (uint32_t f = 0; f < nfr; ++f) {
+            float mn = INFINITY;
+            for (uint32_t j = 0; j < jc; ++j) mn = fminf(mn, hts[(size_t)f * jc + j]);
+            tmp[f] = mn;
+        }
+        qsort(tmp, nfr, sizeof(float), cmp_float_asc);
+        ground = tmp[nfr / 4];
+    }
+    const float height = rmax - fminf(rmin, ground);
+    out->ground = ground;
+    out->height = height;
+    const float ground_band = fmaxf(0.01f, 0.04f * height);
+    /* leg ends: leaves on the ground (within the band) in at least 15% of the frames */
+    uint32_t leaves[DETECT_MAX_LEAVES], nl = 0;
+    for (uint32_t j = 0; r == PP_OK && j < jc && nl < DETECT_MAX_LEAVES; ++j) {
+        if (children[j] != 0 || (deform_or_null && !deform_or_null[j])) continue;
+        uint32_t down = 0;
+        for (uint32_t f = 0; f < nfr; ++f) down += hts[(size_t)f * jc + j] <= ground + ground_band;
+        if ((float)down >= 0.15f * (float)nfr && down > 0) leaves[nl++] = j;
+    }
+    if (getenv("PP_DEBUG_FEET")) {
+        fprintf(stderr, "detect: %u frames, ground %.3f, height %.3f, band %.3f\n", nfr, (double)ground, (double)height, (double)ground_band);
+        for (uint32_t li = 0; li < nl; ++li) fprintf(stderr, "  leaf %s\n", sk->joint_names[leaves[li]]);
+    }
+    /* contact joint of each leaf: climb while the joint stays within the foot band of the
+     * leaf (its median height over the leaf's ground frames) and while it is no ancestor of
+     * another leg's leaf (one that is on the ground at other times: a different leg) */
+    int32_t feet[DETECT_MAX_LEAVES];
+    uint32_t nf = 0;
+    for (uint32_t li = 0; li < nl; ++li) {
+        const uint32_t j = leaves[li];
+        float top = rest_y[j];
+        for (int32_t a = sk->parents[j]; a >= 0; a = sk->parents[a]) {
+            top = fmaxf(top, rest_y[a]);
+            if (children[a] > 1 && rest_y[a] - rest_y[j] > 0.25f * height) break;
+        }
+        const float leg = fmaxf(top - rest_y[j], 0.25f * height);
+        /* a foot is flat: a joint up to 12% of the leg above the leaf always counts, one up
+         * to 30% only when it lies at least half as far from the leaf horizontally as it rises (a
+         * human's or KayKit's ankle over the toes; not a quadruped's hock over the paw) */
+        const float foot_band = fmaxf(0.01f, 0.12f * leg), flat_band = fmaxf(0.01f, 0.3f * leg);
+        const pp_vec3 leaf_rest = pp_mat4_translation(&model[j]);
+        int32_t best = (int32_t)j;
+        for (int32_t b = sk->parents[j]; b >= 0 && sk->parents[b] >= 0; b = sk->parents[b]) { /* never a root */
+            uint32_t n = 0;
+            for (uint32_t f = 0; f < nfr; ++f)
+                if (hts[(size_t)f * jc + j] <= ground + ground_band)
+                    tmp[n++] = hts[(size_t)f * jc + (uint32_t)b] - hts[(size_t)f * jc + j];
+            if (!n) break;
+            qsort(tmp, n, sizeof(float), cmp_float_asc);
+            const float rise = tmp[n / 2];
+            const pp_vec3 br = pp_mat4_translation(&model[b]);
+            const float horiz = sqrtf((br.x - leaf_rest.x) * (br.x - leaf_rest.x) + (br.z - leaf_rest.z) * (br.z - leaf_rest.z));
+            if (getenv("PP_DEBUG_FEET"))
+                fprintf(stderr, "  %s -> %s: %.3f above, %.3f across (bands %.3f / %.3f, leg %.3f)\n", sk->joint_names[j],
+                        sk->joint_names[b], (double)rise, (double)horiz, (double)foot_band, (double)flat_band, (double)leg);
+            const int on_foot = rise <= foot_band || (rise <= flat_band && horiz >= 0.5f * rise);
+            if (!on_foot || (deform_or_null && !deform_or_null[b])) break;
+            int other_leg = 0;
+            for (uint32_t lk = 0; lk < nl && !other_leg; ++lk) {
+                const uint32_t k = leaves[lk];
+                if (k == j) continue;
+                int under = 0;
+                for (int32_t a = sk->parents[k]; a >= 0 && !under; a = sk->parents[a]) under = a == b;
+                if (!under) continue;
+                /* each leaf low in its own height range (a quarter of it, as the contacts) */
+                float lo_j = INFINITY, hi_j = -INFINITY, lo_k = INFINITY, hi_k = -INFINITY;
+                for (uint32_t f = 0; f < nfr; ++f) {
+                    float yj = hts[(size_t)f * jc + j], yk = hts[(size_t)f * jc + k];
+                    lo_j = fminf(lo_j, yj); hi_j = fmaxf(hi_j, yj);
+                    lo_k = fminf(lo_k, yk); hi_k = fmaxf(hi_k, yk);
+                }
+                uint32_t either = 0, one = 0;
+                for (uint32_t f = 0; f < nfr; ++f) {
+                    int dj = hts[(size_t)f * jc + j] <= lo_j + 0.25f * (hi_j - lo_j);
+                    int dk = hts[(size_t)f * jc + k] <= lo_k + 0.25f * (hi_k - lo_k);
+                    either += dj || dk;
+                    one += dj != dk;
+                }
+                other_leg = either && (float)one > 0.5f * (float)either;
+            }
+            if (other_leg) break;
+            best = b;
+        }
+        int dup = 0;
+        for (uint32_t k = 0; k < nf && !dup; ++k) {
+            if (feet[k] == best) dup = 1;
+            for (int32_t a = sk->parents[best]; a >= 0 && !dup; a = sk->parents[a])
+                if (a == feet[k]) dup = 1;                       /* below a foot already found */
+            for (int32_t a = sk->parents[feet[k]]; a >= 0 && !dup; a = sk->parents[a])
+                if (a == best) { feet[k] = best; dup = 1; }       /* above one: keep the higher */
+        }
+        if (!dup) feet[nf++] = best;
+    }
+    out->legs_found = nf;
+    /* order: hints first in their order, then front (+Z) to back, left (+X) to right */
+    uint32_t order[DETECT_MAX_LEAVES];
+    for (uint32_t k = 0; k < nf; ++k) order[k] = k;
+    for (uint32_t x = 1; x < nf; ++x)
+        for (uint32_t y = x; y > 0; --y) {
+            int32_t fa = feet[order[y - 1]], fb = feet[order[y]];
+            int ha = -1, hb = -1;
+            for (uint32_t h = 0; hint_or_null && h < hint_count; ++h) {
+                if (hint_or_null[h] == fa && ha < 0) ha = (int)h;
+                if (hint_or_null[h] == fb && hb < 0) hb = (int)h;
+            }
+            pp_vec3 pa = pp_mat4_translation(&model[fa]), pb = pp_mat4_translation(&model[fb]);
+            int swap;
+            if (ha >= 0 || hb >= 0) swap = hb >= 0 && (ha < 0 || hb < ha);
+            else if (fabsf(pa.z - pb.z) > 0.05f * height) swap = pb.z > pa.z;
+            else swap = pb.x > pa.x;
+            if (!swap) break;
+            uint32_t t = order[y - 1];
+            order[y - 1] = order[y];
+            order[y] = t;
+        }
+    for (uint32_t k = 0; k < nf && out->count < PP_MAX_FEET; ++k) {
+        int32_t j = feet[order[k]];
+        float lowest = INFINITY;
+        for (uint32_t f = 0; f < nfr; ++f) lowest = fminf(lowest, hts[(size_t)f * jc + (uint32_t)j]);
+        out->joints[out->count] = j;
+        out->lowest[out->count] = lowest - ground;
+        out->count++;
+    }
+    pp_free(&al, hts); pp_free(&al, model); pp_free(&al, tmp); pp_free(&al, rest_y); pp_free(&al, children);
+    return r;
 }

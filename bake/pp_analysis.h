@@ -1,5 +1,6 @@
-/* pp_analysis.h: clip analysis for the bake: per-foot contact intervals, the sync marker
- * (left-foot plant) and the clip's measured ground speed.
+/* pp_analysis.h: clip analysis for the bake: per-foot contact intervals (any number of feet
+ * up to PP_MAX_FEET: bipeds, quadrupeds), the sync marker (the first foot's plant), the clip's
+ * measured ground speed, and the choice of the feet themselves (pp_analysis_detect_feet).
  *
  * Contacts. Each foot's trajectory is computed through the runtime's local-to-model job
  * and the clip's root motion (so travelling clips are analysed in world space and in-place
@@ -14,8 +15,8 @@
  * < 1 cm and speed < 0.1 m/s) is planted for the whole clip. Looping clips wrap: an
  * interval crossing the seam has start > end (pp_clip.h).
  *
- * Sync. sync_phase = start of the left foot's longest contact (the plant), so blends of
- * cycles of different lengths stay in step (pp_pose.h). No left contact: 0.
+ * Sync. sync_phase = start of the first foot's longest contact (the plant), so blends of
+ * cycles of different lengths stay in step (pp_pose.h). No contact of the first foot: 0.
  *
  * Speed. After contacts are known, the clip is measured on its own with the same code that
  * measures blended probes (pp_probe_measure_clip): root motion where it travels, else the
@@ -28,7 +29,7 @@
  * Threading. Reentrant; allocates scratch with the desc's allocator and frees it.
  *
  * Usage
- *   pp_analysis_desc d = {.skeleton = sk, .left_foot = lf, .right_foot = rf};
+ *   pp_analysis_desc d = {.skeleton = sk, .foot_count = 2, .feet = {lf, rf}};
  *   pp_clip_analysis a;
  *   if (pp_analysis_run(&d, &clip, &a, &diag) == PP_OK) pp_analysis_apply(&a, &clip);
  */
@@ -43,14 +44,15 @@
 extern "C" {
 #endif
 
-#define PP_ANALYSIS_MAX_CONTACTS 16
+#define PP_ANALYSIS_MAX_CONTACTS 32
 #define PP_ANALYSIS_DEFAULT_CONTACT_HEIGHT 0.25f
 #define PP_ANALYSIS_DEFAULT_CONTACT_SPEED 0.35f
 #define PP_ANALYSIS_DEFAULT_MIN_CONTACT 0.05f
 
 typedef struct pp_analysis_desc {
     const pp_skeleton *skeleton;
-    int32_t left_foot, right_foot;   /* joint indices; -1 = absent (no contacts for it) */
+    uint32_t foot_count;             /* <= PP_MAX_FEET */
+    int32_t feet[PP_MAX_FEET];       /* joint indices; -1 = absent (no contacts for it) */
     float contact_height;            /* fraction of the foot's height range; 0 = 0.25 */
     float contact_speed;             /* fraction of the foot's speed range; 0 = 0.35 */
     float min_contact;               /* fraction of the cycle; 0 = 0.05 */
@@ -65,14 +67,19 @@ typedef struct pp_foot_stats {
 } pp_foot_stats;
 
 typedef struct pp_clip_analysis {
-    pp_contact contacts[PP_ANALYSIS_MAX_CONTACTS]; /* left-foot intervals first */
+    pp_contact contacts[PP_ANALYSIS_MAX_CONTACTS]; /* grouped by foot, in desc.feet order */
     uint32_t contact_count;
     float sync_phase;                /* [0,1) */
     float speed;                     /* measured ground speed, m/s */
     float root_speed;                /* from root motion (0 when in place) */
     float foot_speed;                /* stance-foot estimate (0 without feet) */
     uint32_t method;                 /* pp_measure_method of `speed` */
-    pp_foot_stats feet[2];           /* [0] left, [1] right */
+    pp_foot_stats feet[PP_MAX_FEET]; /* in desc.feet order */
+    /* direction of travel in the clip's model frame (unit, horizontal; 0 when the clip
+     * does not travel): root motion's displacement, else opposite to the mean velocity of
+     * the planted feet (in-place clips: the ground moves backwards under them) */
+    pp_vec3 travel_dir;
+    float travel_speed;              /* m/s, the length of that mean velocity */
 } pp_clip_analysis;
 
 /* Analyses clip (frames, root motion) against desc->skeleton. PP_ERR_INVALID_ARGUMENT for
@@ -97,6 +104,47 @@ pp_result pp_analysis_contact_speeds(const pp_analysis_desc *desc, const pp_clip
 /* Foot joints by name when the importer did not find them ("foot_l", "LeftFoot",
  * "l_foot", "ankle" variants); -1 when absent. */
 void pp_analysis_guess_feet(const pp_skeleton *skeleton, int32_t *out_left, int32_t *out_right);
+
+/* Feet from the clips (any number of legs). A leg is a chain that ends in a leaf joint;
+ * the clips (all frames, through the runtime's local-to-model, in the model frame) give
+ * each joint its lowest height, and the ground is the lowest height of any joint. The
+ * leaves whose lowest point comes within `ground_band` of the ground are leg ends (a
+ * head, hand or tail tip that never gets there is no leg); legs that share their chain
+ * below a branch are one leg (toe and heel ends of one foot). On each leg the contact
+ * joint is the highest joint of its lower end that still comes within `foot_band` of the
+ * leg end's own lowest height: the ankle of a human foot (the toe joint only a few cm
+ * lower), the paw of a quadruped (the hock above it far from the ground). Named hints
+ * (hint_or_null, from pp_analysis_guess_feet: a "foot_l") only order the feet found: a
+ * hint never makes a hock a foot. Bands: ground_band = 0.04 of the character's
+ * height; foot_band = 0.12 of the leg's length (leaf up to the first branch above a
+ * quarter of the height, at least a quarter of the height), or up to 0.3 of it for a joint
+ * at least half as far from the leaf horizontally as it rises (a flat foot's ankle, not a
+ * hock over a paw); all at least 1 cm. A leaf is "on the
+ * ground" within ground_band of the ground (the 25th percentile of each frame's lowest
+ * joint) in at least 15% of the frames; the climb never reaches a root joint nor a joint
+ * above another leg's leaf (one that is low at other times). deform_or_null
+ * [joint_count]: 1 for joints that move mesh vertices; the others (a rig's IK targets and
+ * control bones) are never feet.
+ * Writes up to PP_MAX_FEET joints: the hints' order first, then front (+Z) to back and
+ * left (+X, the character's left under the glTF convention) to right in the rest pose,
+ * and per foot the lowest height reached. */
+/* The lowest height of every joint over every frame of the clips (the rest pose when no
+ * clip has frames), in the model frame plus root motion's height: out_low [joint_count],
+ * the lowest of all in *out_ground. scratch: [joint_count] matrices. */
+pp_result pp_analysis_joint_lows(const pp_skeleton *skeleton, const pp_clip *clips, uint32_t clip_count,
+                                 pp_mat4 *scratch, float *out_low, float *out_ground, pp_diag *diag);
+
+typedef struct pp_feet_report {
+    uint32_t count;
+    int32_t joints[PP_MAX_FEET];
+    float lowest[PP_MAX_FEET];       /* m above the ground, over the clips */
+    uint32_t legs_found;             /* leg ends found (more than PP_MAX_FEET: the rest dropped) */
+    float ground;                    /* the lowest height of any joint (model frame) */
+    float height;                    /* the character's height in the rest pose */
+} pp_feet_report;
+pp_result pp_analysis_detect_feet(const pp_skeleton *skeleton, const pp_clip *clips, uint32_t clip_count,
+                                  const uint8_t *deform_or_null, const int32_t *hint_or_null, uint32_t hint_count,
+                                  pp_feet_report *out, pp_diag *diag);
 
 #ifdef __cplusplus
 }

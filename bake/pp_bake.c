@@ -13,6 +13,7 @@
 #include "pp_lookup.h"
 #include "pp_pack.h"
 #include "pp_pack_write.h"
+#include "pp_rig.h"
 #ifdef PP_BAKE_HAVE_MESH
 #include "pp_draco_encode.h"
 #include "pp_snowball.h"
@@ -123,8 +124,8 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
     pd.sync = ms->sync;
     pd.samples = d->probe_samples;
     pd.threads = d->threads ? d->threads : 1;
-    pd.left_foot = d->left_foot;
-    pd.right_foot = d->right_foot;
+    pd.foot_count = d->foot_count;
+    memcpy(pd.feet, d->feet, sizeof pd.feet);
     if (ms->border == PP_MANIFEST_BORDER_CONCAVE) {
         if (dim != 2)
             return pp_diag_set(diag, PP_ERR_UNSUPPORTED, NULL, 0, 0,
@@ -358,15 +359,22 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     pp_analysis_desc ad;
     memset(&ad, 0, sizeof ad);
     ad.skeleton = d->skeleton;
-    ad.left_foot = d->left_foot;
-    ad.right_foot = d->right_foot;
+    if (d->foot_count > PP_MAX_FEET) {
+        pp_bake_result_free(r);
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bake: %u feet (limit %u)", d->foot_count,
+                           PP_MAX_FEET);
+    }
+    ad.foot_count = d->foot_count;
+    memcpy(ad.feet, d->feet, sizeof ad.feet);
     ad.contact_height = d->analysis.contact_height;
     ad.contact_speed = d->analysis.contact_speed;
     ad.min_contact = d->analysis.min_contact;
     /* In-place clips have no travelling root: the frame their feet are measured in is the
      * skeleton's top root (ground level, model space), not a hips/pelvis joint that leans
      * and sways (which would bias stance-foot speeds by the lean angle). */
-    int32_t top = d->left_foot >= 0 ? d->left_foot : (d->right_foot >= 0 ? d->right_foot : 0);
+    int32_t top = 0;
+    for (uint32_t k = d->foot_count; k-- > 0;)
+        if (d->feet[k] >= 0) top = d->feet[k];
     for (uint32_t guard = 0; top >= 0 && (uint32_t)top < d->skeleton->joint_count &&
                              d->skeleton->parents[top] >= 0 && guard < PP_MAX_JOINTS; ++guard)
         top = d->skeleton->parents[top];
@@ -404,14 +412,19 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     r->timings.textures = pp_bake_now() - t0;
     t0 = pp_bake_now();
     if (res == PP_OK) {
-        char meta[1024];
+        char meta[2048], feet[1100] = "";
         const pp_skeleton *sk = d->skeleton;
-        const char *lname = d->left_foot >= 0 && (uint32_t)d->left_foot < sk->joint_count ? sk->joint_names[d->left_foot] : "-";
-        const char *rname = d->right_foot >= 0 && (uint32_t)d->right_foot < sk->joint_count ? sk->joint_names[d->right_foot] : "-";
+        size_t used = 0;
+        for (uint32_t k = 0; k < d->foot_count && k < PP_MAX_FEET; ++k) {
+            if (d->feet[k] < 0 || (uint32_t)d->feet[k] >= sk->joint_count) continue;
+            int wr = snprintf(feet + used, sizeof feet - used, "%s%.250s", used ? ", " : "", sk->joint_names[d->feet[k]]);
+            if (wr > 0 && (size_t)wr < sizeof feet - used) used += (size_t)wr;
+        }
         int n = snprintf(meta, sizeof meta,
-                         "tool: puppet-bake\nversion: %s\nmanifest: %.400s\nleft_foot: %.200s\nright_foot: %.200s\n"
+                         "tool: puppet-bake\nversion: %s\nmanifest: %.400s\nfeet: %s\nforward: %.8s\n"
                          "probe_samples: %u\n",
-                         PP_VERSION_STRING, d->manifest_path ? d->manifest_path : "(none)", lname, rname,
+                         PP_VERSION_STRING, d->manifest_path ? d->manifest_path : "(none)", used ? feet : "-",
+                         d->forward_found ? d->forward_found : "+z",
                          d->probe_samples ? d->probe_samples : PP_PROBE_DEFAULT_SAMPLES);
         if (n < 0 || (size_t)n >= sizeof meta) n = (int)strlen(meta);
         res = pp_pack_writer_add_section(w, PP_SECTION_META, meta, (size_t)n, 0, diag);
@@ -446,8 +459,8 @@ static void joint_list(const pp_skeleton *sk, char *out, size_t size) {
     }
 }
 
-static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, const char *name,
-                               pp_manifest_pos pos, const char *what, int32_t *out, pp_diag *diag) {
+pp_result pp_bake_resolve_joint(const pp_manifest *m, const pp_skeleton *sk, const char *name,
+                                pp_manifest_pos pos, const char *what, int32_t *out, pp_diag *diag) {
     if (!name) return PP_OK;
     int32_t j = pp_skeleton_find_joint(sk, name);
     if (j < 0) {
@@ -460,10 +473,8 @@ static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, cons
     return PP_OK;
 }
 
-pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, int32_t *out_lf,
-                                  int32_t *out_rf, pp_diag *diag) {
+pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, pp_diag *diag) {
     *out_imp = NULL;
-    *out_lf = *out_rf = -1;
     pp_imported *imp = NULL;
     pp_import_desc idesc;
     memset(&idesc, 0, sizeof idesc);
@@ -520,39 +531,24 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, i
             report_at(m, mc->source ? mc->source_pos : mc->pos, r, diag, what, id.message);
         }
     }
-    int32_t lf = -1, rf = -1;
-    if (r == PP_OK) {
-        lf = imp->left_foot;
-        rf = imp->right_foot;
-        if (lf < 0 || rf < 0) {
-            int32_t gl, gr;
-            pp_analysis_guess_feet(&imp->skeleton, &gl, &gr);
-            if (lf < 0) lf = gl;
-            if (rf < 0) rf = gr;
-        }
-        r = resolve_joint(m, &imp->skeleton, m->left_foot, m->left_foot_pos, "left_foot", &lf, diag);
-        if (r == PP_OK)
-            r = resolve_joint(m, &imp->skeleton, m->right_foot, m->right_foot_pos, "right_foot", &rf, diag);
-    }
     if (r != PP_OK) {
         pp_import_destroy(imp);
         return r;
     }
     *out_imp = imp;
-    *out_lf = lf;
-    *out_rf = rf;
     return PP_OK;
 }
 
-void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, int32_t lf, int32_t rf,
+void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, const pp_rig_info *rig,
                                 pp_bake_desc *bd) {
     memset(bd, 0, sizeof *bd);
     bd->skeleton = &imp->skeleton;
     bd->clips = imp->clips;
     bd->clip_count = imp->clip_count;
     bd->root_joint = imp->root_joint;
-    bd->left_foot = lf;
-    bd->right_foot = rf;
+    bd->foot_count = rig->foot_count;
+    memcpy(bd->feet, rig->feet, sizeof bd->feet);
+    bd->forward_found = pp_facing_name(rig->forward_found);
     bd->analysis = m->analysis;
     bd->blend_spaces = m->blend_spaces;
     bd->blend_space_count = m->blend_space_count;
@@ -601,12 +597,31 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
     const char *meta = (const char *)pp_pack_section(pack, PP_SECTION_META, &msize);
     const void *look = pp_pack_section(pack, PP_SECTION_LOOKUP, &lsize);
     if (!look) return PP_OK; /* nothing measured, nothing to check */
-    char lname[256] = "", rname[256] = "", samples_s[32] = "";
-    int32_t lf = -1, rf = -1;
+    char lname[256] = "", rname[256] = "", samples_s[32] = "", feet_s[1100] = "";
+    int32_t feet[PP_MAX_FEET];
+    uint32_t foot_count = 0;
     uint32_t samples = 0;
     if (meta) {
-        if (meta_value(meta, (size_t)msize, "left_foot", lname, sizeof lname)) lf = pp_skeleton_find_joint(sk, lname);
-        if (meta_value(meta, (size_t)msize, "right_foot", rname, sizeof rname)) rf = pp_skeleton_find_joint(sk, rname);
+        if (meta_value(meta, (size_t)msize, "feet", feet_s, sizeof feet_s)) {
+            /* "a, b, c": joint names (a name holds no ", ") */
+            for (char *p = feet_s; *p && foot_count < PP_MAX_FEET;) {
+                char *e = strstr(p, ", ");
+                if (e) *e = '\0';
+                int32_t j = pp_skeleton_find_joint(sk, p);
+                if (j >= 0) feet[foot_count++] = j;
+                if (!e) break;
+                p = e + 2;
+            }
+        } else { /* packs before "feet:" */
+            int32_t j;
+            if (meta_value(meta, (size_t)msize, "left_foot", lname, sizeof lname) &&
+                (j = pp_skeleton_find_joint(sk, lname)) >= 0)
+                feet[foot_count++] = j;
+            if (meta_value(meta, (size_t)msize, "right_foot", rname, sizeof rname) &&
+                (j = pp_skeleton_find_joint(sk, rname)) >= 0)
+                feet[foot_count++] = j;
+            if (foot_count < 2) foot_count = 0; /* the old bake measured feet only as a pair */
+        }
         if (meta_value(meta, (size_t)msize, "probe_samples", samples_s, sizeof samples_s))
             samples = (uint32_t)strtoul(samples_s, NULL, 10);
     }
@@ -630,8 +645,8 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
         pd.blendspace = bs;
         for (uint32_t j = 0; j < tb->dim; ++j) pd.axes[j] = tb->axes[j];
         pd.samples = samples;
-        pd.left_foot = lf;
-        pd.right_foot = rf;
+        pd.foot_count = foot_count;
+        memcpy(pd.feet, feet, sizeof(int32_t) * foot_count);
         pd.sync = tb->sync; /* re-measure the way the table was measured */
         for (uint32_t k = 0; k < tb->probe_count; k += step) {
             float v[PP_LOOKUP_MAX_DIM];

@@ -25,13 +25,14 @@
  *
  * TEXR section layout (little-endian): u32 version (1), u32 count, then per texture
  * u32 width, u32 height, u32 channels, u32 png_size, png bytes, zero padding to 4.
- * META section: UTF-8 text lines "key: value" (tool, version, manifest, left_foot, right_foot,
- * probe_samples); no timestamps. The feet and sample count are what pp_bake_check_pack needs
+ * META section: UTF-8 text lines "key: value" (tool, version, manifest, feet (comma list of
+ * joint names), forward (the facing found in the source, e.g. -z), probe_samples); packs
+ * before feet: carried left_foot and right_foot, still read. No timestamps. The feet and sample count are what pp_bake_check_pack needs
  * to re-measure probes from the pack alone.
  *
  * Usage
- *   pp_bake_desc d = {.skeleton = sk, .clips = clips, .clip_count = n, .left_foot = lf,
- *                     .right_foot = rf, .blend_spaces = spaces, .blend_space_count = 1,
+ *   pp_bake_desc d = {.skeleton = sk, .clips = clips, .clip_count = n, .foot_count = 2,
+ *                     .feet = {lf, rf}, .blend_spaces = spaces, .blend_space_count = 1,
  *                     .threads = 2};
  *   pp_bake_result r;
  *   if (pp_bake_run(&d, &r, &diag) == PP_OK) { ... r.pack_bytes, r.pack_size ...; }
@@ -60,7 +61,10 @@ typedef struct pp_bake_desc {
     const pp_skeleton *skeleton;
     const pp_clip *clips;                       /* [clip_count]; contacts/speed are recomputed */
     uint32_t clip_count;
-    int32_t root_joint, left_foot, right_foot;  /* -1 = unknown */
+    int32_t root_joint;                         /* -1 = unknown */
+    uint32_t foot_count;                        /* <= PP_MAX_FEET */
+    int32_t feet[PP_MAX_FEET];                  /* contact joints; -1 = unknown */
+    const char *forward_found;                  /* META provenance: "+z", "-z", ...; NULL = "+z" */
     pp_manifest_analysis analysis;              /* zero = defaults */
     const pp_manifest_blend_space *blend_spaces;/* point clip indices index clips[] */
     uint32_t blend_space_count;
@@ -119,16 +123,20 @@ void pp_bake_result_free(pp_bake_result *result);
 
 /* ---- from a manifest (what puppet-bake does before pp_bake_run) ------------------- */
 typedef struct pp_imported pp_imported;
-/* Imports the manifest's character and clips (pp_import.h) and resolves the feet (the
- * manifest's names, else the importer's detection, else pp_analysis_guess_feet; -1 when
- * none). Errors are positioned in the manifest ("m.yaml:4:11: error: character source:
- * <importer message>"; "clip 'walk': animation 'Wlak' not found in 'x.glb'; animations
- * are ..."). On failure *out_imp is NULL. */
-pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp,
-                                  int32_t *out_left_foot, int32_t *out_right_foot, pp_diag *diag);
-/* Fills desc from the manifest and the import (threads 1, no progress, manifest->path). */
-void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, int32_t left_foot,
-                                int32_t right_foot, pp_bake_desc *out_desc);
+typedef struct pp_rig_info pp_rig_info;
+/* Imports the manifest's character and clips (pp_import.h). Errors are positioned in the
+ * manifest ("m.yaml:4:11: error: character source: <importer message>"; "clip 'walk':
+ * animation 'Wlak' not found in 'x.glb'; animations are ..."). On failure *out_imp is
+ * NULL. The feet and the facing are decided next, by pp_rig_prepare (pp_rig.h). */
+pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp, pp_diag *diag);
+/* The joint called name (what: "foot", "root"...), or a manifest error at pos that lists
+ * the joints. name NULL: nothing to do (PP_OK, *out unchanged). */
+pp_result pp_bake_resolve_joint(const pp_manifest *manifest, const pp_skeleton *skeleton, const char *name,
+                                pp_manifest_pos pos, const char *what, int32_t *out, pp_diag *diag);
+/* Fills desc from the manifest, the import and the rig decisions (threads 1, no progress,
+ * manifest->path). */
+void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, const pp_rig_info *rig,
+                                pp_bake_desc *out_desc);
 
 /* ---- validating a baked pack (puppet-info --check) ----------------------------------
  * Re-measures a deterministic sample of probes of every lookup table in a loaded pack from

@@ -355,7 +355,8 @@ static int get_path(ctx *c, const yaml_node_t *n, const char *key, const char **
 /* ---- sections -------------------------------------------------------------------- */
 
 static int parse_character(ctx *c, const yaml_node_t *n) {
-    static const char *const keys[] = {"source", "root", "left_foot", "right_foot", "unit_scale", NULL};
+    static const char *const keys[] = {"source", "root", "left_foot", "right_foot", "feet", "forward",
+                                       "unit_scale", NULL};
     size_t mark = path_push(c, "character");
     pp_manifest *m = c->m;
     if (!check_map(c, n, keys, "'character'")) return 0;
@@ -381,6 +382,49 @@ static int parse_character(ctx *c, const yaml_node_t *n) {
     if ((v = find_key(c, n, "unit_scale", NULL))) {
         size_t m3 = path_push(c, "unit_scale");
         if (!get_float_range(c, v, "unit_scale", 0.0, 1e6, 1, &m->unit_scale)) return 0;
+        path_pop(c, m3);
+    }
+    if ((v = find_key(c, n, "feet", NULL))) {
+        size_t m3 = path_push(c, "feet");
+        if (m->left_foot || m->right_foot)
+            return fail(c, v, PP_ERR_SCHEMA, "'feet' and 'left_foot'/'right_foot' name the same thing: use "
+                        "one of them ('feet: [left, right, ...]')");
+        if (v->type != YAML_SEQUENCE_NODE)
+            return fail(c, v, PP_ERR_SCHEMA, "'feet' must be a list of joint names, e.g. [foot_l, foot_r]");
+        size_t count = (size_t)(v->data.sequence.items.top - v->data.sequence.items.start);
+        if (count == 0 || count > PP_MANIFEST_MAX_FEET)
+            return fail(c, v, PP_ERR_SCHEMA, "'feet' lists %zu joints; a character has 1 to %d feet", count,
+                        PP_MANIFEST_MAX_FEET);
+        for (size_t i = 0; i < count; ++i) {
+            size_t m4 = path_push_index(c, i);
+            const yaml_node_t *item = get_node(c, v->data.sequence.items.start[i]);
+            if (!get_string(c, item, "feet", &m->feet[i])) return 0;
+            m->feet_pos[i] = node_pos(item);
+            for (size_t k = 0; k < i; ++k)
+                if (strcmp(m->feet[k], m->feet[i]) == 0)
+                    return fail(c, item, PP_ERR_SCHEMA, "foot '%s' is listed twice", m->feet[i]);
+            path_pop(c, m4);
+        }
+        m->foot_count = (uint32_t)count;
+        path_pop(c, m3);
+    } else {
+        /* the shorthand: left_foot / right_foot */
+        if (m->left_foot) { m->feet[m->foot_count] = m->left_foot; m->feet_pos[m->foot_count++] = m->left_foot_pos; }
+        if (m->right_foot) { m->feet[m->foot_count] = m->right_foot; m->feet_pos[m->foot_count++] = m->right_foot_pos; }
+    }
+    m->forward = PP_MANIFEST_FORWARD_AUTO;
+    if ((v = find_key(c, n, "forward", NULL))) {
+        static const char *const names[] = {"auto", "+z", "-z", "+x", "-x", NULL};
+        size_t m3 = path_push(c, "forward");
+        const char *f = NULL;
+        if (!get_string(c, v, "forward", &f)) return 0;
+        int k = 0;
+        while (names[k] && strcmp(names[k], f) != 0) ++k;
+        if (!names[k])
+            return fail(c, v, PP_ERR_SCHEMA, "'forward' is '%s'; expected one of auto, +z, -z, +x, -x (the "
+                        "direction the character's clips walk in the source file)", f);
+        m->forward = (pp_manifest_forward)k;
+        m->forward_pos = node_pos(v);
         path_pop(c, m3);
     }
     path_pop(c, mark);

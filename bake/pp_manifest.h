@@ -45,6 +45,15 @@ extern "C" {
 #define PP_MANIFEST_DEFAULT_IDW_POWER 7.0f
 #define PP_MANIFEST_DEFAULT_FRAME_RATE 30.0f
 
+#define PP_MANIFEST_MAX_FEET 4   /* = PP_MAX_FEET (pp_clip.h) */
+
+/* character.forward: where the source's clips walk; the bake turns the character so it
+ * walks +Z (the runtime's convention). AUTO: measured from the clips. */
+typedef enum pp_manifest_forward {
+    PP_MANIFEST_FORWARD_AUTO = 0, PP_MANIFEST_FORWARD_PZ, PP_MANIFEST_FORWARD_NZ, PP_MANIFEST_FORWARD_PX,
+    PP_MANIFEST_FORWARD_NX
+} pp_manifest_forward;
+
 /* A position in the manifest text (1-based; 0 = none). */
 typedef struct pp_manifest_pos { int line, col; } pp_manifest_pos;
 
@@ -129,9 +138,16 @@ typedef struct pp_manifest {
     const char *character_source; /* resolved path */
     pp_manifest_pos character_pos;/* the source value */
     const char *root_joint;       /* NULL = auto */
-    const char *left_foot;        /* NULL = auto */
+    const char *left_foot;        /* NULL = auto (shorthand for feet: [left_foot, right_foot]) */
     const char *right_foot;       /* NULL = auto */
     pp_manifest_pos root_pos, left_foot_pos, right_foot_pos;
+    /* the contact joints: `feet: [a, b, ...]`, or left_foot/right_foot; 0 = detect them
+     * from the clips (pp_analysis_detect_feet) */
+    uint32_t foot_count;
+    const char *feet[PP_MANIFEST_MAX_FEET];
+    pp_manifest_pos feet_pos[PP_MANIFEST_MAX_FEET];
+    pp_manifest_forward forward;  /* the direction the source's clips walk; default auto */
+    pp_manifest_pos forward_pos;
     float unit_scale;             /* 0 = auto */
     float frame_rate;             /* Hz; default 30 */
     pp_manifest_analysis analysis;

@@ -32,10 +32,10 @@ typedef struct scratch {
     uint32_t joints, samples;
     pp_transform *local;   /* [joints] */
     pp_mat4 *model;        /* [joints] */
-    pp_vec3 *feet;         /* [samples * 2] foot positions in the root frame */
-    uint8_t *contact;      /* [samples * 2] 1 = stance by labels, 0 = not, 2 = unknown */
-    float *speeds;         /* [samples * 2] */
-    int8_t *stance;        /* [samples] the stance foot (0 left, 1 right) or -1 */
+    pp_vec3 *feet;         /* [samples * PP_MAX_FEET] foot positions in the root frame */
+    uint8_t *contact;      /* [samples * PP_MAX_FEET] 1 = stance by labels, 0 = not, 2 = unknown */
+    float *speeds;         /* [samples] */
+    int8_t *stance;        /* [samples] the stance foot (index into the desc's feet) or -1 */
     void *block;
 } scratch;
 
@@ -67,9 +67,9 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
     size_t o_local = 0;
     size_t o_model = up64(o_local + sizeof(pp_transform) * joints);
     size_t o_feet = up64(o_model + sizeof(pp_mat4) * joints);
-    size_t o_contact = up64(o_feet + sizeof(pp_vec3) * 2u * samples);
-    size_t o_speeds = up64(o_contact + 2u * samples);
-    size_t o_stance = up64(o_speeds + sizeof(float) * 2u * samples);
+    size_t o_contact = up64(o_feet + sizeof(pp_vec3) * PP_MAX_FEET * samples);
+    size_t o_speeds = up64(o_contact + (size_t)PP_MAX_FEET * samples);
+    size_t o_stance = up64(o_speeds + sizeof(float) * samples);
     size_t total = up64(o_stance + (size_t)samples);
     unsigned char *b = pp_alloc(&s->alloc, total, 64);
     if (!b) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "probe measurement: out of memory");
@@ -108,8 +108,8 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
         if (!(d->layers[i].weight > 0.0f)) continue;
         if ((c->flags & PP_CLIP_ROOT_MOTION) && c->root_motion) root_motion = true;
     }
-    const bool feet = d->left_foot >= 0 && d->right_foot >= 0 && (uint32_t)d->left_foot < sk->joint_count &&
-                      (uint32_t)d->right_foot < sk->joint_count;
+    const uint32_t F = d->foot_count;   /* validated: every joint in range */
+    const bool feet = F > 0;
     const double dt = (double)m.cycle_duration / (double)S;
     double vx = 0.0, vz = 0.0, yaw = 0.0;
     for (uint32_t i = 0; i < S; ++i) {
@@ -133,10 +133,10 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
         /* feet in model space: clips are in place (root travel and heading moved out to
          * root_motion), so the model frame is the character's ground frame. The root
          * joint itself (often the hips) bobs and sways and is deliberately not used. */
-        for (int f = 0; f < 2; ++f) {
-            int32_t j = f == 0 ? d->left_foot : d->right_foot;
-            s->feet[2 * i + (uint32_t)f] = pp_mat4_translation(&s->model[j]);
-            s->contact[2 * i + (uint32_t)f] = contact_vote(d->layers, d->layer_count, d->sync, j, phase);
+        for (uint32_t f = 0; f < F; ++f) {
+            int32_t j = d->feet[f];
+            s->feet[PP_MAX_FEET * i + f] = pp_mat4_translation(&s->model[j]);
+            s->contact[PP_MAX_FEET * i + f] = contact_vote(d->layers, d->layer_count, d->sync, j, phase);
         }
     }
     if (root_motion) {
@@ -149,13 +149,17 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
         uint32_t n = 0;
         for (uint32_t i = 0; i < S; ++i) {
             int best = -1;
-            for (int f = 0; f < 2; ++f) {
-                uint8_t c = s->contact[2 * i + (uint32_t)f];
+            const pp_vec3 *fp = s->feet + (size_t)PP_MAX_FEET * i;
+            for (uint32_t f = 0; f < F; ++f) {
+                uint8_t c = s->contact[PP_MAX_FEET * i + f];
                 bool stance = c == 1;
-                if (c == 2) /* no labels: the lower foot stands */
-                    stance = s->feet[2 * i + (uint32_t)f].y <= s->feet[2 * i + (uint32_t)(1 - f)].y;
+                if (c == 2) { /* no labels: the lowest foot stands */
+                    stance = true;
+                    for (uint32_t g = 0; g < F; ++g)
+                        if (g != f && fp[g].y < fp[f].y) stance = false;
+                }
                 if (!stance) continue;
-                if (best < 0 || s->feet[2 * i + (uint32_t)f].y < s->feet[2 * i + (uint32_t)best].y) best = f;
+                if (best < 0 || fp[f].y < fp[best].y) best = (int)f;
             }
             s->stance[i] = (int8_t)best;
         }
@@ -165,7 +169,7 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
             uint32_t ip = (i + S - 1) % S, in = (i + 1) % S;
             int best = s->stance[i];
             if (best < 0 || s->stance[ip] != best || s->stance[in] != best) continue;
-            pp_vec3 a = s->feet[2 * ip + (uint32_t)best], b = s->feet[2 * in + (uint32_t)best];
+            pp_vec3 a = s->feet[PP_MAX_FEET * ip + (uint32_t)best], b = s->feet[PP_MAX_FEET * in + (uint32_t)best];
             double dx = (double)b.x - (double)a.x, dz = (double)b.z - (double)a.z;
             s->speeds[n++] = (float)(sqrt(dx * dx + dz * dz) / (2.0 * dt));
         }
@@ -212,10 +216,14 @@ static pp_result check_measure_desc(const pp_measure_desc *d, uint32_t *out_samp
                            "probe measurement: %u samples per cycle, expected %u..100000", S,
                            PP_PROBE_MIN_SAMPLES);
     int32_t n = (int32_t)d->skeleton->joint_count;
-    if (d->left_foot < -1 || d->left_foot >= n || d->right_foot < -1 || d->right_foot >= n)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
-                           "probe measurement: foot joints %d/%d outside the skeleton (%d joints)",
-                           (int)d->left_foot, (int)d->right_foot, (int)n);
+    if (d->foot_count > PP_MAX_FEET)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe measurement: %u feet (limit %u)",
+                           d->foot_count, PP_MAX_FEET);
+    for (uint32_t k = 0; k < d->foot_count; ++k)
+        if (d->feet[k] < 0 || d->feet[k] >= n)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                               "probe measurement: foot %u is joint %d, outside the skeleton (%d joints)", k,
+                               (int)d->feet[k], (int)n);
     *out_samples = S;
     return PP_OK;
 }
@@ -233,16 +241,20 @@ pp_result pp_probe_measure(const pp_measure_desc *desc, pp_measurement *out, pp_
     return r;
 }
 
-pp_result pp_probe_measure_clip(const pp_skeleton *skeleton, const pp_clip *clip, int32_t left_foot,
-                                int32_t right_foot, pp_measurement *out, pp_diag *diag) {
+pp_result pp_probe_measure_clip(const pp_skeleton *skeleton, const pp_clip *clip, const int32_t *feet,
+                                uint32_t foot_count, pp_measurement *out, pp_diag *diag) {
     pp_sync_clip layer = {clip, 1.0f};
     pp_measure_desc d;
     memset(&d, 0, sizeof d);
     d.skeleton = skeleton;
     d.layers = &layer;
     d.layer_count = 1;
-    d.left_foot = left_foot;
-    d.right_foot = right_foot;
+    /* feet given as -1 (unknown) are left out */
+    for (uint32_t k = 0; feet && k < foot_count && k < PP_MAX_FEET; ++k)
+        if (feet[k] >= 0) d.feet[d.foot_count++] = feet[k];
+    if (foot_count > PP_MAX_FEET)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe measurement: %u feet (limit %u)",
+                           foot_count, PP_MAX_FEET);
     return pp_probe_measure(&d, out, diag);
 }
 
@@ -350,8 +362,9 @@ static pp_result probe_point(const pp_probe_desc *d, uint32_t samples, scratch *
     md.layers = layers;
     md.layer_count = n;
     md.samples = samples;
-    md.left_foot = d->left_foot;
-    md.right_foot = d->right_foot;
+    md.foot_count = 0;
+    for (uint32_t k = 0; k < d->foot_count && k < PP_MAX_FEET; ++k)
+        if (d->feet[k] >= 0) md.feet[md.foot_count++] = d->feet[k];
     md.sync = d->sync;
     uint32_t S = 0;
     pp_result r = check_measure_desc(&md, &S, diag);

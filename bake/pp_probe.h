@@ -11,7 +11,8 @@
  *     in place, so that is relative to the travelling root; the root joint, often the
  *     bobbing hips, is not used as the reference). The
  *     stance foot at a sample is the foot in contact (contact labels of the layers,
- *     carried by phase, pp_sync_contact_share > 0.5) or, without labels, the lower foot.
+ *     carried by phase, pp_sync_contact_share > 0.5) or, without labels, the lowest foot;
+ *     of several feet in contact (double support, a quadruped's three), the lowest.
  *     A sample's speed is the central difference of its neighbours, taken only where
  *     the same foot stands at both (at a touchdown or a lift-off the difference would
  *     straddle the swing; the runtime's delivered speed likewise needs the foot in
@@ -35,7 +36,7 @@
  * Usage
  *   pp_probe_desc d = {.skeleton = sk, .clips = clips, .clip_count = n, .blendspace = bs,
  *                      .axes = {{PP_LOOKUP_AXIS_SPEED}, {PP_LOOKUP_AXIS_LINEAR, 0.2f, 1.4f}},
- *                      .left_foot = lf, .right_foot = rf, .threads = 2};
+ *                      .foot_count = 2, .feet = {lf, rf}, .threads = 2};
  *   pp_probe_result r;
  *   if (pp_probe_bake(&d, &r, &diag) == PP_OK) { ... r.table, r.border ...; pp_probe_result_free(&r); }
  */
@@ -68,7 +69,8 @@ typedef struct pp_measure_desc {
     const pp_sync_clip *layers;   /* weights need not be normalised */
     uint32_t layer_count;
     uint32_t samples;             /* per cycle; 0 = PP_PROBE_DEFAULT_SAMPLES; < 60 fails */
-    int32_t left_foot, right_foot;/* joint indices, -1 = unknown (no foot measurement) */
+    uint32_t foot_count;          /* <= PP_MAX_FEET; 0 = no foot measurement */
+    int32_t feet[PP_MAX_FEET];    /* joint indices, -1 = unknown */
     pp_allocator allocator;       /* scratch (zero = libc) */
     pp_sync_mode sync;            /* how the layers are put in step (zero: PP_SYNC_PHASE) */
 } pp_measure_desc;
@@ -87,7 +89,7 @@ typedef struct pp_measurement {
 pp_result pp_probe_measure(const pp_measure_desc *desc, pp_measurement *out, pp_diag *diag);
 /* Convenience: the speed of one clip on its own. */
 pp_result pp_probe_measure_clip(const pp_skeleton *skeleton, const pp_clip *clip,
-                                int32_t left_foot, int32_t right_foot, pp_measurement *out,
+                                const int32_t *feet, uint32_t foot_count, pp_measurement *out,
                                 pp_diag *diag);
 
 typedef struct pp_probe_desc {
@@ -103,7 +105,8 @@ typedef struct pp_probe_desc {
     uint32_t sync;                 /* pp_sync_mode the probes are measured with (0 = phase) */
     uint32_t samples;              /* per cycle; 0 = 64 */
     uint32_t threads;              /* 0 = 1 */
-    int32_t left_foot, right_foot; /* -1 = unknown */
+    uint32_t foot_count;           /* <= PP_MAX_FEET */
+    int32_t feet[PP_MAX_FEET];     /* -1 = unknown */
     uint32_t grid_size[PP_LOOKUP_MAX_DIM];    /* dense grid; 0 = pp_lookup_default_grid_size */
     int no_grid;                   /* nonzero: no dense grid (exact IDW only) */
     uint32_t border_kind;          /* pp_border_kind; 2D only for the concave kinds */

@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "pp_pack.h"
+#include "pp_check.h"
+#include "pp_rig.h"
 
 typedef struct jbuf { char *p; size_t len, cap; int oom; int first[32]; int depth; } jbuf;
 
@@ -195,9 +197,49 @@ pp_result pp_report_json(const pp_bake_result *r, const pp_report_info *info, ch
     open_(&b, "skeleton", "{");
     integer(&b, "joints", sk->joint_count);
     kstr(&b, "root", joint_name(sk, d->root_joint));
-    kstr(&b, "left_foot", joint_name(sk, d->left_foot));
-    kstr(&b, "right_foot", joint_name(sk, d->right_foot));
+    open_(&b, "feet", "[");
+    for (uint32_t k = 0; k < d->foot_count; ++k) {
+        member(&b, NULL);
+        str(&b, joint_name(sk, d->feet[k]));
+    }
+    close_(&b, "]");
+    if (info->rig) {
+        kstr(&b, "feet_source", info->rig->feet_named ? "manifest" : "detected");
+        integer(&b, "legs_found", info->rig->detected.legs_found);
+        num(&b, "height", info->rig->detected.height);
+    }
     close_(&b, "}");
+
+    if (info->rig) {
+        const pp_rig_info *rg = info->rig;
+        open_(&b, "character", "{");
+        kstr(&b, "forward_found", pp_facing_name(rg->forward_found));
+        kstr(&b, "forward_source", rg->forward_source ? rg->forward_source : "default");
+        num(&b, "turned_degrees", rg->yaw_applied * 57.2957795f);
+        kstr(&b, "rest_facing", pp_facing_name(rg->rest_facing));
+        open_(&b, "clips", "{");
+        for (uint32_t i = 0; i < rg->clip_count && i < r->clip_count; ++i) {
+            open_(&b, r->clips[i].name, "{");
+            kstr(&b, "walks", pp_facing_name(rg->clips[i].facing));
+            num(&b, "travel_speed", rg->clips[i].travel_speed);
+            boolean(&b, "locomotion", rg->clips[i].locomotion);
+            close_(&b, "}");
+        }
+        close_(&b, "}");
+        close_(&b, "}");
+    }
+    if (info->checks) {
+        open_(&b, "checks", "[");
+        for (uint32_t i = 0; i < info->checks->count; ++i) {
+            const pp_check_item *it = &info->checks->items[i];
+            open_(&b, NULL, "{");
+            kstr(&b, "class", it->cls);
+            kstr(&b, "severity", it->error ? (it->allowed ? "allowed" : "error") : "warning");
+            kstr(&b, "message", it->message);
+            close_(&b, "}");
+        }
+        close_(&b, "]");
+    }
 
     open_(&b, "clips", "{");
     for (uint32_t i = 0; i < r->clip_count; ++i) {
@@ -218,18 +260,17 @@ pp_result pp_report_json(const pp_bake_result *r, const pp_report_info *info, ch
             const pp_contact *ct = &a->contacts[k];
             member(&b, NULL);
             char t[256];
-            const char *foot = (int32_t)ct->joint == d->left_foot ? "left"
-                               : (int32_t)ct->joint == d->right_foot ? "right" : "other";
-            snprintf(t, sizeof t, "{\"foot\": \"%s\", \"start\": %.4f, \"end\": %.4f}", foot,
+            const char *foot = ct->joint < sk->joint_count ? sk->joint_names[ct->joint] : "?";
+            snprintf(t, sizeof t, "{\"foot\": \"%.200s\", \"start\": %.4f, \"end\": %.4f}", foot,
                      (double)ct->start, (double)ct->end);
             puts_(&b, t);
         }
         close_(&b, "]");
         open_(&b, "feet", "{");
-        for (int side = 0; side < 2; ++side) {
-            if ((side ? d->right_foot : d->left_foot) < 0) continue;
+        for (uint32_t side = 0; side < d->foot_count && side < PP_MAX_FEET; ++side) {
+            if (d->feet[side] < 0) continue;
             const pp_foot_stats *f = &a->feet[side];
-            open_(&b, side ? "right" : "left", "{");
+            open_(&b, joint_name(sk, d->feet[side]), "{");
             num(&b, "height_min", f->height_min);
             num(&b, "height_max", f->height_max);
             num(&b, "speed_max", f->speed_max);

@@ -2,7 +2,9 @@
  *
  * Layout (keys in this order; numbers with 6 significant digits, non-finite -> null):
  *   tool, version, manifest, pack {bytes, sections}
- *   skeleton {joints, root, left_foot, right_foot}
+ *   skeleton {joints, root, feet [names], feet_source, legs_found}
+ *   character {forward_found, forward_source, turned_degrees, rest_facing, clips {name: facing}}
+ *   checks [{class, severity (error|warning|allowed), message}]
  *   clips.<clip> {frames, duration, loop, root_motion, measured_speed, root_speed,
  *                 foot_speed, method, sync_phase, contacts [{foot, joint, start, end}],
  *                 feet {left|right: {height_min, height_max, speed_max, contact_ratio, planted}}}
@@ -43,6 +45,8 @@ typedef struct pp_report_info {
     const char *const *warnings;        /* import warnings */
     uint32_t warning_count;
     double import_seconds;
+    const struct pp_rig_info *rig;      /* feet and facing decisions; NULL = none */
+    const struct pp_check_list *checks; /* findings; NULL = none */
 } pp_report_info;
 
 /* The p_vel = 1 deviation (see above) of a 2D table; 0 when not applicable. */

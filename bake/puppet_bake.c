@@ -18,11 +18,12 @@
 #include "pp_pack_write.h"
 #include "pp_plot.h"
 #include "pp_report.h"
+#include "pp_rig.h"
 
 enum { EXIT_OK = 0, EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_IO = 3, EXIT_INTERNAL = 4 };
 
 static const char usage_text[] =
-    "usage: puppet-bake MANIFEST -o PACK [--report REPORT.json] [--plot PLOT.png] [-j N] [--quiet]\n"
+    "usage: puppet-bake MANIFEST -o PACK [--report REPORT.json] [--plot PLOT.png] [-j N] [--allow CLASS]... [--quiet]\n"
     "       puppet-bake --help | --version\n";
 
 static const char help_text[] =
@@ -39,6 +40,11 @@ static const char help_text[] =
     "  --plot FILE.png       write the lookup plot of the first measured blend space (Fig. 4)\n"
     "  -j, --jobs N          worker threads for the probes (default: the core count);\n"
     "                        the output is byte-identical for any N\n"
+    "  --allow CLASS         accept the findings of one check class knowingly (an error of\n"
+    "                        that class becomes a warning); repeatable. Classes: errors\n"
+    "                        foot-off-ground, facing-disagree, facing-mismatch, facing-diagonal,\n"
+    "                        standing-clip, speed-order; warnings facing-rest, lookup-monotone,\n"
+    "                        turning, speed-variation, no-feet, many-legs (bake/pp_check.h)\n"
     "  -q, --quiet           no progress, no summary, no warnings (errors still go to stderr)\n"
     "  -h, --help            this help\n"
     "  --version             the version\n"
@@ -46,7 +52,8 @@ static const char help_text[] =
     "exit codes:\n"
     "  0  success\n"
     "  1  bad input: manifest errors (file:line:col: error: ...), unreadable or unusable\n"
-    "     content, names that do not resolve\n"
+    "     content, names that do not resolve, a check that refuses the character or its\n"
+    "     clips (error[CLASS]: ...; see --allow)\n"
     "  2  usage error\n"
     "  3  I/O error (cannot read or write a file)\n"
     "  4  internal error (out of memory, a library failure)\n"
@@ -96,6 +103,8 @@ int main(int argc, char **argv) {
     const char *manifest_path = NULL, *pack_path = NULL, *report_path = NULL, *plot_path = NULL;
     long threads = 0;
     int quiet = 0;
+    pp_check_list checks;
+    memset(&checks, 0, sizeof checks);
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         int has_next = i + 1 < argc;
@@ -130,6 +139,26 @@ int main(int argc, char **argv) {
                         PP_PROBE_MAX_THREADS, v, usage_text);
                 return EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--allow")) {
+            if (!has_next) goto missing_value;
+            const char *cls = argv[++i];
+            if (!pp_check_class_known(cls)) {
+                const char *best = NULL;
+                size_t bd_ = (size_t)-1;
+                for (size_t k = 0; pp_check_classes[k]; ++k) {
+                    size_t dd = pp_manifest_edit_distance(cls, pp_check_classes[k]);
+                    if (dd < bd_) { bd_ = dd; best = pp_check_classes[k]; }
+                }
+                fprintf(stderr, "puppet-bake: --allow: unknown check class '%s'%s%s%s; see --help\n%s", cls,
+                        best && bd_ <= 3 ? " (did you mean '" : "", best && bd_ <= 3 ? best : "",
+                        best && bd_ <= 3 ? "'?)" : "", usage_text);
+                return EXIT_USAGE;
+            }
+            if (checks.allowed_count >= PP_CHECK_MAX_ALLOWED) {
+                fprintf(stderr, "puppet-bake: --allow given more than %u times\n%s", PP_CHECK_MAX_ALLOWED, usage_text);
+                return EXIT_USAGE;
+            }
+            checks.allowed[checks.allowed_count++] = cls;
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
@@ -174,29 +203,28 @@ int main(int argc, char **argv) {
     pp_result r = pp_manifest_load_file(manifest_path, NULL, &m, &diag);
 
     double t_import = pp_bake_now();
-    int32_t lf = -1, rf = -1;
-    if (r == PP_OK) r = pp_bake_import_manifest(m, &imp, &lf, &rf, &diag);
+    pp_rig_info rig;
+    memset(&rig, 0, sizeof rig);
+    if (r == PP_OK) r = pp_bake_import_manifest(m, &imp, &diag);
+    if (r == PP_OK) r = pp_rig_prepare(m, imp, &rig, &checks, &diag);
     t_import = pp_bake_now() - t_import;
-    if (r == PP_OK && !quiet) {
+    if (r == PP_OK && !quiet)
         for (uint32_t i = 0; i < imp->warning_count; ++i)
             fprintf(stderr, "puppet-bake: warning: %s\n", imp->warnings[i]);
-        if (lf < 0 || rf < 0)
-            fprintf(stderr, "puppet-bake: warning: %s foot joint not found: name it with character.%s; "
-                    "speeds then come from root motion only\n", lf < 0 ? "left" : "right",
-                    lf < 0 ? "left_foot" : "right_foot");
-    }
     pp_bake_desc bd;
     memset(&bd, 0, sizeof bd);
-    if (r == PP_OK) {
-        pp_bake_desc_from_manifest(m, imp, lf, rf, &bd);
+    if (r == PP_OK && pp_check_errors(&checks) == 0) {
+        pp_bake_desc_from_manifest(m, imp, &rig, &bd);
         bd.manifest_path = manifest_path;
         bd.threads = (uint32_t)threads;
         bd.progress = progress_cb;
         bd.progress_user = &prog;
         pp_diag bdiag = {0};
         r = pp_bake_run(&bd, &result, &bdiag);
-        if (r == PP_OK) have_result = 1;
-        else {
+        if (r == PP_OK) {
+            have_result = 1;
+            pp_check_bake(&bd, &result, &checks);
+        } else {
             /* name the blend space's position when the message is about one */
             pp_manifest_pos pos = {0, 0};
             for (uint32_t i = 0; i < m->blend_space_count; ++i) {
@@ -207,6 +235,20 @@ int main(int argc, char **argv) {
             if (pos.line) pp_manifest_error(m, pos, &diag, r, bdiag.message);
             else pp_diag_set(&diag, r, manifest_path, 0, 0, "bake failed: %s", bdiag.message);
         }
+    }
+    /* the checks: every finding printed, errors stop the bake before anything is written */
+    for (uint32_t i = 0; i < checks.count; ++i) {
+        const pp_check_item *it = &checks.items[i];
+        if (it->error && !it->allowed)
+            fprintf(stderr, "puppet-bake: error[%s]: %s (--allow %s to accept it)\n", it->cls, it->message, it->cls);
+        else if (!quiet)
+            fprintf(stderr, "puppet-bake: warning[%s]%s: %s\n", it->cls, it->allowed ? " (allowed)" : "", it->message);
+    }
+    if (r == PP_OK && pp_check_errors(&checks)) {
+        const pp_check_item *first = pp_check_first_error(&checks);
+        r = pp_diag_set(&diag, PP_ERR_SCHEMA, manifest_path, 0, 0,
+                        "puppet-bake: %u check%s refused the bake (first: %s); nothing written", pp_check_errors(&checks),
+                        pp_check_errors(&checks) == 1 ? "" : "s", first ? first->cls : "?");
     }
     if (r == PP_OK && interrupted) r = pp_diag_set(&diag, PP_ERR_IO, NULL, 0, 0, "interrupted: nothing written");
 
@@ -254,6 +296,8 @@ int main(int argc, char **argv) {
         info.warnings = warn_ptrs;
         info.warning_count = imp->warning_count < PP_IMPORT_MAX_WARNINGS ? imp->warning_count : PP_IMPORT_MAX_WARNINGS;
         info.import_seconds = t_import;
+        info.rig = &rig;
+        info.checks = &checks;
         if (report_path) {
             r = pp_report_json(&result, &info, &json, &json_size, &diag);
             if (r == PP_OK) {
@@ -275,6 +319,16 @@ int main(int argc, char **argv) {
     if (r != PP_OK) {
         error_out(diag.message[0] ? diag.message : pp_result_name(r));
     } else if (!quiet) {
+        char feet[600] = "";
+        size_t used = 0;
+        for (uint32_t k = 0; k < rig.foot_count; ++k) {
+            int w = snprintf(feet + used, sizeof feet - used, "%s%.100s", k ? ", " : "",
+                             imp->skeleton.joint_names[rig.feet[k]]);
+            if (w > 0 && (size_t)w < sizeof feet - used) used += (size_t)w;
+        }
+        printf("puppet-bake: character: %u feet (%s, %s); walks %s in the source (%s)%s\n", rig.foot_count,
+               used ? feet : "none", rig.feet_named ? "named" : "detected", pp_facing_name(rig.forward_found),
+               rig.forward_source, rig.yaw_applied != 0.0f ? ", turned to +z" : "");
         printf("puppet-bake: wrote %s (%zu bytes: %u clips, %u blend spaces, %u meshes) in %.2f s "
                "(import %.2f, analysis %.2f, probes %.2f, meshes %.2f, write %.2f)\n",
                pack_path, result.pack_size, result.clip_count, result.space_count, result.mesh_count,
@@ -283,6 +337,7 @@ int main(int argc, char **argv) {
     }
     free(json);
     if (have_result) pp_bake_result_free(&result);
+    pp_rig_info_free(&rig);
     pp_import_destroy(imp);
     pp_manifest_destroy(m);
     return code;

@@ -41,6 +41,10 @@ typedef struct pp_root_sample { pp_vec3 position; float yaw; } pp_root_sample;
  * interval wraps past the loop seam. */
 typedef struct pp_contact { uint32_t joint; float start; float end; } pp_contact;
 
+/* The most feet (contact joints) a character has: bipeds 2, quadrupeds 4. The bake, the
+ * probes and the character all use this one limit. */
+#define PP_MAX_FEET 4u
+
 typedef struct pp_clip {
     const char *name;
     float duration;                   /* seconds; > 0 unless frame_count == 1 */

@@ -107,7 +107,7 @@
 extern "C" {
 #endif
 
-#define PP_CHARACTER_MAX_FEET 4
+#define PP_CHARACTER_MAX_FEET PP_MAX_FEET
 
 typedef enum pp_mapping {
     PP_MAPPING_LOOKUP = 0,      /* ours: IDW lookup + border projection (paper 3.3) */

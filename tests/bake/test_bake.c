@@ -10,6 +10,7 @@
  *  - real characters from ../shared/data (skip when absent): Knight, RobotExpressive,
  *    Quaternius, the KayKit mannequin with clips from Med_*.glb libraries; contacts found, walk < run; CMU 131_01 foot vs root speed within 5%. */
 #include "pp_bake.h"
+#include "pp_rig.h"
 #include "pp_import.h"
 #include "pp_lookup.h"
 #include "pp_pack.h"
@@ -72,7 +73,7 @@ static void check_fixture_analysis(int root_motion) {
     pp_fixture *f = pp_fixture_create(&fd);
     PP_CHECK(f != NULL);
     if (!f) return;
-    pp_analysis_desc ad = {&f->skeleton, f->left_foot, f->right_foot, 0, 0, 0, {0}};
+    pp_analysis_desc ad = {&f->skeleton, 2, {f->left_foot, f->right_foot, -1, -1}, 0, 0, 0, {0}};
     for (uint32_t c = 0; c < f->clip_count; ++c) {
         pp_clip clip = f->clips[c];
         clip.contacts = NULL; /* forget the truth */
@@ -123,11 +124,11 @@ static void test_analysis_root_motion(void) { check_fixture_analysis(1); }
 static void test_analysis_errors(void) {
     pp_fixture *f = pp_fixture_create(NULL);
     if (!f) return;
-    pp_analysis_desc ad = {&f->skeleton, 999, f->right_foot, 0, 0, 0, {0}};
+    pp_analysis_desc ad = {&f->skeleton, 2, {999, f->right_foot, -1, -1}, 0, 0, 0, {0}};
     pp_clip_analysis a;
     pp_diag d = {0};
     PP_CHECK_EQ_INT(pp_analysis_run(&ad, &f->clips[1], &a, &d), PP_ERR_INVALID_ARGUMENT);
-    ad.left_foot = f->left_foot;
+    ad.feet[0] = f->left_foot;
     pp_clip bad = f->clips[1];
     bad.joint_count = 3;
     PP_CHECK_EQ_INT(pp_analysis_run(&ad, &bad, &a, &d), PP_ERR_INVALID_ARGUMENT);
@@ -163,8 +164,9 @@ static int fixture_bake_init(fixture_bake *fb, int root_motion, uint32_t grid) {
     d->clips = fb->f->clips;
     d->clip_count = fb->f->clip_count;
     d->root_joint = 0;
-    d->left_foot = fb->f->left_foot;
-    d->right_foot = fb->f->right_foot;
+    d->foot_count = 2;
+    d->feet[0] = fb->f->left_foot;
+    d->feet[1] = fb->f->right_foot;
     d->blend_spaces = &fb->bs;
     d->blend_space_count = 1;
     d->manifest_path = "fixture";
@@ -186,7 +188,7 @@ static void test_bake_fixture(void) {
         PP_CHECK_MSG(res == PP_OK, "%s", d.message);
         if (res == PP_OK) {
             PP_CHECK(r1.pack_size == r2.pack_size && memcmp(r1.pack_bytes, r2.pack_bytes, r1.pack_size) == 0);
-            pp_report_info info = {"fixture", &fb.desc, NULL, 0, 0.0};
+            pp_report_info info = {"fixture", &fb.desc, NULL, 0, 0.0, NULL, NULL};
             char *j1 = NULL, *j2 = NULL;
             fb.desc.threads = 1;
             PP_CHECK(pp_report_json(&r1, &info, &j1, NULL, &d) == PP_OK);
@@ -390,6 +392,8 @@ static int glb_design_speed(const char *path, const char *anim, float *out) {
 typedef struct manifest_bake {
     pp_manifest *m;
     pp_imported *imp;
+    pp_rig_info rig;
+    pp_check_list checks;
     pp_bake_desc desc;
     pp_bake_result r;
     int ok;
@@ -401,13 +405,15 @@ static int bake_manifest(const char *path, const pp_manifest_desc *mdesc, uint32
     pp_result res = pp_manifest_load_file(path, mdesc, &mb->m, &d);
     PP_CHECK_MSG(res == PP_OK, "%s", d.message);
     if (res != PP_OK) return 0;
-    int32_t lf, rf;
     double t0 = pp_bake_now();
-    res = pp_bake_import_manifest(mb->m, &mb->imp, &lf, &rf, &d);
+    res = pp_bake_import_manifest(mb->m, &mb->imp, &d);
+    if (res == PP_OK) res = pp_rig_prepare(mb->m, mb->imp, &mb->rig, &mb->checks, &d);
     double t_import = pp_bake_now() - t0;
     PP_CHECK_MSG(res == PP_OK, "%s", d.message);
     if (res != PP_OK) return 0;
-    pp_bake_desc_from_manifest(mb->m, mb->imp, lf, rf, &mb->desc);
+    PP_CHECK_MSG(pp_check_errors(&mb->checks) == 0, "%s: %s", path,
+                 pp_check_first_error(&mb->checks) ? pp_check_first_error(&mb->checks)->message : "");
+    pp_bake_desc_from_manifest(mb->m, mb->imp, &mb->rig, &mb->desc);
     mb->desc.threads = threads;
     res = pp_bake_run(&mb->desc, &mb->r, &d);
     PP_CHECK_MSG(res == PP_OK, "%s: %s", path, d.message);
@@ -421,6 +427,7 @@ static int bake_manifest(const char *path, const pp_manifest_desc *mdesc, uint32
 
 static void manifest_bake_free(manifest_bake *mb) {
     if (mb->ok) pp_bake_result_free(&mb->r);
+    pp_rig_info_free(&mb->rig);
     pp_import_destroy(mb->imp);
     pp_manifest_destroy(mb->m);
 }
@@ -527,7 +534,7 @@ static void test_import_names(void) {
          "clips:\n  idle: Idle\n  walk: Wlaking_A\n", 4, 9,
          "clip 'walk': animation 'Wlaking_A' not found in"},
         {"character:\n  source: ../../../../shared/data/kaykit-knight/Knight.glb\n  left_foot: foot_x\n"
-         "clips: {idle: Idle}\n", 3, 14, "left_foot joint 'foot_x' not found in the character; joints are "},
+         "clips: {idle: Idle}\n", 3, 14, "foot joint 'foot_x' not found in the character; joints are "},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         pp_manifest *m = NULL;
@@ -537,8 +544,16 @@ static void test_import_names(void) {
         PP_CHECK_MSG(r == PP_OK, "%s", d.message);
         if (r != PP_OK) continue;
         pp_imported *imp = (pp_imported *)0x1;
-        int32_t lf, rf;
-        r = pp_bake_import_manifest(m, &imp, &lf, &rf, &d);
+        r = pp_bake_import_manifest(m, &imp, &d);
+        pp_rig_info rig;
+        pp_check_list checks;
+        memset(&checks, 0, sizeof checks);
+        if (r == PP_OK) {
+            r = pp_rig_prepare(m, imp, &rig, &checks, &d);
+            if (r == PP_OK) pp_rig_info_free(&rig);
+            pp_import_destroy(imp);
+            imp = NULL;
+        }
         PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
         PP_CHECK(imp == NULL);
         char prefix[128];
@@ -559,7 +574,7 @@ static void test_cmu_bvh(void) {
     manifest_bake mb;
     if (bake_manifest("tests/bake/data/cmu.bake.yaml", NULL, 2, &mb)) {
         const pp_clip_analysis *a = &mb.r.analyses[0];
-        pp_analysis_desc ad = {mb.desc.skeleton, mb.desc.left_foot, mb.desc.right_foot, 0, 0, 0, {0}};
+        pp_analysis_desc ad = {mb.desc.skeleton, mb.desc.foot_count, {mb.desc.feet[0], mb.desc.feet[1], -1, -1}, 0, 0, 0, {0}};
         float root = 0, foot = 0;
         uint32_t frames = 0;
         pp_diag d = {0};
@@ -583,7 +598,7 @@ static void test_cmu_bvh(void) {
             pp_mat4 *m0 = (pp_mat4 *)malloc(2 * (size_t)jc * sizeof(pp_mat4)), *m1 = m0 ? m0 + jc : NULL;
             double rsum = 0.0, fsum = 0.0;
             uint32_t used = 0;
-            int32_t feet[2] = {mb.desc.left_foot, mb.desc.right_foot};
+            int32_t feet[2] = {mb.desc.feet[0], mb.desc.foot_count > 1 ? mb.desc.feet[1] : -1};
             PP_CHECK(m0 != NULL && c->root_motion != NULL && feet[0] >= 0 && feet[1] >= 0);
             for (uint32_t i = 1; m0 && c->root_motion && feet[0] >= 0 && feet[1] >= 0 && i + 1 < fc; ++i) {
                 pp_local_to_model_job j0 = {sk, c->frames + (size_t)(i - 1) * jc, m0, jc, NULL};

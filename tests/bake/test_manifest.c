@@ -196,7 +196,7 @@ static void test_errors(void) {
     expect_error(buf, PP_ERR_SCHEMA, 5, 22, "unknown key 'knd' at /blend_spaces/loco/axes/0; did you mean 'kind'?");
     /* unknown key far from any: the list of valid keys */
     expect_error("character: {source: a.glb, zzzzzzzz: 1}\nclips: {idle: Idle}\n", PP_ERR_SCHEMA, 1, 28,
-                 "expected one of source, root, left_foot, right_foot, unit_scale");
+                 "expected one of source, root, left_foot, right_foot, feet, forward, unit_scale");
     /* duplicate key */
     expect_error("character: {source: a.glb}\nclips: {idle: Idle, idle: Walk}\n", PP_ERR_SCHEMA, 2, 21,
                  "duplicate key 'idle'");

@@ -24,7 +24,7 @@ static void check_clip_speeds(int root_motion, uint32_t seed) {
     for (uint32_t c = 0; c < f->clip_count; ++c) {
         pp_measurement m;
         pp_diag diag = {0};
-        PP_CHECK_EQ_INT(pp_probe_measure_clip(&f->skeleton, &f->clips[c], f->left_foot, f->right_foot, &m, &diag),
+        PP_CHECK_EQ_INT(pp_probe_measure_clip(&f->skeleton, &f->clips[c], (const int32_t[]){f->left_foot, f->right_foot}, 2, &m, &diag),
                         PP_OK);
         float design = f->design_speed[c];
         if (design > 0.0f) {
@@ -62,8 +62,9 @@ static void test_measure_errors(void) {
     d.skeleton = &f->skeleton;
     d.layers = layers;
     d.layer_count = 2;
-    d.left_foot = f->left_foot;
-    d.right_foot = f->right_foot;
+    d.foot_count = 2;
+    d.feet[0] = f->left_foot;
+    d.feet[1] = f->right_foot;
     pp_measurement m;
     memset(&m, 0, sizeof m);
     pp_diag diag = {0};
@@ -74,9 +75,9 @@ static void test_measure_errors(void) {
     PP_CHECK_EQ_INT(pp_probe_measure(&d, &m, &diag), PP_ERR_INVALID_ARGUMENT);
     PP_CHECK(strstr(diag.message, "59 samples") != NULL);
     d.samples = 0;
-    d.left_foot = 999;
+    d.feet[0] = 999;
     PP_CHECK_EQ_INT(pp_probe_measure(&d, &m, &diag), PP_ERR_INVALID_ARGUMENT);
-    d.left_foot = f->left_foot;
+    d.feet[0] = f->left_foot;
     layers[1].weight = NAN;
     PP_CHECK_EQ_INT(pp_probe_measure(&d, &m, &diag), PP_ERR_INVALID_ARGUMENT);
     layers[1].weight = 0.0f;
@@ -84,7 +85,7 @@ static void test_measure_errors(void) {
     PP_CHECK_EQ_INT(pp_probe_measure(&d, &m, &diag), PP_ERR_INVALID_ARGUMENT);
     /* no feet known and no root motion: nothing travels measurably */
     layers[0].weight = 1.0f;
-    d.left_foot = d.right_foot = -1;
+    d.foot_count = 0;
     PP_CHECK_EQ_INT(pp_probe_measure(&d, &m, &diag), PP_OK);
     PP_CHECK_EQ_INT(m.method, PP_MEASURE_NONE);
     pp_fixture_destroy(f);
@@ -139,8 +140,9 @@ static pp_probe_desc fig3_desc(const fig3 *s, uint32_t threads, uint32_t density
     d.axes[1].b = 1.1f;
     d.density[0] = d.density[1] = density;
     d.threads = threads;
-    d.left_foot = s->f->left_foot;
-    d.right_foot = s->f->right_foot;
+    d.foot_count = 2;
+    d.feet[0] = s->f->left_foot;
+    d.feet[1] = s->f->right_foot;
     d.speed_axis = -1;
     return d;
 }
@@ -297,8 +299,9 @@ static void test_1d_space(void) {
     d.clip_count = f->clip_count;
     d.blendspace = &bs;
     d.axes[0].kind = PP_LOOKUP_AXIS_SPEED;
-    d.left_foot = f->left_foot;
-    d.right_foot = f->right_foot;
+    d.foot_count = 2;
+    d.feet[0] = f->left_foot;
+    d.feet[1] = f->right_foot;
     d.speed_axis = -1;
     d.threads = 2;
     pp_probe_result r;
@@ -338,8 +341,9 @@ static void test_3d_space(void) {
     d.axes[1].b = d.axes[2].b = 1.0f;
     d.density[0] = d.density[1] = d.density[2] = 7;
     d.grid_size[0] = d.grid_size[1] = d.grid_size[2] = 24;
-    d.left_foot = f->left_foot;
-    d.right_foot = f->right_foot;
+    d.foot_count = 2;
+    d.feet[0] = f->left_foot;
+    d.feet[1] = f->right_foot;
     d.speed_axis = -1;
     d.threads = 2;
     pp_probe_result r;

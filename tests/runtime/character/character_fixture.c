@@ -63,8 +63,9 @@ pp_result cf_pack_create(cf_pack *out, int with_lookup, pp_diag *diag) {
         pd.axes[1].kind = PP_LOOKUP_AXIS_LINEAR;
         pd.axes[1].a = 0.4f;
         pd.axes[1].b = 1.2f;
-        pd.left_foot = fx->left_foot;
-        pd.right_foot = fx->right_foot;
+        pd.foot_count = 2;
+        pd.feet[0] = fx->left_foot;
+        pd.feet[1] = fx->right_foot;
         pd.threads = 2;
         pp_probe_result pr;
         r = pp_probe_bake(&pd, &pr, diag);
