@@ -213,6 +213,9 @@ void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list
                                      "clip with range: [a, b] to a straight part)",
                                      clip_name(r, c), (double)deg, (double)cl->duration, ms->name);
                 }
+                /* a loop is one steady cycle by construction; a take that is no loop can start,
+                 * stop or change pace */
+                if (cl->flags & PP_CLIP_LOOP) continue;
                 float sp_v[64], sp_t[64], sorted[64];
                 uint32_t n = stance_speeds(d->skeleton, cl, sp_v, sp_t, 64);
                 if (n < 3) continue;

@@ -127,8 +127,10 @@ static uint32_t locomotion_clips(const pp_manifest *m, const pp_imported *imp, p
     }
     int any = 0;
     for (uint32_t i = 0; i < imp->clip_count; ++i) any |= flags[i];
-    for (uint32_t i = 0; i < imp->clip_count; ++i)
-        if (flags[i] || !any) out[n++] = imp->clips[i];
+    for (uint32_t i = 0; i < imp->clip_count; ++i) {
+        if (!any) flags[i] = 1; /* no measured space: every clip is locomotion */
+        if (flags[i]) out[n++] = imp->clips[i];
+    }
     return n;
 }
 

@@ -1143,7 +1143,8 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     pp_character_frame *f = &ch->frame;
     memset(f, 0, sizeof *f);
     f->speed_factor = 1.0f;
-    f->delivered_speed = -1.0f;
+    f->delivered_speed = 0.0f;
+    f->has_delivered_speed = false;
     const uint32_t state = ch->sm.state;
     const state_bind *b = &def->states[state];
     pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
@@ -1273,8 +1274,16 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         if (f->foot_contact[k] && (f->stance_foot < 0 || f->foot_world[k].y < f->foot_world[f->stance_foot].y))
             f->stance_foot = (int32_t)k;
     if (stance >= 0) {
+        /* the ground moves under the planted foot at -d/dt (root frame); its component
+         * along the requested direction (the stick's velocity, in the root frame; the
+         * character's forward +Z when the stick stands still), so a character that
+         * walks backwards delivers a negative speed */
         pp_vec3 d = pp_v3_sub(stance_model, stance_prev);
-        f->delivered_speed = sqrtf(d.x * d.x + d.z * d.z) / dt;
+        pp_vec3 want = pp_quat_rotate(inv, pp_v3(ch->so.velocity.x, 0.0f, ch->so.velocity.z));
+        float wl = sqrtf(want.x * want.x + want.z * want.z);
+        pp_vec3 dir = wl > 1e-4f ? pp_v3_scale(want, 1.0f / wl) : pp_v3(0, 0, 1);
+        f->delivered_speed = -(d.x * dir.x + d.z * dir.z) / dt;
+        f->has_delivered_speed = true;
     }
     for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = f->foot_world[k];
     if (b->logic == PP_SM_LOGIC_LOCOMOTION && def->locos[b->loco].foot_ik && f->foot_count > 0) {
@@ -1396,7 +1405,7 @@ pp_result pp_metrics_add(pp_metrics *m, const pp_character_frame *f, float dt) {
     m->prev_stance = f->stance_foot;
     if (f->stance_foot >= 0) m->prev_stance_pos = f->foot_world[f->stance_foot];
     m->has_prev = true;
-    if (f->delivered_speed >= 0.0f && f->requested_speed >= 0.1f) {
+    if (f->has_delivered_speed && f->requested_speed >= 0.1f) {
         float e = fabsf(f->delivered_speed - f->requested_speed) / f->requested_speed * 100.0f;
         if (!push(&m->allocator_, &m->speed, &m->speed_count, &m->speed_cap, e)) m->oom = true;
         if (f->inside) { m->err_in_sum += e; m->err_in_n++; }

@@ -170,9 +170,11 @@ typedef struct pp_character_frame {
     float speed_factor;
     bool inside;
     float requested_speed;     /* m/s (ground speed of the stick target) */
-    float delivered_speed;     /* m/s: horizontal model-space speed of the lowest
-                                  contact foot (the stance foot, as the probes measure
-                                  it); -1: none this frame */
+    float delivered_speed;     /* m/s: the ground speed under the lowest contact foot
+                                  (the stance foot, as the probes measure it), signed
+                                  along the requested direction: a character that walks
+                                  backwards delivers a negative speed */
+    bool has_delivered_speed;  /* false: no stance foot on this and the last frame */
     /* root */
     pp_vec3 root_position;
     float yaw;
@@ -228,7 +230,8 @@ const pp_stick_output *pp_character_stick(const pp_character *ch);
  * world-space speed; mean and p95 in cm/s; skating ratio = share of those samples faster
  * than 0.5 m/s. Stance skate: the same for the stance foot only (frame.stance_foot, when
  * it is the same foot on both frames). Speed error: |delivered - requested| / requested in % on frames with a
- * contact foot and requested >= 0.1 m/s, in locomotion. The accumulator allocates as it
+ * contact foot and requested >= 0.1 m/s, in locomotion; delivered is signed along the
+ * requested direction, so a backwards walk at the requested pace is a 200% error. The accumulator allocates as it
  * grows (a tool-side object, not per-frame runtime work). */
 typedef struct pp_metrics_summary {
     double foot_skate_mean_cm_s, foot_skate_p95_cm_s, skating_ratio;

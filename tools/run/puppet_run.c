@@ -11,7 +11,8 @@
  * foot skate and speed tracking error side by side; --metrics-json writes them.
  * --bench N updates N characters on the trace and prints microseconds per character
  * update by stage. Output files are written atomically: a failed run leaves none.
- * Exit codes: 0 ok, 1 bad input (message on stderr), 2 bad usage.
+ * Exit codes: 0 ok, 1 bad input (message on stderr), 2 bad usage, 3 metrics asked for and
+ * nothing measured (the character never held, never on the ground: the table says n/a and why).
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_character.h"
@@ -79,7 +80,10 @@ static void usage(FILE *f) {
             "  --dt SECONDS         fixed timestep (default 1/60)\n"
             "  --bench N            time N characters on the trace, per stage\n"
             "  --quiet              no summary on stdout\n"
-            "  --help, --version\n");
+            "  --help, --version\n"
+            "Delivered speed is signed along the requested direction (a backwards walk is a\n"
+            "negative speed). A figure with no samples reads n/a with the reason.\n"
+            "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured.\n");
 }
 
 static void write_frame(strbuf *b, const pp_character_frame *f) {
@@ -96,7 +100,7 @@ static void write_frame(strbuf *b, const pp_character_frame *f) {
     sb_printf(b, ",\"requested_speed\":");
     sb_float(b, f->requested_speed);
     sb_printf(b, ",\"delivered_speed\":");
-    if (f->delivered_speed >= 0.0f) sb_float(b, f->delivered_speed); else sb_printf(b, "null");
+    if (f->has_delivered_speed) sb_float(b, f->delivered_speed); else sb_printf(b, "null");
     sb_printf(b, ",\"jump_fault\":\"%s\",\"root\":{\"position\":[", pp_jump_fault_name(f->jump_fault));
     sb_float(b, f->root_position.x); sb_printf(b, ","); sb_float(b, f->root_position.y); sb_printf(b, ",");
     sb_float(b, f->root_position.z);
@@ -119,7 +123,24 @@ typedef struct run_result {
     pp_metrics_summary metrics;
     uint32_t state_changes;
     char states[512];        /* the state sequence, "locomotion>jump>..." */
+    uint64_t frames, held_frames, loco_frames, contact_frames, moving_frames;
 } run_result;
+
+/* Why a figure has no samples (NULL when it has some): what a reader needs to trust an
+ * empty table, instead of a 0.00 that looks like a perfect score. */
+static const char *skate_na(const run_result *r) {
+    if (r->metrics.skate_samples) return NULL;
+    if (!r->held_frames) return "never held: the trace never grabs the character (is the phone pointing at it?)";
+    if (!r->loco_frames) return "never in locomotion";
+    if (!r->contact_frames) return "no foot on the ground in locomotion";
+    return "no foot stayed on the ground two frames in a row";
+}
+static const char *speed_na(const run_result *r) {
+    if (r->metrics.speed_samples) return NULL;
+    if (!r->held_frames) return "never held: the trace never grabs the character (is the phone pointing at it?)";
+    if (!r->moving_frames) return "never moved faster than 0.1 m/s in locomotion";
+    return "no stance foot while moving";
+}
 
 static float g_p_smoothing = 0.0f;
 
@@ -150,6 +171,12 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             if (k) out->state_changes++;
         }
         if (k > 0) pp_metrics_add(&m, &f, (float)dt);
+        out->frames++;
+        out->held_frames += f.held;
+        out->loco_frames += f.p_dim > 0;
+        for (uint32_t q = 0; q < f.foot_count && q < PP_CHARACTER_MAX_FEET; ++q)
+            if (f.foot_contact[q]) { out->contact_frames++; break; }
+        out->moving_frames += f.p_dim > 0 && f.requested_speed >= 0.1f;
         if (frames_or_null) write_frame(frames_or_null, &f);
     }
     if (r == PP_OK) r = pp_metrics_finish(&m, &out->metrics);
@@ -158,7 +185,29 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     return r;
 }
 
-static void json_metrics(strbuf *b, const char *name, const pp_metrics_summary *s, bool last) {
+static void json_metrics(strbuf *b, const char *name, const run_result *r, bool last) {
+    const pp_metrics_summary *s = &r->metrics;
+    const char *sk = skate_na(r), *sp = speed_na(r);
+    if (sk || sp) {
+        /* figures without samples are null, with the reason */
+        sb_printf(b, "  \"%s\": {", name);
+        if (sk) sb_printf(b, "\"foot_skate_mean_cm_s\": null, \"foot_skate_p95_cm_s\": null, \"skating_ratio\": null, "
+                          "\"stance_skate_mean_cm_s\": null, \"stance_skate_p95_cm_s\": null, \"stance_skating_ratio\": null, "
+                          "\"final_skate_mean_cm_s\": null, \"final_skate_p95_cm_s\": null, \"skate_na\": \"%s\", ", sk);
+        else sb_printf(b, "\"foot_skate_mean_cm_s\": %.4f, \"foot_skate_p95_cm_s\": %.4f, \"skating_ratio\": %.4f, "
+                       "\"stance_skate_mean_cm_s\": %.4f, \"stance_skate_p95_cm_s\": %.4f, \"stance_skating_ratio\": %.4f, "
+                       "\"final_skate_mean_cm_s\": %.4f, \"final_skate_p95_cm_s\": %.4f, ",
+                       s->foot_skate_mean_cm_s, s->foot_skate_p95_cm_s, s->skating_ratio, s->stance_skate_mean_cm_s,
+                       s->stance_skate_p95_cm_s, s->stance_skating_ratio, s->final_skate_mean_cm_s, s->final_skate_p95_cm_s);
+        if (sp) sb_printf(b, "\"speed_error_mean_pct\": null, \"speed_error_p95_pct\": null, \"speed_error_inside_pct\": null, "
+                          "\"speed_error_outside_pct\": null, \"speed_na\": \"%s\", ", sp);
+        else sb_printf(b, "\"speed_error_mean_pct\": %.4f, \"speed_error_p95_pct\": %.4f, \"speed_error_inside_pct\": %.4f, "
+                       "\"speed_error_outside_pct\": %.4f, ", s->speed_error_mean_pct, s->speed_error_p95_pct,
+                       s->speed_error_inside_pct, s->speed_error_outside_pct);
+        sb_printf(b, "\"skate_samples\": %llu, \"speed_samples\": %llu}%s\n", (unsigned long long)s->skate_samples,
+                  (unsigned long long)s->speed_samples, last ? "" : ",");
+        return;
+    }
     sb_printf(b,
               "  \"%s\": {\"foot_skate_mean_cm_s\": %.4f, \"foot_skate_p95_cm_s\": %.4f, \"skating_ratio\": %.4f, "
               "\"speed_error_mean_pct\": %.4f, \"speed_error_p95_pct\": %.4f, \"speed_error_inside_pct\": %.4f, "
@@ -320,7 +369,7 @@ int main(int argc, char **argv) {
     if (mjson) {
         sb_printf(&js, "{\n");
         for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
-            json_metrics(&js, pp_mapping_name((pp_mapping)m), &res[m].metrics, m == PP_MAPPING_COUNT_ - 1);
+            json_metrics(&js, pp_mapping_name((pp_mapping)m), &res[m], m == PP_MAPPING_COUNT_ - 1);
         sb_printf(&js, "}\n");
         if (js.oom) { pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory"); goto done; }
     }
@@ -337,20 +386,36 @@ int main(int argc, char **argv) {
                    "mean %", "p95 %", "cm/s");
             for (int m = 0; m < PP_MAPPING_COUNT_; ++m) {
                 const pp_metrics_summary *s = &res[m].metrics;
-                printf("  %-11s %11.2f %10.2f %8.3f %12.2f %11.2f %10.2f %10.2f %10.2f\n", pp_mapping_name((pp_mapping)m),
-                       s->foot_skate_mean_cm_s, s->foot_skate_p95_cm_s, s->skating_ratio, s->stance_skate_mean_cm_s,
-                       s->stance_skate_p95_cm_s, s->speed_error_mean_pct, s->speed_error_p95_pct,
-                       s->final_skate_mean_cm_s);
+                char c[9][16];
+                const bool nsk = skate_na(&res[m]) != NULL, nsp = speed_na(&res[m]) != NULL;
+                const double v[9] = {s->foot_skate_mean_cm_s, s->foot_skate_p95_cm_s, s->skating_ratio,
+                                     s->stance_skate_mean_cm_s, s->stance_skate_p95_cm_s, s->speed_error_mean_pct,
+                                     s->speed_error_p95_pct, s->final_skate_mean_cm_s, 0.0};
+                for (int q = 0; q < 8; ++q) {
+                    const bool na = (q == 5 || q == 6) ? nsp : nsk;
+                    if (na) snprintf(c[q], sizeof c[q], "n/a");
+                    else snprintf(c[q], sizeof c[q], q == 2 ? "%.3f" : "%.2f", v[q]);
+                }
+                printf("  %-11s %11s %10s %8s %12s %11s %10s %10s %10s\n", pp_mapping_name((pp_mapping)m), c[0], c[1],
+                       c[2], c[3], c[4], c[5], c[6], c[7]);
             }
+            if (skate_na(&res[0])) printf("  foot skate n/a: %s\n", skate_na(&res[0]));
+            if (speed_na(&res[0])) printf("  speed error n/a: %s\n", speed_na(&res[0]));
             double l = res[0].metrics.foot_skate_mean_cm_s;
             double ls = res[0].metrics.stance_skate_mean_cm_s;
-            if (l > 0 && ls > 0)
+            if (l > 0 && ls > 0 && !skate_na(&res[0]))
                 printf("  mean skate relative to lookup: baseline %.1fx (stance %.1fx), thresholds %.1fx (stance %.1fx)\n",
                        res[1].metrics.foot_skate_mean_cm_s / l, res[1].metrics.stance_skate_mean_cm_s / ls,
                        res[2].metrics.foot_skate_mean_cm_s / l, res[2].metrics.stance_skate_mean_cm_s / ls);
         }
     }
     rc = 0;
+    if (want_metrics && skate_na(&res[0]) && speed_na(&res[0])) {
+        /* metrics asked for and nothing measured: a table of n/a is not a result */
+        fprintf(stderr, "puppet-run: metrics: nothing was measured (foot skate: %s; speed error: %s)\n",
+                skate_na(&res[0]), speed_na(&res[0]));
+        rc = 3;
+    }
 done:
     if (rc != 0 && d.message[0]) fprintf(stderr, "puppet-run: %s\n", d.message);
     free(frames.p);

@@ -127,7 +127,7 @@ static pp_result replay_segments(const char *name, pp_mapping m, segment *segs, 
                 segs[i].n++;
                 segs[i].factor += f.speed_factor;
                 segs[i].outside += !f.inside;
-                if (f.delivered_speed >= 0.0f && segs[i].nd < 1024) {
+                if (f.has_delivered_speed && segs[i].nd < 1024) {
                     segs[i].del += f.delivered_speed;
                     segs[i].values[segs[i].nd++] = f.delivered_speed;
                 }
@@ -183,7 +183,11 @@ static void test_speed_sweep(void) {
     PP_CHECK(sum[0].stance_skate_mean_cm_s < sum[2].stance_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s < sum[1].foot_skate_mean_cm_s);
     PP_CHECK(sum[0].foot_skate_mean_cm_s < sum[2].foot_skate_mean_cm_s);
-    PP_CHECK(sum[0].speed_error_mean_pct * 2.0 < sum[1].speed_error_mean_pct);
+    /* delivered speed is signed along the requested direction: a contact foot that the
+     * fixture's idle-dominated slow blends drag forward counts against every mapping (it
+     * was hidden by the magnitude before: lookup 37% against baseline 71% since) */
+    PP_CHECK_MSG(sum[0].speed_error_mean_pct * 1.6 < sum[1].speed_error_mean_pct, "speed error %.2f vs %.2f",
+                 sum[0].speed_error_mean_pct, sum[1].speed_error_mean_pct);
     PP_CHECK(sum[0].speed_error_mean_pct < sum[2].speed_error_mean_pct);
 }
 

@@ -70,7 +70,7 @@ static void replay(const pp_character_def *def, const char *trace, pp_mapping m,
                 holds[i].n++;
                 holds[i].outside += !f.inside;
                 holds[i].factor_sum += f.speed_factor;
-                if (f.delivered_speed >= 0.0f && holds[i].nd < 1024) holds[i].del[holds[i].nd++] = f.delivered_speed;
+                if (f.has_delivered_speed && holds[i].nd < 1024) holds[i].del[holds[i].nd++] = f.delivered_speed;
             }
     }
     PP_CHECK_EQ_INT(pp_metrics_finish(&met, sum), PP_OK);
