@@ -143,10 +143,46 @@ void pp_sync_markers_of(const pp_clip *c, pp_sync_markers *out) {
         }
     if (e.count == 0 || e.at[0] > 1e-4f) return;
     e.at[0] = 0.0f;
+    /* events closer than SYNC_MIN_GAP happen together (a trot's diagonal pair): one phase */
     for (uint32_t a = 1; a < e.count; ++a)
-        if (e.at[a] - e.at[a - 1] < SYNC_MIN_GAP) return;
+        if (e.at[a] - e.at[a - 1] < SYNC_MIN_GAP) e.at[a] = e.at[a - 1];
     if (e.count > 1 && e.at[e.count - 1] > 1.0f - SYNC_MIN_GAP) return;
     *out = e;
+}
+
+/* Keeps in seq[0..*n) the longest subsequence it shares, in order, with m's touchdowns
+ * (LCS over at most PP_SYNC_MAX_MARKERS keys). */
+static void common_touchdowns(uint32_t *seq, uint32_t *n, const pp_sync_markers *m) {
+    uint32_t other[PP_SYNC_MAX_MARKERS], no = 0;
+    for (uint32_t a = 0; a < m->count && a < PP_SYNC_MAX_MARKERS; ++a)
+        if (!(m->key[a] & 1u)) other[no++] = m->key[a];
+    uint8_t L[PP_SYNC_MAX_MARKERS + 1][PP_SYNC_MAX_MARKERS + 1];
+    memset(L, 0, sizeof L);
+    for (uint32_t i = *n; i-- > 0;)
+        for (uint32_t j = no; j-- > 0;)
+            L[i][j] = seq[i] == other[j] ? (uint8_t)(L[i + 1][j + 1] + 1u)
+                                         : (L[i + 1][j] > L[i][j + 1] ? L[i + 1][j] : L[i][j + 1]);
+    uint32_t out[PP_SYNC_MAX_MARKERS], k = 0, i = 0, j = 0;
+    while (i < *n && j < no) {
+        if (seq[i] == other[j]) { out[k++] = seq[i]; ++i; ++j; }
+        else if (L[i + 1][j] >= L[i][j + 1]) ++i;
+        else ++j;
+    }
+    memcpy(seq, out, sizeof(uint32_t) * k);
+    *n = k;
+}
+
+/* m's markers whose keys are in keys[0..n) (in m's order). */
+static void keep_keys(const pp_sync_markers *in, const uint32_t *keys, uint32_t n, pp_sync_markers *out) {
+    out->count = 0;
+    for (uint32_t a = 0; a < in->count && a < PP_SYNC_MAX_MARKERS; ++a)
+        for (uint32_t k = 0; k < n; ++k)
+            if (in->key[a] == keys[k]) {
+                out->key[out->count] = in->key[a];
+                out->at[out->count] = in->at[a];
+                out->count++;
+                break;
+            }
 }
 
 /* m with only its touchdowns (downs_only) or as is. */
@@ -207,7 +243,25 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
                 if (ev[i].key[a] != ev[lead].key[a]) ok = false;
         }
     }
-    if (!ok) return;
+    if (!ok) {
+        /* the touchdowns every layer has in the same order, starting at the sync marker */
+        uint32_t seq[PP_SYNC_MAX_MARKERS], n = 0;
+        for (uint32_t a = 0; a < markers[lead].count && a < PP_SYNC_MAX_MARKERS; ++a)
+            if (!(markers[lead].key[a] & 1u)) seq[n++] = markers[lead].key[a];
+        for (uint32_t i = 0; i < count; ++i)
+            if (has[i] && (int)i != lead) common_touchdowns(seq, &n, &markers[i]);
+        if (n < 2) return;
+        ok = true;
+        for (uint32_t i = 0; i < count && ok; ++i) {
+            if (!has[i]) continue;
+            keep_keys(&markers[i], seq, n, &ev[i]);
+            /* the shared sequence must be each layer's own order and start at its phase 0 */
+            if (ev[i].count != n || ev[i].at[0] != 0.0f) ok = false;
+            for (uint32_t a = 0; a < n && ok; ++a)
+                if (ev[i].key[a] != seq[a]) ok = false;
+        }
+        if (!ok) return;
+    }
     const uint32_t K = ev[lead].count;
     double E[PP_SYNC_MAX_MARKERS + 1] = {0}, wsum = 0.0;
     for (uint32_t i = 0; i < count; ++i) {

@@ -76,7 +76,10 @@ float pp_sync_clip_ratio(const pp_clip *clip, float phase);
  *       plant and lift each foot at the same instant even when their duty factors differ
  *       (a walk's stance is 40% of its cycle, a run's 17%). Layers agree on markers only
  *       when they have them in the same cyclic order: otherwise only the touchdowns are
- *       used, and failing that only the sync marker (= PP_SYNC_PHASE). A layer without
+ *       used; failing that the longest run of touchdowns that every layer has in the same
+ *       order (a quadruped's lateral walk LH LF RH RF against its trot LH+RF, RH+LF: feet
+ *       that land together are markers at one phase); failing that only the sync marker
+ *       (= PP_SYNC_PHASE). A layer without
  *       markers (an idle, both feet planted throughout) plays at frac(phase + sync_phase).
  *       A foot of the blend is in contact when the layers that have it in the air weigh
  *       less than PP_SYNC_LIFT_SHARE of the layers that label it (contact share above
@@ -97,9 +100,10 @@ void pp_sync_ratios(const pp_sync_clip *layers, uint32_t count, float phase, pp_
 
 /* A clip's markers for PP_SYNC_CONTACTS (what pp_sync_ratios derives from its contacts
  * on every call): keys joint * 2 + (1 for lift-off), phases relative to sync_phase in
- * increasing order, the first at 0. count 0: no usable markers (no contacts, feet planted
- * throughout, or markers closer than 1e-3 of a cycle). Data: compute once per clip. */
-#define PP_SYNC_MAX_MARKERS 4
+ * non-decreasing order (feet that touch down together share a phase), the first at 0.
+ * count 0: no usable markers (no contacts, feet planted throughout). Data: compute once
+ * per clip. */
+#define PP_SYNC_MAX_MARKERS (2u * PP_MAX_FEET)
 typedef struct pp_sync_markers {
     uint32_t count;
     uint32_t key[PP_SYNC_MAX_MARKERS];
