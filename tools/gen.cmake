@@ -11,7 +11,8 @@ add_library(pp_gen STATIC
   ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_shape.c
   ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_body.c
   ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_motion.c
-  ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_snowman.c)
+  ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_snowman.c
+  ${CMAKE_SOURCE_DIR}/tools/gen/pp_gen_quadruped.c)
 target_include_directories(pp_gen PUBLIC ${CMAKE_SOURCE_DIR}/tools/gen)
 target_link_libraries(pp_gen PUBLIC pp_runtime pp_gltf_write m)
 

@@ -3,6 +3,7 @@
 #include "pp_gltf_write.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,7 @@ pp_result pp_gen_create_empty(const char *name, pp_gen_character **out, pp_diag 
     c->mesh.rigid_joint = -1;
     c->base_color[0] = c->base_color[1] = c->base_color[2] = c->base_color[3] = 1.0f;
     c->roughness = 0.7f;
+    memcpy(c->forward, "+z", 3);
     *out = c;
     return PP_OK;
 }
@@ -392,11 +394,8 @@ pp_result pp_gen_encode_glb(const pp_gen_character *c, uint8_t **out_bytes, size
     return r;
 }
 
-pp_result pp_gen_write_glb(const pp_gen_character *c, const char *path, pp_diag *diag) {
-    uint8_t *bytes = NULL;
-    size_t size = 0;
-    pp_result r = pp_gen_encode_glb(c, &bytes, &size, diag);
-    if (r != PP_OK) return r;
+/* Writes bytes to path atomically (path.tmp, then renamed); frees bytes. */
+static pp_result write_atomic(uint8_t *bytes, size_t size, const char *path, pp_diag *diag) {
     char tmp[1024];
     if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
         free(bytes);
@@ -415,4 +414,139 @@ pp_result pp_gen_write_glb(const pp_gen_character *c, const char *path, pp_diag 
         return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "write failed");
     }
     return PP_OK;
+}
+
+pp_result pp_gen_write_glb(const pp_gen_character *c, const char *path, pp_diag *diag) {
+    uint8_t *bytes = NULL;
+    size_t size = 0;
+    pp_result r = pp_gen_encode_glb(c, &bytes, &size, diag);
+    if (r != PP_OK) return r;
+    return write_atomic(bytes, size, path, diag);
+}
+
+/* ---- facing -Z ------------------------------------------------------------------- */
+
+void pp_gen_face_negative_z(pp_gen_character *c) {
+    const pp_quat turn = {0.0f, 1.0f, 0.0f, 0.0f}; /* 180 degrees about +Y, exact */
+    for (uint32_t j = 0; j < c->joint_count; ++j) {
+        if (c->parents[j] >= 0) continue;
+        pp_transform *t = &c->rest[j];
+        t->translation = pp_v3(-t->translation.x, t->translation.y, -t->translation.z);
+        t->rotation = pp_quat_normalize(pp_quat_mul(turn, t->rotation));
+        for (uint32_t ci = 0; ci < c->clip_count; ++ci)
+            for (uint32_t k = 0; k < c->clips[ci].key_count; ++k) {
+                pp_transform *f = &c->clips[ci].frames[(size_t)k * c->joint_count + j];
+                f->translation = pp_v3(-f->translation.x, f->translation.y, -f->translation.z);
+                f->rotation = pp_quat_normalize(pp_quat_mul(turn, f->rotation));
+            }
+    }
+    /* inverse binds of the turned rest pose (rigid: transpose the rotation) */
+    pp_mat4 model[PP_GEN_MAX_JOINTS];
+    for (uint32_t j = 0; j < c->joint_count; ++j) {
+        pp_mat4 m = pp_mat4_from_transform(&c->rest[j]);
+        if (c->parents[j] < 0)
+            model[j] = m;
+        else
+            pp_mat4_mul(&model[j], &model[c->parents[j]], &m);
+        const pp_mat4 *w = &model[j];
+        pp_mat4 *ib = &c->inverse_bind[j];
+        *ib = pp_mat4_identity();
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k) ib->m[k * 4 + r] = w->m[r * 4 + k];
+        for (int r = 0; r < 3; ++r)
+            ib->m[12 + r] = -(ib->m[r] * w->m[12] + ib->m[4 + r] * w->m[13] + ib->m[8 + r] * w->m[14]);
+    }
+    for (uint32_t v = 0; v < c->mesh.vertex_count; ++v) {
+        c->mesh.positions[v * 3] = -c->mesh.positions[v * 3];
+        c->mesh.positions[v * 3 + 2] = -c->mesh.positions[v * 3 + 2];
+        c->mesh.normals[v * 3] = -c->mesh.normals[v * 3];
+        c->mesh.normals[v * 3 + 2] = -c->mesh.normals[v * 3 + 2];
+    }
+    c->extras_json[0] = '\0';
+    memcpy(c->forward, "-z", 3);
+}
+
+/* ---- design figures ---------------------------------------------------------------- */
+
+typedef struct text_buf { char *p; size_t n, cap; int failed; } text_buf;
+
+static void tb_printf(text_buf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void tb_printf(text_buf *b, const char *fmt, ...) {
+    if (b->failed) return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(b->p ? b->p + b->n : NULL, b->p ? b->cap - b->n : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->p && (size_t)n < b->cap - b->n) {
+            b->n += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? b->cap * 2 : 4096;
+        while (cap < b->n + (size_t)n + 1) cap *= 2;
+        char *q = (char *)realloc(b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+}
+
+static float contact_duty(const pp_contact *ct) {
+    if (ct->start == 0.0f && ct->end >= 1.0f) return 1.0f;
+    float d = ct->end - ct->start;
+    return d < 0.0f ? d + 1.0f : d;
+}
+
+pp_result pp_gen_design_json(const pp_gen_character *c, char **out_text, pp_diag *diag) {
+    *out_text = NULL;
+    text_buf b = {0};
+    tb_printf(&b, "{\n  \"character\": \"%s\",\n  \"generator\": \"puppet-gen %s\",\n", c->name, PP_GEN_VERSION_STRING);
+    tb_printf(&b, "  \"up\": \"+y\",\n  \"forward\": \"%s\",\n  \"fps\": %d,\n", c->forward, PP_GEN_FPS);
+    tb_printf(&b, "  \"speed_definition\": \"m/s the planted feet slide backward (along -forward) in model space, constant over each stance\",\n");
+    tb_printf(&b, "  \"clips\": [\n");
+    for (uint32_t i = 0; i < c->clip_count; ++i) {
+        const pp_gen_clip *g = &c->clips[i];
+        tb_printf(&b, "    {\"name\": \"%s\", \"loop\": %s, \"frames\": %u, \"duration\": %.6g", g->name,
+                  g->loop ? "true" : "false", g->key_count - 1, (double)(g->key_count - 1) / PP_GEN_FPS);
+        if (!g->locomotion) {
+            tb_printf(&b, ", \"locomotion\": false}%s\n", i + 1 < c->clip_count ? "," : "");
+            continue;
+        }
+        float duty = 0.0f;
+        for (uint32_t k = 0; k < g->contact_count; ++k) duty += contact_duty(&g->contacts[k]);
+        duty = g->contact_count ? duty / (float)g->contact_count : 0.0f;
+        tb_printf(&b, ", \"locomotion\": true,\n     \"design_speed\": %.6g, \"duty_factor\": %.6g,\n     \"contacts\": [",
+                  (double)g->design_speed, (double)duty);
+        for (uint32_t k = 0; k < g->contact_count; ++k) {
+            const pp_contact *ct = &g->contacts[k];
+            tb_printf(&b, "%s\n       {\"joint\": \"%s\", \"start\": %.6g, \"end\": %.6g, \"duty\": %.6g}", k ? "," : "",
+                      c->joint_names[ct->joint], (double)ct->start, (double)ct->end, (double)contact_duty(ct));
+        }
+        tb_printf(&b, "]}%s\n", i + 1 < c->clip_count ? "," : "");
+    }
+    tb_printf(&b, "  ]\n}\n");
+    if (b.failed) {
+        free(b.p);
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory writing the design of '%s'", c->name);
+    }
+    *out_text = b.p;
+    return PP_OK;
+}
+
+pp_result pp_gen_write_design_json(const pp_gen_character *c, const char *path, pp_diag *diag) {
+    char *text = NULL;
+    pp_result r = pp_gen_design_json(c, &text, diag);
+    if (r != PP_OK) return r;
+    return write_atomic((uint8_t *)text, strlen(text), path, diag);
 }

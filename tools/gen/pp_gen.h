@@ -64,6 +64,7 @@ typedef struct pp_gen_character {
     uint32_t clip_count;
     pp_gen_clip clips[PP_GEN_MAX_CLIPS];
     char extras_json[512];         /* asset.extras (JSON object) or "" */
+    char forward[4];               /* the direction its clips walk: "+z" (default) or "-z" */
 } pp_gen_character;
 
 /* An empty character named name (heap, zeroed; skeleton view wired). */
@@ -97,6 +98,22 @@ float pp_gen_mesh_min_y(const pp_gen_character *c, const pp_mat4 *model);
 /* Checks what the content promises: weights sum to 1 and <= 4 influences, normals unit,
  * loops end where they start, every frame finite with unit rotations. */
 pp_result pp_gen_validate(const pp_gen_character *c, pp_diag *diag);
+
+/* Turns the whole character 180 degrees about +Y the way an exporter facing -Z writes
+ * it: the root joint(s) carry the turn in their rest rotation (and in every key), the
+ * mesh's vertices and normals are stored turned, the inverse binds are recomputed;
+ * every other joint keeps its local rest and keys. Its clips then walk toward -Z and
+ * c->forward becomes "-z". The asset extras are dropped (such files do not declare
+ * their facing). */
+void pp_gen_face_negative_z(pp_gen_character *c);
+
+/* The design figures the clips were animated with, as JSON (malloc'd, NUL-terminated;
+ * free with free()): the facing, and for each clip its loop flag, cycle frames, and for
+ * locomotion clips the design speed (m/s the planted feet slide backward, along
+ * -forward), the duty factor (mean share of the cycle a foot is planted) and each
+ * contact (joint, normalized start and end, its duty). Deterministic. */
+pp_result pp_gen_design_json(const pp_gen_character *c, char **out_text, pp_diag *diag);
+pp_result pp_gen_write_design_json(const pp_gen_character *c, const char *path, pp_diag *diag);
 
 /* glTF 2.0 binary (see pp_gltf_write.h). Clips become animations with LINEAR keys,
  * one channel per animated property (constant rest-valued channels are left out);

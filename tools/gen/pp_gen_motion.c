@@ -65,7 +65,7 @@ static pp_quat qypr(float yaw, float pitch, float roll) {
 static pp_quat qinv(pp_quat q) { return pp_quat_conjugate(q); }
 
 /* Quaternion of the rotation with matrix columns x, y, z (orthonormal, right-handed). */
-static pp_quat quat_from_axes(pp_vec3 x, pp_vec3 y, pp_vec3 z) {
+pp_quat pp_gen_quat_from_axes(pp_vec3 x, pp_vec3 y, pp_vec3 z) {
     float m00 = x.x, m10 = x.y, m20 = x.z, m01 = y.x, m11 = y.y, m21 = y.z, m02 = z.x, m12 = z.y, m22 = z.z;
     float tr = m00 + m11 + m22;
     pp_quat q;
@@ -124,7 +124,7 @@ typedef struct ik_report { float reach[2]; int clamped[2]; } ik_report;
 
 /* Two-bone IK: hip h, target a, lengths l1 l2, pole direction; writes knee position and
  * whether the target was out of reach (then the leg is straightened toward it). */
-static pp_vec3 two_bone(pp_vec3 h, pp_vec3 a, float l1, float l2, pp_vec3 pole, int *clamped, float *reach) {
+pp_vec3 pp_gen_two_bone(pp_vec3 h, pp_vec3 a, float l1, float l2, pp_vec3 pole, int *clamped, float *reach) {
     pp_vec3 d = pp_v3_sub(a, h);
     float dist = pp_v3_len(d);
     const float max_d = (l1 + l2) * 0.9995f, min_d = fabsf(l1 - l2) + 1e-3f;
@@ -142,12 +142,12 @@ static pp_vec3 two_bone(pp_vec3 h, pp_vec3 a, float l1, float l2, pp_vec3 pole, 
 
 /* World rotation of a bone whose rest direction is -Y, given its direction and the hinge
  * side axis hint (the rest X). */
-static pp_quat bone_rotation(pp_vec3 dir_down, pp_vec3 side_hint) {
+pp_quat pp_gen_bone_rotation(pp_vec3 dir_down, pp_vec3 side_hint) {
     pp_vec3 y = pp_v3_scale(pp_v3_normalize(dir_down), -1.0f);
     pp_vec3 x = pp_v3_sub(side_hint, pp_v3_scale(y, pp_v3_dot(side_hint, y)));
     x = pp_v3_normalize(x);
     pp_vec3 z = pp_v3_cross(x, y);
-    return quat_from_axes(x, y, z);
+    return pp_gen_quat_from_axes(x, y, z);
 }
 
 /* Writes the local pose of the puppet for p. */
@@ -183,15 +183,15 @@ static void build_pose(const pp_gen_character *c, const rig *r, const body_pose 
         int clamped;
         float reach;
         const float l1 = -c->rest[r->shin[s]].translation.y, l2 = -c->rest[r->foot[s]].translation.y;
-        const pp_vec3 knee = two_bone(hip, target, l1, l2, pole, &clamped, &reach);
+        const pp_vec3 knee = pp_gen_two_bone(hip, target, l1, l2, pole, &clamped, &reach);
         const pp_vec3 thigh_dir = pp_v3_sub(knee, hip);
         const pp_vec3 ankle = pp_v3_add(knee, pp_v3_scale(pp_v3_normalize(pp_v3_sub(target, knee)), l2));
         /* hinge axis: normal of the leg plane, oriented like the pelvis' X */
         pp_vec3 hinge = pp_v3_cross(pp_v3_sub(ankle, hip), pole);
         hinge = pp_v3_len(hinge) > 1e-5f ? pp_v3_normalize(hinge) : pp_quat_rotate(q_pelvis, pp_v3(1, 0, 0));
         if (pp_v3_dot(hinge, pp_quat_rotate(q_pelvis, pp_v3(1, 0, 0))) < 0.0f) hinge = pp_v3_scale(hinge, -1.0f);
-        const pp_quat q_thigh = bone_rotation(thigh_dir, hinge);
-        const pp_quat q_shin = bone_rotation(pp_v3_sub(ankle, knee), hinge);
+        const pp_quat q_thigh = pp_gen_bone_rotation(thigh_dir, hinge);
+        const pp_quat q_shin = pp_gen_bone_rotation(pp_v3_sub(ankle, knee), hinge);
         const pp_quat q_foot = qypr(p->foot_yaw[s], p->foot_pitch[s], 0.0f);
         out[r->thigh[s]].rotation = pp_quat_normalize(pp_quat_mul(qinv(q_pelvis), q_thigh));
         out[r->shin[s]].rotation = pp_quat_normalize(pp_quat_mul(qinv(q_thigh), q_shin));
@@ -257,7 +257,7 @@ typedef struct gait {
     float head_pitch;
 } gait;
 
-static float hermite(float p0, float m0, float p1, float m1, float u) {
+float pp_gen_hermite(float p0, float m0, float p1, float m1, float u) {
     float u2 = u * u, u3 = u2 * u;
     return (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1;
 }
@@ -276,7 +276,7 @@ static void foot_on_cycle(const gait *g, float f, float *y, float *z, float *pit
     }
     const float u = (f - S) / (N - S);
     const float t_swing = (N - S) / fps;
-    *z = hermite(z_land - stance_len, -g->speed * t_swing, z_land, -g->speed * t_swing, u);
+    *z = pp_gen_hermite(z_land - stance_len, -g->speed * t_swing, z_land, -g->speed * t_swing, u);
     *pitch = g->swing_pitch * sinf(PP_PI * u) * (1.0f - 1.6f * u);
     float lift = g->lift * sinf(PP_PI * powf(u, 0.8f));
     /* the ankle must be high enough for the pitched sole to clear the ground */
@@ -466,7 +466,7 @@ static void sample_keys(const key_pose *keys, uint32_t n, float t, body_pose *ou
     for (size_t j = 0; j < POSE_FLOATS; ++j) {
         float m1 = (i == 0) ? 0.0f : (p2[j] - p0[j]) / (k2->time - k0->time) * dt;
         float m2 = (i + 2 >= n) ? 0.0f : (p3[j] - p1[j]) / (k3->time - k1->time) * dt;
-        o[j] = hermite(p1[j], m1 * 0.8f, p2[j], m2 * 0.8f, u);
+        o[j] = pp_gen_hermite(p1[j], m1 * 0.8f, p2[j], m2 * 0.8f, u);
     }
 }
 

@@ -33,6 +33,19 @@ pp_result pp_gen_puppet_create(pp_gen_character **out, pp_diag *diag);
  * runtime's pp_local_to_model_run instead, on the file). */
 void pp_gen_fk(const pp_gen_character *c, const pp_transform *local, pp_mat4 *model);
 
+/* Posing helpers shared by the builders (the puppet, the quadruped). */
+/* Quaternion of the rotation with matrix columns x, y, z (orthonormal, right-handed). */
+pp_quat pp_gen_quat_from_axes(pp_vec3 x, pp_vec3 y, pp_vec3 z);
+/* Two-bone IK: root h, target a, bone lengths l1 l2, pole direction; returns the middle
+ * joint's position; *clamped is set when the target is out of reach (the chain is then
+ * straightened toward it) and *reach is the distance as a fraction of l1 + l2. */
+pp_vec3 pp_gen_two_bone(pp_vec3 h, pp_vec3 a, float l1, float l2, pp_vec3 pole, int *clamped, float *reach);
+/* World rotation of a bone whose rest direction is -Y, pointing along dir_down, with its
+ * rest X as close as possible to side_hint (the hinge axis). */
+pp_quat pp_gen_bone_rotation(pp_vec3 dir_down, pp_vec3 side_hint);
+/* Cubic Hermite from p0 (tangent m0) to p1 (tangent m1), u in [0, 1]. */
+float pp_gen_hermite(float p0, float m0, float p1, float m1, float u);
+
 #ifdef __cplusplus
 }
 #endif

@@ -3,12 +3,15 @@
  *   puppet-gen -o content/puppet/puppet.glb
  *   puppet-gen --snowman-cage -o content/snowman/snowball_cage.glb
  *   puppet-gen --snowman-rig [--bottom R --middle R --head R] -o content/snowman/snowman_rig.glb
- *   puppet-gen --all content          (all three into content/puppet and content/snowman)
+ *   puppet-gen --quadruped -o content/quadruped/quadruped.glb --design content/quadruped/design.json
+ *   puppet-gen --puppet-facing -z -o content/puppet_negz/puppet_negz.glb --design content/puppet_negz/design.json
+ *   puppet-gen --all content          (everything into content/puppet, snowman, quadruped, puppet_negz)
  *
  * Deterministic: the same arguments give the same bytes. Writes are atomic.
  */
 #include "pp_gen.h"
 #include "pp_gen_motion.h"
+#include "pp_gen_quadruped.h"
 #include "pp_gen_snowman.h"
 
 #include <errno.h>
@@ -20,18 +23,25 @@
 
 static void usage(FILE *f) {
     fprintf(f,
-            "usage: puppet-gen [--puppet | --snowman-cage | --snowman-rig [--bottom R] [--middle R] [--head R]]\n"
-            "                  -o OUTPUT.glb [-q]\n"
+            "usage: puppet-gen [--puppet [--puppet-facing +z|-z] | --quadruped | --snowman-cage |\n"
+            "                   --snowman-rig [--bottom R] [--middle R] [--head R]]\n"
+            "                  -o OUTPUT.glb [--design DESIGN.json] [-q]\n"
             "       puppet-gen --all CONTENT_DIR [-q]\n"
             "\n"
             "Generates PuppetPhone's default content as glTF 2.0 binary, byte-identical on every run.\n"
             "  --puppet         the puppet: 22-joint rig, skinned body, 7 clips (default)\n"
+            "  --puppet-facing D  the puppet exported facing D: -z turns it 180 degrees about +Y\n"
+            "                   at its root joint (rest rotation), as exporters facing -Z write it\n"
+            "  --quadruped      the fox-like quadruped: 25 joints, four paws, a tail; idle, walk,\n"
+            "                   trot, gallop\n"
             "  --snowman-cage   the snowball's quad cage for Catmull-Clark refinement\n"
             "  --snowman-rig    the snowman rig template; ball radii in metres\n"
             "                   (defaults: --bottom 0.25 --middle 0.18 --head 0.13)\n"
             "  --all DIR        writes DIR/puppet/puppet.glb, DIR/snowman/snowball_cage.glb,\n"
-            "                   DIR/snowman/snowman_rig.glb\n"
+            "                   DIR/snowman/snowman_rig.glb, DIR/quadruped/quadruped.glb and\n"
+            "                   DIR/puppet_negz/puppet_negz.glb (with their design.json)\n"
             "  -o PATH          output file (written atomically)\n"
+            "  --design PATH    also write the clips' design figures (speeds, duty factors, contacts)\n"
             "  -q               quiet: no summary on stdout\n"
             "  --stats          measure each clip (FK): stance-foot speed, pelvis height, lowest vertex\n"
             "  --help, --version\n");
@@ -100,19 +110,25 @@ static void summary(const pp_gen_character *c, const char *path) {
     }
 }
 
-enum what { GEN_PUPPET, GEN_CAGE, GEN_RIG };
+enum what { GEN_PUPPET, GEN_CAGE, GEN_RIG, GEN_QUADRUPED, GEN_PUPPET_NEGZ };
 
 static int want_stats = 0;
 
-static int generate(enum what w, const pp_gen_snowman_desc *sd, const char *path, int quiet) {
+static int generate(enum what w, const pp_gen_snowman_desc *sd, const char *path, const char *design, int quiet) {
     pp_diag diag = {0};
     pp_gen_character *c = NULL;
-    pp_result r = w == GEN_PUPPET ? pp_gen_puppet_create(&c, &diag)
-                  : w == GEN_CAGE ? pp_gen_snowball_cage_create(&c, &diag)
-                                  : pp_gen_snowman_rig_create(sd, &c, &diag);
+    pp_result r = (w == GEN_PUPPET || w == GEN_PUPPET_NEGZ) ? pp_gen_puppet_create(&c, &diag)
+                  : w == GEN_QUADRUPED                   ? pp_gen_quadruped_create(&c, &diag)
+                  : w == GEN_CAGE                        ? pp_gen_snowball_cage_create(&c, &diag)
+                                                         : pp_gen_snowman_rig_create(sd, &c, &diag);
+    if (r == PP_OK && w == GEN_PUPPET_NEGZ) pp_gen_face_negative_z(c);
     if (r == PP_OK) r = pp_gen_write_glb(c, path, &diag);
+    if (r == PP_OK && design) {
+        r = pp_gen_write_design_json(c, design, &diag);
+        if (r != PP_OK) remove(path); /* all or nothing */
+    }
     if (r != PP_OK) {
-        fprintf(stderr, "puppet-gen: %s: %s (%s)\n", path, diag.message, pp_result_name(r));
+        fprintf(stderr, "puppet-gen: %s: %s (%s)\n", diag.file[0] ? diag.file : path, diag.message, pp_result_name(r));
         pp_gen_destroy(c);
         return 1;
     }
@@ -124,8 +140,8 @@ static int generate(enum what w, const pp_gen_snowman_desc *sd, const char *path
 
 int main(int argc, char **argv) {
     enum what w = GEN_PUPPET;
-    const char *out = NULL, *all = NULL;
-    int quiet = 0, rig_opts = 0;
+    const char *out = NULL, *all = NULL, *design = NULL;
+    int quiet = 0, rig_opts = 0, negz = 0, facing_opt = 0;
     pp_gen_snowman_desc sd = {0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -137,6 +153,19 @@ int main(int argc, char **argv) {
             return 0;
         } else if (!strcmp(a, "--puppet")) {
             w = GEN_PUPPET;
+        } else if (!strcmp(a, "--quadruped")) {
+            w = GEN_QUADRUPED;
+        } else if (!strcmp(a, "--puppet-facing")) {
+            const char *v = i + 1 < argc ? argv[++i] : "";
+            if (!strcmp(v, "-z") || !strcmp(v, "-Z"))
+                negz = 1;
+            else if (!strcmp(v, "+z") || !strcmp(v, "+Z"))
+                negz = 0;
+            else {
+                fprintf(stderr, "puppet-gen: --puppet-facing takes +z or -z, got '%s'\n", v);
+                return 2;
+            }
+            facing_opt = 1;
         } else if (!strcmp(a, "--snowman-cage")) {
             w = GEN_CAGE;
         } else if (!strcmp(a, "--snowman-rig")) {
@@ -145,13 +174,15 @@ int main(int argc, char **argv) {
             want_stats = 1;
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             quiet = 1;
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--all")) {
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--all") || !strcmp(a, "--design")) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "puppet-gen: %s needs a path\n", a);
                 return 2;
             }
             if (!strcmp(a, "-o"))
                 out = argv[++i];
+            else if (!strcmp(a, "--design"))
+                design = argv[++i];
             else
                 all = argv[++i];
         } else if (!strcmp(a, "--bottom") || !strcmp(a, "--middle") || !strcmp(a, "--head")) {
@@ -168,31 +199,43 @@ int main(int argc, char **argv) {
         fprintf(stderr, "puppet-gen: --bottom/--middle/--head go with --snowman-rig\n");
         return 2;
     }
+    if (facing_opt && w != GEN_PUPPET) {
+        fprintf(stderr, "puppet-gen: --puppet-facing goes with --puppet\n");
+        return 2;
+    }
+    if (negz) w = GEN_PUPPET_NEGZ;
     if (all) {
-        char p[3][1024];
-        char sub[2][1024];
-        snprintf(sub[0], sizeof sub[0], "%s/puppet", all);
-        snprintf(sub[1], sizeof sub[1], "%s/snowman", all);
+        static const char *const subs[4] = {"puppet", "snowman", "quadruped", "puppet_negz"};
+        char p[5][1024], dj[5][1024];
         if (mkdir(all, 0777) != 0 && errno != EEXIST) {
             fprintf(stderr, "puppet-gen: cannot create '%s': %s\n", all, strerror(errno));
             return 1;
         }
-        for (int k = 0; k < 2; ++k)
-            if (mkdir(sub[k], 0777) != 0 && errno != EEXIST) {
-                fprintf(stderr, "puppet-gen: cannot create '%s': %s\n", sub[k], strerror(errno));
+        for (int k = 0; k < 4; ++k) {
+            char sub[1024];
+            snprintf(sub, sizeof sub, "%s/%s", all, subs[k]);
+            if (mkdir(sub, 0777) != 0 && errno != EEXIST) {
+                fprintf(stderr, "puppet-gen: cannot create '%s': %s\n", sub, strerror(errno));
                 return 1;
             }
+        }
         snprintf(p[0], sizeof p[0], "%s/puppet/puppet.glb", all);
         snprintf(p[1], sizeof p[1], "%s/snowman/snowball_cage.glb", all);
         snprintf(p[2], sizeof p[2], "%s/snowman/snowman_rig.glb", all);
-        int rc = generate(GEN_PUPPET, &sd, p[0], quiet);
-        if (!rc) rc = generate(GEN_CAGE, &sd, p[1], quiet);
-        if (!rc) rc = generate(GEN_RIG, &sd, p[2], quiet);
+        snprintf(p[3], sizeof p[3], "%s/quadruped/quadruped.glb", all);
+        snprintf(p[4], sizeof p[4], "%s/puppet_negz/puppet_negz.glb", all);
+        snprintf(dj[3], sizeof dj[3], "%s/quadruped/design.json", all);
+        snprintf(dj[4], sizeof dj[4], "%s/puppet_negz/design.json", all);
+        int rc = generate(GEN_PUPPET, &sd, p[0], NULL, quiet);
+        if (!rc) rc = generate(GEN_CAGE, &sd, p[1], NULL, quiet);
+        if (!rc) rc = generate(GEN_RIG, &sd, p[2], NULL, quiet);
+        if (!rc) rc = generate(GEN_QUADRUPED, &sd, p[3], dj[3], quiet);
+        if (!rc) rc = generate(GEN_PUPPET_NEGZ, &sd, p[4], dj[4], quiet);
         return rc;
     }
     if (!out) {
         fprintf(stderr, "puppet-gen: no output: give -o PATH (try --help)\n");
         return 2;
     }
-    return generate(w, &sd, out, quiet);
+    return generate(w, &sd, out, design, quiet);
 }
