@@ -408,9 +408,9 @@ static pp_result build_body(pp_gen_character *c, quad_rig *r, pp_diag *diag) {
     {
         const pp_vec3 pts[5] = {pp_v3(0, 0.475f, -0.25f), pp_v3(0, 0.485f, PELVIS_Z), pp_v3(0, 0.49f, -0.02f),
                                 pp_v3(0, 0.49f, 0.12f), pp_v3(0, 0.50f, 0.20f)};
-        const float radii[5] = {0.072f, 0.082f, 0.076f, 0.084f, 0.066f};
+        const float radii[5] = {0.074f, 0.086f, 0.078f, 0.090f, 0.068f};
         const uint16_t joints[4] = {(uint16_t)r->pelvis, (uint16_t)r->pelvis, (uint16_t)r->spine, (uint16_t)r->chest};
-        pp_gen_chain ch = {pts, radii, joints, 5, 1.18f, 0.05f, pp_v3(1, 0, 0), 28, 0.014f, paint, &body_p};
+        pp_gen_chain ch = {pts, radii, joints, 5, 1.22f, 0.05f, pp_v3(1, 0, 0), 28, 0.014f, paint, &body_p};
         pp_gen_shape_capsule_chain(&sh, &ch);
     }
     /* neck and head */
@@ -423,7 +423,7 @@ static pp_result build_body(pp_gen_character *c, quad_rig *r, pp_diag *diag) {
         pp_gen_shape_capsule_chain(&sh, &ch);
     }
     const uint16_t hj = (uint16_t)r->head;
-    add_ellipsoid(&sh, pp_v3_add(head, pp_v3(0, 0.005f, 0)), pp_v3(0, 1, 0), pp_v3(0, 0, 1), 0.056f, 0.066f, 0.062f, hj,
+    add_ellipsoid(&sh, pp_v3_add(head, pp_v3(0, 0.005f, 0)), pp_v3(0, 1, 0), pp_v3(0, 0, 1), 0.060f, 0.070f, 0.066f, hj,
                   18, 24, -INFINITY, &head_p);
     add_ellipsoid(&sh, pp_v3_add(head, pp_v3(0, -0.022f, 0.085f)), pp_v3(0, 0, 1), pp_v3(1, 0, 0), 0.058f, 0.030f,
                   0.026f, hj, 14, 18, -INFINITY, &head_p);
@@ -436,7 +436,7 @@ static pp_result build_body(pp_gen_character *c, quad_rig *r, pp_diag *diag) {
         add_ellipsoid(&sh, pp_v3_add(head, pp_v3(0.036f * x, 0.020f, 0.058f)), pp_v3(0, 1, 0), pp_v3(0, 0, 1), 0.008f,
                       0.005f, 0.007f, hj, 8, 10, -INFINITY, &black_p);
         add_ellipsoid(&sh, pp_v3_add(head, pp_v3(0.036f * x, 0.075f, -0.008f)), pp_v3(0.35f * x, 1, 0), pp_v3(0, 0, 1),
-                      0.042f, 0.011f, 0.024f, hj, 12, 14, -INFINITY, &ear_p);
+                      0.048f, 0.012f, 0.028f, hj, 12, 14, -INFINITY, &ear_p);
     }
     /* the bushy tail */
     {
@@ -454,7 +454,7 @@ static pp_result build_body(pp_gen_character *c, quad_rig *r, pp_diag *diag) {
         for (int k = 0; k < 4; ++k) pts[k] = pp_gen_joint_bind_position(c, r->leg[i][k]);
         pts[0] = pp_v3_add(pts[0], pp_v3(0, 0.04f, 0));
         pts[3] = pp_v3_add(pts[3], pp_v3(0, 0.008f, 0));
-        const float radii[2][4] = {{0.046f, 0.029f, 0.020f, 0.017f}, {0.054f, 0.031f, 0.020f, 0.017f}};
+        const float radii[2][4] = {{0.054f, 0.031f, 0.020f, 0.017f}, {0.066f, 0.035f, 0.021f, 0.017f}};
         const uint16_t joints[3] = {(uint16_t)r->leg[i][0], (uint16_t)r->leg[i][1], (uint16_t)r->leg[i][2]};
         pp_gen_chain ch = {pts, radii[f], joints, 4, 1.15f, 0.025f, pp_v3(1, 0, 0), 16, 0.012f, paint, &leg_p[i]};
         pp_gen_shape_capsule_chain(&sh, &ch);
