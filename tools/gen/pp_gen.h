@@ -4,7 +4,8 @@
  * A pp_gen_character owns everything it points to: the joint hierarchy (rest pose with
  * identity rotations, so a joint's bind transform is a pure translation), one skinned
  * mesh, and clips keyed at PP_GEN_FPS on every frame. It is built by one of the builders
- * (pp_gen_puppet_create in pp_gen_motion.h, the snowman parts in pp_gen_snowman.h) and
+ * (pp_gen_puppet_create in pp_gen_motion.h, pp_gen_quadruped_create in
+ * pp_gen_quadruped.h, the snowman parts in pp_gen_snowman.h) and
  * freed by pp_gen_destroy. Create it on the heap only: `skeleton` points into the
  * character itself.
  *

@@ -63,6 +63,7 @@ static pp_quat qypr(float yaw, float pitch, float roll) {
     return pp_quat_normalize(pp_quat_mul(qy(yaw), pp_quat_mul(qx(pitch), qz(roll))));
 }
 static pp_quat qinv(pp_quat q) { return pp_quat_conjugate(q); }
+pp_quat pp_gen_quat_ypr(float yaw, float pitch, float roll) { return qypr(yaw, pitch, roll); }
 
 /* Quaternion of the rotation with matrix columns x, y, z (orthonormal, right-handed). */
 pp_quat pp_gen_quat_from_axes(pp_vec3 x, pp_vec3 y, pp_vec3 z) {

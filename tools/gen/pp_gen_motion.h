@@ -34,6 +34,8 @@ pp_result pp_gen_puppet_create(pp_gen_character **out, pp_diag *diag);
 void pp_gen_fk(const pp_gen_character *c, const pp_transform *local, pp_mat4 *model);
 
 /* Posing helpers shared by the builders (the puppet, the quadruped). */
+/* yaw (about +Y) * pitch (about +X) * roll (about +Z), radians. */
+pp_quat pp_gen_quat_ypr(float yaw, float pitch, float roll);
 /* Quaternion of the rotation with matrix columns x, y, z (orthonormal, right-handed). */
 pp_quat pp_gen_quat_from_axes(pp_vec3 x, pp_vec3 y, pp_vec3 z);
 /* Two-bone IK: root h, target a, bone lengths l1 l2, pole direction; returns the middle

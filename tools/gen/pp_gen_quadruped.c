@@ -39,12 +39,6 @@ static const float *leg_len(int i) { return k_len[IS_FRONT(i) ? 0 : 1]; }
 
 /* ---- rotations --------------------------------------------------------------------- */
 
-static pp_quat qx(float a) { return pp_quat_axis_angle(pp_v3(1, 0, 0), a); }
-static pp_quat qy(float a) { return pp_quat_axis_angle(pp_v3(0, 1, 0), a); }
-static pp_quat qz(float a) { return pp_quat_axis_angle(pp_v3(0, 0, 1), a); }
-static pp_quat qypr(float yaw, float pitch, float roll) {
-    return pp_quat_normalize(pp_quat_mul(qy(yaw), pp_quat_mul(qx(pitch), qz(roll))));
-}
 static pp_quat qinv(pp_quat q) { return pp_quat_conjugate(q); }
 static pp_quat mat_rotation(const pp_mat4 *m) {
     return pp_gen_quat_from_axes(pp_v3(m->m[0], m->m[1], m->m[2]), pp_v3(m->m[4], m->m[5], m->m[6]),
@@ -73,18 +67,18 @@ typedef struct quad_ik {
 static void build_pose(const pp_gen_character *c, const quad_rig *r, const quad_pose *p, pp_transform *out,
                        quad_ik *rep) {
     memcpy(out, c->rest, c->joint_count * sizeof(pp_transform));
-    const pp_quat q_pelvis = qypr(p->pelvis_yaw, p->pelvis_pitch, p->pelvis_roll);
-    const pp_quat q_spine = qypr(p->spine_yaw, p->spine_pitch, 0.0f);
-    const pp_quat q_chest = qypr(p->chest_yaw, p->chest_pitch, p->chest_roll);
-    const pp_quat q_neck = qypr(p->neck_yaw, p->neck_pitch, 0.0f);
+    const pp_quat q_pelvis = pp_gen_quat_ypr(p->pelvis_yaw, p->pelvis_pitch, p->pelvis_roll);
+    const pp_quat q_spine = pp_gen_quat_ypr(p->spine_yaw, p->spine_pitch, 0.0f);
+    const pp_quat q_chest = pp_gen_quat_ypr(p->chest_yaw, p->chest_pitch, p->chest_roll);
+    const pp_quat q_neck = pp_gen_quat_ypr(p->neck_yaw, p->neck_pitch, 0.0f);
     out[r->pelvis].translation = pp_v3(0.0f, p->pelvis_y, PELVIS_Z + p->pelvis_z);
     out[r->pelvis].rotation = q_pelvis;
     out[r->spine].rotation = q_spine;
     out[r->chest].rotation = q_chest;
     out[r->neck].rotation = q_neck;
     const pp_quat neck_world = pp_quat_mul(q_pelvis, pp_quat_mul(q_spine, pp_quat_mul(q_chest, q_neck)));
-    out[r->head].rotation = pp_quat_normalize(pp_quat_mul(qinv(neck_world), qypr(p->head_yaw, p->head_pitch, p->head_roll)));
-    for (int k = 0; k < 3; ++k) out[r->tail[k]].rotation = qypr(p->tail_yaw[k], p->tail_pitch[k], 0.0f);
+    out[r->head].rotation = pp_quat_normalize(pp_quat_mul(qinv(neck_world), pp_gen_quat_ypr(p->head_yaw, p->head_pitch, p->head_roll)));
+    for (int k = 0; k < 3; ++k) out[r->tail[k]].rotation = pp_gen_quat_ypr(p->tail_yaw[k], p->tail_pitch[k], 0.0f);
     pp_mat4 model[PP_GEN_MAX_JOINTS];
     pp_gen_fk(c, out, model);
     for (int i = 0; i < LEGS; ++i) {
