@@ -513,7 +513,8 @@ pp_result pp_gen_design_json(const pp_gen_character *c, char **out_text, pp_diag
     text_buf b = {0};
     tb_printf(&b, "{\n  \"character\": \"%s\",\n  \"generator\": \"puppet-gen %s\",\n", c->name, PP_GEN_VERSION_STRING);
     tb_printf(&b, "  \"up\": \"+y\",\n  \"forward\": \"%s\",\n  \"fps\": %d,\n", c->forward, PP_GEN_FPS);
-    tb_printf(&b, "  \"speed_definition\": \"m/s the planted feet slide backward (along -forward) in model space, constant over each stance\",\n");
+    tb_printf(&b, "  \"speed_definition\": \"m/s the planted feet slide backward (along -forward) in model space, "
+                  "constant over each stance\",\n");
     tb_printf(&b, "  \"clips\": [\n");
     for (uint32_t i = 0; i < c->clip_count; ++i) {
         const pp_gen_clip *g = &c->clips[i];

@@ -470,14 +470,23 @@ pp_result pp_gen_quadruped_create(pp_gen_character **out, pp_diag *diag) {
     quad_rig r;
     res = build_body(c, &r, diag);
     if (res == PP_OK) res = make_idle(c, &r, diag);
-    /*                 name    N   S   offsets FL FR HL HR  speed  height  bob   phase bobs rock  phase flex  phase lean */
-    static const quad_gait walk = {"walk", 24, 18, {6, 18, 0, 12}, 0.55f, 0.412f, 0.006f, 0.10f, 2, 0.015f, 0.2f, 0.0f, 0.0f, 0.0f,
-                                   /* centre        lift            meta down      meta off        fold        head  bob  tail wag */
-                                   {0.01f, 0.03f}, {0.05f, 0.055f}, {0.12f, 0.30f}, {-0.35f, -0.30f}, {0.9f, 0.6f}, 0.0f, 0.01f, 0.10f, 0.12f};
-    static const quad_gait trot = {"trot", 16, 8, {8, 0, 0, 8}, 1.20f, 0.405f, -0.008f, 0.25f, 2, 0.0f, 0.0f, 0.0f, 0.0f, 0.02f,
-                                   {0.02f, 0.03f}, {0.07f, 0.07f}, {0.15f, 0.30f}, {-0.40f, -0.35f}, {1.3f, 0.8f}, 0.0f, 0.015f, 0.25f, 0.08f};
-    static const quad_gait gallop = {"gallop", 16, 5, {8, 6, 0, 2}, 2.40f, 0.385f, 0.012f, 0.20f, 1, 0.06f, 0.45f, 0.10f, 0.95f, 0.03f,
-                                     {0.04f, 0.02f}, {0.10f, 0.09f}, {0.20f, 0.30f}, {-0.45f, -0.40f}, {1.5f, 0.9f}, 0.0f, 0.02f, 0.40f, 0.0f};
+    /* offsets: touchdown keys of FL, FR, HL, HR; arrays of two: front, hind */
+    static const quad_gait walk = { /* lateral sequence LH LF RH RF, three paws down */
+        .name = "walk", .frames = 24, .stance = 18, .offset = {6, 18, 0, 12}, .speed = 0.55f,
+        .height = 0.412f, .bob = 0.006f, .bob_phase = 0.10f, .bobs = 2, .rock = 0.015f, .rock_phase = 0.2f,
+        .centre = {0.01f, 0.03f}, .lift = {0.05f, 0.055f}, .meta_down = {0.12f, 0.30f}, .meta_off = {-0.35f, -0.30f},
+        .fold_amp = {0.9f, 0.6f}, .head_bob = 0.01f, .tail_lift = 0.10f, .tail_wag = 0.12f};
+    static const quad_gait trot = { /* diagonal pairs LH+RF, RH+LF */
+        .name = "trot", .frames = 16, .stance = 8, .offset = {8, 0, 0, 8}, .speed = 1.20f,
+        .height = 0.405f, .bob = -0.008f, .bob_phase = 0.25f, .bobs = 2, .lean = 0.02f,
+        .centre = {0.02f, 0.03f}, .lift = {0.07f, 0.07f}, .meta_down = {0.15f, 0.30f}, .meta_off = {-0.40f, -0.35f},
+        .fold_amp = {1.3f, 0.8f}, .head_bob = 0.015f, .tail_lift = 0.25f, .tail_wag = 0.08f};
+    static const quad_gait gallop = { /* rotary LH RH RF LF, then a gathered flight */
+        .name = "gallop", .frames = 16, .stance = 5, .offset = {8, 6, 0, 2}, .speed = 2.40f,
+        .height = 0.385f, .bob = 0.012f, .bob_phase = 0.20f, .bobs = 1, .rock = 0.06f, .rock_phase = 0.45f,
+        .flex = 0.10f, .flex_phase = 0.95f, .lean = 0.03f,
+        .centre = {0.04f, 0.02f}, .lift = {0.10f, 0.09f}, .meta_down = {0.20f, 0.30f}, .meta_off = {-0.45f, -0.40f},
+        .fold_amp = {1.5f, 0.9f}, .head_bob = 0.02f, .tail_lift = 0.40f};
     if (res == PP_OK) res = make_gait(c, &r, &walk, diag);
     if (res == PP_OK) res = make_gait(c, &r, &trot, diag);
     if (res == PP_OK) res = make_gait(c, &r, &gallop, diag);
