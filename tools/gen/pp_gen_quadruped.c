@@ -206,9 +206,10 @@ static pp_result pose_key(pp_gen_character *c, const quad_rig *r, quad_pose *p, 
                           uint32_t key, pp_transform *frame, pp_diag *diag) {
     quad_ik rep;
     pp_mat4 model[PP_GEN_MAX_JOINTS];
-    for (int iter = 0; iter < 4; ++iter) {
+    for (int iter = 0;; ++iter) {
         build_pose(c, r, p, frame, &rep);
         pp_gen_fk(c, frame, model);
+        if (iter == 4) break; /* the frame holds the pose the checks below see */
         int raised = 0;
         for (int i = 0; i < LEGS; ++i) {
             if (planted[i]) continue;

@@ -83,7 +83,8 @@ static void stats(const pp_gen_character *c) {
                 float r0 = (float)(k == 0 ? 0 : k - 1) / (float)N, r1 = (float)k / (float)N;
                 int whole = ct->start == 0.0f && ct->end >= 1.0f;
                 if (k > 0 && (whole || (pp_contact_active(ct, r0 + 1e-5f) && pp_contact_active(ct, r1 - 1e-5f)))) {
-                    float v = -(p.z - prev[ci].z) * (float)PP_GEN_FPS;
+                    /* backward = against the facing (+z or -z) */
+                    float v = (c->forward[0] == '-' ? 1.0f : -1.0f) * (p.z - prev[ci].z) * (float)PP_GEN_FPS;
                     vmin = fminf(vmin, v);
                     vmax = fmaxf(vmax, v);
                 }
