@@ -12,6 +12,7 @@
  * local-to-model = ~16.4k instructions per update (callgrind, gcc 12 -O2). */
 #include "pp_pose.h"
 
+#include <math.h>
 #include <string.h>
 
 static float wrap01(float x) {
@@ -150,25 +151,32 @@ void pp_sync_markers_of(const pp_clip *c, pp_sync_markers *out) {
     *out = e;
 }
 
-/* Keeps in seq[0..*n) the longest subsequence it shares, in order, with m's touchdowns
- * (LCS over at most PP_SYNC_MAX_MARKERS keys). */
-static void common_touchdowns(uint32_t *seq, uint32_t *n, const pp_sync_markers *m) {
+/* Keeps in seq[0..*n) (keys, with the lead layer's phases at[]) the longest subsequence
+ * it shares, in order, with m's touchdowns (LCS over at most PP_SYNC_MAX_MARKERS keys).
+ * Matching only touchdowns within a quarter cycle of each other was tried on the
+ * quadruped's walk/trot/gallop: it left most blends phase-synced and doubled the sweep's
+ * foot skate (5.7 against 3.0 cm/s). */
+static void common_touchdowns(uint32_t *seq, float *at, uint32_t *n, const pp_sync_markers *m) {
     uint32_t other[PP_SYNC_MAX_MARKERS], no = 0;
     for (uint32_t a = 0; a < m->count && a < PP_SYNC_MAX_MARKERS; ++a)
         if (!(m->key[a] & 1u)) other[no++] = m->key[a];
     uint8_t L[PP_SYNC_MAX_MARKERS + 1][PP_SYNC_MAX_MARKERS + 1];
     memset(L, 0, sizeof L);
+#define SYNC_MATCH(i, j) (seq[i] == other[j])
     for (uint32_t i = *n; i-- > 0;)
         for (uint32_t j = no; j-- > 0;)
-            L[i][j] = seq[i] == other[j] ? (uint8_t)(L[i + 1][j + 1] + 1u)
-                                         : (L[i + 1][j] > L[i][j + 1] ? L[i + 1][j] : L[i][j + 1]);
+            L[i][j] = SYNC_MATCH(i, j) ? (uint8_t)(L[i + 1][j + 1] + 1u)
+                                       : (L[i + 1][j] > L[i][j + 1] ? L[i + 1][j] : L[i][j + 1]);
     uint32_t out[PP_SYNC_MAX_MARKERS], k = 0, i = 0, j = 0;
+    float oa[PP_SYNC_MAX_MARKERS];
     while (i < *n && j < no) {
-        if (seq[i] == other[j]) { out[k++] = seq[i]; ++i; ++j; }
+        if (SYNC_MATCH(i, j) && L[i][j] == L[i + 1][j + 1] + 1u) { oa[k] = at[i]; out[k++] = seq[i]; ++i; ++j; }
         else if (L[i + 1][j] >= L[i][j + 1]) ++i;
         else ++j;
     }
+#undef SYNC_MATCH
     memcpy(seq, out, sizeof(uint32_t) * k);
+    memcpy(at, oa, sizeof(float) * k);
     *n = k;
 }
 
@@ -246,10 +254,14 @@ void pp_sync_ratios_markers(const pp_sync_clip *layers, const pp_sync_markers *m
     if (!ok) {
         /* the touchdowns every layer has in the same order, starting at the sync marker */
         uint32_t seq[PP_SYNC_MAX_MARKERS], n = 0;
+        float seq_at[PP_SYNC_MAX_MARKERS];
         for (uint32_t a = 0; a < markers[lead].count && a < PP_SYNC_MAX_MARKERS; ++a)
-            if (!(markers[lead].key[a] & 1u)) seq[n++] = markers[lead].key[a];
+            if (!(markers[lead].key[a] & 1u)) {
+                seq_at[n] = markers[lead].at[a];
+                seq[n++] = markers[lead].key[a];
+            }
         for (uint32_t i = 0; i < count; ++i)
-            if (has[i] && (int)i != lead) common_touchdowns(seq, &n, &markers[i]);
+            if (has[i] && (int)i != lead) common_touchdowns(seq, seq_at, &n, &markers[i]);
         if (n < 2) return;
         ok = true;
         for (uint32_t i = 0; i < count && ok; ++i) {
