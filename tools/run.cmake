@@ -64,3 +64,12 @@ add_test(NAME content/state-machine-schema
           ${CMAKE_SOURCE_DIR}/schemas/state-machine.schema.json
           ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${_sm_bad_dir}/minimal_ok.sm.yaml ${_sm_bad_files})
 set_tests_properties(content/state-machine-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# What puppet-bake refuses or warns about, the committed characters' feet, facing and design
+# speeds, and puppet-run's n/a (tests/bake/checks_test.sh).
+if(TARGET puppet-bake AND TARGET puppet-run)
+  add_test(NAME bake/checks
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/checks_test.sh $<TARGET_FILE:puppet-bake> $<TARGET_FILE:puppet-run>
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bake-checks-test ${PP_SHARED_DIR})
+  set_tests_properties(bake/checks PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

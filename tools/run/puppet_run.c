@@ -129,8 +129,9 @@ typedef struct run_result {
 /* Why a figure has no samples (NULL when it has some): what a reader needs to trust an
  * empty table, instead of a 0.00 that looks like a perfect score. */
 static const char *skate_na(const run_result *r) {
-    if (r->metrics.skate_samples) return NULL;
+    /* a character nobody holds stands still: its planted feet measure nothing */
     if (!r->held_frames) return "never held: the trace never grabs the character (is the phone pointing at it?)";
+    if (r->metrics.skate_samples) return NULL;
     if (!r->loco_frames) return "never in locomotion";
     if (!r->contact_frames) return "no foot on the ground in locomotion";
     return "no foot stayed on the ground two frames in a row";
