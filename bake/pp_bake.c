@@ -460,6 +460,113 @@ static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, cons
     return PP_OK;
 }
 
+/* ---- mesh selection (meshes: include / exclude) ------------------------------------ */
+
+static bool mesh_listed(const pp_manifest_meshes *o, const char *name) {
+    for (uint32_t i = 0; i < o->name_count; ++i)
+        if (name && strcmp(o->names[i], name) == 0) return true;
+    return false;
+}
+
+/* Whether the manifest keeps this mesh in the pack. */
+static bool mesh_selected(const pp_manifest_meshes *o, const pp_mesh *mesh) {
+    if (o->select == PP_MANIFEST_MESHES_INCLUDE) return mesh_listed(o, mesh->name);
+    if (o->select == PP_MANIFEST_MESHES_EXCLUDE) return !mesh_listed(o, mesh->name);
+    return true;
+}
+
+/* "a, b, c" of the imported mesh names, cut between names ("and N more"). */
+static void mesh_list(const pp_imported *imp, char *out, size_t size) {
+    out[0] = '\0';
+    size_t used = 0;
+    for (uint32_t i = 0; i < imp->mesh_count; ++i) {
+        const char *nm = imp->meshes[i].name ? imp->meshes[i].name : "?";
+        size_t need = strlen(nm) + (i ? 2 : 0);
+        if (used + need + 24 >= size) {
+            snprintf(out + used, size - used, "%sand %u more", i ? ", " : "", imp->mesh_count - i);
+            return;
+        }
+        used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : "", nm);
+    }
+    if (imp->mesh_count == 0) snprintf(out, size, "(none)");
+}
+
+/* Checks every name of meshes.include / exclude against the imported meshes, then moves the
+ * kept meshes to the front (stable; the imported object still owns and frees all of them)
+ * and the textures they use to the front of imp->textures (indices remapped), so that
+ * pp_bake_desc_from_manifest passes the bake only what was selected. */
+static pp_result select_meshes(const pp_manifest *m, pp_imported *imp, pp_diag *diag) {
+    const pp_manifest_meshes *o = &m->meshes;
+    if (!o->enabled || o->select == PP_MANIFEST_MESHES_ALL) return PP_OK;
+    for (uint32_t k = 0; k < o->name_count; ++k) {
+        bool found = false;
+        for (uint32_t i = 0; i < imp->mesh_count && !found; ++i)
+            found = imp->meshes[i].name && strcmp(imp->meshes[i].name, o->names[k]) == 0;
+        if (found) continue;
+        const char *best = NULL;
+        size_t best_d = (size_t)-1;
+        for (uint32_t i = 0; i < imp->mesh_count; ++i) {
+            if (!imp->meshes[i].name) continue;
+            size_t dist = pp_manifest_edit_distance(o->names[k], imp->meshes[i].name);
+            if (dist < best_d) {
+                best_d = dist;
+                best = imp->meshes[i].name;
+            }
+        }
+        char list[480], hint[200] = "", body[900];
+        mesh_list(imp, list, sizeof list);
+        if (best && best_d <= strlen(o->names[k]) / 3 + 1) snprintf(hint, sizeof hint, " did you mean '%.120s'?", best);
+        snprintf(body, sizeof body, "meshes.%s: mesh '%.120s' not found in '%.200s';%s meshes are %s",
+                 o->select == PP_MANIFEST_MESHES_INCLUDE ? "include" : "exclude", o->names[k], m->character_source, hint,
+                 list);
+        return pp_manifest_error(m, o->name_pos[k], diag, PP_ERR_NOT_FOUND, body);
+    }
+    /* stable partition of the meshes: kept first */
+    uint32_t kept = 0;
+    for (uint32_t i = 0; i < imp->mesh_count; ++i) {
+        if (!mesh_selected(o, &imp->meshes[i])) continue;
+        if (i != kept) {
+            pp_mesh t = imp->meshes[i];
+            memmove(&imp->meshes[kept + 1], &imp->meshes[kept], (size_t)(i - kept) * sizeof t);
+            imp->meshes[kept] = t;
+        }
+        ++kept;
+    }
+    if (kept == 0)
+        return pp_manifest_error(m, o->name_pos[0], diag, PP_ERR_SCHEMA,
+                                 "meshes.exclude drops every mesh of the character: use 'enabled: false' for a pack "
+                                 "without meshes");
+    /* textures used by the kept meshes first, in order of first use; the rest after */
+    if (imp->texture_count) {
+        int32_t *map = (int32_t *)malloc(imp->texture_count * sizeof *map);
+        pp_image *moved = (pp_image *)malloc(imp->texture_count * sizeof *moved);
+        if (!map || !moved) {
+            free(map);
+            free(moved);
+            return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+        }
+        for (uint32_t t = 0; t < imp->texture_count; ++t) map[t] = -1;
+        int32_t next = 0;
+        for (int pass = 0; pass < 2; ++pass)
+            for (uint32_t i = 0; i < imp->mesh_count; ++i) {
+                int32_t t = imp->meshes[i].texture;
+                if ((pass == 0) != (i < kept)) continue;
+                if (t >= 0 && (uint32_t)t < imp->texture_count && map[t] < 0) map[t] = next++;
+            }
+        for (uint32_t t = 0; t < imp->texture_count; ++t)
+            if (map[t] < 0) map[t] = next++;
+        for (uint32_t t = 0; t < imp->texture_count; ++t) moved[map[t]] = imp->textures[t];
+        memcpy(imp->textures, moved, imp->texture_count * sizeof *moved);
+        for (uint32_t i = 0; i < imp->mesh_count; ++i) {
+            int32_t t = imp->meshes[i].texture;
+            if (t >= 0 && (uint32_t)t < imp->texture_count) imp->meshes[i].texture = map[t];
+        }
+        free(map);
+        free(moved);
+    }
+    return PP_OK;
+}
+
 pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, int32_t *out_lf,
                                   int32_t *out_rf, pp_diag *diag) {
     *out_imp = NULL;
@@ -534,6 +641,7 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, i
         if (r == PP_OK)
             r = resolve_joint(m, &imp->skeleton, m->right_foot, m->right_foot_pos, "right_foot", &rf, diag);
     }
+    if (r == PP_OK) r = select_meshes(m, imp, diag);
     if (r != PP_OK) {
         pp_import_destroy(imp);
         return r;
@@ -562,6 +670,18 @@ void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, in
     bd->snowball = m->snowball;
     bd->textures = imp->textures;
     bd->texture_count = imp->texture_count;
+    if (m->meshes.enabled && m->meshes.select != PP_MANIFEST_MESHES_ALL) {
+        /* pp_bake_import_manifest moved the selected meshes, and the textures they use, to
+         * the front */
+        uint32_t kept = 0;
+        int32_t max_tex = -1;
+        while (kept < imp->mesh_count && mesh_selected(&m->meshes, &imp->meshes[kept])) {
+            if (imp->meshes[kept].texture > max_tex) max_tex = imp->meshes[kept].texture;
+            ++kept;
+        }
+        bd->mesh_count = kept;
+        bd->texture_count = (uint32_t)(max_tex + 1);
+    }
     bd->manifest_path = m->path;
     bd->threads = 1;
 }

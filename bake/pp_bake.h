@@ -123,10 +123,15 @@ typedef struct pp_imported pp_imported;
  * manifest's names, else the importer's detection, else pp_analysis_guess_feet; -1 when
  * none). Errors are positioned in the manifest ("m.yaml:4:11: error: character source:
  * <importer message>"; "clip 'walk': animation 'Wlak' not found in 'x.glb'; animations
- * are ..."). On failure *out_imp is NULL. */
+ * are ..."). meshes.include / exclude: every name must match an imported mesh ("meshes.include:
+ * mesh 'Sheild' not found in 'x.glb'; did you mean 'Shield'? meshes are ..."); the kept
+ * meshes, and the textures they use, are moved to the front of imp->meshes / imp->textures
+ * (the import still owns them all). On failure *out_imp is NULL. */
 pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp,
                                   int32_t *out_left_foot, int32_t *out_right_foot, pp_diag *diag);
-/* Fills desc from the manifest and the import (threads 1, no progress, manifest->path). */
+/* Fills desc from the manifest and the import (threads 1, no progress, manifest->path):
+ * with meshes.include / exclude, only the selected meshes and their textures (imp as
+ * pp_bake_import_manifest left it). */
 void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, int32_t left_foot,
                                 int32_t right_foot, pp_bake_desc *out_desc);
 

@@ -752,9 +752,42 @@ static int parse_blend_spaces(ctx *c, const yaml_node_t *n) {
     return 1;
 }
 
+/* meshes.include / meshes.exclude: a non-empty list of unique mesh names. */
+static int parse_mesh_names(ctx *c, const yaml_node_t *n, const char *key, pp_manifest_meshes *me) {
+    size_t m2 = path_push(c, key);
+    if (n->type != YAML_SEQUENCE_NODE)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' must be a list of mesh names, got %s", key, type_name(n));
+    size_t count = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+    if (count == 0)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' is empty: name at least one mesh (or use 'enabled: false' for none)",
+                    key);
+    if (count > 4096) return fail(c, n, PP_ERR_LIMIT, "too many mesh names in '%s' (%zu > 4096)", key, count);
+    const char **names = (const char **)arena_alloc(c->ar, count * sizeof(char *));
+    pp_manifest_pos *pos = (pp_manifest_pos *)arena_alloc(c->ar, count * sizeof(pp_manifest_pos));
+    if (!names || !pos) return fail(c, n, PP_ERR_OUT_OF_MEMORY, "out of memory");
+    size_t i = 0;
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; ++it, ++i) {
+        yaml_node_t *v = get_node(c, *it);
+        size_t m3 = path_push_index(c, i);
+        if (!get_string(c, v, "mesh name", &names[i])) return 0;
+        pos[i] = node_pos(v);
+        for (size_t j = 0; j < i; ++j)
+            if (strcmp(names[j], names[i]) == 0)
+                return fail(c, v, PP_ERR_SCHEMA, "mesh '%s' is listed twice in '%s' (first at line %d)", names[i], key,
+                            pos[j].line);
+        path_pop(c, m3);
+    }
+    me->select = strcmp(key, "include") == 0 ? PP_MANIFEST_MESHES_INCLUDE : PP_MANIFEST_MESHES_EXCLUDE;
+    me->name_count = (uint32_t)count;
+    me->names = names;
+    me->name_pos = pos;
+    path_pop(c, m2);
+    return 1;
+}
+
 static int parse_meshes(ctx *c, const yaml_node_t *n) {
     static const char *const keys[] = {"enabled", "quantization", "compression_level",
-                                       "max_texture_size", NULL};
+                                       "max_texture_size", "include", "exclude", NULL};
     static const char *const qkeys[] = {"position", "normal", "uv", "weight", NULL};
     size_t mark = path_push(c, "meshes");
     pp_manifest_meshes *me = &c->m->meshes;
@@ -788,6 +821,12 @@ static int parse_meshes(ctx *c, const yaml_node_t *n) {
         if (!get_int_range(c, v, "max_texture_size", 1, 16384, &me->max_texture_size)) return 0;
         path_pop(c, m2);
     }
+    yaml_node_t *inc = find_key(c, n, "include", NULL), *exc_key = NULL, *exc = find_key(c, n, "exclude", &exc_key);
+    if (inc && exc)
+        return fail(c, exc_key, PP_ERR_SCHEMA, "'meshes' has both 'include' and 'exclude': give one (include keeps "
+                    "only the named meshes, exclude drops them)");
+    if (inc && !parse_mesh_names(c, inc, "include", me)) return 0;
+    if (exc && !parse_mesh_names(c, exc, "exclude", me)) return 0;
     path_pop(c, mark);
     return 1;
 }

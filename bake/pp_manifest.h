@@ -110,8 +110,23 @@ typedef struct pp_manifest_analysis {
     float min_contact;            /* shortest contact kept, fraction of the cycle; default 0.05 */
 } pp_manifest_analysis;
 
+/* meshes: {include: [name, ...]} keeps only the named meshes, {exclude: [...]} drops them
+ * (one of the two). Names are the importer's pp_mesh names (the glTF mesh name, "name.k" for
+ * primitive k of a multi-primitive mesh, the node name when the mesh has none); the bake
+ * checks them against the character file and reports a name that matches nothing at its
+ * position here, with a "did you mean" and the list of names. */
+typedef enum pp_manifest_mesh_select {
+    PP_MANIFEST_MESHES_ALL = 0,
+    PP_MANIFEST_MESHES_INCLUDE = 1,
+    PP_MANIFEST_MESHES_EXCLUDE = 2
+} pp_manifest_mesh_select;
+
 typedef struct pp_manifest_meshes {
     int enabled;                  /* default 1 */
+    pp_manifest_mesh_select select;   /* default ALL */
+    uint32_t name_count;          /* > 0 when select != ALL; names unique */
+    const char *const *names;     /* [name_count] */
+    const pp_manifest_pos *name_pos;  /* [name_count] */
     int position_bits, normal_bits, uv_bits, weight_bits; /* Draco quantisation; defaults 14, 10, 12, 8 */
     int compression_level;        /* Draco speed/size 0..10; default 7 */
     int max_texture_size;         /* textures larger than this are resized; default 1024 */

@@ -76,10 +76,11 @@ static const char *k_skin_vs =
     "layout(location=2) in vec4 a_col;\n"
     "layout(location=3) in uvec4 a_joints;\n"
     "layout(location=4) in vec4 a_weights;\n"
+    "layout(location=5) in vec2 a_uv;\n"
     "uniform samplerBuffer u_skin;\n"
     "uniform mat4 u_vp;\n"
     "uniform float u_extrude;\n"
-    "out vec3 v_nrm; out vec4 v_col; out vec3 v_world;\n"
+    "out vec3 v_nrm; out vec4 v_col; out vec3 v_world; out vec2 v_uv;\n"
     "mat4 joint(uint j) {\n"
     "  int b = int(j) * 4;\n"
     "  return mat4(texelFetch(u_skin, b), texelFetch(u_skin, b + 1), texelFetch(u_skin, b + 2), texelFetch(u_skin, b + 3));\n"
@@ -90,14 +91,16 @@ static const char *k_skin_vs =
     "  vec3 n = normalize(mat3(s) * a_nrm);\n"
     "  vec4 w = s * vec4(a_pos, 1.0);\n"
     "  w.xyz += n * u_extrude;\n"
-    "  v_nrm = n; v_col = a_col; v_world = w.xyz;\n"
+    "  v_nrm = n; v_col = a_col; v_world = w.xyz; v_uv = a_uv;\n"
     "  gl_Position = u_vp * w;\n"
     "}\n";
 
 static const char *k_skin_fs =
     "#version 330 core\n"
-    "in vec3 v_nrm; in vec4 v_col; in vec3 v_world;\n"
+    "in vec3 v_nrm; in vec4 v_col; in vec3 v_world; in vec2 v_uv;\n"
     "uniform vec4 u_flat;\n"
+    "uniform sampler2D u_tex;\n"
+    "uniform int u_has_tex;\n"
     "out vec4 o_col;\n"
     "void main() {\n"
     "  if (u_flat.a > 0.0) { o_col = vec4(u_flat.rgb, 1.0); return; }\n"
@@ -105,7 +108,9 @@ static const char *k_skin_fs =
     "  vec3 sun = normalize(vec3(0.4, 0.85, 0.35));\n"
     "  float d = max(dot(n, sun), 0.0);\n"
     "  float hemi = 0.5 + 0.5 * n.y;\n"
-    "  vec3 c = v_col.rgb * (0.30 + 0.25 * hemi + 0.65 * d);\n"
+    "  vec3 base = v_col.rgb;\n"
+    "  if (u_has_tex != 0) base *= texture(u_tex, v_uv).rgb;\n"
+    "  vec3 c = base * (0.30 + 0.25 * hemi + 0.65 * d);\n"
     "  o_col = vec4(pow(c, vec3(1.0 / 1.1)), 1.0);\n"
     "}\n";
 
@@ -162,8 +167,9 @@ static const char *k_flat_fs =
 /* ---- renderer -------------------------------------------------------------------- */
 
 typedef struct gpu_mesh {
-    GLuint vao, vbo[5], ibo;
+    GLuint vao, vbo[6], ibo;
     GLsizei index_count;
+    GLuint texture;               /* 0: flat material colour */
 } gpu_mesh;
 
 typedef struct flat_vertex { float x, y, z; uint8_t rgba[4]; } flat_vertex;
@@ -173,7 +179,9 @@ struct pp_view_renderer {
     const pp_view_scene *scene;
     GLuint fbo, color_rb, depth_rb;
     GLuint skin_prog, ground_prog, flat_prog;
-    GLint skin_u_vp, skin_u_extrude, skin_u_flat, skin_u_skin;
+    GLint skin_u_vp, skin_u_extrude, skin_u_flat, skin_u_skin, skin_u_tex, skin_u_has_tex;
+    GLuint textures[PP_VIEW_MAX_TEXTURES];  /* 0 where the scene dropped the texture */
+    uint32_t texture_count;
     GLint ground_u_vp, ground_u_shadows, ground_u_count, ground_u_eye, ground_u_sky;
     GLint flat_u_mvp;
     GLuint skin_tbo, skin_tex;
@@ -228,10 +236,31 @@ static GLuint program(const char *vs, const char *fs, pp_diag *diag, const char 
     return p;
 }
 
-static void upload_mesh(gpu_mesh *g, const pp_mesh *m) {
+static GLuint upload_texture(const pp_view_texture *t) {
+    if (!t || !t->rgba) return 0;
+    GLuint tex = 0;
+    glGenTextures(1, &tex);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    /* rows top first: glTF's v = 0 is the image's top row, which GL then samples at t = 0 */
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, (GLsizei)t->width, (GLsizei)t->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 t->rgba);
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glActiveTexture(GL_TEXTURE0);
+    return tex;
+}
+
+static void upload_mesh(gpu_mesh *g, const pp_mesh *m, GLuint texture) {
     glGenVertexArrays(1, &g->vao);
     glBindVertexArray(g->vao);
-    glGenBuffers(5, g->vbo);
+    glGenBuffers(6, g->vbo);
+    g->texture = m->uvs ? texture : 0;
     glGenBuffers(1, &g->ibo);
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo[0]);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(float) * 3 * m->vertex_count), m->positions, GL_STATIC_DRAW);
@@ -253,7 +282,14 @@ static void upload_mesh(gpu_mesh *g, const pp_mesh *m) {
         glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, NULL);
     } else {
         glDisableVertexAttribArray(2);
-        glVertexAttrib4f(2, 0.85f, 0.72f, 0.55f, 1.0f);
+    }
+    if (m->uvs) {
+        glBindBuffer(GL_ARRAY_BUFFER, g->vbo[5]);
+        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(float) * 2 * m->vertex_count), m->uvs, GL_STATIC_DRAW);
+        glEnableVertexAttribArray(5);
+        glVertexAttribPointer(5, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+    } else {
+        glDisableVertexAttribArray(5);
     }
     if (m->joints && m->weights) {
         glBindBuffer(GL_ARRAY_BUFFER, g->vbo[3]);
@@ -296,6 +332,8 @@ pp_result pp_view_renderer_create(uint32_t width, uint32_t height, const pp_view
     r->skin_u_extrude = glGetUniformLocation(r->skin_prog, "u_extrude");
     r->skin_u_flat = glGetUniformLocation(r->skin_prog, "u_flat");
     r->skin_u_skin = glGetUniformLocation(r->skin_prog, "u_skin");
+    r->skin_u_tex = glGetUniformLocation(r->skin_prog, "u_tex");
+    r->skin_u_has_tex = glGetUniformLocation(r->skin_prog, "u_has_tex");
     r->ground_u_vp = glGetUniformLocation(r->ground_prog, "u_vp");
     r->ground_u_shadows = glGetUniformLocation(r->ground_prog, "u_shadows");
     r->ground_u_count = glGetUniformLocation(r->ground_prog, "u_shadow_count");
@@ -326,7 +364,14 @@ pp_result pp_view_renderer_create(uint32_t width, uint32_t height, const pp_view
         res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
         goto fail;
     }
-    for (uint32_t i = 0; i < nm; ++i) upload_mesh(&r->meshes[i], pp_view_scene_mesh(scene, i));
+    r->texture_count = pp_view_scene_texture_count(scene);
+    if (r->texture_count > PP_VIEW_MAX_TEXTURES) r->texture_count = PP_VIEW_MAX_TEXTURES;
+    for (uint32_t i = 0; i < r->texture_count; ++i) r->textures[i] = upload_texture(pp_view_scene_texture(scene, i));
+    for (uint32_t i = 0; i < nm; ++i) {
+        const pp_mesh *m = pp_view_scene_mesh(scene, i);
+        GLuint tex = m->texture >= 0 && (uint32_t)m->texture < r->texture_count ? r->textures[m->texture] : 0;
+        upload_mesh(&r->meshes[i], m, tex);
+    }
     r->mesh_count = nm;
 
     glGenBuffers(1, &r->skin_tbo);
@@ -361,9 +406,11 @@ void pp_view_renderer_destroy(pp_view_renderer *r) {
     if (!r) return;
     for (uint32_t i = 0; i < r->mesh_count; ++i) {
         glDeleteVertexArrays(1, &r->meshes[i].vao);
-        glDeleteBuffers(5, r->meshes[i].vbo);
+        glDeleteBuffers(6, r->meshes[i].vbo);
         glDeleteBuffers(1, &r->meshes[i].ibo);
     }
+    for (uint32_t i = 0; i < r->texture_count; ++i)
+        if (r->textures[i]) glDeleteTextures(1, &r->textures[i]);
     free(r->meshes);
     free(r->flat);
     if (r->skin_tex) glDeleteTextures(1, &r->skin_tex);
@@ -487,9 +534,22 @@ static void draw_meshes(pp_view_renderer *r, const pp_mat4 *vp, float extrude, c
     glUniform1f(r->skin_u_extrude, extrude);
     glUniform4fv(r->skin_u_flat, 1, flat);
     glUniform1i(r->skin_u_skin, 0);
+    glUniform1i(r->skin_u_tex, 1);
     for (uint32_t i = 0; i < r->mesh_count; ++i) {
         const pp_mesh *m = pp_view_scene_mesh(r->scene, i);
         glBindVertexArray(r->meshes[i].vao);
+        /* glTF base colour = texture * vertex colour: white under a texture, the material
+         * beige on an untextured mesh without colours */
+        const GLuint tex = r->meshes[i].texture;
+        glUniform1i(r->skin_u_has_tex, tex ? 1 : 0);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D, tex);
+        glActiveTexture(GL_TEXTURE0);
+        if (!m->colors) {
+            if (tex) glVertexAttrib4f(2, 1.0f, 1.0f, 1.0f, 1.0f);
+            else glVertexAttrib4f(2, 0.85f, 0.72f, 0.55f, 1.0f);
+        }
+        if (!m->uvs) glVertexAttrib2f(5, 0.0f, 0.0f);
         if (!(m->joints && m->weights)) {
             glVertexAttribI4ui(3, m->rigid_joint >= 0 ? (GLuint)m->rigid_joint : 0u, 0, 0, 0);
             glVertexAttrib4f(4, 1, 0, 0, 0);
@@ -563,9 +623,10 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
             static const uint8_t phone[4] = {40, 40, 50, 255};
             pp_vec3 a = f->phone;
             if (!draw->draw_phone) {
-                /* seen through the phone: start just below the screen centre */
+                /* seen through the phone: start just below the screen centre (of the phone,
+                 * not of a camera pulled back behind it for a large character) */
                 pp_vec3 down = pp_quat_rotate(cam->orientation, pp_v3(0, -0.04f, -0.12f));
-                a = pp_v3_add(cam->eye, down);
+                a = pp_v3_add(f->phone, down);
             }
             if (f->held) {
                 flat_push(r, a.x, a.y, a.z, stick);

@@ -8,7 +8,9 @@
  * What is drawn: a sky gradient, the ground (y = 0) with a 1 m / 10 cm grid and soft
  * blob shadows under the pelvis, feet and head, the skinned meshes (GPU skinning: the
  * skinning matrices go to a texture buffer, four weights per vertex in the vertex
- * shader), an outline around the character when it can be grabbed (inverted hull), the
+ * shader; base colour = the mesh's texture (pp_view_scene_texture, sampled at its UVs,
+ * mipmapped) times its vertex colour, or its flat material colour when it has no usable
+ * texture), an outline around the character when it can be grabbed (inverted hull), the
  * MotionStick as a line from the phone to the grabbed point, the HUD text (stb_easy_font)
  * and the live inset of the lookup border (paper Fig. 4) with u and u'.
  *

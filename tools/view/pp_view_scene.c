@@ -12,10 +12,49 @@
 #include "pp_sm.h"
 #endif
 
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+
+/* stb_image for the pack's PNG textures: PNG only, from memory, file-local symbols. The
+ * bytes are untrusted: sizes are checked before stb sees them and stbi's own dimension
+ * limit is set to ours. */
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_STATIC
+#define STBI_ONLY_PNG
+#define STBI_NO_STDIO
+#define STBI_NO_LINEAR
+#define STBI_NO_HDR
+#define STBI_MAX_DIMENSIONS PP_VIEW_MAX_TEXTURE_SIDE
+#if defined(__GNUC__)
+/* stb declares static functions it does not define under STBI_ONLY_PNG; GCC reports them at
+ * the end of the file, after any pop, so this one stays off for the whole file. */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wdouble-promotion"
+#pragma GCC diagnostic ignored "-Wcast-qual"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmissing-prototypes"
+#pragma GCC diagnostic ignored "-Wstrict-prototypes"
+#pragma GCC diagnostic ignored "-Wold-style-definition"
+#pragma GCC diagnostic ignored "-Wcast-align"
+#pragma GCC diagnostic ignored "-Wfloat-conversion"
+#pragma GCC diagnostic ignored "-Wmissing-declarations"
+#pragma GCC diagnostic ignored "-Wswitch-default"
+#pragma GCC diagnostic ignored "-Wunused-but-set-variable"
+#endif
+#include <stb/stb_image.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 #define MAX_BORDERS 16
 
@@ -43,6 +82,10 @@ struct pp_view_scene {
 #endif
     pp_mesh bone_mesh;
     bool has_bone_mesh;
+    pp_view_texture textures[PP_VIEW_MAX_TEXTURES];
+    uint32_t texture_count;
+    pp_vec3 bounds_min, bounds_max;
+    char warnings[1024];
     /* playback */
     const pp_clip *clip;
     const pp_blendspace *bs;
@@ -218,6 +261,108 @@ void pp_view_bone_mesh_free(pp_mesh *m) {
     memset(m, 0, sizeof *m);
 }
 
+/* ---- textures (TEXR) ------------------------------------------------------------ */
+
+static uint32_t get_u32(const uint8_t *p) {
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void warn_line(char *w, size_t cap, const char *fmt, ...) {
+    if (!w || cap == 0) return;
+    size_t used = strlen(w);
+    if (used + 1 >= cap) return;
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(w + used, cap - used, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    used = strlen(w);
+    if (used + 1 < cap) {
+        w[used] = '\n';
+        w[used + 1] = '\0';
+    }
+}
+
+uint32_t pp_view_textures_decode(const void *bytes, uint64_t size, pp_view_texture *out, uint32_t cap,
+                                 uint32_t *out_count, char *warnings, size_t warnings_size) {
+    *out_count = 0;
+    const uint8_t *b = (const uint8_t *)bytes;
+    if (!b || size < 8) {
+        warn_line(warnings, warnings_size, "textures: section of %llu bytes is shorter than its 8-byte header; "
+                  "drawn in flat colour", (unsigned long long)size);
+        return 0;
+    }
+    uint32_t version = get_u32(b), count = get_u32(b + 4);
+    if (version != 1u) {
+        warn_line(warnings, warnings_size, "textures: section version %u, this viewer reads 1; drawn in flat colour",
+                  version);
+        return 0;
+    }
+    if (count > cap) {
+        warn_line(warnings, warnings_size, "textures: %u in the section, the viewer keeps the first %u", count, cap);
+        count = cap;
+    }
+    uint64_t off = 8;
+    uint32_t decoded = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+        out[i].width = out[i].height = 0;
+        out[i].rgba = NULL;
+        *out_count = i + 1;
+        if (16 > size - off) {
+            warn_line(warnings, warnings_size, "texture %u: record header past the end of the section (%llu bytes); "
+                      "this and later textures are drawn in flat colour", i, (unsigned long long)size);
+            break;
+        }
+        uint32_t w = get_u32(b + off), h = get_u32(b + off + 4), ch = get_u32(b + off + 8), n = get_u32(b + off + 12);
+        off += 16;
+        uint64_t padded = ((uint64_t)n + 3u) & ~(uint64_t)3u;
+        if ((uint64_t)n > size - off) {
+            warn_line(warnings, warnings_size, "texture %u: PNG of %u bytes runs past the end of the section; this and "
+                      "later textures are drawn in flat colour", i, n);
+            break;
+        }
+        const uint8_t *png = b + off;
+        off += padded <= size - off ? padded : size - off;
+        if (w == 0 || h == 0 || w > PP_VIEW_MAX_TEXTURE_SIDE || h > PP_VIEW_MAX_TEXTURE_SIDE || ch == 0 || ch > 4) {
+            warn_line(warnings, warnings_size, "texture %u: header says %ux%u with %u channels (want 1..%u per side, "
+                      "1..4 channels); drawn in flat colour", i, w, h, ch, PP_VIEW_MAX_TEXTURE_SIDE);
+            continue;
+        }
+        if (n > (uint32_t)INT32_MAX) {
+            warn_line(warnings, warnings_size, "texture %u: PNG of %u bytes is too large; drawn in flat colour", i, n);
+            continue;
+        }
+        int iw = 0, ih = 0, ic = 0;
+        if (!stbi_info_from_memory(png, (int)n, &iw, &ih, &ic) || (uint32_t)iw != w || (uint32_t)ih != h) {
+            const char *why = stbi_failure_reason();
+            if (iw > 0 && ((uint32_t)iw != w || (uint32_t)ih != h))
+                warn_line(warnings, warnings_size, "texture %u: PNG is %dx%d, its header says %ux%u; drawn in flat "
+                          "colour", i, iw, ih, w, h);
+            else
+                warn_line(warnings, warnings_size, "texture %u: not a PNG stb_image can read (%s); drawn in flat colour",
+                          i, why ? why : "unknown");
+            continue;
+        }
+        uint8_t *px = stbi_load_from_memory(png, (int)n, &iw, &ih, &ic, 4);
+        if (!px || (uint32_t)iw != w || (uint32_t)ih != h) {
+            const char *why = stbi_failure_reason();
+            warn_line(warnings, warnings_size, "texture %u: PNG does not decode (%s); drawn in flat colour", i,
+                      why ? why : "unknown");
+            if (px) stbi_image_free(px);
+            continue;
+        }
+        /* stbi's buffer comes from malloc (no STBI_MALLOC override): the caller frees it */
+        out[i].width = w;
+        out[i].height = h;
+        out[i].rgba = px;
+        ++decoded;
+    }
+    return decoded;
+}
+
 /* ---- scene ------------------------------------------------------------------------ */
 
 static void find_joints(pp_view_scene *s) {
@@ -353,6 +498,40 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
     find_joints(s);
     r = load_meshes(s, diag);
     if (r != PP_OK) goto fail;
+    if (s->pack_meshes) {
+        uint64_t tsize = 0;
+        const void *tex = pp_pack_section(s->pack, PP_SECTION_TEXTURE, &tsize);
+        if (tex)
+            pp_view_textures_decode(tex, tsize, s->textures, PP_VIEW_MAX_TEXTURES, &s->texture_count, s->warnings,
+                                    sizeof s->warnings);
+        for (uint32_t i = 0; i < s->mesh_count; ++i) {
+            int32_t t = s->meshes[i].texture;
+            if (t < 0) continue;
+            if ((uint32_t)t >= s->texture_count) {
+                warn_line(s->warnings, sizeof s->warnings, "mesh '%s': texture %d, the pack has %u; drawn in flat colour",
+                          s->meshes[i].name ? s->meshes[i].name : "?", t, s->texture_count);
+                s->meshes[i].texture = -1;
+            } else if (!s->meshes[i].uvs) {
+                warn_line(s->warnings, sizeof s->warnings, "mesh '%s': textured but without UVs; drawn in flat colour",
+                          s->meshes[i].name ? s->meshes[i].name : "?");
+                s->meshes[i].texture = -1;
+            }
+        }
+    }
+    bool have_bounds = false;
+    for (uint32_t i = 0; i < s->mesh_count; ++i) {
+        pp_vec3 lo, hi;
+        if (s->meshes[i].vertex_count == 0) continue;
+        pp_mesh_bounds(&s->meshes[i], &lo, &hi);
+        if (!have_bounds) {
+            have_bounds = true;
+            s->bounds_min = lo;
+            s->bounds_max = hi;
+        } else {
+            s->bounds_min = pp_v3(fminf(s->bounds_min.x, lo.x), fminf(s->bounds_min.y, lo.y), fminf(s->bounds_min.z, lo.z));
+            s->bounds_max = pp_v3(fmaxf(s->bounds_max.x, hi.x), fmaxf(s->bounds_max.y, hi.y), fmaxf(s->bounds_max.z, hi.z));
+        }
+    }
 
     {
         uint64_t bsize = 0;
@@ -461,6 +640,7 @@ void pp_view_scene_destroy(pp_view_scene *s) {
     free(s->draco);
 #endif
     if (s->has_bone_mesh) pp_view_bone_mesh_free(&s->bone_mesh);
+    for (uint32_t i = 0; i < s->texture_count; ++i) free(s->textures[i].rgba);
     free(s->meshes);
     free(s->inv_rest);
     free(s->local);
@@ -615,6 +795,25 @@ bool pp_view_scene_poll_reload(pp_view_scene *s, const char **out_error) {
 uint32_t pp_view_scene_mesh_count(const pp_view_scene *s) { return s->mesh_count; }
 const pp_mesh *pp_view_scene_mesh(const pp_view_scene *s, uint32_t i) { return i < s->mesh_count ? &s->meshes[i] : NULL; }
 bool pp_view_scene_has_pack_meshes(const pp_view_scene *s) { return s->pack_meshes; }
+uint32_t pp_view_scene_texture_count(const pp_view_scene *s) { return s->texture_count; }
+const pp_view_texture *pp_view_scene_texture(const pp_view_scene *s, uint32_t i) {
+    return i < s->texture_count ? &s->textures[i] : NULL;
+}
+const char *pp_view_scene_warnings(const pp_view_scene *s) { return s->warnings; }
+void pp_view_scene_bounds(const pp_view_scene *s, pp_vec3 *out_min, pp_vec3 *out_max) {
+    *out_min = s->bounds_min;
+    *out_max = s->bounds_max;
+}
+
+pp_view_framing pp_view_framing_from_bounds(pp_vec3 lo, pp_vec3 hi) {
+    pp_view_framing f;
+    float h = hi.y - fminf(lo.y, 0.0f);
+    if (!isfinite(h)) h = PP_VIEW_REFERENCE_HEIGHT;
+    f.height = pp_clampf(h, 0.1f, 50.0f);
+    f.scale = f.height / PP_VIEW_REFERENCE_HEIGHT;
+    f.centre = pp_v3_scale(pp_v3_add(lo, hi), 0.5f);
+    return f;
+}
 const pp_pack *pp_view_scene_pack(const pp_view_scene *s) { return s->pack; }
 
 bool pp_view_scene_has_character(const pp_view_scene *s) {

@@ -7,6 +7,15 @@
  *   PP_VIEW_HAVE_DRACO), LOD 0 only; a pack without meshes (e.g. pp-fixture-pack) is drawn
  *   as generated bone boxes, one box per bone, rigidly skinned to the parent joint in the
  *   rest pose, so any pack can be looked at.
+ *   Base-colour textures come from the pack's TEXR section (layout in bake/pp_bake.h:
+ *   u32 version 1, u32 count, per texture u32 width, height, channels, png_size, PNG bytes
+ *   padded to 4), PNG-decoded with stb_image to RGBA8. The section is untrusted: every
+ *   size is bounds-checked; a texture that does not decode, or decodes to other dimensions
+ *   than its header says, is dropped with a warning (pp_view_scene_warnings) and the
+ *   meshes that use it keep their flat material colour. A malformed section header drops
+ *   all textures the same way; it never fails the load.
+ *   Bounds: the bind-pose box of the meshes drawn (pp_view_scene_bounds), from which the
+ *   cameras are framed (pp_view_framing).
  *
  * Drivers
  *   - character (desc.sm_path set and the build has runtime/character, PP_VIEW_HAVE_CHARACTER):
@@ -94,10 +103,35 @@ pp_result pp_view_scene_update(pp_view_scene *scene, const pp_phone_sample *phon
  * it loaded). Cheap: one stat(). */
 bool pp_view_scene_poll_reload(pp_view_scene *scene, const char **out_error);
 
+/* A decoded base-colour texture: RGBA8, top row first (glTF UV (0, 0) is its top-left
+ * corner). pixels NULL when the texture was dropped (see the warnings). */
+typedef struct pp_view_texture {
+    uint32_t width, height;
+    uint8_t *rgba;
+} pp_view_texture;
+
+#define PP_VIEW_MAX_TEXTURES 64u
+#define PP_VIEW_MAX_TEXTURE_SIDE 8192u
+
+/* Decodes a TEXR section (see the top). Fills out[0 .. *out_count) (count capped at cap;
+ * entries that fail have rgba NULL) and appends one line per problem to warnings
+ * ("texture 2: PNG does not decode (bad zlib header); drawn in flat colour"). Returns the
+ * number of textures decoded. Free each rgba with free(). */
+uint32_t pp_view_textures_decode(const void *bytes, uint64_t size, pp_view_texture *out, uint32_t cap,
+                                 uint32_t *out_count, char *warnings, size_t warnings_size);
+
 /* Meshes to draw (skinned, bind-pose positions) and the skeleton. */
 uint32_t pp_view_scene_mesh_count(const pp_view_scene *scene);
 const pp_mesh *pp_view_scene_mesh(const pp_view_scene *scene, uint32_t index);
 bool pp_view_scene_has_pack_meshes(const pp_view_scene *scene);
+/* Textures of the pack (count 0 without a TEXR section); a mesh's texture index into
+ * them, or a dropped texture, means flat colour. */
+uint32_t pp_view_scene_texture_count(const pp_view_scene *scene);
+const pp_view_texture *pp_view_scene_texture(const pp_view_scene *scene, uint32_t index);
+/* Load warnings, one per line ("" when none): dropped textures. */
+const char *pp_view_scene_warnings(const pp_view_scene *scene);
+/* Axis-aligned box of the drawn meshes' bind-pose positions (model space, metres). */
+void pp_view_scene_bounds(const pp_view_scene *scene, pp_vec3 *out_min, pp_vec3 *out_max);
 const pp_pack *pp_view_scene_pack(const pp_view_scene *scene);
 /* True when a runtime character drives the scene. */
 bool pp_view_scene_has_character(const pp_view_scene *scene);
@@ -113,6 +147,20 @@ bool pp_view_scene_border(const pp_view_scene *scene, uint32_t *out_count, const
  * with pp_view_bone_mesh_free. */
 pp_result pp_view_bone_mesh_build(const pp_skeleton *skeleton, pp_mesh *out, pp_diag *diag);
 void pp_view_bone_mesh_free(pp_mesh *mesh);
+
+/* Camera framing for a character of this bind-pose box: scale = height /
+ * PP_VIEW_REFERENCE_HEIGHT, where height = max.y - min(min.y, 0) (clamped to 0.1 .. 50 m).
+ * The cameras were tuned on the default puppet, whose height is the reference, so the
+ * puppet's framing is unchanged (scale 1) and every other character is seen the same way
+ * at its own size: the follow camera's offset and target height, the desktop phone's
+ * start pose and the headless phone camera's pull-back all scale with it. */
+#define PP_VIEW_REFERENCE_HEIGHT 1.015f  /* content/puppet: bind-pose top of the head at 1.015 m */
+typedef struct pp_view_framing {
+    float height;      /* metres */
+    float scale;       /* height / PP_VIEW_REFERENCE_HEIGHT */
+    pp_vec3 centre;    /* of the box, model space */
+} pp_view_framing;
+pp_view_framing pp_view_framing_from_bounds(pp_vec3 min, pp_vec3 max);
 
 /* Affine inverse of a matrix with bottom row 0 0 0 1 (general 3x3 part). False when
  * singular. */

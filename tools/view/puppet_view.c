@@ -222,13 +222,35 @@ static bool on_path(const char *prog) {
     return false;
 }
 
-/* Follow camera: behind-right of the character, looking at the pelvis height. */
-static pp_view_camera follow_camera(const pp_view_scene_frame *f, pp_vec3 *smooth, bool first) {
-    pp_vec3 target = pp_v3(f->root.x, 0.6f, f->root.z);
+/* Follow camera: behind-right of the character, looking at the pelvis height; offsets for
+ * the default puppet, scaled to the character's size (pp_view_framing). */
+static pp_view_camera follow_camera(const pp_view_scene_frame *f, const pp_view_framing *fr, pp_vec3 *smooth,
+                                    bool first) {
+    const float k = fr->scale;
+    pp_vec3 target = pp_v3(f->root.x, 0.6f * k, f->root.z);
     if (first) *smooth = target;
     else *smooth = pp_v3_lerp(*smooth, target, 0.08f);
-    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f, 0.9f, -1.8f));
+    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f * k, 0.9f * k, -1.8f * k));
     return pp_view_camera_look_at(eye, *smooth, PP_PI / 3.0f);
+}
+
+/* The phone's view of a character larger than the puppet: the phone's orientation from a
+ * point pulled back along its view axis, 2 m per metre of height above the puppet's (the
+ * traces hold the phone about 2 m from a 1 m puppet), so its head stays in the picture.
+ * Only the picture moves: the phone sample that drives the character is unchanged. */
+static pp_view_camera phone_camera(pp_vec3 phone, pp_quat orientation, const pp_view_framing *fr) {
+    pp_view_camera c;
+    const float back = fr->scale > 1.0f ? 2.0f * (fr->scale - 1.0f) * PP_VIEW_REFERENCE_HEIGHT : 0.0f;
+    c.eye = pp_v3_add(phone, pp_quat_rotate(orientation, pp_v3(0.0f, 0.0f, back)));
+    c.orientation = orientation;
+    c.fov_y = PP_PI / 3.0f;
+    return c;
+}
+
+static pp_view_framing scene_framing(const pp_view_scene *scene) {
+    pp_vec3 lo, hi;
+    pp_view_scene_bounds(scene, &lo, &hi);
+    return pp_view_framing_from_bounds(lo, hi);
 }
 
 static void fill_hud(pp_view_hud *h, const pp_view_scene_frame *f, const pp_view_skate *skate, float frame_ms,
@@ -346,6 +368,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
     }
     pp_vec3 smooth = pp_v3(0, 0, 0);
+    const pp_view_framing framing = scene_framing(scene);
     char hud[2048];
     /* The runtime steps at most MAX_STEP_S whatever --fps is: the MotionStick restarts its
      * filter (velocity 0) after a gap of more than 0.25 s, so --fps 1 without sub-steps
@@ -380,12 +403,8 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
         double b = now_s();
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &smooth, k == 0);
-        else {
-            cam.eye = s.position;
-            cam.orientation = s.orientation;
-            cam.fov_y = PP_PI / 3.0f;
-        }
+        if (o->follow) cam = follow_camera(&f, &framing, &smooth, k == 0);
+        else cam = phone_camera(s.position, s.orientation, &framing);
         pp_view_hud h;
         /* Timings are not shown in files: the frames must not depend on the machine. */
         fill_hud(&h, &f, &skate, -1.0f, 0.0f, false, NULL);
@@ -555,7 +574,8 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     pp_view_logic_desc ld;
     memset(&ld, 0, sizeof ld);
     /* a step back from where the traces hold the phone, looking down at the puppet */
-    ld.position = pp_v3(0.0f, 1.3f, -1.9f);
+    const pp_view_framing framing = scene_framing(scene);
+    ld.position = pp_v3(0.0f, 1.3f * framing.scale, -1.9f * framing.scale);
     ld.yaw = PP_PI;
     ld.pitch = -0.42f;
     pp_view_logic_init(&logic, &ld);
@@ -668,8 +688,9 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         }
         if (!have_frame) continue;
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &smooth, false);
+        if (o->follow) cam = follow_camera(&f, &framing, &smooth, false);
         else {
+            /* the desktop phone starts at the character's scale already (ld.position) */
             cam.eye = logic.position;
             cam.orientation = pp_view_logic_orientation(&logic);
             cam.fov_y = PP_PI / 3.0f;
@@ -735,6 +756,16 @@ int main(int argc, char **argv) {
     if (pp_view_scene_create(&sd, &scene, &d) != PP_OK) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
         return 1;
+    }
+    {
+        /* dropped textures and the like: the picture is still drawn (flat colour) */
+        const char *w = pp_view_scene_warnings(scene);
+        for (const char *p = w; *p;) {
+            size_t n = strcspn(p, "\n");
+            fprintf(stderr, "puppet-view: warning: %s: %.*s\n", o.pack, (int)n, p);
+            p += n;
+            if (*p == '\n') ++p;
+        }
     }
     int rc;
     if (o.headless) rc = run_headless(&o, scene);
