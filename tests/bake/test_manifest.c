@@ -301,6 +301,51 @@ static void test_edit_distance(void) {
     PP_CHECK_EQ_INT(pp_manifest_edit_distance("same", "same"), 0);
 }
 
+/* meshes: include / exclude (the names are checked against the file by the bake). */
+static void test_mesh_selection(void) {
+    const char *head = "character: {source: a.glb}\nclips: {idle: Idle}\n";
+    char buf[1024];
+    pp_manifest *m = NULL;
+    pp_diag d;
+    snprintf(buf, sizeof buf, "%smeshes:\n  include: [Body, 'Sword.1']\n  max_texture_size: 512\n", head);
+    PP_CHECK_MSG(load_text(buf, &m, &d) == PP_OK, "%s", d.message);
+    if (m) {
+        PP_CHECK_EQ_INT(m->meshes.select, PP_MANIFEST_MESHES_INCLUDE);
+        PP_CHECK_EQ_INT(m->meshes.name_count, 2);
+        PP_CHECK(strcmp(m->meshes.names[0], "Body") == 0 && strcmp(m->meshes.names[1], "Sword.1") == 0);
+        PP_CHECK_EQ_INT(m->meshes.name_pos[1].line, 4);
+        PP_CHECK_EQ_INT(m->meshes.name_pos[1].col, 19);
+        PP_CHECK_EQ_INT(m->meshes.max_texture_size, 512);
+        pp_manifest_destroy(m);
+    }
+    snprintf(buf, sizeof buf, "%smeshes:\n  exclude:\n    - Shield\n", head);
+    PP_CHECK_MSG(load_text(buf, &m, &d) == PP_OK, "%s", d.message);
+    if (m) {
+        PP_CHECK_EQ_INT(m->meshes.select, PP_MANIFEST_MESHES_EXCLUDE);
+        PP_CHECK_EQ_INT(m->meshes.name_count, 1);
+        PP_CHECK_EQ_INT(m->meshes.name_pos[0].line, 5);
+        pp_manifest_destroy(m);
+    }
+    PP_CHECK(load_text(head, &m, &d) == PP_OK);
+    if (m) {
+        PP_CHECK_EQ_INT(m->meshes.select, PP_MANIFEST_MESHES_ALL);
+        PP_CHECK_EQ_INT(m->meshes.name_count, 0);
+        pp_manifest_destroy(m);
+    }
+    snprintf(buf, sizeof buf, "%smeshes:\n  include: [A]\n  exclude: [B]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 5, 3, "has both 'include' and 'exclude'");
+    snprintf(buf, sizeof buf, "%smeshes:\n  include: []\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 4, 12, "'include' is empty");
+    snprintf(buf, sizeof buf, "%smeshes:\n  exclude: Shield\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 4, 12, "'exclude' must be a list of mesh names, got a scalar (at /meshes/exclude)");
+    snprintf(buf, sizeof buf, "%smeshes:\n  include: [A, B, A]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 4, 19, "mesh 'A' is listed twice in 'include'");
+    snprintf(buf, sizeof buf, "%smeshes:\n  include: [A, {x: 1}]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 4, 16, "(at /meshes/include/1)");
+    snprintf(buf, sizeof buf, "%smeshes:\n  inclde: [A]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 4, 3, "did you mean 'include'?");
+}
+
 int main(void) {
     PP_RUN(test_full_manifest);
     PP_RUN(test_defaults);
@@ -309,5 +354,6 @@ int main(void) {
     PP_RUN(test_errors);
     PP_RUN(test_out_of_memory);
     PP_RUN(test_edit_distance);
+    PP_RUN(test_mesh_selection);
     return pp_test_finish();
 }

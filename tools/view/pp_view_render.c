@@ -67,6 +67,24 @@ pp_view_camera pp_view_camera_look_at(pp_vec3 eye, pp_vec3 target, float fov_y) 
     return c;
 }
 
+pp_view_camera pp_view_follow_camera(pp_vec3 root, const pp_view_framing *fr, pp_vec3 *smooth, bool first) {
+    const float k = fr->scale;
+    pp_vec3 target = pp_v3(root.x, 0.6f * k, root.z);
+    if (first) *smooth = target;
+    else *smooth = pp_v3_lerp(*smooth, target, 0.08f);
+    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f * k, 0.9f * k, -1.8f * k));
+    return pp_view_camera_look_at(eye, *smooth, PP_PI / 3.0f);
+}
+
+pp_view_camera pp_view_phone_camera(pp_vec3 phone, pp_quat orientation, const pp_view_framing *fr) {
+    pp_view_camera c;
+    const float back = fr->scale > 1.0f ? 2.0f * (fr->scale - 1.0f) * PP_VIEW_REFERENCE_HEIGHT : 0.0f;
+    c.eye = pp_v3_add(phone, pp_quat_rotate(orientation, pp_v3(0.0f, 0.0f, back)));
+    c.orientation = orientation;
+    c.fov_y = PP_PI / 3.0f;
+    return c;
+}
+
 /* ---- shaders ---------------------------------------------------------------------- */
 
 static const char *k_skin_vs =

@@ -50,6 +50,17 @@ bool pp_view_project(const pp_mat4 *view_proj, pp_vec3 p, uint32_t width, uint32
 /* A camera that looks at target from eye (world up +Y). */
 pp_view_camera pp_view_camera_look_at(pp_vec3 eye, pp_vec3 target, float fov_y);
 
+/* Follow camera: behind-right of the character, looking at its pelvis height; the offsets
+ * were tuned on the default puppet and scale with framing->scale. *smooth is the camera's
+ * target, eased towards the root (first: set to it). */
+pp_view_camera pp_view_follow_camera(pp_vec3 root, const pp_view_framing *framing, pp_vec3 *smooth, bool first);
+/* The phone's view: the phone's orientation, from a point pulled back along its view axis
+ * by 2 m per reference height above the puppet's (the traces hold the phone about 2 m from
+ * the 1 m puppet), so a large character's head stays in the picture; the puppet and
+ * smaller characters see exactly the phone's pose. Only the picture moves: the phone
+ * sample that drives the character is unchanged. */
+pp_view_camera pp_view_phone_camera(pp_vec3 phone, pp_quat orientation, const pp_view_framing *framing);
+
 typedef struct pp_view_renderer pp_view_renderer;
 
 pp_result pp_view_renderer_create(uint32_t width, uint32_t height, const pp_view_scene *scene,

@@ -443,6 +443,44 @@ static pp_result load_meshes(pp_view_scene *s, pp_diag *diag) {
     return PP_OK;
 }
 
+/* The box of the meshes skinned to the rest pose, as the renderer would draw them at the
+ * origin: bind-pose positions are in the skin's own units (a glTF node above the skeleton
+ * may scale them), the skinned ones are in metres. */
+static void rest_bounds(pp_view_scene *s) {
+    pp_local_to_model_job lj = {s->skeleton, s->skeleton->rest, s->world, s->joint_count, NULL};
+    pp_local_to_model_run(&lj);
+    pp_skinning_job sj = {&s->skin_skeleton, s->world, s->skin, s->joint_count};
+    pp_skinning_run(&sj);
+    bool have = false;
+    pp_vec3 lo = pp_v3(0, 0, 0), hi = pp_v3(0, 0, 0);
+    for (uint32_t i = 0; i < s->mesh_count; ++i) {
+        const pp_mesh *m = &s->meshes[i];
+        for (uint32_t v = 0; v < m->vertex_count; ++v) {
+            pp_vec3 p = pp_v3(m->positions[v * 3], m->positions[v * 3 + 1], m->positions[v * 3 + 2]), q = pp_v3(0, 0, 0);
+            if (m->joints && m->weights) {
+                for (int k = 0; k < 4; ++k) {
+                    float w = m->weights[v * 4 + (uint32_t)k];
+                    uint16_t j = m->joints[v * 4 + (uint32_t)k];
+                    if (w != 0.0f && j < s->joint_count) q = pp_v3_add(q, pp_v3_scale(pp_mat4_point(&s->skin[j], p), w));
+                }
+            } else if (m->rigid_joint >= 0 && (uint32_t)m->rigid_joint < s->joint_count) {
+                q = pp_mat4_point(&s->skin[m->rigid_joint], p);
+            } else {
+                q = pp_mat4_point(&s->skin[0], p);
+            }
+            if (!isfinite(q.x) || !isfinite(q.y) || !isfinite(q.z)) continue;
+            if (!have) {
+                lo = hi = q;
+                have = true;
+            }
+            lo = pp_v3(fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z));
+            hi = pp_v3(fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z));
+        }
+    }
+    s->bounds_min = lo;
+    s->bounds_max = hi;
+}
+
 #if defined(PP_VIEW_HAVE_CHARACTER)
 static bool file_stamp(const char *path, struct timespec *mt, off_t *size) {
     struct stat st;
@@ -498,7 +536,9 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
     find_joints(s);
     r = load_meshes(s, diag);
     if (r != PP_OK) goto fail;
-    if (s->pack_meshes) {
+    if (s->pack_meshes && desc->no_textures) {
+        for (uint32_t i = 0; i < s->mesh_count; ++i) s->meshes[i].texture = -1;
+    } else if (s->pack_meshes) {
         uint64_t tsize = 0;
         const void *tex = pp_pack_section(s->pack, PP_SECTION_TEXTURE, &tsize);
         if (tex)
@@ -518,20 +558,7 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
             }
         }
     }
-    bool have_bounds = false;
-    for (uint32_t i = 0; i < s->mesh_count; ++i) {
-        pp_vec3 lo, hi;
-        if (s->meshes[i].vertex_count == 0) continue;
-        pp_mesh_bounds(&s->meshes[i], &lo, &hi);
-        if (!have_bounds) {
-            have_bounds = true;
-            s->bounds_min = lo;
-            s->bounds_max = hi;
-        } else {
-            s->bounds_min = pp_v3(fminf(s->bounds_min.x, lo.x), fminf(s->bounds_min.y, lo.y), fminf(s->bounds_min.z, lo.z));
-            s->bounds_max = pp_v3(fmaxf(s->bounds_max.x, hi.x), fmaxf(s->bounds_max.y, hi.y), fmaxf(s->bounds_max.z, hi.z));
-        }
-    }
+    rest_bounds(s);
 
     {
         uint64_t bsize = 0;

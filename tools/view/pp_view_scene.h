@@ -14,8 +14,8 @@
  *   than its header says, is dropped with a warning (pp_view_scene_warnings) and the
  *   meshes that use it keep their flat material colour. A malformed section header drops
  *   all textures the same way; it never fails the load.
- *   Bounds: the bind-pose box of the meshes drawn (pp_view_scene_bounds), from which the
- *   cameras are framed (pp_view_framing).
+ *   Bounds: the box of the meshes skinned to the rest pose (pp_view_scene_bounds), from
+ *   which the cameras are framed (pp_view_framing).
  *
  * Drivers
  *   - character (desc.sm_path set and the build has runtime/character, PP_VIEW_HAVE_CHARACTER):
@@ -57,6 +57,7 @@ typedef struct pp_view_scene_desc {
     pp_vec3 position;          /* root placement in clip / blend mode; character start */
     float yaw;
     bool bone_meshes;          /* force generated bone boxes even when the pack has meshes */
+    bool no_textures;          /* ignore the pack's textures (flat material colours) */
 } pp_view_scene_desc;
 
 typedef struct pp_view_scene pp_view_scene;
@@ -130,7 +131,8 @@ uint32_t pp_view_scene_texture_count(const pp_view_scene *scene);
 const pp_view_texture *pp_view_scene_texture(const pp_view_scene *scene, uint32_t index);
 /* Load warnings, one per line ("" when none): dropped textures. */
 const char *pp_view_scene_warnings(const pp_view_scene *scene);
-/* Axis-aligned box of the drawn meshes' bind-pose positions (model space, metres). */
+/* Axis-aligned box of the drawn meshes skinned to the skeleton's rest pose, character at
+ * the origin (metres); computed once at load. */
 void pp_view_scene_bounds(const pp_view_scene *scene, pp_vec3 *out_min, pp_vec3 *out_max);
 const pp_pack *pp_view_scene_pack(const pp_view_scene *scene);
 /* True when a runtime character drives the scene. */
@@ -148,7 +150,7 @@ bool pp_view_scene_border(const pp_view_scene *scene, uint32_t *out_count, const
 pp_result pp_view_bone_mesh_build(const pp_skeleton *skeleton, pp_mesh *out, pp_diag *diag);
 void pp_view_bone_mesh_free(pp_mesh *mesh);
 
-/* Camera framing for a character of this bind-pose box: scale = height /
+/* Camera framing for a character of this rest-pose box: scale = height /
  * PP_VIEW_REFERENCE_HEIGHT, where height = max.y - min(min.y, 0) (clamped to 0.1 .. 50 m).
  * The cameras were tuned on the default puppet, whose height is the reference, so the
  * puppet's framing is unchanged (scale 1) and every other character is seen the same way

@@ -2,7 +2,7 @@
  *
  *   puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]
  *               [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]
- *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-hud]
+ *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud]
  *               [--window] [--print-hud]
  *               [--record PATH] [--bench]
  *               [--quiet] [--help] [--version]
@@ -42,7 +42,7 @@ typedef struct options {
     const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip;
     float p[3];
     uint32_t width, height, fps, frame_count;
-    bool follow, bone_meshes, no_hud, bench, quiet, headless, window, print_hud;
+    bool follow, bone_meshes, no_textures, no_hud, bench, quiet, headless, window, print_hud;
 } options;
 
 /* Longest runtime step (s): the rate of the traces (60 Hz), see run_headless. */
@@ -58,7 +58,8 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
-            "                   [--camera phone|follow] [--bone-meshes] [--no-hud] [--record PATH] [--bench]\n"
+            "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
+            "                   [--bench]\n"
             "                   [--window] [--print-hud] [--quiet]\n"
             "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
             "headless (EGL, no display needed) into PNG frames or a video.\n"
@@ -75,6 +76,7 @@ static void usage(FILE *f) {
             "  --camera phone|follow  the phone's view (default on a desktop) or a camera following\n"
             "                     the puppet that also shows the phone (default headless)\n"
             "  --bone-meshes      draw bone boxes even when the pack has meshes\n"
+            "  --no-textures      flat material colours instead of the pack's textures\n"
             "  --no-hud           no text overlay or lookup inset\n"
             "  --record PATH      desktop: where R writes the recorded trace (default puppet-view.trace)\n"
             "  --bench            headless: time runtime update vs rendering and print frames per second\n"
@@ -173,6 +175,7 @@ static int parse_args(int argc, char **argv, options *o) {
                 return 2;
             }
         } else if (!strcmp(a, "--bone-meshes")) o->bone_meshes = true;
+        else if (!strcmp(a, "--no-textures")) o->no_textures = true;
         else if (!strcmp(a, "--no-hud")) o->no_hud = true;
         else if (!strcmp(a, "--bench")) { o->bench = true; o->headless = true; }
         else if (!strcmp(a, "--quiet")) o->quiet = true;
@@ -220,31 +223,6 @@ static bool on_path(const char *prog) {
         if (*path == ':') ++path;
     }
     return false;
-}
-
-/* Follow camera: behind-right of the character, looking at the pelvis height; offsets for
- * the default puppet, scaled to the character's size (pp_view_framing). */
-static pp_view_camera follow_camera(const pp_view_scene_frame *f, const pp_view_framing *fr, pp_vec3 *smooth,
-                                    bool first) {
-    const float k = fr->scale;
-    pp_vec3 target = pp_v3(f->root.x, 0.6f * k, f->root.z);
-    if (first) *smooth = target;
-    else *smooth = pp_v3_lerp(*smooth, target, 0.08f);
-    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f * k, 0.9f * k, -1.8f * k));
-    return pp_view_camera_look_at(eye, *smooth, PP_PI / 3.0f);
-}
-
-/* The phone's view of a character larger than the puppet: the phone's orientation from a
- * point pulled back along its view axis, 2 m per metre of height above the puppet's (the
- * traces hold the phone about 2 m from a 1 m puppet), so its head stays in the picture.
- * Only the picture moves: the phone sample that drives the character is unchanged. */
-static pp_view_camera phone_camera(pp_vec3 phone, pp_quat orientation, const pp_view_framing *fr) {
-    pp_view_camera c;
-    const float back = fr->scale > 1.0f ? 2.0f * (fr->scale - 1.0f) * PP_VIEW_REFERENCE_HEIGHT : 0.0f;
-    c.eye = pp_v3_add(phone, pp_quat_rotate(orientation, pp_v3(0.0f, 0.0f, back)));
-    c.orientation = orientation;
-    c.fov_y = PP_PI / 3.0f;
-    return c;
 }
 
 static pp_view_framing scene_framing(const pp_view_scene *scene) {
@@ -403,8 +381,8 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
         double b = now_s();
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &framing, &smooth, k == 0);
-        else cam = phone_camera(s.position, s.orientation, &framing);
+        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, k == 0);
+        else cam = pp_view_phone_camera(s.position, s.orientation, &framing);
         pp_view_hud h;
         /* Timings are not shown in files: the frames must not depend on the machine. */
         fill_hud(&h, &f, &skate, -1.0f, 0.0f, false, NULL);
@@ -688,7 +666,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         }
         if (!have_frame) continue;
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &framing, &smooth, false);
+        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, false);
         else {
             /* the desktop phone starts at the character's scale already (ld.position) */
             cam.eye = logic.position;
@@ -750,6 +728,7 @@ int main(int argc, char **argv) {
     sd.blend = o.blend;
     memcpy(sd.blend_p, o.p, sizeof sd.blend_p);
     sd.bone_meshes = o.bone_meshes;
+    sd.no_textures = o.no_textures;
     pp_view_scene *scene = NULL;
     pp_diag d;
     memset(&d, 0, sizeof d);
