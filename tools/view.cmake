@@ -100,6 +100,26 @@ if(TARGET puppet-bake AND TARGET pp_character)
             ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_SOURCE_DIR}/content/puppet/traces/demo.trace)
   set_tests_properties(tools/view/low-fps PROPERTIES TIMEOUT 120
     FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # The Knight from ../shared with one weapon set (meshes.exclude in the manifest): its
+  # texture drawn, framed whole at 2.3 m (skipped when ../shared/data is absent).
+  set(_knight_glb ${PP_SHARED_DIR}/data/kaykit-knight/Knight.glb)
+  add_test(NAME tools/view/bake-knight
+    COMMAND sh -c "rm -f \"$3\"; test -f \"$1\" || { echo 'Knight absent (../shared/data): skipped'; exit 77; }; \"$0\" \"$2\" -o \"$3\""
+            $<TARGET_FILE:puppet-bake> ${_knight_glb} ${CMAKE_SOURCE_DIR}/tests/bake/data/knight-armed.bake.yaml
+            ${_view_tmp}/knight.pack)
+  set_tests_properties(tools/view/bake-knight PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_SETUP view_knight TIMEOUT 120)
+  add_test(NAME tools/view/render-knight COMMAND test_view_render --real ${_view_tmp}/knight.pack walk
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools/view/render-knight PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    FIXTURES_REQUIRED view_knight ENVIRONMENT "${_view_env}")
+  # A mesh name that matches nothing: exit 1, the name's line:col, a suggestion, no pack.
+  file(WRITE ${_view_tmp}/knight-typo.bake.yaml
+    "character: {source: '${_knight_glb}'}\nclips: {idle: Idle}\nmeshes:\n  include: [Cube.125, Cube.1Z4]\n")
+  add_test(NAME tools/view/bake-knight-bad-mesh
+    COMMAND sh -c "rm -f \"$3\"; test -f \"$1\" || exit 77; \"$0\" \"$2\" -o \"$3\" 2>&1; test $? -eq 1 && test ! -e \"$3\" && echo bake-exit-ok"
+            $<TARGET_FILE:puppet-bake> ${_knight_glb} ${_view_tmp}/knight-typo.bake.yaml ${_view_tmp}/knight-typo.pack)
+  set_tests_properties(tools/view/bake-knight-bad-mesh PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "knight-typo.bake.yaml:4:23: error: meshes.include: mesh 'Cube.1Z4' not found.*did you mean 'Cube.124'.*bake-exit-ok")
   # A state machine with a typo: exit 1 with file:line:col naming the key.
   file(WRITE ${_view_tmp}/typo.sm.yaml "version: 1\ndefualt: locomotion\nstates:\n  locomotion: {logic: locomotion}\n")
   add_test(NAME tools/view/cli-bad-sm

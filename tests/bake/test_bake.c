@@ -550,6 +550,109 @@ static void test_import_names(void) {
     }
 }
 
+/* meshes: include / exclude on the Knight (every weapon and shield of the kit on its hands):
+ * the selected meshes and their texture reach the bake; a name that matches nothing is an
+ * error at its position with a suggestion and the list of names. */
+static pp_result select_knight(const char *glb, const char *meshes_yaml, pp_manifest **out_m, pp_imported **out_imp,
+                               pp_bake_desc *bd, pp_diag *d) {
+    char text[1024];
+    snprintf(text, sizeof text, "character: {source: '%s'}\nclips: {idle: Idle, walk: Walking_A}\nmeshes:\n%s", glb,
+             meshes_yaml);
+    *out_m = NULL;
+    *out_imp = NULL;
+    pp_result r = pp_manifest_load_memory(text, strlen(text), "tests/bake/data/inline.bake.yaml", NULL, out_m, d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d->message);
+    if (r != PP_OK) return r;
+    int32_t lf, rf;
+    r = pp_bake_import_manifest(*out_m, out_imp, &lf, &rf, d);
+    if (r == PP_OK) pp_bake_desc_from_manifest(*out_m, *out_imp, lf, rf, bd);
+    return r;
+}
+
+static bool has_mesh(const pp_bake_desc *bd, const char *name) {
+    for (uint32_t i = 0; i < bd->mesh_count; ++i)
+        if (strcmp(bd->meshes[i].name, name) == 0) return true;
+    return false;
+}
+
+static void test_mesh_selection_knight(void) {
+    char glb[512];
+    if (!pp_test_shared_path("kaykit-knight/Knight.glb", glb, sizeof glb)) {
+        printf("  (Knight absent: skipped)\n");
+        return;
+    }
+    pp_manifest *m;
+    pp_imported *imp;
+    pp_bake_desc bd;
+    pp_diag d = {0};
+    /* all: 15 meshes, one texture */
+    pp_result r = select_knight(glb, "  enabled: true\n", &m, &imp, &bd, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    uint32_t all = r == PP_OK ? bd.mesh_count : 0;
+    PP_CHECK_EQ_INT(all, 15);
+    if (r == PP_OK) PP_CHECK_EQ_INT(bd.texture_count, 1);
+    pp_import_destroy(imp);
+    pp_manifest_destroy(m);
+    /* include: exactly those, in file order, with their texture */
+    r = select_knight(glb, "  include: [PrototypePete_head.001, Cube.11839, PrototypePete_body.020]\n", &m, &imp, &bd, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK) {
+        PP_CHECK_EQ_INT(bd.mesh_count, 3);
+        PP_CHECK(has_mesh(&bd, "PrototypePete_head.001") && has_mesh(&bd, "Cube.11839") &&
+                 has_mesh(&bd, "PrototypePete_body.020"));
+        PP_CHECK(strcmp(bd.meshes[0].name, "Cube.11839") == 0); /* the sword's node comes first in the file */
+        PP_CHECK_EQ_INT(bd.texture_count, 1);
+        for (uint32_t i = 0; i < bd.mesh_count; ++i) PP_CHECK(bd.meshes[i].texture == 0);
+        /* the bake takes only those */
+        bd.blend_space_count = 0;
+        pp_bake_result br;
+        pp_diag bdg = {0};
+        PP_CHECK_MSG(pp_bake_run(&bd, &br, &bdg) == PP_OK, "%s", bdg.message);
+        pp_pack *pack = NULL;
+        if (br.pack_bytes && pp_pack_load_memory(br.pack_bytes, br.pack_size, NULL, &pack, &bdg) == PP_OK) {
+            uint64_t size = 0;
+            const void *sec = pp_pack_section(pack, PP_SECTION_MESH, &size);
+            pp_mesh_section ms;
+            PP_CHECK(sec && pp_mesh_section_parse(sec, size, &ms, &bdg) == PP_OK && ms.mesh_count == 3);
+            PP_CHECK(pp_pack_section(pack, PP_SECTION_TEXTURE, &size) != NULL);
+            pp_pack_destroy(pack);
+        } else {
+            PP_CHECK_MSG(0, "pack: %s", bdg.message);
+        }
+        pp_bake_result_free(&br);
+    }
+    pp_import_destroy(imp);
+    pp_manifest_destroy(m);
+    /* exclude: the others */
+    r = select_knight(glb, "  exclude: [Cube.003, Cube.12993, Cylinder.280, Cylinder.005, Cylinder.022]\n", &m, &imp,
+                      &bd, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK) {
+        PP_CHECK_EQ_INT(bd.mesh_count, all - 5);
+        PP_CHECK(!has_mesh(&bd, "Cube.003") && !has_mesh(&bd, "Cylinder.022") && has_mesh(&bd, "Cylinder.010"));
+    }
+    pp_import_destroy(imp);
+    pp_manifest_destroy(m);
+    /* a typo: error at its line:col, did you mean, the names */
+    r = select_knight(glb, "  include: [Cube.125, Cube.1Z4]\n", &m, &imp, &bd, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
+    PP_CHECK(imp == NULL);
+    PP_CHECK_MSG(strncmp(d.message, "tests/bake/data/inline.bake.yaml:4:23: error: meshes.include: mesh 'Cube.1Z4' not found",
+                         strlen("tests/bake/data/inline.bake.yaml:4:23: error: meshes.include: mesh 'Cube.1Z4' not found")) == 0,
+                 "%s", d.message);
+    PP_CHECK_MSG(strstr(d.message, "did you mean 'Cube.124'?") && strstr(d.message, "meshes are Cube.003, ") &&
+                 strstr(d.message, "PrototypePete_body.020"), "%s", d.message);
+    pp_manifest_destroy(m);
+    /* excluding everything is refused (enabled: false says that) */
+    r = select_knight(glb, "  exclude: [Cube.003, Cylinder.280, Cylinder.005, Cylinder.010, Cylinder.022, Cube.11839, "
+                      "Cube.12993, Cube.124, Plane.004, Cube.125, Cube.126, PrototypePete_body.020, "
+                      "PrototypePete_head.001, Cube.128, Cube.127]\n", &m, &imp, &bd, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_SCHEMA);
+    PP_CHECK_MSG(strstr(d.message, "enabled: false") != NULL, "%s", d.message);
+    PP_CHECK(imp == NULL);
+    pp_manifest_destroy(m);
+}
+
 static void test_cmu_bvh(void) {
     char p[512];
     if (!pp_test_shared_path("cmu-bvh/131_01.bvh", p, sizeof p)) {
@@ -639,5 +742,6 @@ int main(void) {
     PP_RUN(test_kaykit_clip_library);
     PP_RUN(test_cmu_bvh);
     PP_RUN(test_import_names);
+    PP_RUN(test_mesh_selection_knight);
     return pp_test_finish();
 }
