@@ -4,7 +4,8 @@
  *
  * For every clip (or the one named): FRAMES poses side by side, seen from the
  * character's right (+Z forward points right), software rasterised: the skinned mesh
- * (vertex colours, Lambert), the skeleton's bones as lines over it (left side blue,
+ * (base-colour texture at its UVs and / or vertex colours, Lambert), framed on the joints
+ * and the skinned meshes over the shown frames, the skeleton's bones as lines over it (left side blue,
  * right side red), the ground line, the root's spot (grey tick) and feet in contact
  * (green bar on the ground under the foot, from the clip's extras.contacts; clips
  * without recorded contacts get a pale bar where a foot is at its bind height). Loops show
@@ -70,8 +71,33 @@ static void project(const view *v, pp_vec3 p, float *x, float *y) {
 }
 static float depth_of(const view *v, pp_vec3 p) { return v->front ? -p.z : p.x; }
 
-/* Skinned mesh, z-buffered: depth is x (the camera sits at -X looking +X). */
-static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t *colors, const pp_mat4 *skin) {
+static pp_vec3 skin_point(const pp_mesh *m, uint32_t i, const pp_mat4 *skin) {
+    pp_vec3 p = pp_v3(m->positions[i * 3], m->positions[i * 3 + 1], m->positions[i * 3 + 2]);
+    if (!(m->joints && m->weights)) return p;
+    pp_vec3 sp = pp_v3(0, 0, 0);
+    for (int k = 0; k < 4; ++k) {
+        float w = m->weights[i * 4 + k];
+        if (w != 0.0f) sp = pp_v3_add(sp, pp_v3_scale(pp_mat4_point(&skin[m->joints[i * 4 + k]], p), w));
+    }
+    return sp;
+}
+
+/* Base colour of a texture at (u, v), nearest texel, repeating (glTF: v = 0 is the top row). */
+static void sample_texture(const pp_image *t, float u, float v, float out[3]) {
+    float fu = u - floorf(u), fv = v - floorf(v);
+    uint32_t x = (uint32_t)(fu * (float)t->width), y = (uint32_t)(fv * (float)t->height);
+    if (x >= t->width) x = t->width - 1;
+    if (y >= t->height) y = t->height - 1;
+    const uint8_t *px = t->pixels + ((size_t)y * t->width + x) * t->channels;
+    for (int k = 0; k < 3; ++k) out[k] = (float)px[t->channels >= 3 ? k : 0];
+}
+
+/* Skinned mesh, z-buffered: depth is x (the camera sits at -X looking +X). Base colour:
+ * the texture at the mesh's UVs (times the vertex colours when it has them), else the
+ * vertex colours, else grey. */
+static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t *colors, const pp_image *tex,
+                      const pp_mat4 *skin) {
+    if (tex && (!m->uvs || !tex->pixels || tex->width == 0 || tex->height == 0 || tex->channels == 0)) tex = NULL;
     float *sx = malloc(sizeof(float) * m->vertex_count * 3);
     float *shade = malloc(sizeof(float) * m->vertex_count);
     if (!sx || !shade) {
@@ -127,8 +153,13 @@ static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t
                 cv->depth[pi] = d;
                 float s = w0 * shade[a] + w1 * shade[b] + w2 * shade[c];
                 uint8_t col[3];
+                float texel[3] = {255.0f, 255.0f, 255.0f};
+                if (tex)
+                    sample_texture(tex, w0 * m->uvs[a * 2] + w1 * m->uvs[b * 2] + w2 * m->uvs[c * 2],
+                                   w0 * m->uvs[a * 2 + 1] + w1 * m->uvs[b * 2 + 1] + w2 * m->uvs[c * 2 + 1], texel);
                 for (int k = 0; k < 3; ++k) {
                     float base = colors ? (w0 * colors[a * 4 + k] + w1 * colors[b * 4 + k] + w2 * colors[c * 4 + k]) : 200.0f;
+                    if (tex) base = texel[k] * (colors ? base / 255.0f : 1.0f);
                     float val = base * s;
                     col[k] = (uint8_t)(val > 255.0f ? 255.0f : val);
                 }
@@ -228,6 +259,19 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
                     zhi = fmaxf(zhi, h + 0.15f);
                     yhi = fmaxf(yhi, p.y + 0.15f);
                 }
+                /* and the skinned meshes: a helmet, a raised sword or a 2 m character stay
+                 * inside the panel (the puppet's mesh is inside the joints' margin) */
+                for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
+                    const pp_mesh *m = &imp->meshes[mi];
+                    for (uint32_t i = 0; i < m->vertex_count; ++i) {
+                        pp_vec3 p = skin_point(m, i, skin);
+                        float h = front ? p.x : p.z;
+                        if (!isfinite(h) || !isfinite(p.y)) continue;
+                        zlo = fminf(zlo, h);
+                        zhi = fmaxf(zhi, h);
+                        yhi = fmaxf(yhi, p.y);
+                    }
+                }
                 continue;
             }
             const float sc = fminf((float)panel_h * 0.82f / yhi, (float)panel_w * 0.96f / (zhi - zlo));
@@ -237,7 +281,8 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
         line(&cv, v.ox, v.oy + 3.0f, v.ox, v.oy + 10.0f, 2.0f, tick);
         for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
             const pp_mesh *m = &imp->meshes[mi];
-            draw_mesh(&cv, &v, m, m->colors ? m->colors : (mi == 0 ? colors0 : NULL), skin);
+            const pp_image *tex = m->texture >= 0 && (uint32_t)m->texture < imp->texture_count ? &imp->textures[m->texture] : NULL;
+            draw_mesh(&cv, &v, m, m->colors ? m->colors : (mi == 0 ? colors0 : NULL), tex, skin);
         }
         for (uint32_t j = 0; j < jc; ++j) {
             if (sk->parents[j] < 0 || sk->parents[sk->parents[j]] < 0) continue; /* not the root's own bone */
