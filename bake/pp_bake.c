@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "pp_cgal.h"
+#include "pp_gltf_read.h"
 #include "pp_import.h"
 #include "pp_lookup.h"
 #include "pp_pack.h"
@@ -475,18 +476,43 @@ static bool mesh_selected(const pp_manifest_meshes *o, const pp_mesh *mesh) {
     return true;
 }
 
-/* "a, b, c" of the imported mesh names, cut between names ("and N more"). */
-static void mesh_list(const pp_imported *imp, char *out, size_t size) {
+/* The glTF node that holds the mesh an imported mesh came from (the importer names a mesh
+ * after its glTF mesh, "name.k" for primitive k, or its node when unnamed), NULL when
+ * unknown. Users see node names in their DCC tool: the error lists them next to the mesh
+ * names. */
+static const char *node_of_mesh(const pp_gltf *g, const char *mesh_name) {
+    if (!g || !mesh_name) return NULL;
+    for (uint32_t n = 0; n < g->node_count; ++n) {
+        int32_t mi = g->nodes[n].mesh;
+        if (mi < 0 || (uint32_t)mi >= g->mesh_count) continue;
+        const char *gm = g->meshes[mi].name && g->meshes[mi].name[0] ? g->meshes[mi].name : g->nodes[n].name;
+        size_t len = strlen(gm);
+        if (strncmp(mesh_name, gm, len) != 0) continue;
+        const char *rest = mesh_name + len;
+        bool prim = rest[0] == '.' && rest[1] && strspn(rest + 1, "0123456789") == strlen(rest + 1);
+        if ((rest[0] == '\0' || (prim && g->meshes[mi].primitive_count > 1)) && g->nodes[n].name[0])
+            return strcmp(g->nodes[n].name, mesh_name) == 0 ? NULL : g->nodes[n].name;
+    }
+    return NULL;
+}
+
+/* "a (node A), b, c" of the imported mesh names, cut between names ("and N more; see
+ * --inspect"). */
+static void mesh_list(const pp_imported *imp, const pp_gltf *g, char *out, size_t size) {
     out[0] = '\0';
     size_t used = 0;
     for (uint32_t i = 0; i < imp->mesh_count; ++i) {
         const char *nm = imp->meshes[i].name ? imp->meshes[i].name : "?";
-        size_t need = strlen(nm) + (i ? 2 : 0);
-        if (used + need + 24 >= size) {
-            snprintf(out + used, size - used, "%sand %u more", i ? ", " : "", imp->mesh_count - i);
+        const char *node = node_of_mesh(g, nm);
+        char item[300];
+        if (node) snprintf(item, sizeof item, "%.140s (node %.140s)", nm, node);
+        else snprintf(item, sizeof item, "%.140s", nm);
+        size_t need = strlen(item) + (i ? 2 : 0);
+        if (used + need + 40 >= size) {
+            snprintf(out + used, size - used, "%sand %u more; see --inspect", i ? ", " : "", imp->mesh_count - i);
             return;
         }
-        used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : "", nm);
+        used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : "", item);
     }
     if (imp->mesh_count == 0) snprintf(out, size, "(none)");
 }
@@ -503,19 +529,44 @@ static pp_result select_meshes(const pp_manifest *m, pp_imported *imp, pp_diag *
         for (uint32_t i = 0; i < imp->mesh_count && !found; ++i)
             found = imp->meshes[i].name && strcmp(imp->meshes[i].name, o->names[k]) == 0;
         if (found) continue;
-        const char *best = NULL;
+        /* the file again, for node names (error path only) */
+        pp_gltf *g = NULL;
+        const char *src = m->character_source;
+        size_t sl = strlen(src);
+        if ((sl > 4 && strcmp(src + sl - 4, ".glb") == 0) || (sl > 5 && strcmp(src + sl - 5, ".gltf") == 0)) {
+            pp_gltf_load_desc gd;
+            memset(&gd, 0, sizeof gd);
+            gd.skip_images = 1;
+            pp_diag gdiag = {0};
+            if (pp_gltf_load(src, &gd, &g, &gdiag) != PP_OK) g = NULL;
+        }
+        /* did you mean: the closest mesh name, or the mesh of a node of that name (or close) */
+        const char *best = NULL, *best_node = NULL;
         size_t best_d = (size_t)-1;
         for (uint32_t i = 0; i < imp->mesh_count; ++i) {
             if (!imp->meshes[i].name) continue;
+            const char *node = node_of_mesh(g, imp->meshes[i].name);
             size_t dist = pp_manifest_edit_distance(o->names[k], imp->meshes[i].name);
+            size_t nd = node ? pp_manifest_edit_distance(o->names[k], node) : (size_t)-1;
             if (dist < best_d) {
                 best_d = dist;
                 best = imp->meshes[i].name;
+                best_node = NULL;
+            }
+            if (nd < best_d) {
+                best_d = nd;
+                best = imp->meshes[i].name;
+                best_node = node;
             }
         }
-        char list[480], hint[200] = "", body[900];
-        mesh_list(imp, list, sizeof list);
-        if (best && best_d <= strlen(o->names[k]) / 3 + 1) snprintf(hint, sizeof hint, " did you mean '%.120s'?", best);
+        char list[440], hint[300] = "", body[900];
+        mesh_list(imp, g, list, sizeof list);
+        if (best && best_node && best_d == 0)
+            snprintf(hint, sizeof hint, " '%.100s' is a node; its mesh is '%.120s'.", best_node, best);
+        else if (best && best_d <= strlen(o->names[k]) / 3 + 1)
+            snprintf(hint, sizeof hint, " did you mean '%.120s'%s%.100s%s?", best, best_node ? " (node " : "",
+                     best_node ? best_node : "", best_node ? ")" : "");
+        pp_gltf_free(g);
         snprintf(body, sizeof body, "meshes.%s: mesh '%.120s' not found in '%.200s';%s meshes are %s",
                  o->select == PP_MANIFEST_MESHES_INCLUDE ? "include" : "exclude", o->names[k], m->character_source, hint,
                  list);

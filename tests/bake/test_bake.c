@@ -640,8 +640,13 @@ static void test_mesh_selection_knight(void) {
     PP_CHECK_MSG(strncmp(d.message, "tests/bake/data/inline.bake.yaml:4:23: error: meshes.include: mesh 'Cube.1Z4' not found",
                          strlen("tests/bake/data/inline.bake.yaml:4:23: error: meshes.include: mesh 'Cube.1Z4' not found")) == 0,
                  "%s", d.message);
-    PP_CHECK_MSG(strstr(d.message, "did you mean 'Cube.124'?") && strstr(d.message, "meshes are Cube.003, ") &&
+    PP_CHECK_MSG(strstr(d.message, "did you mean 'Cube.124'?") && strstr(d.message, "meshes are Cube.003 (node 1H_Sword_Offhand), ") &&
                  strstr(d.message, "PrototypePete_body.020"), "%s", d.message);
+    pp_manifest_destroy(m);
+    /* a node name (what a DCC tool shows): the error names its mesh */
+    r = select_knight(glb, "  exclude: [Round_Shield]\n", &m, &imp, &bd, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
+    PP_CHECK_MSG(strstr(d.message, "'Round_Shield' is a node; its mesh is 'Cylinder.010'.") != NULL, "%s", d.message);
     pp_manifest_destroy(m);
     /* excluding everything is refused (enabled: false says that) */
     r = select_knight(glb, "  exclude: [Cube.003, Cylinder.280, Cylinder.005, Cylinder.010, Cylinder.022, Cube.11839, "
