@@ -40,6 +40,9 @@ done
 "$view" "$pack" --clip walk --size 96x64 --fps 30 --frame-count 3 --frames "$work/b" --quiet >/dev/null 2>&1
 cmp -s "$work/a/frame_00002.png" "$work/b/frame_00002.png" && echo "ok: same input, same frame" || { echo "FAIL: reruns differ"; fail=1; }
 cmp -s "$work/a/frame_00000.png" "$work/a/frame_00002.png" && { echo "FAIL: the animation does not move"; fail=1; }
+# --no-textures: accepted; the fixture pack has no textures, so the same picture
+"$view" "$pack" --clip walk --size 96x64 --fps 30 --frame-count 3 --frames "$work/c" --no-textures --quiet >/dev/null 2>&1
+cmp -s "$work/a/frame_00002.png" "$work/c/frame_00002.png" && echo "ok: --no-textures" || { echo "FAIL: --no-textures"; fail=1; }
 # --strip: one PNG of 8 thumbnails; --video without ffmpeg on PATH: exit 1 and no file.
 "$view" "$pack" --clip run --size 96x64 --frame-count 9 --strip "$work/strip.png" --quiet >/dev/null 2>"$work/err.txt" \
   && [ -s "$work/strip.png" ] && echo "ok: contact strip" || { echo "FAIL: --strip"; cat "$work/err.txt"; fail=1; }
