@@ -466,6 +466,30 @@ static void test_texture_section(void) {
         }
         if (cut == n) PP_CHECK_EQ_INT(got, 2);
     }
+    /* random byte flips (deterministic): warnings or textures, never a crash (run under ASan) */
+    static uint8_t mut[16384];
+    uint32_t seed = 12345u, decoded_any = 0, dropped_any = 0;
+    for (int iter = 0; iter < 3000; ++iter) {
+        memcpy(mut, sec, n);
+        int flips = 1 + iter % 4;
+        for (int k = 0; k < flips; ++k) {
+            seed = seed * 1664525u + 1013904223u;
+            size_t at = (seed >> 8) % n;
+            seed = seed * 1664525u + 1013904223u;
+            mut[at] ^= (uint8_t)(1u << ((seed >> 16) % 8));
+        }
+        char w2[512] = "";
+        uint32_t got = pp_view_textures_decode(mut, n, tex, 4, &count, w2, sizeof w2);
+        PP_CHECK(got <= count && count <= 4);
+        decoded_any += got;
+        dropped_any += count - got;
+        for (uint32_t k = 0; k < count; ++k) {
+            if (tex[k].rgba) PP_CHECK(tex[k].width > 0 && tex[k].height > 0 && tex[k].width <= PP_VIEW_MAX_TEXTURE_SIDE);
+            free(tex[k].rgba);
+        }
+    }
+    printf("  3000 mutated sections: %u textures decoded, %u dropped with a warning\n", decoded_any, dropped_any);
+    PP_CHECK(decoded_any > 0 && dropped_any > 0);
 }
 
 /* ---- framing ----------------------------------------------------------------------- */
