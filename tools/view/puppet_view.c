@@ -15,6 +15,12 @@
  * writes); --video pipes raw RGBA frames to ffmpeg (when on PATH) into FILE.mp4, renamed
  * into place only when ffmpeg succeeds. Exit codes: 0 ok, 1 failure (message on stderr),
  * 2 bad usage.
+ *
+ * Cameras are framed from the character's rest-pose bounds (pp_view_framing: scale 1 for
+ * the default puppet): the follow camera's offset and target, the desktop phone's start
+ * pose and, for a character larger than the puppet, the phone camera pulled back behind
+ * the phone. Pack warnings (a texture that does not decode) go to stderr; the picture is
+ * still drawn.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_view_logic.h"
@@ -74,7 +80,8 @@ static void usage(FILE *f) {
             "  --fps N            frame rate and fixed update step (default 30)\n"
             "  --frame-count N    frames to render (default: the whole trace, else 60)\n"
             "  --camera phone|follow  the phone's view (default on a desktop) or a camera following\n"
-            "                     the puppet that also shows the phone (default headless)\n"
+            "                     the puppet that also shows the phone (default headless); both\n"
+            "                     framed for the character's size (a big one is seen from behind the phone)\n"
             "  --bone-meshes      draw bone boxes even when the pack has meshes\n"
             "  --no-textures      flat material colours instead of the pack's textures\n"
             "  --no-hud           no text overlay or lookup inset\n"
