@@ -146,6 +146,7 @@ static const char *k_ground_fs =
     "uniform int u_shadow_count;\n"
     "uniform vec3 u_eye;\n"
     "uniform vec3 u_sky;\n"
+    "uniform float u_size;\n"
     "out vec4 o_col;\n"
     "float grid(vec2 p, float step, float width) {\n"
     "  vec2 g = abs(fract(p / step - 0.5) - 0.5) / (fwidth(p / step) + 1e-6);\n"
@@ -158,9 +159,10 @@ static const char *k_ground_fs =
     "  c = mix(c, vec3(0.25, 0.27, 0.26), grid(p, 1.0, 0.5) * 0.8);\n"
     "  float shade = 1.0;\n"
     "  for (int i = 0; i < u_shadow_count; ++i) {\n"
-    "    vec3 s = u_shadows[i].xyz; float r = u_shadows[i].w * (1.0 + 0.6 * max(s.y, 0.0));\n"
+    "    vec3 s = u_shadows[i].xyz; float hy = max(s.y, 0.0) / u_size;\n"
+    "    float r = u_shadows[i].w * (1.0 + 0.6 * hy);\n"
     "    float d = length(p - s.xz) / r;\n"
-    "    float k = exp(-2.5 * d * d) * clamp(1.0 - 0.35 * max(s.y, 0.0), 0.15, 1.0);\n"
+    "    float k = exp(-2.5 * d * d) * clamp(1.0 - 0.35 * hy, 0.15, 1.0);\n"
     "    shade *= 1.0 - 0.55 * k;\n"
     "  }\n"
     "  c *= shade;\n"
@@ -200,7 +202,8 @@ struct pp_view_renderer {
     GLint skin_u_vp, skin_u_extrude, skin_u_flat, skin_u_skin, skin_u_tex, skin_u_has_tex;
     GLuint textures[PP_VIEW_MAX_TEXTURES];  /* 0 where the scene dropped the texture */
     uint32_t texture_count;
-    GLint ground_u_vp, ground_u_shadows, ground_u_count, ground_u_eye, ground_u_sky;
+    GLint ground_u_vp, ground_u_shadows, ground_u_count, ground_u_eye, ground_u_sky, ground_u_size;
+    float size_scale;             /* pp_view_framing scale of the scene: shadows, outline */
     GLint flat_u_mvp;
     GLuint skin_tbo, skin_tex;
     uint32_t skin_capacity;
@@ -357,6 +360,12 @@ pp_result pp_view_renderer_create(uint32_t width, uint32_t height, const pp_view
     r->ground_u_count = glGetUniformLocation(r->ground_prog, "u_shadow_count");
     r->ground_u_eye = glGetUniformLocation(r->ground_prog, "u_eye");
     r->ground_u_sky = glGetUniformLocation(r->ground_prog, "u_sky");
+    r->ground_u_size = glGetUniformLocation(r->ground_prog, "u_size");
+    {
+        pp_vec3 lo, hi;
+        pp_view_scene_bounds(scene, &lo, &hi);
+        r->size_scale = pp_view_framing_from_bounds(lo, hi).scale;
+    }
     r->flat_u_mvp = glGetUniformLocation(r->flat_prog, "u_mvp");
 
     glGenFramebuffers(1, &r->fbo);
@@ -615,6 +624,7 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         glUniform1i(r->ground_u_count, count);
         glUniform3f(r->ground_u_eye, cam->eye.x, cam->eye.y, cam->eye.z);
         glUniform3f(r->ground_u_sky, sky[0], sky[1], sky[2]);
+        glUniform1f(r->ground_u_size, r->size_scale);
         glBindVertexArray(r->ground_vao);
         glBindBuffer(GL_ARRAY_BUFFER, r->ground_vbo);
         glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof q, q);
@@ -631,7 +641,7 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
             const float outline[4] = {1.0f, 0.85f, 0.2f, 1.0f};
             glEnable(GL_CULL_FACE);
             glCullFace(GL_FRONT);
-            draw_meshes(r, &vp, 0.012f, outline);
+            draw_meshes(r, &vp, 0.012f * r->size_scale, outline);
             glDisable(GL_CULL_FACE);
         }
         const float lit[4] = {0, 0, 0, 0};

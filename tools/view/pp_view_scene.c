@@ -85,6 +85,7 @@ struct pp_view_scene {
     pp_view_texture textures[PP_VIEW_MAX_TEXTURES];
     uint32_t texture_count;
     pp_vec3 bounds_min, bounds_max;
+    float size_scale;              /* pp_view_framing scale: blob shadows and contact height */
     char warnings[1024];
     /* playback */
     const pp_clip *clip;
@@ -559,6 +560,7 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
         }
     }
     rest_bounds(s);
+    s->size_scale = pp_view_framing_from_bounds(s->bounds_min, s->bounds_max).scale;
 
     {
         uint64_t bsize = 0;
@@ -693,23 +695,25 @@ static void finish_frame(pp_view_scene *s, pp_view_scene_frame *f) {
     f->root = pp_mat4_translation(&s->world[0]);
     f->head = pp_mat4_translation(&s->world[s->head >= 0 ? s->head : 0]);
     f->shadow_count = 0;
+    /* sizes for the 1 m puppet, scaled to the character (1 for the puppet) */
+    const float k = s->size_scale;
     if (s->pelvis >= 0) {
         f->shadows[f->shadow_count] = pp_mat4_translation(&s->world[s->pelvis]);
-        f->shadow_radius[f->shadow_count++] = 0.32f;
+        f->shadow_radius[f->shadow_count++] = 0.32f * k;
     }
     for (uint32_t i = 0; i < s->foot_count && f->shadow_count < PP_VIEW_MAX_SHADOWS; ++i) {
         f->shadows[f->shadow_count] = pp_mat4_translation(&s->world[s->feet[i]]);
-        f->shadow_radius[f->shadow_count++] = 0.12f;
+        f->shadow_radius[f->shadow_count++] = 0.12f * k;
     }
     if (s->head >= 0 && f->shadow_count < PP_VIEW_MAX_SHADOWS) {
         f->shadows[f->shadow_count] = f->head;
-        f->shadow_radius[f->shadow_count++] = 0.2f;
+        f->shadow_radius[f->shadow_count++] = 0.2f * k;
     }
     if (f->foot_count == 0) {
         f->foot_count = s->foot_count;
         for (uint32_t i = 0; i < s->foot_count; ++i) {
             f->feet[i] = pp_mat4_translation(&s->world[s->feet[i]]);
-            f->foot_contact[i] = f->feet[i].y < 0.12f;
+            f->foot_contact[i] = f->feet[i].y < 0.12f * k;
         }
     }
 }
