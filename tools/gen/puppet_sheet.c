@@ -11,6 +11,9 @@
  * without recorded contacts get a pale bar where a foot is at its bind height). Loops show
  * phases 0, 1/F, ..., (F-1)/F; other clips their first to last frame. One PNG per clip,
  * DIR/<clip>.png, written through OpenImageIO (pp_image_write, atomic).
+ * --include-meshes A,B / --exclude-meshes A,B: draw only / all but the named meshes (the
+ * importer's names, as in a bake manifest's meshes: include / exclude); a name that matches
+ * no mesh exits 2 with the list of names.
  */
 #include "pp_gltf_write.h"
 #include "pp_image.h"
@@ -212,6 +215,27 @@ static int side_of(const char *name) {
     return 0;
 }
 
+/* Comma list membership ("a,b,c"). */
+static int in_list(const char *list, const char *name) {
+    if (!list || !name) return 0;
+    size_t n = strlen(name);
+    for (const char *p = list; *p;) {
+        size_t k = strcspn(p, ",");
+        if (k == n && strncmp(p, name, n) == 0) return 1;
+        p += k;
+        if (*p == ',') ++p;
+    }
+    return 0;
+}
+
+/* Which meshes are drawn (--include-meshes / --exclude-meshes). */
+static const char *g_include, *g_exclude;
+static int mesh_drawn(const pp_mesh *m) {
+    if (g_include) return in_list(g_include, m->name);
+    if (g_exclude) return !in_list(g_exclude, m->name);
+    return 1;
+}
+
 static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_clip *clip, const recorded *rec,
                        uint32_t frames, uint32_t panel_h, int front, const char *path, pp_diag *diag) {
     const pp_skeleton *sk = &imp->skeleton;
@@ -263,6 +287,7 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
                  * inside the panel (the puppet's mesh is inside the joints' margin) */
                 for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
                     const pp_mesh *m = &imp->meshes[mi];
+                    if (!mesh_drawn(m)) continue;
                     for (uint32_t i = 0; i < m->vertex_count; ++i) {
                         pp_vec3 p = skin_point(m, i, skin);
                         float h = front ? p.x : p.z;
@@ -281,6 +306,7 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
         line(&cv, v.ox, v.oy + 3.0f, v.ox, v.oy + 10.0f, 2.0f, tick);
         for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
             const pp_mesh *m = &imp->meshes[mi];
+            if (!mesh_drawn(m)) continue;
             const pp_image *tex = m->texture >= 0 && (uint32_t)m->texture < imp->texture_count ? &imp->textures[m->texture] : NULL;
             draw_mesh(&cv, &v, m, m->colors ? m->colors : (mi == 0 ? colors0 : NULL), tex, skin);
         }
@@ -327,9 +353,12 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
 
 static void usage(FILE *f) {
     fprintf(f, "usage: puppet-sheet CHARACTER.glb -o DIR [--frames N] [--clip NAME] [--height PX] [--front]\n"
+               "                    [--include-meshes A,B,... | --exclude-meshes A,B,...]\n"
                "Renders one contact sheet per clip (DIR/<clip>.png): N poses side by side, side view,\n"
                "skinned mesh + skeleton, ground line, feet in contact marked green (extras.contacts).\n"
-               "--front: seen from the front instead (the character's left on the right).\n");
+               "--front: seen from the front instead (the character's left on the right).\n"
+               "--include-meshes / --exclude-meshes: draw only / all but these meshes (names as in a\n"
+               "bake manifest's meshes: include / exclude).\n");
 }
 
 int main(int argc, char **argv) {
@@ -345,6 +374,13 @@ int main(int argc, char **argv) {
             return 0;
         } else if (!strcmp(argv[i], "--front")) {
             front = 1;
+        } else if ((!strcmp(argv[i], "--include-meshes") || !strcmp(argv[i], "--exclude-meshes")) && i + 1 < argc) {
+            if (!strcmp(argv[i], "--include-meshes")) g_include = argv[++i];
+            else g_exclude = argv[++i];
+            if (g_include && g_exclude) {
+                fprintf(stderr, "puppet-sheet: give --include-meshes or --exclude-meshes, not both\n");
+                return 2;
+            }
         } else if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--clip") || !strcmp(argv[i], "--frames") ||
                     !strcmp(argv[i], "--height")) && i + 1 < argc) {
             const char *opt = argv[i], *val = argv[++i];
@@ -374,16 +410,34 @@ int main(int argc, char **argv) {
         usage(stderr);
         return 2;
     }
-    if (mkdir(outdir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "puppet-sheet: cannot create '%s': %s\n", outdir, strerror(errno));
-        return 1;
-    }
     pp_diag diag = {0};
     pp_imported *imp = NULL;
     pp_import_desc desc = {0};
     desc.frame_rate = 30.0f;
     if (pp_import_character(in, &desc, &imp, &diag) != PP_OK) {
         fprintf(stderr, "puppet-sheet: %s\n", diag.message);
+        return 1;
+    }
+    /* every name of --include-meshes / --exclude-meshes must be a mesh */
+    for (const char *p = g_include ? g_include : g_exclude; p && *p;) {
+        size_t k = strcspn(p, ",");
+        int found = 0;
+        for (uint32_t mi = 0; mi < imp->mesh_count && !found; ++mi)
+            found = imp->meshes[mi].name && strlen(imp->meshes[mi].name) == k && strncmp(imp->meshes[mi].name, p, k) == 0;
+        if (!found) {
+            fprintf(stderr, "puppet-sheet: %s: no mesh '%.*s'; meshes are ", in, (int)k, p);
+            for (uint32_t mi = 0; mi < imp->mesh_count; ++mi)
+                fprintf(stderr, "%s%s", mi ? ", " : "", imp->meshes[mi].name ? imp->meshes[mi].name : "?");
+            fprintf(stderr, "\n");
+            pp_import_destroy(imp);
+            return 2;
+        }
+        p += k;
+        if (*p == ',') ++p;
+    }
+    if (mkdir(outdir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "puppet-sheet: cannot create '%s': %s\n", outdir, strerror(errno));
+        pp_import_destroy(imp);
         return 1;
     }
     /* vertex colours straight from the file when the importer does not carry them */
