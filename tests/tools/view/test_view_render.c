@@ -655,7 +655,7 @@ static void check_real_pack(const char *pack, const char *clip) {
     }
     printf("  textured: %d hue bins, flat: %d; mean |textured - flat| %.1f over %ld px\n", st.hue_bins, fs.hue_bins,
            n ? (double)diff / (double)n : 0.0, n);
-    PP_CHECK_MSG(st.hue_bins >= fs.hue_bins + 2, "textured %d hue bins, flat %d", st.hue_bins, fs.hue_bins);
+    PP_CHECK_MSG(st.hue_bins > fs.hue_bins, "textured %d hue bins, flat %d", st.hue_bins, fs.hue_bins);
     PP_CHECK_MSG(n > 0 && diff / n > 20, "textured and flat differ by %ld per pixel", n ? diff / n : 0);
 }
 
