@@ -127,14 +127,19 @@ typedef struct pp_rig_info pp_rig_info;
 /* Imports the manifest's character and clips (pp_import.h). Errors are positioned in the
  * manifest ("m.yaml:4:11: error: character source: <importer message>"; "clip 'walk':
  * animation 'Wlak' not found in 'x.glb'; animations are ..."). On failure *out_imp is
- * NULL. The feet and the facing are decided next, by pp_rig_prepare (pp_rig.h). */
+ * NULL. meshes.include / exclude: every name must match an imported mesh ("meshes.include:
+ * mesh 'Sheild' not found in 'x.glb'; did you mean 'Shield'? meshes are ..."); the kept
+ * meshes, and the textures they use, are moved to the front of imp->meshes / imp->textures
+ * (the import still owns them all). The feet and the facing are decided next, by
+ * pp_rig_prepare (pp_rig.h). */
 pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp, pp_diag *diag);
 /* The joint called name (what: "foot", "root"...), or a manifest error at pos that lists
  * the joints. name NULL: nothing to do (PP_OK, *out unchanged). */
 pp_result pp_bake_resolve_joint(const pp_manifest *manifest, const pp_skeleton *skeleton, const char *name,
                                 pp_manifest_pos pos, const char *what, int32_t *out, pp_diag *diag);
 /* Fills desc from the manifest, the import and the rig decisions (threads 1, no progress,
- * manifest->path). */
+ * manifest->path): with meshes.include / exclude, only the selected meshes and their
+ * textures (imp as pp_bake_import_manifest left it). */
 void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, const pp_rig_info *rig,
                                 pp_bake_desc *out_desc);
 

@@ -4,12 +4,16 @@
  *
  * For every clip (or the one named): FRAMES poses side by side, seen from the
  * character's right (+Z forward points right), software rasterised: the skinned mesh
- * (vertex colours, Lambert), the skeleton's bones as lines over it (left side blue,
+ * (base-colour texture at its UVs and / or vertex colours, Lambert), framed on the joints
+ * and the skinned meshes over the shown frames, the skeleton's bones as lines over it (left side blue,
  * right side red), the ground line, the root's spot (grey tick) and feet in contact
  * (green bar on the ground under the foot, from the clip's extras.contacts; clips
  * without recorded contacts get a pale bar where a foot is at its bind height). Loops show
  * phases 0, 1/F, ..., (F-1)/F; other clips their first to last frame. One PNG per clip,
  * DIR/<clip>.png, written through OpenImageIO (pp_image_write, atomic).
+ * --include-meshes A,B / --exclude-meshes A,B: draw only / all but the named meshes (the
+ * importer's names, as in a bake manifest's meshes: include / exclude); a name that matches
+ * no mesh exits 2 with the list of names.
  */
 #include "pp_gltf_write.h"
 #include "pp_image.h"
@@ -70,8 +74,33 @@ static void project(const view *v, pp_vec3 p, float *x, float *y) {
 }
 static float depth_of(const view *v, pp_vec3 p) { return v->front ? -p.z : p.x; }
 
-/* Skinned mesh, z-buffered: depth is x (the camera sits at -X looking +X). */
-static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t *colors, const pp_mat4 *skin) {
+static pp_vec3 skin_point(const pp_mesh *m, uint32_t i, const pp_mat4 *skin) {
+    pp_vec3 p = pp_v3(m->positions[i * 3], m->positions[i * 3 + 1], m->positions[i * 3 + 2]);
+    if (!(m->joints && m->weights)) return p;
+    pp_vec3 sp = pp_v3(0, 0, 0);
+    for (int k = 0; k < 4; ++k) {
+        float w = m->weights[i * 4 + k];
+        if (w != 0.0f) sp = pp_v3_add(sp, pp_v3_scale(pp_mat4_point(&skin[m->joints[i * 4 + k]], p), w));
+    }
+    return sp;
+}
+
+/* Base colour of a texture at (u, v), nearest texel, repeating (glTF: v = 0 is the top row). */
+static void sample_texture(const pp_image *t, float u, float v, float out[3]) {
+    float fu = u - floorf(u), fv = v - floorf(v);
+    uint32_t x = (uint32_t)(fu * (float)t->width), y = (uint32_t)(fv * (float)t->height);
+    if (x >= t->width) x = t->width - 1;
+    if (y >= t->height) y = t->height - 1;
+    const uint8_t *px = t->pixels + ((size_t)y * t->width + x) * t->channels;
+    for (int k = 0; k < 3; ++k) out[k] = (float)px[t->channels >= 3 ? k : 0];
+}
+
+/* Skinned mesh, z-buffered: depth is x (the camera sits at -X looking +X). Base colour:
+ * the texture at the mesh's UVs (times the vertex colours when it has them), else the
+ * vertex colours, else grey. */
+static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t *colors, const pp_image *tex,
+                      const pp_mat4 *skin) {
+    if (tex && (!m->uvs || !tex->pixels || tex->width == 0 || tex->height == 0 || tex->channels == 0)) tex = NULL;
     float *sx = malloc(sizeof(float) * m->vertex_count * 3);
     float *shade = malloc(sizeof(float) * m->vertex_count);
     if (!sx || !shade) {
@@ -127,8 +156,13 @@ static void draw_mesh(canvas *cv, const view *v, const pp_mesh *m, const uint8_t
                 cv->depth[pi] = d;
                 float s = w0 * shade[a] + w1 * shade[b] + w2 * shade[c];
                 uint8_t col[3];
+                float texel[3] = {255.0f, 255.0f, 255.0f};
+                if (tex)
+                    sample_texture(tex, w0 * m->uvs[a * 2] + w1 * m->uvs[b * 2] + w2 * m->uvs[c * 2],
+                                   w0 * m->uvs[a * 2 + 1] + w1 * m->uvs[b * 2 + 1] + w2 * m->uvs[c * 2 + 1], texel);
                 for (int k = 0; k < 3; ++k) {
                     float base = colors ? (w0 * colors[a * 4 + k] + w1 * colors[b * 4 + k] + w2 * colors[c * 4 + k]) : 200.0f;
+                    if (tex) base = texel[k] * (colors ? base / 255.0f : 1.0f);
                     float val = base * s;
                     col[k] = (uint8_t)(val > 255.0f ? 255.0f : val);
                 }
@@ -181,6 +215,27 @@ static int side_of(const char *name) {
     return 0;
 }
 
+/* Comma list membership ("a,b,c"). */
+static int in_list(const char *list, const char *name) {
+    if (!list || !name) return 0;
+    size_t n = strlen(name);
+    for (const char *p = list; *p;) {
+        size_t k = strcspn(p, ",");
+        if (k == n && strncmp(p, name, n) == 0) return 1;
+        p += k;
+        if (*p == ',') ++p;
+    }
+    return 0;
+}
+
+/* Which meshes are drawn (--include-meshes / --exclude-meshes). */
+static const char *g_include, *g_exclude;
+static int mesh_drawn(const pp_mesh *m) {
+    if (g_include) return in_list(g_include, m->name);
+    if (g_exclude) return !in_list(g_exclude, m->name);
+    return 1;
+}
+
 static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_clip *clip, const recorded *rec,
                        uint32_t frames, uint32_t panel_h, int front, const char *path, pp_diag *diag) {
     const pp_skeleton *sk = &imp->skeleton;
@@ -228,6 +283,20 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
                     zhi = fmaxf(zhi, h + 0.15f);
                     yhi = fmaxf(yhi, p.y + 0.15f);
                 }
+                /* and the skinned meshes: a helmet, a raised sword or a 2 m character stay
+                 * inside the panel (the puppet's mesh is inside the joints' margin) */
+                for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
+                    const pp_mesh *m = &imp->meshes[mi];
+                    if (!mesh_drawn(m)) continue;
+                    for (uint32_t i = 0; i < m->vertex_count; ++i) {
+                        pp_vec3 p = skin_point(m, i, skin);
+                        float h = front ? p.x : p.z;
+                        if (!isfinite(h) || !isfinite(p.y)) continue;
+                        zlo = fminf(zlo, h);
+                        zhi = fmaxf(zhi, h);
+                        yhi = fmaxf(yhi, p.y);
+                    }
+                }
                 continue;
             }
             const float sc = fminf((float)panel_h * 0.82f / yhi, (float)panel_w * 0.96f / (zhi - zlo));
@@ -237,7 +306,9 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
         line(&cv, v.ox, v.oy + 3.0f, v.ox, v.oy + 10.0f, 2.0f, tick);
         for (uint32_t mi = 0; mi < imp->mesh_count; ++mi) {
             const pp_mesh *m = &imp->meshes[mi];
-            draw_mesh(&cv, &v, m, m->colors ? m->colors : (mi == 0 ? colors0 : NULL), skin);
+            if (!mesh_drawn(m)) continue;
+            const pp_image *tex = m->texture >= 0 && (uint32_t)m->texture < imp->texture_count ? &imp->textures[m->texture] : NULL;
+            draw_mesh(&cv, &v, m, m->colors ? m->colors : (mi == 0 ? colors0 : NULL), tex, skin);
         }
         for (uint32_t j = 0; j < jc; ++j) {
             if (sk->parents[j] < 0 || sk->parents[sk->parents[j]] < 0) continue; /* not the root's own bone */
@@ -282,9 +353,12 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
 
 static void usage(FILE *f) {
     fprintf(f, "usage: puppet-sheet CHARACTER.glb -o DIR [--frames N] [--clip NAME] [--height PX] [--front]\n"
+               "                    [--include-meshes A,B,... | --exclude-meshes A,B,...]\n"
                "Renders one contact sheet per clip (DIR/<clip>.png): N poses side by side, side view,\n"
                "skinned mesh + skeleton, ground line, feet in contact marked green (extras.contacts).\n"
-               "--front: seen from the front instead (the character's left on the right).\n");
+               "--front: seen from the front instead (the character's left on the right).\n"
+               "--include-meshes / --exclude-meshes: draw only / all but these meshes (names as in a\n"
+               "bake manifest's meshes: include / exclude).\n");
 }
 
 int main(int argc, char **argv) {
@@ -300,6 +374,13 @@ int main(int argc, char **argv) {
             return 0;
         } else if (!strcmp(argv[i], "--front")) {
             front = 1;
+        } else if ((!strcmp(argv[i], "--include-meshes") || !strcmp(argv[i], "--exclude-meshes")) && i + 1 < argc) {
+            if (!strcmp(argv[i], "--include-meshes")) g_include = argv[++i];
+            else g_exclude = argv[++i];
+            if (g_include && g_exclude) {
+                fprintf(stderr, "puppet-sheet: give --include-meshes or --exclude-meshes, not both\n");
+                return 2;
+            }
         } else if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--clip") || !strcmp(argv[i], "--frames") ||
                     !strcmp(argv[i], "--height")) && i + 1 < argc) {
             const char *opt = argv[i], *val = argv[++i];
@@ -329,16 +410,34 @@ int main(int argc, char **argv) {
         usage(stderr);
         return 2;
     }
-    if (mkdir(outdir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "puppet-sheet: cannot create '%s': %s\n", outdir, strerror(errno));
-        return 1;
-    }
     pp_diag diag = {0};
     pp_imported *imp = NULL;
     pp_import_desc desc = {0};
     desc.frame_rate = 30.0f;
     if (pp_import_character(in, &desc, &imp, &diag) != PP_OK) {
         fprintf(stderr, "puppet-sheet: %s\n", diag.message);
+        return 1;
+    }
+    /* every name of --include-meshes / --exclude-meshes must be a mesh */
+    for (const char *p = g_include ? g_include : g_exclude; p && *p;) {
+        size_t k = strcspn(p, ",");
+        int found = 0;
+        for (uint32_t mi = 0; mi < imp->mesh_count && !found; ++mi)
+            found = imp->meshes[mi].name && strlen(imp->meshes[mi].name) == k && strncmp(imp->meshes[mi].name, p, k) == 0;
+        if (!found) {
+            fprintf(stderr, "puppet-sheet: %s: no mesh '%.*s'; meshes are ", in, (int)k, p);
+            for (uint32_t mi = 0; mi < imp->mesh_count; ++mi)
+                fprintf(stderr, "%s%s", mi ? ", " : "", imp->meshes[mi].name ? imp->meshes[mi].name : "?");
+            fprintf(stderr, "\n");
+            pp_import_destroy(imp);
+            return 2;
+        }
+        p += k;
+        if (*p == ',') ++p;
+    }
+    if (mkdir(outdir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "puppet-sheet: cannot create '%s': %s\n", outdir, strerror(errno));
+        pp_import_destroy(imp);
         return 1;
     }
     /* vertex colours straight from the file when the importer does not carry them */

@@ -2,7 +2,7 @@
  *
  *   puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]
  *               [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]
- *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-hud]
+ *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud]
  *               [--window] [--print-hud]
  *               [--record PATH] [--bench]
  *               [--quiet] [--help] [--version]
@@ -15,6 +15,12 @@
  * writes); --video pipes raw RGBA frames to ffmpeg (when on PATH) into FILE.mp4, renamed
  * into place only when ffmpeg succeeds. Exit codes: 0 ok, 1 failure (message on stderr),
  * 2 bad usage.
+ *
+ * Cameras are framed from the character's rest-pose bounds (pp_view_framing: scale 1 for
+ * the default puppet): the follow camera's offset and target, the desktop phone's start
+ * pose and, for a character larger than the puppet, the phone camera pulled back behind
+ * the phone. Pack warnings (a texture that does not decode) go to stderr; the picture is
+ * still drawn.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_view_logic.h"
@@ -42,7 +48,7 @@ typedef struct options {
     const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip;
     float p[3];
     uint32_t width, height, fps, frame_count;
-    bool follow, bone_meshes, no_hud, bench, quiet, headless, window, print_hud;
+    bool follow, bone_meshes, no_textures, no_hud, bench, quiet, headless, window, print_hud;
 } options;
 
 /* Longest runtime step (s): the rate of the traces (60 Hz), see run_headless. */
@@ -58,7 +64,8 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
-            "                   [--camera phone|follow] [--bone-meshes] [--no-hud] [--record PATH] [--bench]\n"
+            "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
+            "                   [--bench]\n"
             "                   [--window] [--print-hud] [--quiet]\n"
             "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
             "headless (EGL, no display needed) into PNG frames or a video.\n"
@@ -73,8 +80,10 @@ static void usage(FILE *f) {
             "  --fps N            frame rate and fixed update step (default 30)\n"
             "  --frame-count N    frames to render (default: the whole trace, else 60)\n"
             "  --camera phone|follow  the phone's view (default on a desktop) or a camera following\n"
-            "                     the puppet that also shows the phone (default headless)\n"
+            "                     the puppet that also shows the phone (default headless); both\n"
+            "                     framed for the character's size (a big one is seen from behind the phone)\n"
             "  --bone-meshes      draw bone boxes even when the pack has meshes\n"
+            "  --no-textures      flat material colours instead of the pack's textures\n"
             "  --no-hud           no text overlay or lookup inset\n"
             "  --record PATH      desktop: where R writes the recorded trace (default puppet-view.trace)\n"
             "  --bench            headless: time runtime update vs rendering and print frames per second\n"
@@ -173,6 +182,7 @@ static int parse_args(int argc, char **argv, options *o) {
                 return 2;
             }
         } else if (!strcmp(a, "--bone-meshes")) o->bone_meshes = true;
+        else if (!strcmp(a, "--no-textures")) o->no_textures = true;
         else if (!strcmp(a, "--no-hud")) o->no_hud = true;
         else if (!strcmp(a, "--bench")) { o->bench = true; o->headless = true; }
         else if (!strcmp(a, "--quiet")) o->quiet = true;
@@ -222,13 +232,10 @@ static bool on_path(const char *prog) {
     return false;
 }
 
-/* Follow camera: behind-right of the character, looking at the pelvis height. */
-static pp_view_camera follow_camera(const pp_view_scene_frame *f, pp_vec3 *smooth, bool first) {
-    pp_vec3 target = pp_v3(f->root.x, 0.6f, f->root.z);
-    if (first) *smooth = target;
-    else *smooth = pp_v3_lerp(*smooth, target, 0.08f);
-    pp_vec3 eye = pp_v3_add(*smooth, pp_v3(1.9f, 0.9f, -1.8f));
-    return pp_view_camera_look_at(eye, *smooth, PP_PI / 3.0f);
+static pp_view_framing scene_framing(const pp_view_scene *scene) {
+    pp_vec3 lo, hi;
+    pp_view_scene_bounds(scene, &lo, &hi);
+    return pp_view_framing_from_bounds(lo, hi);
 }
 
 static void fill_hud(pp_view_hud *h, const pp_view_scene_frame *f, const pp_view_skate *skate, float frame_ms,
@@ -346,6 +353,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
     }
     pp_vec3 smooth = pp_v3(0, 0, 0);
+    const pp_view_framing framing = scene_framing(scene);
     char hud[2048];
     /* The runtime steps at most MAX_STEP_S whatever --fps is: the MotionStick restarts its
      * filter (velocity 0) after a gap of more than 0.25 s, so --fps 1 without sub-steps
@@ -380,12 +388,8 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
         double b = now_s();
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &smooth, k == 0);
-        else {
-            cam.eye = s.position;
-            cam.orientation = s.orientation;
-            cam.fov_y = PP_PI / 3.0f;
-        }
+        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, k == 0);
+        else cam = pp_view_phone_camera(s.position, s.orientation, &framing);
         pp_view_hud h;
         /* Timings are not shown in files: the frames must not depend on the machine. */
         fill_hud(&h, &f, &skate, -1.0f, 0.0f, false, NULL);
@@ -555,7 +559,8 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     pp_view_logic_desc ld;
     memset(&ld, 0, sizeof ld);
     /* a step back from where the traces hold the phone, looking down at the puppet */
-    ld.position = pp_v3(0.0f, 1.3f, -1.9f);
+    const pp_view_framing framing = scene_framing(scene);
+    ld.position = pp_v3(0.0f, 1.3f * framing.scale, -1.9f * framing.scale);
     ld.yaw = PP_PI;
     ld.pitch = -0.42f;
     pp_view_logic_init(&logic, &ld);
@@ -668,8 +673,9 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         }
         if (!have_frame) continue;
         pp_view_camera cam;
-        if (o->follow) cam = follow_camera(&f, &smooth, false);
+        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, false);
         else {
+            /* the desktop phone starts at the character's scale already (ld.position) */
             cam.eye = logic.position;
             cam.orientation = pp_view_logic_orientation(&logic);
             cam.fov_y = PP_PI / 3.0f;
@@ -729,12 +735,23 @@ int main(int argc, char **argv) {
     sd.blend = o.blend;
     memcpy(sd.blend_p, o.p, sizeof sd.blend_p);
     sd.bone_meshes = o.bone_meshes;
+    sd.no_textures = o.no_textures;
     pp_view_scene *scene = NULL;
     pp_diag d;
     memset(&d, 0, sizeof d);
     if (pp_view_scene_create(&sd, &scene, &d) != PP_OK) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
         return 1;
+    }
+    {
+        /* dropped textures and the like: the picture is still drawn (flat colour) */
+        const char *w = pp_view_scene_warnings(scene);
+        for (const char *p = w; *p;) {
+            size_t n = strcspn(p, "\n");
+            fprintf(stderr, "puppet-view: warning: %s: %.*s\n", o.pack, (int)n, p);
+            p += n;
+            if (*p == '\n') ++p;
+        }
     }
     int rc;
     if (o.headless) rc = run_headless(&o, scene);
