@@ -1,6 +1,7 @@
 # Thin wrapper over CMake + Ninja. The two commands a user needs:
 #   make demo   install what is missing, build, bake the default character, run the main job
 #   make test   install what is missing, build, run every test (plain, ASan+UBSan, fuzz smoke)
+SHELL := /bin/bash
 .PHONY: all deps build demo test test-plain test-asan test-fuzz node-deps bench clean
 
 BUILD      ?= build
@@ -37,13 +38,15 @@ test: deps node-deps test-plain test-asan test-fuzz
 	@echo "make test: all suites passed"
 
 test-plain: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && set -o pipefail && ctest --output-on-failure -j $(JOBS) 2>&1 | tee ctest.log
+	@bash scripts/skipped.sh $(BUILD)/ctest.log plain
 
 test-asan: deps
 	@test -f $(ASAN_BUILD)/build.ninja || cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPP_SANITIZE=ON -DPP_WERROR=$(WERROR)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE slow
+	  bash -c 'set -o pipefail; ctest --output-on-failure -j $(JOBS) -LE slow 2>&1 | tee ctest.log'
+	@bash scripts/skipped.sh $(ASAN_BUILD)/ctest.log asan
 
 test-fuzz: deps
 	@test -f $(FUZZ_BUILD)/build.ninja || CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPP_FUZZ=ON -DPP_RUNTIME_ONLY=ON -DPP_WERROR=$(WERROR)
