@@ -146,6 +146,53 @@ check_design "$src/content/puppet_negz/puppet_negz.bake.yaml" "$src/content/pupp
 check_design "$src/content/quadruped/quadruped.bake.yaml" "$src/content/quadruped/design.json" \
   front_paw_l,front_paw_r,hind_paw_l,hind_paw_r +z 0
 
+# ---- speed sweeps on the committed characters, phone sized to each (make_traces.py --height) --
+# Measured (mean foot skate of the animation, cm/s; lookup / baseline / thresholds; after foot IK):
+#   quadruped 0.3-2.4 m/s   3.02 / 14.46 (4.8x) / 2.81 (0.93x); after IK 1.03 / 10.12 / 1.30
+#   -Z puppet  speed_sweep.trace: the same frames as the puppet baked facing +Z (it is turned)
+sweep_check() { # NAME LEVELS CONDITIONS [TRACE]: the sweep sized to the character, or TRACE
+  local name=$1 levels=$2 cond=$3 trace=${4:-} h
+  if [ -z "$trace" ]; then
+    h=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['skeleton']['height'])" "$work/$name.report.json")
+    trace="$work/$name.sweep.trace"
+    python3 "$src/content/puppet/traces/make_traces.py" --sweep "$trace" "$levels" --height "$h"
+  fi
+  "$run" "$work/$name.pack" --sm "$sm" --trace "$trace" --metrics-json "$work/$name.sweep.json" \
+      --out "$work/$name.sweep.jsonl" --quiet || { fail "$name sweep: puppet-run"; return; }
+  python3 - "$work/$name.sweep.json" "$name" "$cond" <<'PY' && ok "$name sweep" || fail "$name sweep"
+import json, sys
+m = json.load(open(sys.argv[1])); name = sys.argv[2]
+look, base, thr = (m[k]["foot_skate_mean_cm_s"] for k in ("lookup", "baseline", "thresholds"))
+fl, fb, ft = (m[k]["final_skate_mean_cm_s"] for k in ("lookup", "baseline", "thresholds"))
+el, eb, et = (m[k]["speed_error_mean_pct"] for k in ("lookup", "baseline", "thresholds"))
+print("  %s: skate lookup %.2f, baseline %.2f (%.2fx), thresholds %.2f (%.2fx) cm/s; after IK %.2f / %.2f / %.2f; "
+      "speed error %.2f / %.2f / %.2f %%" % (name, look, base, base / look, thr, thr / look, fl, fb, ft, el, eb, et))
+ok = True
+for c in sys.argv[3].split(";"):
+    if not eval(c): print("  FAILED: " + c); ok = False
+sys.exit(0 if ok else 1)
+PY
+}
+sweep_check quadruped 0.3,0.55,0.9,1.2,1.8,2.4 "look * 3 < base; fl < ft; fl * 5 < fb; el < et; el * 2 < eb"
+# the -Z puppet against the puppet itself: same manifest but for the source, the puppet's own
+# speed sweep (its height axis wants the committed phone height)
+"$bake" "$src/content/puppet/puppet.bake.yaml" -o "$work/puppet_full.pack" -q || fail "puppet bake"
+sweep_check puppet_full - "look * 4 < base; look < thr" "$src/content/puppet/traces/speed_sweep.trace"
+sweep_check puppet_negz - "look * 4 < base; look < thr" "$src/content/puppet/traces/speed_sweep.trace"
+python3 - "$work/puppet_full.sweep.jsonl" "$work/puppet_negz.sweep.jsonl" <<'PY' && ok "-Z puppet turned: its frames equal the +Z puppet's" || fail "-Z puppet frames differ from the puppet's"
+import json, sys
+a = [json.loads(l) for l in open(sys.argv[1])]; b = [json.loads(l) for l in open(sys.argv[2])]
+# float rounding in the turned data moves a few stance-foot choices at ties: a frame or two
+# of delivered speed differ by a few cm/s; every figure stays the same
+diff = [abs(fa["delivered_speed"] - fb["delivered_speed"]) for fa, fb in zip(a, b)
+        if fa["delivered_speed"] is not None and fb["delivered_speed"] is not None]
+close = sum(d < 1e-3 for d in diff) / max(1, len(diff))
+same_states = [f["state"] for f in a] == [f["state"] for f in b]
+print("  %d frames, states equal: %s, delivered speed within 1 mm/s on %.1f%% of frames (largest %.3f m/s)" % (
+      len(a), same_states, 100 * close, max(diff) if diff else 0))
+sys.exit(0 if len(a) == len(b) and same_states and close > 0.98 else 1)
+PY
+
 # ---- metrics of nothing: a trace made for a 1.6 m character never grabs the 0.6 m quadruped --
 python3 "$src/content/puppet/traces/make_traces.py" --sweep "$work/tall.trace" 0.4,0.7 --height 1.6
 "$run" "$work/quadruped.pack" --sm "$sm" --trace "$work/tall.trace" --metrics --metrics-json "$work/none.json" \
