@@ -810,6 +810,7 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc_or_nu
             im->inverse_bind[j] = b2;
         }
     }
+    imp->unit_scale = im->unit_scale;
     if (!r) {
         pp_diag vd = {0};
         if (pp_skeleton_validate(&imp->skeleton, &vd) != PP_OK)
@@ -826,20 +827,39 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc_or_nu
 /* ---------------------------------------------------------------------------------- */
 /* animations */
 
+/* Label of animation i in messages: its name, or "#i (unnamed)". */
+static void anim_label(const pp_gltf *g, uint32_t i, char *out, size_t size) {
+    const char *n = g->animations[i].name;
+    if (n[0]) snprintf(out, size, "'%s'", n);
+    else snprintf(out, size, "#%u (unnamed)", i);
+}
+
+/* Comma list of whole names; when the next name does not fit, "and N more" ends it. */
 static void list_gltf_animations(const pp_gltf *g, char *out, size_t size) {
     size_t used = 0;
     if (size == 0) return;
     out[0] = '\0';
+    if (g->animation_count == 0) {
+        snprintf(out, size, "(none)");
+        return;
+    }
     for (uint32_t i = 0; i < g->animation_count; ++i) {
+        char item[300];
         const char *n = g->animations[i].name;
-        int w = snprintf(out + used, size - used, "%s%s", i ? ", " : "", n[0] ? n : "(unnamed)");
-        if (w < 0 || (size_t)w >= size - used) {
-            if (size > 4) memcpy(out + size - 4, "...", 4);
+        if (n[0]) snprintf(item, sizeof item, "%s%s", i ? ", " : "", n);
+        else snprintf(item, sizeof item, "%s#%u (unnamed)", i ? ", " : "", i);
+        char tail[64];
+        int tl = snprintf(tail, sizeof tail, " and %u more", g->animation_count - i);
+        size_t il = strlen(item);
+        /* room for this item and, unless it is the last, a later "and N more" */
+        size_t need = il + (i + 1 < g->animation_count ? (size_t)tl + 8 : 0);
+        if (used + need >= size) {
+            if (used + (size_t)tl < size) snprintf(out + used, size - used, "%s", tail);
             return;
         }
-        used += (size_t)w;
+        memcpy(out + used, item, il + 1);
+        used += il;
     }
-    if (g->animation_count == 0) snprintf(out, size, "(none)");
 }
 
 pp_result pp_import_list_animations(const char *path, char *out, size_t out_size, pp_diag *diag) {
@@ -858,6 +878,99 @@ pp_result pp_import_list_animations(const char *path, char *out, size_t out_size
     pp_result r = pp_gltf_load(path, &ld, &g, diag);
     if (r) return r;
     list_gltf_animations(g, out, out_size);
+    pp_gltf_free(g);
+    return PP_OK;
+}
+
+static int cmp_float(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The distinct key times (sorted, merged closer than 1e-5 s) over the channels of a that
+ * drive nodes; malloc'ed into *out. */
+static pp_result gltf_key_times(const pp_gltf_animation *a, float **out, uint32_t *out_count) {
+    size_t total = 0;
+    for (uint32_t c = 0; c < a->channel_count; ++c)
+        if (a->channels[c].node >= 0 && a->channels[c].sampler < a->sampler_count)
+            total += a->samplers[a->channels[c].sampler].key_count;
+    float *t = (float *)malloc((total + 1) * sizeof(float));
+    if (!t) return PP_ERR_OUT_OF_MEMORY;
+    size_t n = 0;
+    for (uint32_t c = 0; c < a->channel_count; ++c) {
+        if (a->channels[c].node < 0 || a->channels[c].sampler >= a->sampler_count) continue;
+        const pp_gltf_sampler *sm = &a->samplers[a->channels[c].sampler];
+        for (uint32_t k = 0; k < sm->key_count; ++k) t[n++] = sm->times[k];
+    }
+    qsort(t, n, sizeof(float), cmp_float);
+    size_t m = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (m == 0 || t[i] - t[m - 1] > 1e-5f) t[m++] = t[i];
+    *out = t;
+    *out_count = (uint32_t)m;
+    return PP_OK;
+}
+
+pp_result pp_import_animations(const char *path, pp_import_animation_info **out, uint32_t *out_count,
+                               pp_diag *diag) {
+    *out = NULL;
+    *out_count = 0;
+    if (is_bvh_path(path)) {
+        pp_bvh *b = NULL;
+        pp_result r = pp_bvh_load(path, &b, diag);
+        if (r) return r;
+        pp_import_animation_info *a = (pp_import_animation_info *)calloc(1, sizeof *a + 1);
+        if (!a) {
+            pp_bvh_free(b);
+            return oom(diag, path);
+        }
+        a->name = (const char *)(a + 1); /* "" */
+        a->frame_count = b->frame_count;
+        a->frame_time = b->frame_time;
+        a->duration = (float)(b->frame_count - 1) * b->frame_time;
+        a->channel_count = b->channel_count;
+        pp_bvh_free(b);
+        *out = a;
+        *out_count = 1;
+        return PP_OK;
+    }
+    pp_gltf *g = NULL;
+    pp_gltf_load_desc ld = {0};
+    ld.skip_meshes = 1;
+    pp_result r = pp_gltf_load(path, &ld, &g, diag);
+    if (r) return r;
+    size_t bytes = (size_t)g->animation_count * sizeof(pp_import_animation_info) + 1;
+    for (uint32_t i = 0; i < g->animation_count; ++i) {
+        bytes += strlen(g->animations[i].name) + 1;
+        if (g->animations[i].error) bytes += strlen(g->animations[i].error) + 1;
+    }
+    pp_import_animation_info *info = (pp_import_animation_info *)calloc(1, bytes);
+    if (!info) {
+        pp_gltf_free(g);
+        return oom(diag, path);
+    }
+    char *str = (char *)(info + g->animation_count);
+    for (uint32_t i = 0; i < g->animation_count; ++i) {
+        const pp_gltf_animation *a = &g->animations[i];
+        size_t n = strlen(a->name) + 1;
+        memcpy(str, a->name, n);
+        info[i].name = str;
+        str += n;
+        if (a->error) {
+            n = strlen(a->error) + 1;
+            memcpy(str, a->error, n);
+            info[i].error = str;
+            str += n;
+        }
+        info[i].duration = a->end > a->start ? a->end - a->start : 0.0f;
+        info[i].channel_count = a->channel_count;
+        float *times = NULL;
+        uint32_t tc = 0;
+        if (!a->error && gltf_key_times(a, &times, &tc) == PP_OK) info[i].frame_count = tc;
+        free(times);
+    }
+    *out = info;
+    *out_count = g->animation_count;
     pp_gltf_free(g);
     return PP_OK;
 }
@@ -898,23 +1011,180 @@ static uint32_t frame_count_for(float duration, float rate) {
     return (uint32_t)n + 1;
 }
 
-/* The [start_time, end_time] part of a source lasting `full` seconds. */
-static pp_result clip_range(const pp_import_clip_desc *d, float full, const char *src, float *out_begin,
+/* The part of a take to import: [start_time, end_time] seconds from its first key, or
+ * source frames first_frame..last_frame. The take lasts `full` seconds and has key_count
+ * frames, at key_times (seconds from the first key; NULL = k * frame_time). */
+static pp_result clip_range(pp_imported *imp, const pp_import_clip_desc *d, float full, const float *key_times,
+                            uint32_t key_count, float frame_time, const char *src, float *out_begin,
                             float *out_duration, pp_diag *diag) {
-    float s0 = d->start_time, s1 = d->end_time > 0.0f ? d->end_time : full;
-    if (!isfinite(d->start_time) || !isfinite(d->end_time) || s0 < 0.0f || s1 < 0.0f)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "clip '%s': time range must be finite and >= 0",
-                           d->name ? d->name : d->animation ? d->animation : "");
-    if (s0 > 0.0f || d->end_time > 0.0f) {
-        if (s1 > full + 1e-4f || !(s1 > s0))
+    const char *nm = d->name ? d->name : d->animation ? d->animation : "";
+    if (d->use_frames) {
+        if (d->last_frame <= d->first_frame || d->last_frame >= key_count) {
+            imp->error_part = PP_IMPORT_PART_RANGE;
+            if (d->last_frame <= d->first_frame)
+                return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
+                                   "clip '%s': frames %u..%u: the last frame must come after the first", nm,
+                                   d->first_frame, d->last_frame);
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                               "clip '%s': time range %g..%g s is outside the source's 0..%g s",
-                               d->name ? d->name : d->animation ? d->animation : "", (double)s0, (double)s1,
+                               "clip '%s': frames %u..%u are outside the take: it has %u frames (0..%u), %.4g s",
+                               nm, d->first_frame, d->last_frame, key_count, key_count ? key_count - 1 : 0,
                                (double)full);
+        }
+        float a = key_times ? key_times[d->first_frame] : (float)d->first_frame * frame_time;
+        float b = key_times ? key_times[d->last_frame] : (float)d->last_frame * frame_time;
+        *out_begin = a;
+        *out_duration = b - a;
+        return PP_OK;
+    }
+    float s0 = d->start_time, s1 = d->end_time > 0.0f ? d->end_time : full;
+    if (!isfinite(d->start_time) || !isfinite(d->end_time) || s0 < 0.0f || s1 < 0.0f) {
+        imp->error_part = PP_IMPORT_PART_RANGE;
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "clip '%s': time range must be finite and >= 0",
+                           nm);
+    }
+    if (s0 > 0.0f || d->end_time > 0.0f) {
+        if (s1 > full + 1e-4f || !(s1 > s0)) {
+            imp->error_part = PP_IMPORT_PART_RANGE;
+            if (!(s1 > s0))
+                return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
+                                   "clip '%s': time range %g..%g s: the end must come after the start", nm,
+                                   (double)s0, (double)s1);
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
+                               "clip '%s': time range %g..%g s is outside the take: it lasts %.4g s (0..%.4g s, "
+                               "%u frames)",
+                               nm, (double)s0, (double)s1, (double)full, (double)full, key_count);
+        }
         if (s1 > full) s1 = full;
     }
     *out_begin = s0;
     *out_duration = s1 - s0;
+    return PP_OK;
+}
+
+/* The animation a clip desc selects, as one view: one animation of the file, or the merge
+ * of several (channels and samplers concatenated into arrays the view owns). */
+typedef struct anim_view {
+    pp_gltf_animation a;
+    pp_gltf_channel *channels;
+    pp_gltf_sampler *samplers;
+    char label[256];
+} anim_view;
+
+static void anim_view_free(anim_view *v) {
+    free(v->channels);
+    free(v->samplers);
+}
+
+static const char *const path_names[] = {"translation", "rotation", "scale", "weights"};
+
+static pp_result select_gltf_animation(pp_imported *imp, const pp_gltf *g, const pp_import_clip_desc *d,
+                                       const char *src, anim_view *v, pp_diag *diag) {
+    memset(v, 0, sizeof *v);
+    imp->error_part = PP_IMPORT_PART_ANIMATION;
+    uint32_t count = d->all_animations ? g->animation_count : d->animation_index_count;
+    if (d->all_animations && count == 0)
+        return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0, "animation 'all': the file has no animations");
+    if (count == 0) {
+        const char *anim_name = d->animation ? d->animation : "";
+        int32_t ai = find_animation(g, anim_name);
+        if (ai < 0) {
+            char list[512];
+            list_gltf_animations(g, list, sizeof list);
+            return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0, "animation '%s' not found; animations are %s",
+                               anim_name, list);
+        }
+        count = 1;
+        v->a = g->animations[ai];
+        if (v->a.error) return pp_diag_set(diag, PP_ERR_CORRUPT, src, 0, 0, "%s", v->a.error);
+        imp->error_part = PP_IMPORT_PART_SOURCE;
+        return PP_OK;
+    }
+    for (uint32_t k = 0; k < count; ++k) {
+        uint32_t ai = d->all_animations ? k : d->animation_indices[k];
+        if (ai >= g->animation_count) {
+            if (g->animation_count == 0)
+                return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0,
+                                   "animation index %u is out of range: the file has no animations", ai);
+            return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0,
+                               "animation index %u is out of range: the file has %u animation%s (0..%u; see "
+                               "puppet-bake --inspect)",
+                               ai, g->animation_count, g->animation_count == 1 ? "" : "s", g->animation_count - 1);
+        }
+        for (uint32_t k2 = 0; k2 < k; ++k2)
+            if (d->animation_indices[k2] == ai)
+                return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "animation %u is listed twice", ai);
+        if (g->animations[ai].error) return pp_diag_set(diag, PP_ERR_CORRUPT, src, 0, 0, "%s", g->animations[ai].error);
+    }
+    if (count == 1) {
+        uint32_t ai = d->all_animations ? 0 : d->animation_indices[0];
+        v->a = g->animations[ai];
+        if (!v->a.name[0]) {
+            snprintf(v->label, sizeof v->label, "#%u", ai);
+            v->a.name = v->label;
+        }
+        imp->error_part = PP_IMPORT_PART_SOURCE;
+        return PP_OK;
+    }
+    size_t nc = 0, ns = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+        const pp_gltf_animation *a = &g->animations[d->all_animations ? k : d->animation_indices[k]];
+        nc += a->channel_count;
+        ns += a->sampler_count;
+    }
+    v->channels = (pp_gltf_channel *)malloc((nc + 1) * sizeof(pp_gltf_channel));
+    v->samplers = (pp_gltf_sampler *)malloc((ns + 1) * sizeof(pp_gltf_sampler));
+    int32_t *owner = (int32_t *)malloc(((size_t)g->node_count * 4 + 1) * sizeof(int32_t));
+    if (!v->channels || !v->samplers || !owner) {
+        free(owner);
+        anim_view_free(v);
+        memset(v, 0, sizeof *v);
+        return oom(diag, src);
+    }
+    for (size_t i = 0; i < (size_t)g->node_count * 4; ++i) owner[i] = -1;
+    pp_gltf_animation *m = &v->a;
+    m->start = INFINITY;
+    m->end = -INFINITY;
+    pp_result r = PP_OK;
+    for (uint32_t k = 0; k < count && r == PP_OK; ++k) {
+        uint32_t ai = d->all_animations ? k : d->animation_indices[k];
+        const pp_gltf_animation *a = &g->animations[ai];
+        for (uint32_t c = 0; c < a->channel_count; ++c) {
+            pp_gltf_channel ch = a->channels[c];
+            if (ch.node >= 0 && (uint32_t)ch.node < g->node_count && ch.path <= PP_GLTF_WEIGHTS) {
+                int32_t *o = &owner[(size_t)ch.node * 4 + ch.path];
+                if (*o >= 0 && (uint32_t)*o != ai) {
+                    char la[160], lb[160];
+                    anim_label(g, (uint32_t)*o, la, sizeof la);
+                    anim_label(g, ai, lb, sizeof lb);
+                    r = pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
+                                    "animations %u %s and %u %s both drive node '%s' %s: merge only one of them",
+                                    (unsigned)*o, la, ai, lb, g->nodes[ch.node].name, path_names[ch.path]);
+                    break;
+                }
+                *o = (int32_t)ai;
+            }
+            ch.sampler += m->sampler_count;
+            v->channels[m->channel_count++] = ch;
+        }
+        for (uint32_t sm = 0; sm < a->sampler_count; ++sm) v->samplers[m->sampler_count++] = a->samplers[sm];
+        if (a->channel_count) {
+            m->start = fminf(m->start, a->start);
+            m->end = fmaxf(m->end, a->end);
+        }
+    }
+    free(owner);
+    if (r != PP_OK) {
+        anim_view_free(v);
+        memset(v, 0, sizeof *v);
+        return r;
+    }
+    if (!(m->end >= m->start)) m->start = m->end = 0.0f;
+    m->channels = v->channels;
+    m->samplers = v->samplers;
+    if (d->all_animations) snprintf(v->label, sizeof v->label, "all %u animations", count);
+    else snprintf(v->label, sizeof v->label, "%u merged animations", count);
+    m->name = v->label;
+    imp->error_part = PP_IMPORT_PART_SOURCE;
     return PP_OK;
 }
 
@@ -970,25 +1240,25 @@ static pp_transform eval_chain(const pp_gltf *g, const pp_gltf_animation *a, con
 
 static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf *g, int same_file, const char *src,
                                 const pp_import_clip_desc *d, float scale, clip_build *cb, pp_diag *diag) {
-    const char *anim_name = d->animation ? d->animation : "";
-    int32_t ai = find_animation(g, anim_name);
-    if (ai < 0) {
-        char list[512];
-        list_gltf_animations(g, list, sizeof list);
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0, "animation '%s' not found; animations are %s", anim_name, list);
-    }
-    const pp_gltf_animation *a = &g->animations[ai];
-    if (a->error) return pp_diag_set(diag, PP_ERR_CORRUPT, src, 0, 0, "%s", a->error);
+    anim_view view;
+    pp_result r = select_gltf_animation(imp, g, d, src, &view, diag);
+    if (r) return r;
+    const pp_gltf_animation *a = &view.a;
     const uint32_t jc = imp->skeleton.joint_count;
     int32_t *chan = (int32_t *)malloc((size_t)g->node_count * 3 * sizeof(int32_t) + 1);
     int32_t *src_node = (int32_t *)malloc((size_t)jc * sizeof(int32_t));
     pp_transform *src_rest = (pp_transform *)malloc((size_t)jc * sizeof(pp_transform));
-    if (!chan || !src_node || !src_rest) {
+    float *key_times = NULL;
+    uint32_t key_count = 0;
+    if (!chan || !src_node || !src_rest || gltf_key_times(a, &key_times, &key_count) != PP_OK) {
         free(chan);
         free(src_node);
         free(src_rest);
+        free(key_times);
+        anim_view_free(&view);
         return oom(diag, src);
     }
+    for (uint32_t k = 0; k < key_count; ++k) key_times[k] -= a->start;
     for (uint32_t i = 0; i < g->node_count * 3; ++i) chan[i] = -1;
     for (uint32_t c = 0; c < a->channel_count; ++c)
         if (a->channels[c].node >= 0 && a->channels[c].path <= PP_GLTF_SCALE)
@@ -998,7 +1268,6 @@ static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf
         src_node[j] = same_file ? im->source_index[j] : gltf_find_node(g, mapped_name(d, im->names[j]));
         if (src_node[j] >= 0) ++mapped;
     }
-    pp_result r = PP_OK;
     if (mapped == 0) {
         r = pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0,
                         "animation '%s': no joint of the skeleton (e.g. '%s') has a node of the same name; give a "
@@ -1017,7 +1286,7 @@ static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf
                                 : eval_chain(g, a, chan, src_node[j], stop, 0.0f, 0);
     }
     float t_begin = 0.0f, duration = a->end - a->start;
-    if ((r = clip_range(d, duration, src, &t_begin, &duration, diag))) goto done;
+    if ((r = clip_range(imp, d, duration, key_times, key_count, 0.0f, src, &t_begin, &duration, diag))) goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;
     cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
@@ -1055,6 +1324,8 @@ done:
     free(chan);
     free(src_node);
     free(src_rest);
+    free(key_times);
+    anim_view_free(&view);
     return r;
 }
 
@@ -1117,7 +1388,8 @@ static pp_result clip_from_bvh(pp_imported *imp, import_impl *im, const pp_bvh *
         }
     }
     float t_begin = 0.0f, duration = (float)(b->frame_count - 1) * b->frame_time;
-    if ((r = clip_range(d, duration, src, &t_begin, &duration, diag))) goto done;
+    if ((r = clip_range(imp, d, duration, NULL, b->frame_count, b->frame_time, src, &t_begin, &duration, diag)))
+        goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;
     cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
@@ -1186,14 +1458,75 @@ done:
     return r;
 }
 
-/* Heading (yaw about +Y) of rotation q relative to its rest, from its forward axis. */
-static float yaw_of(pp_quat q) {
-    pp_vec3 f = pp_quat_rotate(q, pp_v3(0, 0, 1));
-    if (f.x * f.x + f.z * f.z < 1e-4f) {
-        pp_vec3 r = pp_quat_rotate(q, pp_v3(1, 0, 0));
-        return atan2f(-r.z, r.x);
+static float wrap_pi(float a) {
+    return atan2f(sinf(a), cosf(a)); /* (-pi, pi] */
+}
+
+/* Heading of a horizontal direction: yaw about +Y that turns +Z onto it. */
+static float heading_of(float x, float z) { return atan2f(x, z); }
+
+/* Direction (unit, horizontal) of the least-squares line through pos[a..b), oriented
+ * from pos[a] towards pos[b - 1]; 0 when the points do not travel (length < min_len). */
+static int fitted_direction(const pp_vec3 *pos, uint32_t a, uint32_t b, float min_len, float *out_x, float *out_z) {
+    if (b < a + 2) return 0;
+    float cx = pos[b - 1].x - pos[a].x, cz = pos[b - 1].z - pos[a].z;
+    if (!(sqrtf(cx * cx + cz * cz) >= min_len)) return 0;
+    double mx = 0, mz = 0;
+    for (uint32_t i = a; i < b; ++i) {
+        mx += pos[i].x;
+        mz += pos[i].z;
     }
-    return atan2f(f.x, f.z);
+    mx /= (double)(b - a);
+    mz /= (double)(b - a);
+    double sxx = 0, szz = 0, sxz = 0;
+    for (uint32_t i = a; i < b; ++i) {
+        double x = pos[i].x - mx, z = pos[i].z - mz;
+        sxx += x * x;
+        szz += z * z;
+        sxz += x * z;
+    }
+    double ang = 0.5 * atan2(2.0 * sxz, sxx - szz); /* principal axis, angle from +X */
+    double ux = cos(ang), uz = sin(ang);
+    if (ux * cx + uz * cz < 0.0) {
+        ux = -ux;
+        uz = -uz;
+    }
+    *out_x = (float)ux;
+    *out_z = (float)uz;
+    return 1;
+}
+
+/* Twist of q about +Y (the yaw part of a swing-twist split), in (-pi, pi]: continuous
+ * under any pitch or roll that does not reach 180 degrees. */
+static float twist_y(pp_quat q) { return wrap_pi(2.0f * atan2f(q.y, q.w)); }
+
+/* Net heading change of a clip: never a per-frame yaw unwrapped (a hop whose hips pitch
+ * past the vertical once unwrapped into a full turn). A clip that travels takes it from
+ * its path: lines fitted to each half of the horizontal trajectory; for a constant turn
+ * rate their directions are the tangents at 1/4 and 3/4 of the clip, so the net turn is
+ * twice the angle between them (a straight take: 0 whatever the hips do). A clip that
+ * does not travel (each half < 10% of the figure's height and 5 cm) takes the turn of
+ * the motion joint's facing: the circular mean of its twist about +Y over the first and
+ * the last tenth of the clip, wrapped to (-180, 180] degrees. */
+static float net_turn(const pp_vec3 *pos, const pp_quat *rot, uint32_t n, float height) {
+    if (n < 2) return 0.0f;
+    float min_len = fmaxf(0.05f, 0.1f * height);
+    uint32_t mid = n / 2;
+    float ax, az, bx, bz;
+    if (n >= 6 && fitted_direction(pos, 0, mid + 1, min_len, &ax, &az) &&
+        fitted_direction(pos, mid, n, min_len, &bx, &bz))
+        return 2.0f * wrap_pi(heading_of(bx, bz) - heading_of(ax, az));
+    uint32_t w = n / 10 > 0 ? n / 10 : 1;
+    double s0 = 0, c0 = 0, s1 = 0, c1 = 0;
+    for (uint32_t i = 0; i < w; ++i) {
+        float t0 = twist_y(pp_quat_mul(rot[i], pp_quat_conjugate(rot[0])));
+        float t1 = twist_y(pp_quat_mul(rot[n - 1 - i], pp_quat_conjugate(rot[0])));
+        s0 += sin(t0);
+        c0 += cos(t0);
+        s1 += sin(t1);
+        c1 += cos(t1);
+    }
+    return wrap_pi((float)(atan2(s1, c1) - atan2(s0, c0)));
 }
 
 /* Moves the motion joint's horizontal travel and heading into root motion: the pose is
@@ -1202,19 +1535,16 @@ static pp_result extract_root_motion(const pp_imported *imp, const import_impl *
                                      clip_build *cb, pp_root_sample **out_rm, const char *src, pp_diag *diag) {
     const uint32_t jc = imp->skeleton.joint_count, n = cb->frame_count;
     pp_mat4 *model = (pp_mat4 *)malloc((size_t)jc * sizeof(pp_mat4));
-    float *yaw = (float *)malloc((size_t)n * sizeof(float));
-    float *syaw = (float *)malloc((size_t)n * sizeof(float));
+    pp_quat *rot = (pp_quat *)malloc((size_t)n * sizeof(pp_quat));
     pp_vec3 *pos = (pp_vec3 *)malloc((size_t)n * sizeof(pp_vec3));
     pp_root_sample *rm = (pp_root_sample *)calloc(n, sizeof(pp_root_sample));
-    if (!model || !yaw || !syaw || !pos || !rm) {
+    if (!model || !rot || !pos || !rm) {
         free(model);
-        free(yaw);
-        free(syaw);
+        free(rot);
         free(pos);
         free(rm);
         return oom(diag, src);
     }
-    pp_quat q0 = pp_quat_identity();
     for (uint32_t f = 0; f < n; ++f) {
         fk(im->parents, cb->frames + (size_t)f * jc, jc, model);
         const pp_mat4 *m = &model[motion_joint];
@@ -1223,22 +1553,14 @@ static pp_result extract_root_motion(const pp_imported *imp, const import_impl *
         pp_quat q = pp_quat_identity();
         for (int32_t k = (int32_t)motion_joint; k >= 0; k = im->parents[k])
             q = pp_quat_mul(cb->frames[(size_t)f * jc + (uint32_t)k].rotation, q);
-        if (f == 0) q0 = q;
-        float y = yaw_of(pp_quat_mul(q, pp_quat_conjugate(q0)));
-        if (f > 0) { /* unwrap */
-            while (y - yaw[f - 1] > PP_PI) y -= 2.0f * PP_PI;
-            while (y - yaw[f - 1] < -PP_PI) y += 2.0f * PP_PI;
-        }
-        yaw[f] = y;
+        rot[f] = pp_quat_normalize(q);
     }
-    /* Heading: the net turn of the motion joint spread linearly over the clip. The body
-     * sways inside a cycle (hips yaw oscillates) but a cycle that ends facing where it
-     * started has no heading change; a turning clip turns at its mean rate. */
-    float turn = yaw[n - 1] - yaw[0];
-    for (uint32_t f = 0; f < n; ++f) syaw[f] = n > 1 ? turn * (float)f / (float)(n - 1) : 0.0f;
-    float y0 = syaw[0];
+    /* Heading: the net turn spread linearly over the clip. The body sways inside a cycle
+     * (hips yaw oscillates) but a cycle that ends facing where it started has no heading
+     * change; a turning clip turns at its mean rate. */
+    float turn = net_turn(pos, rot, n, im->height);
     for (uint32_t f = 0; f < n; ++f) {
-        float h = syaw[f] - y0;
+        float h = n > 1 ? turn * (float)f / (float)(n - 1) : 0.0f;
         rm[f].position = pp_v3_sub(pos[f], pos[0]);
         rm[f].yaw = h;
         /* C = Ry(-h) * T(-pos[f]) applied to every skeleton root */
@@ -1251,8 +1573,7 @@ static pp_result extract_root_motion(const pp_imported *imp, const import_impl *
         }
     }
     free(model);
-    free(yaw);
-    free(syaw);
+    free(rot);
     free(pos);
     *out_rm = rm;
     return PP_OK;
@@ -1311,9 +1632,19 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "unit scale must be >= 0");
     int same_file = strcmp(src, im->path) == 0;
     int bvh = is_bvh_path(src);
-    if (!bvh && !d->animation)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "no animation name given");
-    const char *clip_name = d->name ? d->name : d->animation ? d->animation : "bvh";
+    imp->error_part = PP_IMPORT_PART_ANIMATION;
+    if (!bvh && !d->animation && !d->animation_index_count && !d->all_animations)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "no animation name or index given");
+    if (d->animation_index_count && !d->animation_indices)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "animation indices: NULL array");
+    if (bvh)
+        for (uint32_t k = 0; k < d->animation_index_count; ++k)
+            if (d->animation_indices[k] != 0 || k > 0)
+                return pp_diag_set(diag, PP_ERR_NOT_FOUND, src, 0, 0,
+                                   "animation index %u is out of range: a BVH file holds 1 animation (index 0)",
+                                   d->animation_indices[k]);
+    imp->error_part = PP_IMPORT_PART_SOURCE;
+    const char *clip_name = d->name ? d->name : d->animation ? d->animation : bvh ? "bvh" : "clip";
     for (uint32_t i = 0; i < imp->clip_count; ++i)
         if (strcmp(imp->clips[i].name, clip_name) == 0)
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "clip '%s' imported twice", clip_name);

@@ -32,7 +32,10 @@
  *
  * Clips. frame i at time start + i * duration / (frame_count - 1) with frame_count =
  * round(duration * frame_rate) + 1 (duration = last key - first key over the animation's
- * channels). glTF samplers are evaluated with their own interpolation (LINEAR with
+ * channels, or the trimmed part: start_time..end_time or first_frame..last_frame; only
+ * that part is resampled, and loop detection and root motion see only that part).
+ * An animation is chosen by name, by index, or as the merge of several (see
+ * pp_import_clip_desc). glTF samplers are evaluated with their own interpolation (LINEAR with
  * slerp, STEP, CUBICSPLINE with its tangents). An animation name matches exactly, or by
  * the unique part after '|' ("Idle" finds "CharacterArmature|Idle"). Joints are mapped
  * to the source by name (joint_map pairs rename source -> target). From the character's
@@ -48,9 +51,14 @@
  *
  * Root motion (extract_root_motion). The motion joint is imp->root_joint (auto: "hips",
  * "pelvis", "root", else the first root). root_motion[f].position = its horizontal
- * displacement from frame 0; yaw = its net heading change spread linearly over the clip
- * (cycles that end facing where they began get none: the in-cycle hip sway stays in the
- * pose). The pose is re-centred so the motion joint stays above the model origin:
+ * displacement from frame 0; yaw = the clip's net heading change spread linearly over the
+ * clip (cycles that end facing where they began get none: the in-cycle hip sway stays in
+ * the pose). The net turn is never a per-frame yaw unwrapped (that turned a mocap hop
+ * whose hips pitch past vertical into a full turn): a clip that travels takes it from its
+ * path (lines fitted to each half of the horizontal trajectory: twice the angle between
+ * them, exact for a constant turn rate; a straight take turns 0); a clip that stays in
+ * place takes the wrapped change of the motion joint's twist about +Y between the first
+ * and the last tenth of the clip, within (-180, 180] degrees. The pose is re-centred so the motion joint stays above the model origin:
  * world(f) = T(position) * Ry(yaw) * pose(f). clip.speed = net horizontal travel /
  * duration. Without extraction clips keep their travel and speed is 0 (pp_analysis
  * measures it).
@@ -113,7 +121,29 @@ typedef struct pp_import_clip_desc {
     float start_time, end_time;  /* seconds from the source's first key: the part to import
                                   * (end_time 0 = to the end); e.g. the walking cycle of a
                                   * start-walk-stop mocap take */
+    /* Selection by index (0-based, in file order, as puppet-bake --inspect lists them).
+     * animation_index_count 0 = by name (animation). One index selects that animation; more
+     * merge them into one clip: their channels together, each (node, path) driven by one
+     * animation only (two animations driving the same joint's same path are an error naming
+     * both). all_animations merges every animation of the file (converters that write one
+     * unnamed animation per joint). BVH files hold one animation, index 0. */
+    const uint32_t *animation_indices;
+    uint32_t animation_index_count;
+    int all_animations;
+    /* Source frames instead of times: use_frames nonzero imports first_frame..last_frame
+     * (inclusive; BVH: its frames; glTF: the distinct key times over the selected channels).
+     * Takes precedence over start_time/end_time. */
+    int use_frames;
+    uint32_t first_frame, last_frame;
 } pp_import_clip_desc;
+
+/* Which part of a pp_import_clip_desc the last pp_import_clip error is about (the bake
+ * puts the manifest's position of that part in front of the message). */
+typedef enum pp_import_part {
+    PP_IMPORT_PART_SOURCE = 0,   /* the file, its joints, its values */
+    PP_IMPORT_PART_ANIMATION = 1,/* animation name or indices */
+    PP_IMPORT_PART_RANGE = 2     /* start_time/end_time or the frames */
+} pp_import_part;
 
 typedef struct pp_imported {
     pp_skeleton skeleton;
@@ -126,6 +156,8 @@ typedef struct pp_imported {
     int32_t root_joint;
     int32_t left_foot, right_foot; /* auto-detected from names, -1 when not found */
     int32_t left_hand, right_hand;
+    float unit_scale;            /* metres per unit applied to the character source */
+    pp_import_part error_part;   /* after a failed pp_import_clip: what the error is about */
     uint32_t warning_count;
     char warnings[PP_IMPORT_MAX_WARNINGS][256];  /* "path: skin weights renormalised on 312 vertices" */
     void *impl_;                 /* owned storage */
@@ -136,8 +168,25 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc, pp_i
 /* Adds one clip (resampled to the character's frame rate) to imp->clips. */
 pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *desc, pp_diag *diag);
 /* Names of the animations a source file holds (for error messages such as
- * "clip 'wlak' not found; animations are Idle, Walking_A, ..."). Writes a comma list. */
+ * "clip 'wlak' not found; animations are Idle, Walking_A, ..."). Writes a comma list of
+ * whole names (unnamed ones as "#3 (unnamed)"); a list too long for out ends with
+ * "and N more" instead of a cut name. */
 pp_result pp_import_list_animations(const char *path, char *out, size_t out_size, pp_diag *diag);
+
+/* One animation of a source file, as puppet-bake --inspect lists it. */
+typedef struct pp_import_animation_info {
+    const char *name;            /* "" when unnamed */
+    float duration;              /* last key - first key, seconds (BVH: (frames - 1) * frame time) */
+    uint32_t frame_count;        /* distinct key times over its channels (BVH: frames) */
+    uint32_t channel_count;      /* glTF channels (BVH: motion channels per frame) */
+    float frame_time;            /* BVH: seconds per frame; glTF: 0 */
+    const char *error;           /* NULL, or why it cannot be used */
+} pp_import_animation_info;
+
+/* The animations of path (glTF: in file order; BVH: one, its motion) in one malloc'ed
+ * block (strings included): free(*out). */
+pp_result pp_import_animations(const char *path, pp_import_animation_info **out, uint32_t *out_count,
+                               pp_diag *diag);
 void pp_import_destroy(pp_imported *imp);
 
 #ifdef __cplusplus
