@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "pp_bake.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -433,17 +434,78 @@ static pp_result report_at(const pp_manifest *m, pp_manifest_pos pos, pp_result 
     return pp_manifest_error(m, pos, diag, code, body);
 }
 
-static void joint_list(const pp_skeleton *sk, char *out, size_t size) {
+void pp_bake_name_list(const char *const *names, uint32_t count, char *out, size_t size) {
+    if (size == 0) return;
     out[0] = '\0';
-    size_t used = 0;
-    for (uint32_t i = 0; i < sk->joint_count; ++i) {
-        int n = snprintf(out + used, size - used, "%s%s", i ? ", " : "", sk->joint_names[i]);
-        if (n < 0 || (size_t)n >= size - used) {
-            if (size > 5) snprintf(out + size - 5, 5, ", ..");
-            break;
-        }
-        used += (size_t)n;
+    if (count == 0) {
+        snprintf(out, size, "(none)");
+        return;
     }
+    size_t used = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+        char item[300];
+        if (names[i] && names[i][0]) snprintf(item, sizeof item, "%s%s", i ? ", " : "", names[i]);
+        else snprintf(item, sizeof item, "%s#%u (unnamed)", i ? ", " : "", i);
+        char tail[80];
+        int tl = snprintf(tail, sizeof tail, "%sand %u more; see --inspect", i ? " " : "", count - i);
+        size_t il = strlen(item);
+        /* this item must fit with room left for a later tail, unless it is the last */
+        size_t need = il + (i + 1 < count ? (size_t)tl + 2 : 0);
+        if (used + need >= size) {
+            if (used + (size_t)tl < size) memcpy(out + used, tail, (size_t)tl + 1);
+            return;
+        }
+        memcpy(out + used, item, il + 1);
+        used += il;
+    }
+}
+
+/* The part of a name after its namespace prefix ("mixamorig:LeftFoot", "Armature|Idle",
+ * "Rig/Hips", "Character1_LeftFoot" stays whole). */
+static const char *name_base(const char *s) {
+    const char *b = s;
+    for (const char *p = s; *p; ++p)
+        if ((*p == ':' || *p == '|' || *p == '/') && p[1]) b = p + 1;
+    return b;
+}
+
+static size_t edit_ci(const char *a, const char *b) {
+    char la[64], lb[64];
+    size_t i = 0;
+    for (; a[i] && i + 1 < sizeof la; ++i) la[i] = (char)tolower((unsigned char)a[i]);
+    la[i] = '\0';
+    for (i = 0; b[i] && i + 1 < sizeof lb; ++i) lb[i] = (char)tolower((unsigned char)b[i]);
+    lb[i] = '\0';
+    size_t d = pp_manifest_edit_distance(la, lb);
+    /* case alone differs: closer than one real edit, still not an exact match */
+    return d == 0 && strcmp(a, b) != 0 ? 0 : d;
+}
+
+const char *pp_bake_closest_name(const char *word, const char *const *names, uint32_t count) {
+    if (!word || !word[0]) return NULL;
+    const char *best = NULL;
+    size_t best_d = (size_t)-1;
+    const char *wb = name_base(word);
+    for (uint32_t i = 0; i < count; ++i) {
+        const char *n = names[i];
+        if (!n || !n[0]) continue; /* never suggest an unnamed thing */
+        const char *nb = name_base(n);
+        size_t d = edit_ci(word, n);
+        size_t d2 = edit_ci(word, nb), d3 = edit_ci(wb, nb);
+        if (d2 < d) d = d2;
+        if (d3 < d) d = d3;
+        if (d < best_d) {
+            best_d = d;
+            best = n;
+        }
+    }
+    size_t limit = strlen(wb) / 3 + 1;
+    if (limit < 2) limit = 2;
+    return best_d <= limit ? best : NULL;
+}
+
+static void joint_list(const pp_skeleton *sk, char *out, size_t size) {
+    pp_bake_name_list(sk->joint_names, sk->joint_count, out, size);
 }
 
 static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, const char *name,
@@ -451,9 +513,12 @@ static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, cons
     if (!name) return PP_OK;
     int32_t j = pp_skeleton_find_joint(sk, name);
     if (j < 0) {
-        char list[400], body[600];
+        char list[400], body[700], hint[200] = "";
         joint_list(sk, list, sizeof list);
-        snprintf(body, sizeof body, "%.20s joint '%.100s' not found in the character; joints are %.400s", what, name, list);
+        const char *sug = pp_bake_closest_name(name, sk->joint_names, sk->joint_count);
+        if (sug) snprintf(hint, sizeof hint, " did you mean '%.150s'?", sug);
+        snprintf(body, sizeof body, "%.20s joint '%.100s' not found in the character;%s joints are %.400s", what, name,
+                 hint, list);
         return pp_manifest_error(m, pos, diag, PP_ERR_NOT_FOUND, body);
     }
     *out = j;
@@ -485,39 +550,47 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, i
         cd.extract_root_motion = mc->root_motion;
         cd.unit_scale = mc->unit_scale;
         cd.joint_map = mc->joint_map;
+        cd.animation_indices = mc->animation_indices;
+        cd.animation_index_count = mc->animation_index_count;
+        cd.all_animations = mc->all_animations;
+        if (mc->has_range) {
+            cd.start_time = mc->range[0];
+            cd.end_time = mc->range[1];
+        }
+        if (mc->has_frames) {
+            cd.use_frames = 1;
+            cd.first_frame = mc->frames[0];
+            cd.last_frame = mc->frames[1];
+        }
         memset(&id, 0, sizeof id);
         r = pp_import_clip(imp, &cd, &id);
-        if (r == PP_ERR_NOT_FOUND && mc->animation && strstr(id.message, mc->animation)) {
-            char list[4096] = "", body[1100], best[128] = "";
+        if (r == PP_ERR_NOT_FOUND && mc->animation && imp->error_part == PP_IMPORT_PART_ANIMATION) {
+            char list[400] = "", body[1100], hint[200] = "";
             pp_diag ld = {0};
-            pp_import_list_animations(cd.source_path, list, sizeof list, &ld);
-            /* did you mean: the closest animation name */
-            size_t best_d = (size_t)-1;
-            for (const char *p = list; *p;) {
-                const char *e = strstr(p, ", ");
-                size_t n = e ? (size_t)(e - p) : strlen(p);
-                char cand[128];
-                if (n < sizeof cand) {
-                    memcpy(cand, p, n);
-                    cand[n] = '\0';
-                    size_t dist = pp_manifest_edit_distance(mc->animation, cand);
-                    if (dist < best_d) {
-                        best_d = dist;
-                        memcpy(best, cand, n + 1);
-                    }
+            pp_import_animation_info *info = NULL;
+            uint32_t count = 0;
+            if (pp_import_animations(cd.source_path, &info, &count, &ld) == PP_OK) {
+                const char **names = (const char **)malloc(((size_t)count + 1) * sizeof(char *));
+                if (names) {
+                    for (uint32_t k = 0; k < count; ++k) names[k] = info[k].name;
+                    pp_bake_name_list(names, count, list, sizeof list);
+                    const char *best = pp_bake_closest_name(mc->animation, names, count);
+                    if (best) snprintf(hint, sizeof hint, " did you mean '%.150s'?", best);
+                    free(names);
                 }
-                p += n + (e ? 2 : 0);
             }
-            char hint[200] = "";
-            if (best[0] && best_d <= strlen(mc->animation) / 3 + 1)
-                snprintf(hint, sizeof hint, " did you mean '%.120s'?", best);
-            snprintf(body, sizeof body, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are %.300s",
+            free(info);
+            snprintf(body, sizeof body, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are %.400s",
                      mc->name, mc->animation, cd.source_path, hint, list[0] ? list : "(none)");
             pp_manifest_error(m, mc->animation_pos, diag, r, body);
         } else if (r != PP_OK) {
             char what[300];
             snprintf(what, sizeof what, "clip '%s'", mc->name);
-            report_at(m, mc->source ? mc->source_pos : mc->pos, r, diag, what, id.message);
+            pp_manifest_pos pos = mc->source ? mc->source_pos : mc->pos;
+            if (imp->error_part == PP_IMPORT_PART_ANIMATION && mc->animation_pos.line) pos = mc->animation_pos;
+            if (imp->error_part == PP_IMPORT_PART_RANGE)
+                pos = mc->has_frames ? mc->frames_pos : mc->has_range ? mc->range_pos : pos;
+            report_at(m, pos, r, diag, what, id.message);
         }
     }
     int32_t lf = -1, rf = -1;

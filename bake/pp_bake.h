@@ -126,6 +126,15 @@ typedef struct pp_imported pp_imported;
  * are ..."). On failure *out_imp is NULL. */
 pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp,
                                   int32_t *out_left_foot, int32_t *out_right_foot, pp_diag *diag);
+/* Names in messages. pp_bake_name_list writes "a, b, c" into out and never cuts a name:
+ * when the rest does not fit, the list ends with "and N more; see --inspect"; empty names
+ * read "#i (unnamed)". pp_bake_closest_name is the "did you mean" candidate: whole names
+ * and the parts after a namespace prefix (':', '|', '/') compared case-insensitively, so
+ * "LeftFoot" finds "mixamorig:LeftFoot" and "Idle" finds "Armature|Idle"; NULL when nothing
+ * is close (edit distance above a third of the word + 1); never an empty name. */
+void pp_bake_name_list(const char *const *names, uint32_t count, char *out, size_t size);
+const char *pp_bake_closest_name(const char *word, const char *const *names, uint32_t count);
+
 /* Fills desc from the manifest and the import (threads 1, no progress, manifest->path). */
 void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, int32_t left_foot,
                                 int32_t right_foot, pp_bake_desc *out_desc);

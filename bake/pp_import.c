@@ -827,11 +827,11 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc_or_nu
 /* ---------------------------------------------------------------------------------- */
 /* animations */
 
-/* Label of animation i in messages: its name, or "#i (unnamed)". */
+/* Label of animation i in messages: "3 'Walk'" or "3 (unnamed)". */
 static void anim_label(const pp_gltf *g, uint32_t i, char *out, size_t size) {
     const char *n = g->animations[i].name;
-    if (n[0]) snprintf(out, size, "'%s'", n);
-    else snprintf(out, size, "#%u (unnamed)", i);
+    if (n[0]) snprintf(out, size, "%u '%s'", i, n);
+    else snprintf(out, size, "%u (unnamed)", i);
 }
 
 /* Comma list of whole names; when the next name does not fit, "and N more" ends it. */
@@ -1023,11 +1023,11 @@ static pp_result clip_range(pp_imported *imp, const pp_import_clip_desc *d, floa
             imp->error_part = PP_IMPORT_PART_RANGE;
             if (d->last_frame <= d->first_frame)
                 return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                                   "clip '%s': frames %u..%u: the last frame must come after the first", nm,
-                                   d->first_frame, d->last_frame);
+                                   "frames %u..%u of clip '%s': the last frame must come after the first",
+                                   d->first_frame, d->last_frame, nm);
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                               "clip '%s': frames %u..%u are outside the take: it has %u frames (0..%u), %.4g s",
-                               nm, d->first_frame, d->last_frame, key_count, key_count ? key_count - 1 : 0,
+                               "frames %u..%u are outside the take: it has %u frames (0..%u), %.4g s",
+                               d->first_frame, d->last_frame, key_count, key_count ? key_count - 1 : 0,
                                (double)full);
         }
         float a = key_times ? key_times[d->first_frame] : (float)d->first_frame * frame_time;
@@ -1047,12 +1047,11 @@ static pp_result clip_range(pp_imported *imp, const pp_import_clip_desc *d, floa
             imp->error_part = PP_IMPORT_PART_RANGE;
             if (!(s1 > s0))
                 return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                                   "clip '%s': time range %g..%g s: the end must come after the start", nm,
-                                   (double)s0, (double)s1);
+                                   "time range %g..%g s of clip '%s': the end must come after the start",
+                                   (double)s0, (double)s1, nm);
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                               "clip '%s': time range %g..%g s is outside the take: it lasts %.4g s (0..%.4g s, "
-                               "%u frames)",
-                               nm, (double)s0, (double)s1, (double)full, (double)full, key_count);
+                               "time range %g..%g s is outside the take: it lasts %.4g s (0..%.4g s, %u frames)",
+                               (double)s0, (double)s1, (double)full, (double)full, key_count);
         }
         if (s1 > full) s1 = full;
     }
@@ -1110,7 +1109,7 @@ static pp_result select_gltf_animation(pp_imported *imp, const pp_gltf *g, const
                                "puppet-bake --inspect)",
                                ai, g->animation_count, g->animation_count == 1 ? "" : "s", g->animation_count - 1);
         }
-        for (uint32_t k2 = 0; k2 < k; ++k2)
+        for (uint32_t k2 = 0; k2 < k && !d->all_animations; ++k2)
             if (d->animation_indices[k2] == ai)
                 return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "animation %u is listed twice", ai);
         if (g->animations[ai].error) return pp_diag_set(diag, PP_ERR_CORRUPT, src, 0, 0, "%s", g->animations[ai].error);
@@ -1157,8 +1156,8 @@ static pp_result select_gltf_animation(pp_imported *imp, const pp_gltf *g, const
                     anim_label(g, (uint32_t)*o, la, sizeof la);
                     anim_label(g, ai, lb, sizeof lb);
                     r = pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0,
-                                    "animations %u %s and %u %s both drive node '%s' %s: merge only one of them",
-                                    (unsigned)*o, la, ai, lb, g->nodes[ch.node].name, path_names[ch.path]);
+                                    "animations %s and %s both drive node '%s' %s: merge only one of them", la, lb,
+                                    g->nodes[ch.node].name, path_names[ch.path]);
                     break;
                 }
                 *o = (int32_t)ai;

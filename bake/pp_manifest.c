@@ -412,17 +412,147 @@ static int ends_with(const char *s, const char *suffix) {
     return 1;
 }
 
+/* A plain scalar made of digits (an index), with the value; -1 when it is no integer. */
+static int plain_index(ctx *c, const yaml_node_t *n, const char *key, uint32_t *out, int *is_index) {
+    const char *s = scalar(n);
+    *is_index = 0;
+    if (!s || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return 1;
+    const char *p = s[0] == '-' || s[0] == '+' ? s + 1 : s;
+    if (!*p) return 1;
+    for (const char *q = p; *q; ++q)
+        if (!isdigit((unsigned char)*q)) return 1;
+    *is_index = 1;
+    if (s[0] == '-') return fail(c, n, PP_ERR_SCHEMA, "'%s' is %s: an index must be >= 0", key, s);
+    errno = 0;
+    unsigned long v = strtoul(p, NULL, 10);
+    if (errno == ERANGE || v > 1000000ul)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' is %s: too large for an index", key, s);
+    *out = (uint32_t)v;
+    return 1;
+}
+
+/* animation: Name | 3 | [0, 1, 2] | all */
+static int parse_animation(ctx *c, const yaml_node_t *n, pp_manifest_clip *clip) {
+    clip->animation_pos = node_pos(n);
+    if (n->type == YAML_SEQUENCE_NODE) {
+        size_t count = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+        if (count == 0) return fail(c, n, PP_ERR_SCHEMA, "'animation' is an empty list: give animation indices");
+        if (count > 4096) return fail(c, n, PP_ERR_LIMIT, "'animation' lists %zu animations (> 4096)", count);
+        uint32_t *idx = (uint32_t *)arena_alloc(c->ar, count * sizeof(uint32_t));
+        if (!idx) return fail(c, n, PP_ERR_OUT_OF_MEMORY, "out of memory");
+        for (size_t i = 0; i < count; ++i) {
+            yaml_node_t *e = get_node(c, n->data.sequence.items.start[i]);
+            size_t m2 = path_push_index(c, i);
+            int is_index = 0;
+            if (!plain_index(c, e, "animation", &idx[i], &is_index)) return 0;
+            if (!is_index)
+                return fail(c, e, PP_ERR_SCHEMA,
+                            "a list under 'animation' holds animation indices (0-based, as puppet-bake --inspect "
+                            "lists them), got %s%s%s",
+                            scalar(e) ? "'" : "", scalar(e) ? scalar(e) : type_name(e), scalar(e) ? "'" : "");
+            for (size_t k = 0; k < i; ++k)
+                if (idx[k] == idx[i])
+                    return fail(c, e, PP_ERR_SCHEMA, "animation %u is listed twice", idx[i]);
+            path_pop(c, m2);
+        }
+        clip->animation_indices = idx;
+        clip->animation_index_count = (uint32_t)count;
+        return 1;
+    }
+    uint32_t v = 0;
+    int is_index = 0;
+    if (!plain_index(c, n, "animation", &v, &is_index)) return 0;
+    if (is_index) {
+        uint32_t *idx = (uint32_t *)arena_alloc(c->ar, sizeof(uint32_t));
+        if (!idx) return fail(c, n, PP_ERR_OUT_OF_MEMORY, "out of memory");
+        *idx = v;
+        clip->animation_indices = idx;
+        clip->animation_index_count = 1;
+        return 1;
+    }
+    const char *s = scalar(n);
+    if (s && n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE && strcmp(s, "all") == 0) {
+        clip->all_animations = 1;
+        return 1;
+    }
+    if (!s)
+        return fail(c, n, PP_ERR_SCHEMA,
+                    "'animation' must be a name, an index or a list of indices, got %s", type_name(n));
+    return get_string(c, n, "animation", &clip->animation);
+}
+
+/* A finite number that fits a float (errors name the value: "1e400", ".nan"). */
+static int get_clip_float(ctx *c, const yaml_node_t *n, const char *key, float *out) {
+    const char *s = scalar(n);
+    if (s && n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE && !is_nonfinite_word(s)) {
+        errno = 0;
+        char *end = NULL;
+        double v = strtod(s, &end);
+        if (end != s && *end == '\0' && (errno == ERANGE || !(fabs(v) <= 3.4028234663852886e38)))
+            return fail(c, n, PP_ERR_SCHEMA, "'%s' value '%s' is beyond the float range", key, s);
+    }
+    double v;
+    if (!get_double(c, n, key, &v)) return 0;
+    *out = (float)v;
+    return 1;
+}
+
+/* range: [start, end] seconds, or frames: [first, last] */
+static int parse_clip_span(ctx *c, const yaml_node_t *n, const char *key, pp_manifest_clip *clip) {
+    int frames = strcmp(key, "frames") == 0;
+    const char *unit = frames ? "source frames" : "seconds from the source's first key";
+    if (n->type != YAML_SEQUENCE_NODE || n->data.sequence.items.top - n->data.sequence.items.start != 2)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' must be a list of two numbers [first, last] (%s), got %s%s", key, unit,
+                    type_name(n),
+                    n->type == YAML_SEQUENCE_NODE ? " of another length" : "");
+    yaml_node_t *e[2] = {get_node(c, n->data.sequence.items.start[0]), get_node(c, n->data.sequence.items.start[1])};
+    if (frames) {
+        clip->frames_pos = node_pos(n);
+        for (int i = 0; i < 2; ++i) {
+            size_t m2 = path_push_index(c, (size_t)i);
+            int is_index = 0;
+            if (!plain_index(c, e[i], "frames", &clip->frames[i], &is_index)) return 0;
+            if (!is_index)
+                return fail(c, e[i], PP_ERR_SCHEMA, "'frames' holds source frame numbers (integers >= 0), got %s%s%s",
+                            scalar(e[i]) ? "'" : "", scalar(e[i]) ? scalar(e[i]) : type_name(e[i]),
+                            scalar(e[i]) ? "'" : "");
+            path_pop(c, m2);
+        }
+        if (clip->frames[1] <= clip->frames[0]) {
+            path_push_index(c, 1);
+            return fail(c, e[1], PP_ERR_SCHEMA, "'frames' is [%u, %u]: the last frame must come after the first",
+                        clip->frames[0], clip->frames[1]);
+        }
+        clip->has_frames = 1;
+        return 1;
+    }
+    clip->range_pos = node_pos(n);
+    for (int i = 0; i < 2; ++i) {
+        size_t m2 = path_push_index(c, (size_t)i);
+        if (!get_clip_float(c, e[i], "range", &clip->range[i])) return 0;
+        if (clip->range[i] < 0.0f)
+            return fail(c, e[i], PP_ERR_SCHEMA, "'range' starts at %g s: times are >= 0 (%s)", (double)clip->range[i],
+                        unit);
+        path_pop(c, m2);
+    }
+    if (!(clip->range[1] > clip->range[0])) {
+        path_push_index(c, 1);
+        return fail(c, e[1], PP_ERR_SCHEMA, "'range' is [%g, %g]: the end must come after the start",
+                    (double)clip->range[0], (double)clip->range[1]);
+    }
+    clip->has_range = 1;
+    return 1;
+}
+
 static int parse_clip(ctx *c, const yaml_node_t *key, const yaml_node_t *n, pp_manifest_clip *clip) {
     static const char *const keys[] = {"source", "animation", "loop", "root_motion", "unit_scale",
-                                       "joint_map", NULL};
+                                       "joint_map", "range", "frames", NULL};
     clip->pos = node_pos(key);
     clip->source_pos = clip->pos;
     clip->loop = -1;
     if (!get_string(c, key, "clip name", &clip->name)) return 0;
-    if (n->type == YAML_SCALAR_NODE) { /* shorthand: name: Animation */
-        if (!get_string(c, n, "animation", &clip->animation)) return 0;
-        clip->animation_pos = node_pos(n);
-        return 1;
+    if (n->type == YAML_SCALAR_NODE) { /* shorthand: name: Animation (or an index, or all) */
+        return parse_animation(c, n, clip);
     }
     if (!check_map(c, n, keys, "a clip")) return 0;
     yaml_node_t *v;
@@ -435,8 +565,7 @@ static int parse_clip(ctx *c, const yaml_node_t *key, const yaml_node_t *n, pp_m
     int is_bvh = clip->source && ends_with(clip->source, ".bvh");
     if ((v = find_key(c, n, "animation", NULL))) {
         size_t m2 = path_push(c, "animation");
-        if (!get_string(c, v, "animation", &clip->animation)) return 0;
-        clip->animation_pos = node_pos(v);
+        if (!parse_animation(c, v, clip)) return 0;
         path_pop(c, m2);
     } else if (!is_bvh) {
         clip->animation = clip->name; /* default: the animation of the same name */
@@ -457,6 +586,17 @@ static int parse_clip(ctx *c, const yaml_node_t *key, const yaml_node_t *n, pp_m
     if ((v = find_key(c, n, "unit_scale", NULL))) {
         size_t m2 = path_push(c, "unit_scale");
         if (!get_float_range(c, v, "unit_scale", 0.0, 1e6, 1, &clip->unit_scale)) return 0;
+        path_pop(c, m2);
+    }
+    yaml_node_t *rk = NULL, *fk = NULL;
+    yaml_node_t *rv = find_key(c, n, "range", &rk), *fv = find_key(c, n, "frames", &fk);
+    if (rv && fv)
+        return fail(c, node_pos(rk).line > node_pos(fk).line ? rk : fk, PP_ERR_SCHEMA,
+                    "a clip takes 'range' (seconds) or 'frames' (source frames), not both");
+    if (rv || fv) {
+        const char *k = rv ? "range" : "frames";
+        size_t m2 = path_push(c, k);
+        if (!parse_clip_span(c, rv ? rv : fv, k, clip)) return 0;
         path_pop(c, m2);
     }
     if ((v = find_key(c, n, "joint_map", NULL))) {

@@ -48,10 +48,33 @@ extern "C" {
 /* A position in the manifest text (1-based; 0 = none). */
 typedef struct pp_manifest_pos { int line, col; } pp_manifest_pos;
 
+/* Clip selection (clips: NAME: {...}):
+ *   animation: Walk          by name (exact, or the unique part after '|': "Idle" finds
+ *                            "Armature|Idle"); a quoted "3" or "all" is a name too
+ *   animation: 3             by index, 0-based in file order, as puppet-bake --inspect
+ *                            lists them (unnamed animations are chosen this way)
+ *   animation: [0, 1, 2]     these animations merged into one clip (converters that write
+ *                            one animation per joint); two of them driving the same joint's
+ *                            same path are an error naming both
+ *   animation: all           (unquoted) every animation of the file merged into one clip
+ *   range: [0.5, 8.0]        seconds from the source's first key: only this part is
+ *                            resampled, loop detection and root motion see only it
+ *   frames: [60, 900]        source frames instead (BVH frames; glTF: the distinct key
+ *                            times of the selected channels), inclusive
+ * Indices beyond the file, ranges outside the take and bad frames are reported by the bake
+ * at the value's line:col (with the number of animations or the take's duration). */
 typedef struct pp_manifest_clip {
     const char *name;            /* clip name in the pack (the key under clips:) */
     const char *source;          /* resolved path; NULL = the character file */
-    const char *animation;       /* animation name in the source (BVH: NULL) */
+    const char *animation;       /* animation name in the source (BVH, index, all: NULL) */
+    uint32_t animation_index_count; /* > 0: selected by index (> 1: merged) */
+    const uint32_t *animation_indices;
+    int all_animations;          /* animation: all */
+    int has_range;               /* range: [start, end] seconds, end > start >= 0 */
+    float range[2];
+    int has_frames;              /* frames: [first, last] source frames, last > first >= 0 */
+    uint32_t frames[2];
+    pp_manifest_pos range_pos, frames_pos; /* the values (0 when absent) */
     int loop;                    /* -1 auto, 0 no, 1 yes */
     int root_motion;             /* 1 extract root travel into root motion */
     float unit_scale;            /* 0 = auto */
