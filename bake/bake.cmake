@@ -23,7 +23,8 @@ if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
     ${CMAKE_SOURCE_DIR}/bake/pp_analysis.c
     ${CMAKE_SOURCE_DIR}/bake/pp_report.c
     ${CMAKE_SOURCE_DIR}/bake/pp_plot.c
-    ${CMAKE_SOURCE_DIR}/bake/pp_bake.c)
+    ${CMAKE_SOURCE_DIR}/bake/pp_bake.c
+    ${CMAKE_SOURCE_DIR}/bake/pp_inspect.c)
   target_include_directories(pp_bake PUBLIC ${CMAKE_SOURCE_DIR}/bake)
   target_link_libraries(pp_bake PUBLIC pp_manifest pp_import pp_probe pp_cgal pp_image pp_runtime
     Threads::Threads)

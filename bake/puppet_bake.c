@@ -14,6 +14,7 @@
 
 #include "pp_bake.h"
 #include "pp_import.h"
+#include "pp_inspect.h"
 #include "pp_manifest.h"
 #include "pp_pack_write.h"
 #include "pp_plot.h"
@@ -23,6 +24,7 @@ enum { EXIT_OK = 0, EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_IO = 3, EXIT_INTERNAL =
 
 static const char usage_text[] =
     "usage: puppet-bake MANIFEST -o PACK [--report REPORT.json] [--plot PLOT.png] [-j N] [--quiet]\n"
+    "       puppet-bake --inspect FILE [--json]\n"
     "       puppet-bake --help | --version\n";
 
 static const char help_text[] =
@@ -40,6 +42,12 @@ static const char help_text[] =
     "  -j, --jobs N          worker threads for the probes (default: the core count);\n"
     "                        the output is byte-identical for any N\n"
     "  -q, --quiet           no progress, no summary, no warnings (errors still go to stderr)\n"
+    "  --inspect FILE        no bake: list what a character file (.gltf, .glb, .bvh) holds, to\n"
+    "                        write its manifest: animations (index for 'animation: 3', name or\n"
+    "                        (unnamed), duration, keys or frames, channels), the joint tree with\n"
+    "                        rest offsets and heights, the root and feet the bake would pick, the\n"
+    "                        unit scale and why, meshes (vertices, skinned or rigid) and textures\n"
+    "  --json                with --inspect: the same as one JSON object\n"
     "  -h, --help            this help\n"
     "  --version             the version\n"
     "\n"
@@ -94,6 +102,8 @@ static void on_signal(int sig) {
 
 int main(int argc, char **argv) {
     const char *manifest_path = NULL, *pack_path = NULL, *report_path = NULL, *plot_path = NULL;
+    const char *inspect_path = NULL;
+    int inspect_json = 0;
     long threads = 0;
     int quiet = 0;
     for (int i = 1; i < argc; ++i) {
@@ -132,6 +142,11 @@ int main(int argc, char **argv) {
             }
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             quiet = 1;
+        } else if (!strcmp(a, "--inspect")) {
+            if (!has_next) goto missing_value;
+            inspect_path = argv[++i];
+        } else if (!strcmp(a, "--json")) {
+            inspect_json = 1;
         } else if (a[0] == '-' && a[1]) {
             fprintf(stderr, "puppet-bake: unknown option '%s'\n%s", a, usage_text);
             return EXIT_USAGE;
@@ -146,6 +161,19 @@ int main(int argc, char **argv) {
     missing_value:
         fprintf(stderr, "puppet-bake: option '%s' needs a value\n%s", a, usage_text);
         return EXIT_USAGE;
+    }
+    if (inspect_path || inspect_json) {
+        if (!inspect_path || manifest_path || pack_path || report_path || plot_path) {
+            fprintf(stderr, "puppet-bake: %s\n%s",
+                    !inspect_path ? "--json goes with --inspect FILE"
+                                  : "--inspect takes one file and no manifest, -o, --report or --plot",
+                    usage_text);
+            return EXIT_USAGE;
+        }
+        pp_diag idiag = {0};
+        pp_result ir = pp_inspect_write(inspect_path, inspect_json, stdout, &idiag);
+        if (ir != PP_OK) fprintf(stderr, "%s\n", idiag.message[0] ? idiag.message : pp_result_name(ir));
+        return exit_for(ir);
     }
     if (!manifest_path || !pack_path) {
         fprintf(stderr, "puppet-bake: %s\n%s", !manifest_path ? "no manifest given" : "no output given (-o PACK)",
