@@ -1461,60 +1461,20 @@ static float wrap_pi(float a) {
     return atan2f(sinf(a), cosf(a)); /* (-pi, pi] */
 }
 
-/* Heading of a horizontal direction: yaw about +Y that turns +Z onto it. */
-static float heading_of(float x, float z) { return atan2f(x, z); }
-
-/* Direction (unit, horizontal) of the least-squares line through pos[a..b), oriented
- * from pos[a] towards pos[b - 1]; 0 when the points do not travel (length < min_len). */
-static int fitted_direction(const pp_vec3 *pos, uint32_t a, uint32_t b, float min_len, float *out_x, float *out_z) {
-    if (b < a + 2) return 0;
-    float cx = pos[b - 1].x - pos[a].x, cz = pos[b - 1].z - pos[a].z;
-    if (!(sqrtf(cx * cx + cz * cz) >= min_len)) return 0;
-    double mx = 0, mz = 0;
-    for (uint32_t i = a; i < b; ++i) {
-        mx += pos[i].x;
-        mz += pos[i].z;
-    }
-    mx /= (double)(b - a);
-    mz /= (double)(b - a);
-    double sxx = 0, szz = 0, sxz = 0;
-    for (uint32_t i = a; i < b; ++i) {
-        double x = pos[i].x - mx, z = pos[i].z - mz;
-        sxx += x * x;
-        szz += z * z;
-        sxz += x * z;
-    }
-    double ang = 0.5 * atan2(2.0 * sxz, sxx - szz); /* principal axis, angle from +X */
-    double ux = cos(ang), uz = sin(ang);
-    if (ux * cx + uz * cz < 0.0) {
-        ux = -ux;
-        uz = -uz;
-    }
-    *out_x = (float)ux;
-    *out_z = (float)uz;
-    return 1;
-}
-
 /* Twist of q about +Y (the yaw part of a swing-twist split), in (-pi, pi]: continuous
  * under any pitch or roll that does not reach 180 degrees. */
 static float twist_y(pp_quat q) { return wrap_pi(2.0f * atan2f(q.y, q.w)); }
 
-/* Net heading change of a clip: never a per-frame yaw unwrapped (a hop whose hips pitch
- * past the vertical once unwrapped into a full turn). A clip that travels takes it from
- * its path: lines fitted to each half of the horizontal trajectory; for a constant turn
- * rate their directions are the tangents at 1/4 and 3/4 of the clip, so the net turn is
- * twice the angle between them (a straight take: 0 whatever the hips do). A clip that
- * does not travel (each half < 10% of the figure's height and 5 cm) takes the turn of
- * the motion joint's facing: the circular mean of its twist about +Y over the first and
- * the last tenth of the clip, wrapped to (-180, 180] degrees. */
-static float net_turn(const pp_vec3 *pos, const pp_quat *rot, uint32_t n, float height) {
+/* Net heading change of a clip, never a per-frame yaw unwrapped (that turned a mocap hop
+ * whose hips pitch past the vertical into a full turn: -352 instead of +8 degrees). The
+ * facing of the motion joint is its twist about +Y relative to frame 0 (defined under any
+ * pitch or roll short of 180 degrees); its circular mean over the first and over the last
+ * tenth of the clip averages out the in-cycle sway; their difference is wrapped to
+ * (-180, 180] and extended from the windows' centres to the whole clip (a constant turn
+ * rate comes out exact). The path is not used: a take with a side step before it walks
+ * (CMU 131_01) has a path that "turns" 166 degrees while the body does not. */
+static float net_turn(const pp_quat *rot, uint32_t n) {
     if (n < 2) return 0.0f;
-    float min_len = fmaxf(0.05f, 0.1f * height);
-    uint32_t mid = n / 2;
-    float ax, az, bx, bz;
-    if (n >= 6 && fitted_direction(pos, 0, mid + 1, min_len, &ax, &az) &&
-        fitted_direction(pos, mid, n, min_len, &bx, &bz))
-        return 2.0f * wrap_pi(heading_of(bx, bz) - heading_of(ax, az));
     uint32_t w = n / 10 > 0 ? n / 10 : 1;
     double s0 = 0, c0 = 0, s1 = 0, c1 = 0;
     for (uint32_t i = 0; i < w; ++i) {
@@ -1525,7 +1485,10 @@ static float net_turn(const pp_vec3 *pos, const pp_quat *rot, uint32_t n, float 
         s1 += sin(t1);
         c1 += cos(t1);
     }
-    return wrap_pi((float)(atan2(s1, c1) - atan2(s0, c0)));
+    /* the windows' means sit at frames (w-1)/2 and n-1-(w-1)/2: extend their rate to the clip */
+    double span = (double)(n - 1) - (double)(w - 1);
+    double scale = span > 0.0 ? (double)(n - 1) / span : 1.0;
+    return (float)(scale * (double)wrap_pi((float)(atan2(s1, c1) - atan2(s0, c0))));
 }
 
 /* Moves the motion joint's horizontal travel and heading into root motion: the pose is
@@ -1557,7 +1520,7 @@ static pp_result extract_root_motion(const pp_imported *imp, const import_impl *
     /* Heading: the net turn spread linearly over the clip. The body sways inside a cycle
      * (hips yaw oscillates) but a cycle that ends facing where it started has no heading
      * change; a turning clip turns at its mean rate. */
-    float turn = net_turn(pos, rot, n, im->height);
+    float turn = net_turn(rot, n);
     for (uint32_t f = 0; f < n; ++f) {
         float h = n > 1 ? turn * (float)f / (float)(n - 1) : 0.0f;
         rm[f].position = pp_v3_sub(pos[f], pos[0]);

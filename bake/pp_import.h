@@ -54,14 +54,13 @@
  * displacement from frame 0; yaw = the clip's net heading change spread linearly over the
  * clip (cycles that end facing where they began get none: the in-cycle hip sway stays in
  * the pose). The net turn is never a per-frame yaw unwrapped (that turned a mocap hop
- * whose hips pitch past vertical into a full turn): a clip that travels takes it from its
- * path (lines fitted to each half of the horizontal trajectory: twice the angle between
- * them, exact for a constant turn rate; a straight take turns 0); a clip that stays in
- * place takes the wrapped change of the motion joint's twist about +Y between the first
- * and the last tenth of the clip, within (-180, 180] degrees. The pose is re-centred so the motion joint stays above the model origin:
- * world(f) = T(position) * Ry(yaw) * pose(f). clip.speed = net horizontal travel /
- * duration. Without extraction clips keep their travel and speed is 0 (pp_analysis
- * measures it).
+ * whose hips pitch past vertical into a full turn): it is the change of the motion
+ * joint's twist about +Y between its circular means over the first and the last tenth of
+ * the clip, wrapped to (-180, 180] degrees and extended from the windows' centres to the
+ * whole clip (exact for a constant turn rate). The pose is re-centred so the motion joint
+ * stays above the model origin: world(f) = T(position) * Ry(yaw) * pose(f).
+ * clip.speed = net horizontal travel / duration. Without extraction clips keep their
+ * travel and speed is 0 (pp_analysis measures it).
  *
  * Loops (loop = -1). A clip loops when its first and last poses agree: every joint's
  * model position within max(1 cm, 3% of the rest height) after aligning the motion

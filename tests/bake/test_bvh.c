@@ -442,13 +442,207 @@ out:
     pp_bvh_free(bs);
 }
 
+/* ---- root-motion heading: a synthetic hop with a known turn and speed ---------------- */
+
+/* Writes a BVH hop of `frames` frames at 60 Hz in metres: the hips travel an arc whose
+ * tangent turns by turn_deg in total (chord speed `speed` m/s; travel 0 = in place), face
+ * along it (Yrotation), and pitch forward past the vertical (up to 100 deg) mid-take: the
+ * motion that once unwrapped a +8 deg hop into -352 deg. */
+static void write_hop(const char *path, uint32_t frames, double turn_deg, double speed, int travel) {
+    FILE *f = fopen(path, "wb");
+    if (!f) return;
+    fputs("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 1 0\n  CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation "
+          "Zrotation\n  JOINT Spine\n  {\n    OFFSET 0 0.5 0\n    CHANNELS 3 Yrotation Xrotation Zrotation\n"
+          "    End Site\n    {\n      OFFSET 0 0.5 0\n    }\n  }\n  JOINT LeftUpLeg\n  {\n    OFFSET 0.1 -0.05 0\n"
+          "    CHANNELS 3 Yrotation Xrotation Zrotation\n    JOINT LeftFoot\n    {\n      OFFSET 0 -0.9 0\n"
+          "      CHANNELS 3 Yrotation Xrotation Zrotation\n      End Site\n      {\n        OFFSET 0 0 0.1\n      }\n"
+          "    }\n  }\n  JOINT RightUpLeg\n  {\n    OFFSET -0.1 -0.05 0\n    CHANNELS 3 Yrotation Xrotation Zrotation\n"
+          "    JOINT RightFoot\n    {\n      OFFSET 0 -0.9 0\n      CHANNELS 3 Yrotation Xrotation Zrotation\n"
+          "      End Site\n      {\n        OFFSET 0 0 0.1\n      }\n    }\n  }\n}\nMOTION\n",
+          f);
+    fprintf(f, "Frames: %u\nFrame Time: %.9f\n", frames, 1.0 / 60.0);
+    double T = (frames - 1) / 60.0, th = turn_deg * PP_PI / 180.0;
+    double R = speed * T / (2.0 * sin(th / 2.0)); /* chord = 2 R sin(th / 2) = speed * T */
+    for (uint32_t i = 0; i < frames; ++i) {
+        double u = (double)i / (frames - 1), h = th * u;
+        double x = travel ? R * (1.0 - cos(h)) : 0.0, z = travel ? R * sin(h) : 0.0;
+        double pitch = 100.0 * sin(PP_PI * u) * sin(PP_PI * u);
+        fprintf(f, "%.9f %.9f %.9f %.9f %.9f 0  0 -10 0  0 %.9f 0  0 0 0  0 %.9f 0  0 0 0\n", x,
+                1.0 + 0.1 * sin(PP_PI * u), z, h * 180.0 / PP_PI, pitch, 20.0 * sin(2 * PP_PI * u),
+                -20.0 * sin(2 * PP_PI * u));
+    }
+    fclose(f);
+}
+
+static void test_heading(void) {
+    char dir[] = "/tmp/pp_test_hop_XXXXXX";
+    if (!mkdtemp(dir)) {
+        PP_CHECK_MSG(0, "mkdtemp failed");
+        return;
+    }
+    char path[256], still[256];
+    snprintf(path, sizeof path, "%s/hop.bvh", dir);
+    snprintf(still, sizeof still, "%s/turn_in_place.bvh", dir);
+    write_hop(path, 121, 8.0, 0.356, 1);
+    write_hop(still, 121, 8.0, 0.0, 0);
+    pp_imported *imp = NULL;
+    pp_diag d = {0};
+    pp_result r = pp_import_character(path, &(pp_import_desc){.frame_rate = 30, .unit_scale = 1}, &imp, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK) {
+        r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "hop", .extract_root_motion = 1, .loop = 0}, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+        r = pp_import_clip(imp, &(pp_import_clip_desc){.source_path = still, .name = "turn", .extract_root_motion = 1,
+                                                       .loop = 0, .unit_scale = 1}, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    }
+    if (r == PP_OK && imp->clip_count == 2) {
+        const pp_clip *hop = &imp->clips[0], *turn = &imp->clips[1];
+        double yaw = hop->root_motion[hop->frame_count - 1].yaw * 180.0 / PP_PI;
+        printf("  synthetic hop (+8 deg, 0.356 m/s, hips pitched to 100 deg): net turn %+.3f deg, speed %.4f m/s\n", yaw,
+               hop->speed);
+        PP_CHECK_MSG(fabs(yaw - 8.0) < 0.05, "hop net turn %g deg, expected +8", yaw);
+        PP_CHECK_NEAR(hop->speed, 0.356, 0.001);
+        /* the heading spreads linearly, and never leaves (-180, 180] on the way */
+        for (uint32_t f = 0; f < hop->frame_count; ++f)
+            PP_CHECK_NEAR(hop->root_motion[f].yaw, 8.0 * PP_PI / 180.0 * f / (hop->frame_count - 1), 1e-5);
+        /* the re-centred last pose faces frame 0's heading: its hips twist about +Y is ~0 */
+        pp_quat q = hop->frames[(size_t)(hop->frame_count - 1) * hop->joint_count].rotation;
+        double tw = 2.0 * atan2(q.y, q.w) * 180.0 / PP_PI;
+        if (tw > 180) tw -= 360;
+        PP_CHECK_MSG(fabs(tw) < 0.05, "last hips twist %g deg", tw);
+        /* the travel along the path, seen from the character (what the runtime integrates):
+         * the local velocity keeps pointing ahead, so the local displacement ~ the arc length */
+        double lx = 0, lz = 0;
+        for (uint32_t f = 0; f + 1 < hop->frame_count; ++f) {
+            pp_vec3 a = hop->root_motion[f].position, b = hop->root_motion[f + 1].position;
+            double y = hop->root_motion[f].yaw, dx = b.x - a.x, dz = b.z - a.z;
+            lx += dx * cos(y) - dz * sin(y);
+            lz += dx * sin(y) + dz * cos(y);
+        }
+        double arc = 0.356 * 2.0 / (2.0 * sin(4.0 * PP_PI / 180.0)) * (8.0 * PP_PI / 180.0);
+        PP_CHECK_MSG(fabs(hypot(lx, lz) - arc) < 0.005 && lz > 0.99 * arc, "local travel (%g, %g), arc %g m", lx, lz,
+                     arc);
+        /* in place: the wrapped turn of the facing, not a full turn */
+        double tyaw = turn->root_motion[turn->frame_count - 1].yaw * 180.0 / PP_PI;
+        printf("  synthetic turn in place (+8 deg, hips pitched to 100 deg): net turn %+.3f deg, speed %.4f m/s\n",
+               tyaw, turn->speed);
+        PP_CHECK_MSG(fabs(tyaw - 8.0) < 0.05, "in-place net turn %g deg, expected +8", tyaw);
+        PP_CHECK(turn->speed < 1e-4f);
+    }
+    pp_import_destroy(imp);
+    unlink(path);
+    unlink(still);
+    rmdir(dir);
+}
+
+/* Runs a command; its first output line into line (empty on failure). */
+static void run_line(const char *cmd, char *line, size_t size) {
+    line[0] = '\0';
+    FILE *p = popen(cmd, "r");
+    if (!p) return;
+    if (!fgets(line, (int)size, p)) line[0] = '\0';
+    while (fgetc(p) != EOF) {
+    }
+    if (pclose(p) != 0) line[0] = '\0';
+}
+
+/* CMU 131_01 root motion against figures computed from the BVH text by python (the
+ * project's tests/bake/bvh_root_path.py and ../shared/data/tools/inspect_bvh.py, no
+ * project code): the speed (chord / duration) and the body's net turn. */
+static void test_cmu_heading(void) {
+    char path[1024], tool[1024];
+    if (!shared("cmu-bvh/131_01.bvh", path, sizeof path) || !shared("tools/inspect_bvh.py", tool, sizeof tool)) return;
+    if (system("python3 -c 'pass' >/dev/null 2>&1") != 0) {
+        printf("  (python3 absent: part skipped)\n");
+        g_shared_missing = 1;
+        return;
+    }
+    pp_imported *imp = NULL;
+    pp_diag d = {0};
+    pp_result r = pp_import_character(path, &(pp_import_desc){.frame_rate = 30}, &imp, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r) return;
+    static const uint32_t spans[2][2] = {{1, 993}, {240, 720}};
+    for (int k = 0; k < 2; ++k) {
+        char name[32], cmd[3000];
+        snprintf(name, sizeof name, "part%d", k);
+        r = pp_import_clip(imp, &(pp_import_clip_desc){.name = name, .extract_root_motion = 1, .loop = 0,
+                                                       .use_frames = 1, .first_frame = spans[k][0],
+                                                       .last_frame = spans[k][1]}, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+        if (r) break;
+        const pp_clip *c = &imp->clips[imp->clip_count - 1];
+        snprintf(cmd, sizeof cmd, "python3 '%s/tests/bake/bvh_root_path.py' '%s' %.9g %u %u", PP_SOURCE_DIR, path,
+                 (double)imp->unit_scale, spans[k][0], spans[k][1]);
+        double dur = 0, chord = 0, speed = 0, turn = 0;
+        char line[1024];
+        run_line(cmd, line, sizeof line);
+        int n = sscanf(line, "duration=%lf chord=%lf speed=%lf turn=%lf", &dur, &chord, &speed, &turn);
+        PP_CHECK_MSG(n == 4, "%s: no figures", cmd);
+        if (n != 4) break;
+        double yaw = c->root_motion[c->frame_count - 1].yaw * 180.0 / PP_PI;
+        printf("  131_01 frames %u..%u: bake speed %.4f m/s turn %+.2f deg; python speed %.4f m/s turn %+.2f deg\n",
+               spans[k][0], spans[k][1], c->speed, yaw, speed, turn);
+        PP_CHECK_NEAR(c->duration, dur, 1e-4);
+        PP_CHECK_MSG(fabs(c->speed - speed) < 0.002 * speed, "speed %g vs %g m/s", c->speed, speed);
+        PP_CHECK_MSG(fabs(yaw - turn) < 1.0, "turn %g vs %g deg", yaw, turn);
+        PP_CHECK_MSG(fabs(yaw) < 30.0, "a walk does not turn %g deg", yaw);
+    }
+    /* the whole take against inspect_bvh.py's "avg horiz speed" (frame 1 to the last) */
+    char cmd[3000];
+    snprintf(cmd, sizeof cmd, "python3 '%s' '%s' | sed -n 's/.*avg horiz speed=\\([0-9.]*\\) units.*/speed=\\1/p'",
+             tool, path);
+    double units = 0;
+    char line[1024];
+    run_line(cmd, line, sizeof line);
+    if (sscanf(line, "speed=%lf", &units) == 1 && imp->clip_count > 0) {
+        double v = units * imp->unit_scale;
+        printf("  131_01 inspect_bvh.py: %.2f units/s = %.4f m/s; bake %.4f m/s\n", units, v, imp->clips[0].speed);
+        PP_CHECK_MSG(fabs(imp->clips[0].speed - v) < 0.005 * v, "speed %g vs inspect_bvh.py %g m/s",
+                     imp->clips[0].speed, v);
+    } else {
+        PP_CHECK_MSG(0, "inspect_bvh.py gave no speed (%s)", cmd);
+    }
+    /* a time range trims the same way: 2.0 .. 6.0 s is about frames 240 .. 720 */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "range", .extract_root_motion = 1, .loop = 0,
+                                                   .start_time = 2.0f, .end_time = 6.0f}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK && imp->clip_count == 3) {
+        const pp_clip *a = &imp->clips[1], *b = &imp->clips[2];
+        PP_CHECK_NEAR(b->duration, 4.0, 1e-4);
+        PP_CHECK_MSG(fabs(a->speed - b->speed) < 0.01 * a->speed, "range speed %g vs frames %g", b->speed, a->speed);
+    }
+    /* outside the take: errors naming its length, about the range */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "late", .use_frames = 1, .first_frame = 10,
+                                                   .last_frame = 994}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_RANGE);
+    PP_CHECK_MSG(strstr(d.message, "994 frames (0..993)") != NULL, "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "late", .start_time = 1.0f, .end_time = 9.0f}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_MSG(strstr(d.message, "lasts 8.275 s") != NULL, "%s", d.message);
+    /* a BVH holds one animation */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "second", .animation_indices = (const uint32_t[]){1},
+                                                   .animation_index_count = 1}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_ANIMATION);
+    PP_CHECK_MSG(strstr(d.message, "index 1 is out of range: a BVH file holds 1 animation") != NULL, "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "first", .animation_indices = (const uint32_t[]){0},
+                                                   .animation_index_count = 1, .end_time = 1.0f}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    pp_import_destroy(imp);
+}
+
 int main(void) {
     PP_RUN(test_parse_minimal);
     PP_RUN(test_units);
     PP_RUN(test_errors);
     PP_RUN(test_mutations);
     PP_RUN(test_limb_names);
+    PP_RUN(test_heading);
     PP_RUN(test_cmu);
+    PP_RUN(test_cmu_heading);
     int rc = pp_test_finish();
     if (rc == 0 && g_shared_missing) pp_test_skip("../shared/data absent: the CMU checks did not run");
     return rc;
