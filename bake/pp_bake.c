@@ -446,11 +446,12 @@ void pp_bake_name_list(const char *const *names, uint32_t count, char *out, size
         char item[300];
         if (names[i] && names[i][0]) snprintf(item, sizeof item, "%s%s", i ? ", " : "", names[i]);
         else snprintf(item, sizeof item, "%s#%u (unnamed)", i ? ", " : "", i);
-        char tail[80];
+        char tail[80], later[80];
         int tl = snprintf(tail, sizeof tail, "%sand %u more; see --inspect", i ? " " : "", count - i);
+        int ll = snprintf(later, sizeof later, " and %u more; see --inspect", count - i - 1);
         size_t il = strlen(item);
-        /* this item must fit with room left for a later tail, unless it is the last */
-        size_t need = il + (i + 1 < count ? (size_t)tl + 2 : 0);
+        /* this item must fit with room left for the tail that may follow, unless it is the last */
+        size_t need = il + (i + 1 < count ? (size_t)ll : 0);
         if (used + need >= size) {
             if (used + (size_t)tl < size) memcpy(out + used, tail, (size_t)tl + 1);
             return;

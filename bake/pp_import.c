@@ -848,11 +848,12 @@ static void list_gltf_animations(const pp_gltf *g, char *out, size_t size) {
         const char *n = g->animations[i].name;
         if (n[0]) snprintf(item, sizeof item, "%s%s", i ? ", " : "", n);
         else snprintf(item, sizeof item, "%s#%u (unnamed)", i ? ", " : "", i);
-        char tail[64];
+        char tail[64], later[64];
         int tl = snprintf(tail, sizeof tail, " and %u more", g->animation_count - i);
+        int ll = snprintf(later, sizeof later, " and %u more", g->animation_count - i - 1);
         size_t il = strlen(item);
-        /* room for this item and, unless it is the last, a later "and N more" */
-        size_t need = il + (i + 1 < g->animation_count ? (size_t)tl + 8 : 0);
+        /* room for this item and, unless it is the last, the "and N more" that may follow */
+        size_t need = il + (i + 1 < g->animation_count ? (size_t)ll : 0);
         if (used + need >= size) {
             if (used + (size_t)tl < size) snprintf(out + used, size - used, "%s", tail);
             return;

@@ -531,6 +531,39 @@ static void test_heading(void) {
         PP_CHECK(turn->speed < 1e-4f);
     }
     pp_import_destroy(imp);
+    /* loop detection sees the trimmed part only: the legs swing one cycle in 0 .. 1 s, then
+     * drift 40 deg by 2 s; the whole take does not loop, its first second does */
+    FILE *f = fopen(path, "wb");
+    if (f) {
+        fputs("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 1 0\n  CHANNELS 6 Xposition Yposition Zposition Yrotation "
+              "Xrotation Zrotation\n  JOINT LeftUpLeg\n  {\n    OFFSET 0.1 -0.05 0\n    CHANNELS 3 Yrotation "
+              "Xrotation Zrotation\n    JOINT LeftFoot\n    {\n      OFFSET 0 -0.9 0\n      CHANNELS 3 Yrotation "
+              "Xrotation Zrotation\n      End Site\n      {\n        OFFSET 0 0 0.1\n      }\n    }\n  }\n}\n"
+              "MOTION\nFrames: 121\nFrame Time: 0.0166666667\n",
+              f);
+        for (int i = 0; i < 121; ++i) {
+            double t = i / 60.0, a = 30.0 * sin(2.0 * PP_PI * t) + (t > 1.0 ? 40.0 * (t - 1.0) : 0.0);
+            fprintf(f, "0 1 0 0 0 0  0 %.9f 0  0 0 0\n", a);
+        }
+        fclose(f);
+    }
+    r = pp_import_character(path, &(pp_import_desc){.frame_rate = 30, .unit_scale = 1}, &imp, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK) {
+        PP_CHECK(pp_import_clip(imp, &(pp_import_clip_desc){.name = "whole", .loop = -1}, &d) == PP_OK);
+        PP_CHECK(pp_import_clip(imp, &(pp_import_clip_desc){.name = "cycle", .loop = -1, .end_time = 1.0f}, &d) ==
+                 PP_OK);
+        PP_CHECK(pp_import_clip(imp, &(pp_import_clip_desc){.name = "cycle_frames", .loop = -1, .use_frames = 1,
+                                                            .first_frame = 0, .last_frame = 60}, &d) == PP_OK);
+        if (imp->clip_count == 3) {
+            PP_CHECK((imp->clips[0].flags & PP_CLIP_LOOP) == 0);
+            PP_CHECK((imp->clips[1].flags & PP_CLIP_LOOP) != 0);
+            PP_CHECK((imp->clips[2].flags & PP_CLIP_LOOP) != 0);
+            PP_CHECK_EQ_INT(imp->clips[1].frame_count, 31);
+            PP_CHECK_NEAR(imp->clips[2].duration, 1.0, 1e-5);
+        }
+        pp_import_destroy(imp);
+    }
     unlink(path);
     unlink(still);
     rmdir(dir);

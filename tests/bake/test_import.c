@@ -878,12 +878,143 @@ static void test_puppet_vertex_colors(void) {
     pp_import_destroy(imp);
 }
 
+/* split_rig.gltf is cubic_rig.gltf with 'Cubic' split into one unnamed animation per
+ * channel (0: bone.translation, 1: root.scale, 2: root.rotation) plus 3 'Armature|Clash'
+ * driving bone.translation again: selection by index, merging, frames and ranges. */
+static void test_clip_selection(void) {
+    pp_imported *ref = NULL, *imp = NULL;
+    pp_diag d = {0};
+    pp_result r = pp_import_character(fixture("cubic_rig.gltf"), &(pp_import_desc){.frame_rate = 10, .skip_meshes = 1},
+                                      &ref, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r == PP_OK) r = pp_import_clip(ref, &(pp_import_clip_desc){.animation = "Cubic", .loop = 0}, &d);
+    if (r == PP_OK)
+        r = pp_import_character(fixture("split_rig.gltf"), &(pp_import_desc){.frame_rate = 10, .skip_meshes = 1}, &imp,
+                                &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r) {
+        pp_import_destroy(ref);
+        return;
+    }
+    /* the animations as --inspect lists them */
+    pp_import_animation_info *info = NULL;
+    uint32_t count = 0;
+    PP_CHECK(pp_import_animations(fixture("split_rig.gltf"), &info, &count, &d) == PP_OK);
+    PP_CHECK_EQ_INT(count, 4);
+    if (count == 4) {
+        PP_CHECK(info[0].name[0] == '\0' && strcmp(info[3].name, "Armature|Clash") == 0);
+        PP_CHECK_NEAR(info[0].duration, 2.0, 1e-6);
+        PP_CHECK_EQ_INT(info[0].frame_count, 3); /* keys at 0, 1, 2 s */
+        PP_CHECK_EQ_INT(info[1].frame_count, 2);
+        PP_CHECK_EQ_INT(info[2].channel_count, 1);
+    }
+    free(info);
+    char list[256];
+    PP_CHECK(pp_import_list_animations(fixture("split_rig.gltf"), list, sizeof list, &d) == PP_OK);
+    PP_CHECK_MSG(strcmp(list, "#0 (unnamed), #1 (unnamed), #2 (unnamed), Armature|Clash") == 0, "%s", list);
+    /* a list too short for every name ends with "and N more", never half a name */
+    PP_CHECK(pp_import_list_animations(fixture("split_rig.gltf"), list, 40, &d) == PP_OK);
+    PP_CHECK_MSG(strcmp(list, "#0 (unnamed), #1 (unnamed) and 2 more") == 0, "%s", list);
+    /* merging 0, 1, 2 gives back 'Cubic' exactly */
+    const uint32_t three[] = {0, 1, 2};
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "merged", .animation_indices = three,
+                                                   .animation_index_count = 3, .loop = 0}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    const pp_clip *m = find_clip(imp, "merged"), *c = &ref->clips[0];
+    PP_CHECK(m != NULL);
+    if (m) {
+        PP_CHECK_EQ_INT(m->frame_count, c->frame_count);
+        PP_CHECK_NEAR(m->duration, c->duration, 1e-6);
+        size_t n = (size_t)c->frame_count * c->joint_count;
+        double worst = 0;
+        for (size_t i = 0; i < n && m->frame_count == c->frame_count; ++i) {
+            const pp_transform *a = &m->frames[i], *b = &c->frames[i];
+            double e = fabs(a->translation.x - b->translation.x) + fabs(a->translation.y - b->translation.y) +
+                       fabs(a->rotation.y - b->rotation.y) + fabs(a->rotation.w - b->rotation.w) +
+                       fabs(a->scale.x - b->scale.x);
+            if (e > worst) worst = e;
+        }
+        PP_CHECK_MSG(worst < 1e-6, "merged clip differs from 'Cubic' by %g", worst);
+    }
+    /* one index: an unnamed animation alone (root.rotation: 0 -> 90 deg about Y) */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "rot", .animation_indices = (const uint32_t[]){2},
+                                                   .animation_index_count = 1, .loop = 0}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    const pp_clip *rot = find_clip(imp, "rot");
+    if (rot) {
+        PP_CHECK_NEAR(rot->duration, 2.0, 1e-6);
+        PP_CHECK_NEAR(rot->frames[1].translation.y, 1.0, 1e-6); /* bone keeps its rest */
+        PP_CHECK_NEAR(fabs(rot->frames[(size_t)(rot->frame_count - 1) * 2].rotation.y), sin(PP_PI / 4), 1e-5);
+    }
+    /* root motion and loops see only the trimmed part: 0.5 .. 1.5 s turns 45 deg, not 90 */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "rot_part", .animation_indices = (const uint32_t[]){2},
+                                                   .animation_index_count = 1, .extract_root_motion = 1,
+                                                   .start_time = 0.5f, .end_time = 1.5f}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "rot_all", .animation_indices = (const uint32_t[]){2},
+                                                   .animation_index_count = 1, .extract_root_motion = 1}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    const pp_clip *rp = find_clip(imp, "rot_part"), *ra = find_clip(imp, "rot_all");
+    if (rp && ra) {
+        PP_CHECK_EQ_INT(rp->frame_count, 11);
+        PP_CHECK_NEAR(rp->root_motion[rp->frame_count - 1].yaw, PP_PI / 4, 1e-4);
+        PP_CHECK_NEAR(ra->root_motion[ra->frame_count - 1].yaw, PP_PI / 2, 1e-4);
+    }
+    /* frames of a glTF take are its distinct key times: frames 1..2 of the merge = 1 .. 2 s */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "frames", .animation_indices = three,
+                                                   .animation_index_count = 3, .use_frames = 1, .first_frame = 1,
+                                                   .last_frame = 2, .loop = 0}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    const pp_clip *fr = find_clip(imp, "frames");
+    c = &ref->clips[0];
+    if (fr) {
+        PP_CHECK_EQ_INT(fr->frame_count, 11);
+        for (uint32_t f = 0; f < fr->frame_count; ++f)
+            PP_CHECK_NEAR(fr->frames[f * 2 + 1].translation.x, c->frames[(f + 10) * 2 + 1].translation.x, 1e-5);
+    }
+    /* errors: about the animation, or about the range, with the figures */
+    uint32_t before = imp->clip_count;
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "e1", .all_animations = 1}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_ANIMATION);
+    PP_CHECK_MSG(strstr(d.message, "animations 0 (unnamed) and 3 'Armature|Clash' both drive node 'bone' translation"),
+                 "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "e2", .animation_indices = (const uint32_t[]){9},
+                                                   .animation_index_count = 1}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_ANIMATION);
+    PP_CHECK_MSG(strstr(d.message, "animation index 9 is out of range: the file has 4 animations (0..3"), "%s",
+                 d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "e3", .animation_indices = three,
+                                                   .animation_index_count = 3, .use_frames = 1, .first_frame = 0,
+                                                   .last_frame = 5}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_RANGE);
+    PP_CHECK_MSG(strstr(d.message, "frames 0..5 are outside the take: it has 3 frames (0..2), 2 s"), "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "e4", .animation_indices = three,
+                                                   .animation_index_count = 3, .start_time = 0.5f, .end_time = 2.5f},
+                       &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_RANGE);
+    PP_CHECK_MSG(strstr(d.message, "time range 0.5..2.5 s is outside the take: it lasts 2 s"), "%s", d.message);
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "e5", .animation = "(unnamed)"}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_NOT_FOUND);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_ANIMATION);
+    /* 'Clash' finds 'Armature|Clash' (the unique part after '|') */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "clash", .animation = "Clash"}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    PP_CHECK_EQ_INT(imp->clip_count, before + 1);
+    pp_import_destroy(imp);
+    pp_import_destroy(ref);
+}
+
 int main(void) {
     PP_RUN(test_puppet_vertex_colors);
     PP_RUN(test_fixture_interpolation);
     PP_RUN(test_fixture_mesh_repair);
     PP_RUN(test_fixture_unit_scale);
     PP_RUN(test_fixture_errors);
+    PP_RUN(test_clip_selection);
     PP_RUN(test_draco_input);
     PP_RUN(test_gltf_mutations);
     PP_RUN(test_knight);
