@@ -301,12 +301,85 @@ static void test_edit_distance(void) {
     PP_CHECK_EQ_INT(pp_manifest_edit_distance("same", "same"), 0);
 }
 
+/* Clip selection: animation by name, index, list (merged) or all; range and frames. */
+static void test_clip_selection(void) {
+    const char *text =
+        "character: {source: a.glb}\n"
+        "clips:\n"
+        "  byname: {animation: Walk}\n"
+        "  byindex: {animation: 3}\n"
+        "  quoted: {animation: \"3\"}\n"
+        "  merged: {animation: [0, 1, 2], range: [0.5, 8.0]}\n"
+        "  every: {animation: all, frames: [10, 250]}\n"
+        "  allname: {animation: 'all'}\n"
+        "  short: 7\n"
+        "  plain: Idle\n";
+    pp_manifest *m = NULL;
+    pp_diag d;
+    pp_result r = load_text(text, &m, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r) return;
+    PP_CHECK_EQ_INT(m->clip_count, 8);
+    const pp_manifest_clip *c = m->clips;
+    PP_CHECK(strcmp(c[0].animation, "Walk") == 0 && c[0].animation_index_count == 0 && !c[0].all_animations);
+    PP_CHECK(c[1].animation == NULL && c[1].animation_index_count == 1 && c[1].animation_indices[0] == 3);
+    PP_CHECK_EQ_INT(c[1].animation_pos.line, 4);
+    PP_CHECK_EQ_INT(c[1].animation_pos.col, 24);
+    PP_CHECK(c[2].animation && strcmp(c[2].animation, "3") == 0 && c[2].animation_index_count == 0);
+    PP_CHECK_EQ_INT(c[3].animation_index_count, 3);
+    if (c[3].animation_index_count == 3)
+        PP_CHECK(c[3].animation_indices[0] == 0 && c[3].animation_indices[1] == 1 && c[3].animation_indices[2] == 2);
+    PP_CHECK(c[3].has_range && !c[3].has_frames);
+    PP_CHECK_NEAR(c[3].range[0], 0.5, 1e-7);
+    PP_CHECK_NEAR(c[3].range[1], 8.0, 1e-7);
+    PP_CHECK_EQ_INT(c[3].range_pos.line, 6);
+    PP_CHECK_EQ_INT(c[3].range_pos.col, 41);
+    PP_CHECK(c[4].all_animations && c[4].animation == NULL && c[4].has_frames && !c[4].has_range);
+    PP_CHECK(c[4].frames[0] == 10 && c[4].frames[1] == 250);
+    PP_CHECK_EQ_INT(c[4].frames_pos.line, 7);
+    PP_CHECK(!c[5].all_animations && c[5].animation && strcmp(c[5].animation, "all") == 0);
+    PP_CHECK(c[6].animation_index_count == 1 && c[6].animation_indices[0] == 7);
+    PP_CHECK(c[7].animation && strcmp(c[7].animation, "Idle") == 0);
+    pp_manifest_destroy(m);
+
+    /* every bad value at its own line:col */
+    const char *head = "character: {source: a.glb}\nclips:\n  walk: ";
+    struct { const char *clip; int col; const char *needle; } bad[] = {
+        {"{animation: -1}", 21, "'animation' is -1: an index must be >= 0"},
+        {"{animation: 99999999999}", 21, "too large for an index"},
+        {"{animation: []}", 21, "'animation' is an empty list"},
+        {"{animation: [0, x]}", 25, "a list under 'animation' holds animation indices"},
+        {"{animation: [1, 2, 1]}", 28, "animation 1 is listed twice"},
+        {"{animation: {a: 1}}", 21, "'animation' must be a name, an index or a list of indices, got a mapping"},
+        {"{range: [0.5]}", 17, "'range' must be a list of two numbers"},
+        {"{range: 3}", 17, "'range' must be a list of two numbers"},
+        {"{range: [1, .nan]}", 21, "'range' is '.nan': must be a finite number"},
+        {"{range: [-.inf, 1]}", 18, "'range' is '-.inf': must be a finite number"},
+        {"{range: [0, 1e39]}", 21, "'range' value '1e39' is beyond the float range"},
+        {"{range: [0, 1e400]}", 21, "'range' value '1e400' is beyond the float range"},
+        {"{range: [-1, 2]}", 18, "'range' starts at -1 s: times are >= 0"},
+        {"{range: [2, 2]}", 21, "'range' is [2, 2]: the end must come after the start"},
+        {"{range: [0, \"2\"]}", 21, "'range' must be a number, got the string \"2\""},
+        {"{frames: [5, 5]}", 22, "'frames' is [5, 5]: the last frame must come after the first"},
+        {"{frames: [1.5, 9]}", 19, "'frames' holds source frame numbers (integers >= 0), got '1.5'"},
+        {"{frames: [-3, 9]}", 19, "'frames' is -3: an index must be >= 0"},
+        {"{range: [0, 1], frames: [0, 9]}", 25, "a clip takes 'range' (seconds) or 'frames' (source frames), not both"},
+        {"{animation: 1, rnage: [0, 1]}", 24, "unknown key 'rnage' at /clips/walk; did you mean 'range'?"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        char buf[512];
+        snprintf(buf, sizeof buf, "%s%s\n", head, bad[i].clip);
+        expect_error(buf, PP_ERR_SCHEMA, 3, bad[i].col, bad[i].needle);
+    }
+}
+
 int main(void) {
     PP_RUN(test_full_manifest);
     PP_RUN(test_defaults);
     PP_RUN(test_content_puppet);
     PP_RUN(test_bad_files);
     PP_RUN(test_errors);
+    PP_RUN(test_clip_selection);
     PP_RUN(test_out_of_memory);
     PP_RUN(test_edit_distance);
     return pp_test_finish();
