@@ -626,6 +626,62 @@ static void test_cmu_bvh(void) {
     manifest_bake_free(&mb);
 }
 
+/* The name list and "did you mean" shared by joint and animation messages. */
+static void test_name_helpers(void) {
+    static const char *const joints[] = {"mixamorig:Hips", "mixamorig:LeftUpLeg", "mixamorig:LeftFoot",
+                                         "mixamorig:RightFoot", "mixamorig:Spine"};
+    PP_CHECK(pp_bake_closest_name("LeftFoot", joints, 5) == joints[2]);
+    PP_CHECK(pp_bake_closest_name("leftfoot", joints, 5) == joints[2]);
+    PP_CHECK(pp_bake_closest_name("RightFot", joints, 5) == joints[3]);
+    PP_CHECK(pp_bake_closest_name("Rig:Spine", joints, 5) == joints[4]);
+    PP_CHECK(pp_bake_closest_name("Tail", joints, 5) == NULL);
+    static const char *const anims[] = {"", "Armature|Idle", "Armature|Walk", "", "CharacterArmature|Run"};
+    PP_CHECK(pp_bake_closest_name("Idle", anims, 5) == anims[1]);
+    PP_CHECK(pp_bake_closest_name("idel", anims, 5) == anims[1]);
+    PP_CHECK(pp_bake_closest_name("Rnu", anims, 5) == anims[4]);
+    /* never an unnamed animation, whatever the word */
+    PP_CHECK(pp_bake_closest_name("(unnamed)", anims, 5) == NULL);
+    PP_CHECK(pp_bake_closest_name("", anims, 5) == NULL);
+    static const char *const unnamed[] = {"", "", ""};
+    PP_CHECK(pp_bake_closest_name("x", unnamed, 3) == NULL);
+    char out[400];
+    pp_bake_name_list(anims, 5, out, sizeof out);
+    PP_CHECK_MSG(strcmp(out, "#0 (unnamed), Armature|Idle, Armature|Walk, #3 (unnamed), CharacterArmature|Run") == 0,
+                 "%s", out);
+    /* a long list ends with "and N more; see --inspect", every name written whole */
+    const char *many[60];
+    char names[60][32];
+    for (int i = 0; i < 60; ++i) {
+        snprintf(names[i], sizeof names[i], "mixamorig:LongJointName%02d", i);
+        many[i] = names[i];
+    }
+    for (size_t size = 40; size <= sizeof out; size += 37) {
+        pp_bake_name_list(many, 60, out, size);
+        PP_CHECK(strlen(out) < size);
+        const char *tail = strstr(out, " more; see --inspect");
+        PP_CHECK_MSG(tail && tail[strlen(" more; see --inspect")] == '\0', "size %zu: %s", size, out);
+        /* every item before "and N more" is a whole name */
+        unsigned listed = 0, rest = 0;
+        const char *and_ = strstr(out, "and ");
+        if (and_) sscanf(and_, "and %u more", &rest);
+        for (const char *p = out; p < (and_ ? and_ : out + strlen(out));) {
+            const char *e = strstr(p, ", ");
+            size_t n = e && e < and_ ? (size_t)(e - p) : (size_t)((and_ ? and_ : out + strlen(out)) - p);
+            while (n > 0 && p[n - 1] == ' ') --n;
+            if (n == 0) break;
+            char item[64];
+            snprintf(item, sizeof item, "%.*s", (int)n, p);
+            PP_CHECK_MSG(strcmp(item, names[listed]) == 0, "size %zu: item '%s' is not '%s'", size, item, names[listed]);
+            ++listed;
+            p += n;
+            while (*p == ',' || *p == ' ') ++p;
+        }
+        PP_CHECK_MSG(listed + rest == 60, "size %zu: %u listed + %u more: %s", size, listed, rest, out);
+    }
+    pp_bake_name_list(many, 3, out, sizeof out);
+    PP_CHECK(strstr(out, "more") == NULL);
+}
+
 int main(void) {
     PP_RUN(test_analysis_in_place);
     PP_RUN(test_analysis_root_motion);
@@ -639,5 +695,6 @@ int main(void) {
     PP_RUN(test_kaykit_clip_library);
     PP_RUN(test_cmu_bvh);
     PP_RUN(test_import_names);
+    PP_RUN(test_name_helpers);
     return pp_test_finish();
 }
