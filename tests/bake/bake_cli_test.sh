@@ -55,6 +55,95 @@ check_bad bad_missing_file.bake.yaml "4:11: error: " "'no_such_character.glb' no
 check_bad bad_nan.bake.yaml "12:16: error: " "'idw_power' is '.nan': must be a finite number"
 check_bad bad_truncated.bake.yaml "4:11: error: " "character source"
 
+# ---- clip selection errors: index, merge, range, frames ------------------------------
+# Inline manifests on tests/bake/data/split_rig.gltf (4 animations: 3 unnamed, one per
+# channel, and 'Armature|Clash'; keys at 0, 1, 2 s): each error at the value's line:col,
+# exit 1, the previous pack intact, nothing else written.
+adata=$(cd "$data" && pwd)
+check_clip_bad() { # clip-body expected-line:col needle
+  local body="$1" pos="$2" needle="$3" out="$work/clipbad"
+  rm -rf "$out"; mkdir -p "$out"
+  printf 'version: 1\ncharacter:\n  source: %s\nclips:\n  walk: %s\n' "$adata/split_rig.gltf" "$body" >"$out/m.bake.yaml"
+  printf 'PREVIOUS PACK' >"$out/prev.pack"
+  "$bake" "$out/m.bake.yaml" -o "$out/prev.pack" --report "$out/report.json" -q >"$out/stdout.txt" 2>"$out/stderr.txt"
+  local rc=$? msg; msg=$(cat "$out/stderr.txt")
+  if [ $rc -ne 1 ]; then fail "clip '$body': exit $rc, expected 1 ($msg)"; return; fi
+  case "$msg" in "$out/m.bake.yaml:$pos: error: "*) ;; *) fail "clip '$body': not at $pos: $msg"; return ;; esac
+  case "$msg" in *"$needle"*) ;; *) fail "clip '$body': stderr lacks '$needle': $msg"; return ;; esac
+  [ "$(cat "$out/prev.pack")" = "PREVIOUS PACK" ] || { fail "clip '$body': previous pack changed"; return; }
+  local extra; extra=$(ls -A "$out" | grep -v -x -e prev.pack -e stdout.txt -e stderr.txt -e m.bake.yaml)
+  [ -z "$extra" ] || { fail "clip '$body': left files behind: $extra"; return; }
+  case "$msg" in *"did you mean '#"*|*"did you mean '(unnamed)'"*|*"did you mean ''"*) fail "clip '$body': suggests an unnamed animation: $msg"; return ;; esac
+  ok "clip '$body' -> exit 1: $msg"
+}
+check_clip_bad "{animation: 9}" "5:21" "animation index 9 is out of range: the file has 4 animations (0..3; see puppet-bake --inspect)"
+check_clip_bad "{animation: all}" "5:21" "animations 0 (unnamed) and 3 'Armature|Clash' both drive node 'bone' translation"
+check_clip_bad "{animation: [0, 3]}" "5:21" "both drive node 'bone' translation"
+check_clip_bad "{animation: Clsh}" "5:21" "did you mean 'Armature|Clash'? animations are #0 (unnamed), #1 (unnamed), #2 (unnamed), Armature|Clash"
+check_clip_bad "{animation: Unnamed}" "5:21" "animation 'Unnamed' not found"
+check_clip_bad "{animation: [0, 1, 2], range: [0.5, 9]}" "5:39" "time range 0.5..9 s is outside the take: it lasts 2 s"
+check_clip_bad "{animation: [0, 1, 2], frames: [1, 3]}" "5:40" "frames 1..3 are outside the take: it has 3 frames (0..2), 2 s"
+check_clip_bad "{animation: 0, range: [0.5, 1e400]}" "5:37" "'range' value '1e400' is beyond the float range"
+check_clip_bad "{animation: 0, range: [.nan, 1]}" "5:32" "'range' is '.nan': must be a finite number"
+check_clip_bad "{animation: 0, range: [1, 0.5]}" "5:35" "the end must come after the start"
+check_clip_bad "{animation: -2}" "5:21" "an index must be >= 0"
+# a good merge bakes (0, 1, 2 is the unsplit clip), trimmed
+out="$work/clipgood"; rm -rf "$out"; mkdir -p "$out"
+printf 'version: 1\ncharacter:\n  source: %s\nclips:\n  walk: {animation: [0, 1, 2], range: [0.5, 1.5]}\n  rot: 2\nmeshes: {enabled: false}\n' \
+  "$adata/split_rig.gltf" >"$out/m.bake.yaml"
+"$bake" "$out/m.bake.yaml" -o "$out/x.pack" -q 2>"$out/err.txt"; rc=$?
+{ [ $rc -eq 0 ] && [ -s "$out/x.pack" ]; } && ok "merged + trimmed clip bakes" || fail "merged clip: rc $rc $(cat "$out/err.txt")"
+
+# ---- --inspect ---------------------------------------------------------------------------
+grep -q -- "--inspect FILE" "$work/help.txt" && ok "--help names --inspect" || fail "--help lacks --inspect"
+"$bake" --inspect "$data/split_rig.gltf" >"$work/insp.txt" 2>"$work/insp.err"; rc=$?
+if [ $rc -ne 0 ]; then fail "--inspect split_rig: rc $rc $(cat "$work/insp.err")"; else
+  for needle in "animations: 4" "    0  (unnamed)" "    3  Armature|Clash" "2.000 s" "joints: 2" "  root  offset (1, 1, 0)  height 0" \
+                "    bone  offset (0, 1, 0)  height 1" "root (motion joint): root" "meshes: 1" "3 vertices" "skinned" \
+                "unit scale: 1 (glTF metres)"; do
+    grep -q -F -- "$needle" "$work/insp.txt" || fail "--inspect split_rig lacks '$needle'"
+  done
+  ok "--inspect split_rig.gltf lists animations, joints, meshes"
+fi
+"$bake" --inspect "$data/cubic_rig.gltf" --json >"$work/insp.json" 2>"$work/insp.err"; rc=$?
+if [ $rc -ne 0 ]; then fail "--inspect --json cubic_rig: rc $rc"; else
+  if command -v python3 >/dev/null 2>&1; then
+    python3 - "$work/insp.json" <<'PY' && ok "--inspect --json cubic_rig.gltf" || fail "--inspect --json content"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["kind"] == "gltf" and d["unit_scale"] == 1, d
+assert [a["name"] for a in d["animations"]] == ["Cubic", "Broken"], d["animations"]
+assert d["animations"][0]["duration"] == 2 and d["animations"][0]["frames"] == 3 and d["animations"][0]["channels"] == 3
+assert d["animations"][1]["error"] and "Broken" in d["animations"][1]["error"], d["animations"][1]
+assert [j["name"] for j in d["joints"]] == ["root", "bone"] and d["joints"][1]["parent"] == "root"
+assert d["joints"][0]["offset"] == [1, 1, 0] and d["joints"][1]["height"] == 1
+assert d["root"] == "root" and len(d["meshes"]) == 1 and d["meshes"][0]["skinned"] is True
+PY
+  else ok "--inspect --json (python3 absent: content not checked)"; fi
+fi
+"$bake" --inspect "$work/no_such.glb" >"$work/out.txt" 2>"$work/err.txt"; rc=$?
+{ [ $rc -eq 1 ] && grep -q "no_such.glb" "$work/err.txt" && [ ! -s "$work/out.txt" ]; } \
+  && ok "--inspect missing file -> 1, nothing on stdout" || fail "--inspect missing file: rc $rc"
+for args in "--inspect" "--json" "--inspect a.glb x.yaml" "--inspect a.glb -o p.pack"; do
+  # shellcheck disable=SC2086
+  "$bake" $args >"$work/out.txt" 2>"$work/err.txt"; rc=$?
+  { [ $rc -eq 2 ] && grep -q "usage: puppet-bake" "$work/err.txt"; } && ok "usage error: '$args' -> 2" || fail "usage '$args': rc $rc"
+done
+if [ -f "$shared/data/kaykit-knight/Knight.glb" ]; then
+  "$bake" --inspect "$shared/data/kaykit-knight/Knight.glb" >"$work/knight.txt" 2>&1; rc=$?
+  { [ $rc -eq 0 ] && grep -q "animations: 76" "$work/knight.txt" && grep -q -F "    0  1H_Melee_Attack_Chop" "$work/knight.txt" \
+    && grep -q "feet (by name): left foot.l, right foot.r" "$work/knight.txt" && grep -q "joints: 41" "$work/knight.txt" \
+    && grep -q "rigid on 'handslot.l'" "$work/knight.txt" && grep -q "1024 x 1024" "$work/knight.txt"; } \
+    && ok "--inspect Knight.glb" || fail "--inspect Knight: rc $rc $(head -5 "$work/knight.txt")"
+else
+  echo "Knight absent: --inspect Knight skipped"
+fi
+if [ -f "$shared/data/cmu-bvh/131_01.bvh" ]; then
+  "$bake" --inspect "$shared/data/cmu-bvh/131_01.bvh" --json >"$work/cmu.json" 2>&1; rc=$?
+  { [ $rc -eq 0 ] && grep -q '"frames": 994' "$work/cmu.json" && grep -q '"unit_scale": 0.056444' "$work/cmu.json"; } \
+    && ok "--inspect 131_01.bvh --json" || fail "--inspect 131_01.bvh: rc $rc"
+fi
+
 # ---- a real bake ---------------------------------------------------------------------
 manifest=""
 if [ -f "$src/content/puppet/puppet.glb" ]; then manifest="$src/content/puppet/puppet.bake.yaml"
