@@ -4,6 +4,12 @@
 #  - bad manifests (typo'd key, unknown clip, missing file, truncated glb, NaN): the expected
 #    "file:line:col: error: ..." on stderr, exit 1, no output file, the previous pack intact,
 #    no temporary file left;
+#  - clip selection errors on tests/bake/data/split_rig.gltf (index out of range, merge
+#    conflicts, unknown names with did-you-mean across '|', ranges and frames outside the
+#    take, values beyond float range or not finite): message at the value's line:col, exit
+#    1, no pack written; a merged, trimmed clip bakes;
+#  - --inspect FILE [--json] on the fixtures, the shared Knight and CMU BVH when present,
+#    and its usage errors;
 #  - unwritable output: exit 3, nothing left behind;
 #  - a real bake (the puppet when generated, else the shared Knight; skipped when neither
 #    exists) with -j 1 and -j 2: byte-identical packs, identical reports once "timings" is
