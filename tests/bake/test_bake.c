@@ -527,7 +527,8 @@ static void test_import_names(void) {
          "clips:\n  idle: Idle\n  walk: Wlaking_A\n", 4, 9,
          "clip 'walk': animation 'Wlaking_A' not found in"},
         {"character:\n  source: ../../../../shared/data/kaykit-knight/Knight.glb\n  left_foot: foot_x\n"
-         "clips: {idle: Idle}\n", 3, 14, "left_foot joint 'foot_x' not found in the character; joints are "},
+         "clips: {idle: Idle}\n", 3, 14,
+         "left_foot joint 'foot_x' not found in the character; did you mean 'foot.l'? joints are root, hips, "},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         pp_manifest *m = NULL;
@@ -546,6 +547,8 @@ static void test_import_names(void) {
         PP_CHECK_MSG(strncmp(d.message, prefix, strlen(prefix)) == 0, "want '%s': %s", prefix, d.message);
         PP_CHECK_MSG(strstr(d.message, cases[i].needle) != NULL, "want '%s': %s", cases[i].needle, d.message);
         if (i == 0) PP_CHECK_MSG(strstr(d.message, "did you mean 'Walking_A'? animations are "), "%s", d.message);
+        /* 41 joints or 76 animations do not fit: whole names, then how many more */
+        PP_CHECK_MSG(strstr(d.message, " more; see --inspect"), "%s", d.message);
         pp_manifest_destroy(m);
     }
 }
