@@ -995,6 +995,7 @@ typedef struct clip_build {
     uint32_t frame_count;
     float duration;
     pp_transform *frames;
+    float t_begin;               /* seconds from the source's first key where frame 0 is */
 } clip_build;
 
 static const char *mapped_name(const pp_import_clip_desc *d, const char *target) {
@@ -1288,6 +1289,7 @@ static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf
     float t_begin = 0.0f, duration = a->end - a->start;
     if ((r = clip_range(imp, d, duration, key_times, key_count, 0.0f, src, &t_begin, &duration, diag))) goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
+    cb->t_begin = t_begin;
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;
     cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
     if (!cb->frames) {
@@ -1391,6 +1393,7 @@ static pp_result clip_from_bvh(pp_imported *imp, import_impl *im, const pp_bvh *
     if ((r = clip_range(imp, d, duration, NULL, b->frame_count, b->frame_time, src, &t_begin, &duration, diag)))
         goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
+    cb->t_begin = t_begin;
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;
     cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
     if (!cb->frames) {
@@ -1542,6 +1545,65 @@ static pp_result extract_root_motion(const pp_imported *imp, const import_impl *
     return PP_OK;
 }
 
+static int cmp_f(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* A take whose root speed varies more than +-15% (a mocap walk that starts and stops
+ * standing is measured at its whole-take average, well below its walking speed): a warning
+ * with the steady part as a range. Speeds over 1 s windows centred on each frame; the
+ * reference is their 90th percentile (the speed the take reaches and holds); the steady
+ * part is the longest run of window centres within +-15% of it. */
+static void warn_speed_variation(pp_imported *imp, const char *src, const char *clip_name, const pp_root_sample *rm,
+                                 const clip_build *cb) {
+    const uint32_t n = cb->frame_count;
+    if (n < 2 || !(cb->duration > 0.0f)) return;
+    double dt = (double)cb->duration / (n - 1);
+    uint32_t h = (uint32_t)floor(0.5 / dt + 0.5);
+    if (h < 1 || n < 6 * h + 1) return; /* shorter than 3 s: too short to tell a cycle from a take */
+    uint32_t m = n - 2 * h;
+    float *v = (float *)malloc((size_t)m * 2 * sizeof(float));
+    if (!v) return;
+    float *sorted = v + m, lo = INFINITY, hi = 0.0f;
+    double mean = 0.0;
+    for (uint32_t i = 0; i < m; ++i) {
+        pp_vec3 a = rm[i].position, b = rm[i + 2 * h].position;
+        v[i] = (float)(hypot((double)(b.x - a.x), (double)(b.z - a.z)) / (2.0 * h * dt));
+        sorted[i] = v[i];
+        lo = fminf(lo, v[i]);
+        hi = fmaxf(hi, v[i]);
+        mean += v[i];
+    }
+    mean /= m;
+    qsort(sorted, m, sizeof(float), cmp_f);
+    float ref = sorted[(size_t)(0.9 * (m - 1))];
+    if (ref >= 0.05f && (lo < 0.85 * mean || hi > 1.15 * mean)) {
+        uint32_t best_a = 0, best_len = 0;
+        for (uint32_t i = 0; i < m;) {
+            if (!(v[i] >= 0.85f * ref && v[i] <= 1.15f * ref)) {
+                ++i;
+                continue;
+            }
+            uint32_t a = i;
+            while (i < m && v[i] >= 0.85f * ref && v[i] <= 1.15f * ref) ++i;
+            if (i - a > best_len) {
+                best_len = i - a;
+                best_a = a;
+            }
+        }
+        uint32_t fa = best_a + h, fb = best_a + best_len - 1 + h; /* window centres, in clip frames */
+        pp_vec3 pa = rm[fa].position, pb = rm[fb].position;
+        double part = fb > fa ? hypot((double)(pb.x - pa.x), (double)(pb.z - pa.z)) / ((fb - fa) * dt) : 0.0;
+        warn(imp, src,
+             "clip '%s': root speed varies from %.2f to %.2f m/s over 1 s windows (mean %.2f m/s, more than +-15%%): "
+             "a start or a stop in the take? its steady part is range: [%.2f, %.2f] (%.2f m/s)",
+             clip_name, (double)lo, (double)hi, mean, (double)cb->t_begin + fa * dt, (double)cb->t_begin + fb * dt,
+             part);
+    }
+    free(v);
+}
+
 /* Largest joint position difference (model space, motion joint's horizontal offset
  * removed) and largest joint rotation difference between the first and last frames. */
 static void loop_error(const import_impl *im, uint32_t jc, uint32_t motion_joint, const clip_build *cb, float *pos_err,
@@ -1612,7 +1674,7 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
         if (strcmp(imp->clips[i].name, clip_name) == 0)
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "clip '%s' imported twice", clip_name);
     const uint32_t jc = imp->skeleton.joint_count;
-    clip_build cb = {0, 0.0f, NULL};
+    clip_build cb = {0, 0.0f, NULL, 0.0f};
     pp_root_sample *rm = NULL;
     pp_result r = PP_OK;
     if (bvh) {
@@ -1677,6 +1739,7 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
         float travel = sqrtf(dsp.x * dsp.x + dsp.z * dsp.z);
         flags |= PP_CLIP_ROOT_MOTION;
         if (cb.duration > 0.0f) speed = travel / cb.duration;
+        if (d->loop != 1) warn_speed_variation(imp, src, clip_name, rm, &cb);
     }
     int loop = d->loop;
     if (cb.frame_count < 2 || (cb.frame_count < 3 && loop < 0)) loop = 0;

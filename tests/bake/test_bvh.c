@@ -461,7 +461,7 @@ static void write_hop(const char *path, uint32_t frames, double turn_deg, double
           "      End Site\n      {\n        OFFSET 0 0 0.1\n      }\n    }\n  }\n}\nMOTION\n",
           f);
     fprintf(f, "Frames: %u\nFrame Time: %.9f\n", frames, 1.0 / 60.0);
-    double T = (frames - 1) / 60.0, th = turn_deg * PP_PI / 180.0;
+    double T = (frames - 1) / 60.0, th = turn_deg * PP_PI / 180.0; /* duration, total turn */
     double R = speed * T / (2.0 * sin(th / 2.0)); /* chord = 2 R sin(th / 2) = speed * T */
     for (uint32_t i = 0; i < frames; ++i) {
         double u = (double)i / (frames - 1), h = th * u;
@@ -483,7 +483,7 @@ static void test_heading(void) {
     char path[256], still[256];
     snprintf(path, sizeof path, "%s/hop.bvh", dir);
     snprintf(still, sizeof still, "%s/turn_in_place.bvh", dir);
-    write_hop(path, 121, 8.0, 0.356, 1);
+    write_hop(path, 241, 8.0, 0.356, 1); /* 4 s */
     write_hop(still, 121, 8.0, 0.0, 0);
     pp_imported *imp = NULL;
     pp_diag d = {0};
@@ -498,6 +498,8 @@ static void test_heading(void) {
     }
     if (r == PP_OK && imp->clip_count == 2) {
         const pp_clip *hop = &imp->clips[0], *turn = &imp->clips[1];
+        for (uint32_t i = 0; i < imp->warning_count; ++i) /* a steady take: no speed warning */
+            PP_CHECK_MSG(!strstr(imp->warnings[i], "speed varies"), "%s", imp->warnings[i]);
         double yaw = hop->root_motion[hop->frame_count - 1].yaw * 180.0 / PP_PI;
         printf("  synthetic hop (+8 deg, 0.356 m/s, hips pitched to 100 deg): net turn %+.3f deg, speed %.4f m/s\n", yaw,
                hop->speed);
@@ -520,7 +522,7 @@ static void test_heading(void) {
             lx += dx * cos(y) - dz * sin(y);
             lz += dx * sin(y) + dz * cos(y);
         }
-        double arc = 0.356 * 2.0 / (2.0 * sin(4.0 * PP_PI / 180.0)) * (8.0 * PP_PI / 180.0);
+        double arc = 0.356 * hop->duration / (2.0 * sin(4.0 * PP_PI / 180.0)) * (8.0 * PP_PI / 180.0);
         PP_CHECK_MSG(fabs(hypot(lx, lz) - arc) < 0.005 && lz > 0.99 * arc, "local travel (%g, %g), arc %g m", lx, lz,
                      arc);
         /* in place: the wrapped turn of the facing, not a full turn */
@@ -637,12 +639,36 @@ static void test_cmu_heading(void) {
     } else {
         PP_CHECK_MSG(0, "inspect_bvh.py gave no speed (%s)", cmd);
     }
+    /* the whole take starts and stops standing: a warning suggests its steady part */
+    const char *w = NULL;
+    for (uint32_t i = 0; i < imp->warning_count; ++i)
+        if (strstr(imp->warnings[i], "clip 'part0': root speed varies")) w = imp->warnings[i];
+    PP_CHECK_MSG(w != NULL, "no speed-variation warning on the whole 131_01 take (%u warnings)", imp->warning_count);
+    const char *rg = w ? strstr(w, "range: [") : NULL;
+    float ra = 0, rb = 0;
+    PP_CHECK(rg && sscanf(rg, "range: [%f, %f]", &ra, &rb) == 2);
+    if (w) printf("  warning: %s\n", w);
+    if (rb > ra) {
+        uint32_t wc = imp->warning_count;
+        r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "steady", .extract_root_motion = 1, .loop = 0,
+                                                       .start_time = ra, .end_time = rb}, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+        if (r == PP_OK) {
+            const pp_clip *st = &imp->clips[imp->clip_count - 1];
+            printf("  131_01 steady part %.2f..%.2f s: %.3f m/s (whole take %.3f m/s)\n", ra, rb, st->speed,
+                   imp->clips[0].speed);
+            PP_CHECK_MSG(st->speed > 3.0f * imp->clips[0].speed, "steady %g vs whole %g m/s", st->speed,
+                         imp->clips[0].speed);
+            for (uint32_t i = wc; i < imp->warning_count; ++i)
+                PP_CHECK_MSG(!strstr(imp->warnings[i], "speed varies"), "%s", imp->warnings[i]);
+        }
+    }
     /* a time range trims the same way: 2.0 .. 6.0 s is about frames 240 .. 720 */
     r = pp_import_clip(imp, &(pp_import_clip_desc){.name = "range", .extract_root_motion = 1, .loop = 0,
                                                    .start_time = 2.0f, .end_time = 6.0f}, &d);
     PP_CHECK_MSG(r == PP_OK, "%s", d.message);
-    if (r == PP_OK && imp->clip_count == 3) {
-        const pp_clip *a = &imp->clips[1], *b = &imp->clips[2];
+    if (r == PP_OK && imp->clip_count == 4) {
+        const pp_clip *a = &imp->clips[1], *b = &imp->clips[3];
         PP_CHECK_NEAR(b->duration, 4.0, 1e-4);
         PP_CHECK_MSG(fabs(a->speed - b->speed) < 0.01 * a->speed, "range speed %g vs frames %g", b->speed, a->speed);
     }
