@@ -60,7 +60,10 @@
  * whole clip (exact for a constant turn rate). The pose is re-centred so the motion joint
  * stays above the model origin: world(f) = T(position) * Ry(yaw) * pose(f).
  * clip.speed = net horizontal travel / duration. Without extraction clips keep their
- * travel and speed is 0 (pp_analysis measures it).
+ * travel and speed is 0 (pp_analysis measures it). A take of 3 s or more that is not
+ * forced to loop and whose root speed over 1 s windows varies more than +-15% around its
+ * mean (a walk that starts and stops standing) gets a warning naming its steady part as
+ * a range: the longest run within +-15% of the 90th percentile of those speeds.
  *
  * Loops (loop = -1). A clip loops when its first and last poses agree: every joint's
  * model position within max(1 cm, 3% of the rest height) after aligning the motion
