@@ -477,9 +477,7 @@ static size_t edit_ci(const char *a, const char *b) {
     la[i] = '\0';
     for (i = 0; b[i] && i + 1 < sizeof lb; ++i) lb[i] = (char)tolower((unsigned char)b[i]);
     lb[i] = '\0';
-    size_t d = pp_manifest_edit_distance(la, lb);
-    /* case alone differs: closer than one real edit, still not an exact match */
-    return d == 0 && strcmp(a, b) != 0 ? 0 : d;
+    return pp_manifest_edit_distance(la, lb); /* names past 63 characters compare by their start */
 }
 
 const char *pp_bake_closest_name(const char *word, const char *const *names, uint32_t count) {
@@ -505,8 +503,13 @@ const char *pp_bake_closest_name(const char *word, const char *const *names, uin
     return best_d <= limit ? best : NULL;
 }
 
-static void joint_list(const pp_skeleton *sk, char *out, size_t size) {
-    pp_bake_name_list(sk->joint_names, sk->joint_count, out, size);
+/* Room for a name list at the end of a diagnostic whose text before the list is head:
+ * what pp_diag's message keeps after "manifest:line:col: error: " (so the list, not the
+ * message, is what ends with "and N more"). */
+static size_t list_room(const pp_manifest *m, const char *head, size_t cap) {
+    size_t used = strlen(m->path) + 32 + strlen(head);
+    size_t room = sizeof(((pp_diag *)0)->message) > used ? sizeof(((pp_diag *)0)->message) - used : 1;
+    return room < cap ? room : cap;
 }
 
 static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, const char *name,
@@ -514,12 +517,12 @@ static pp_result resolve_joint(const pp_manifest *m, const pp_skeleton *sk, cons
     if (!name) return PP_OK;
     int32_t j = pp_skeleton_find_joint(sk, name);
     if (j < 0) {
-        char list[400], body[700], hint[200] = "";
-        joint_list(sk, list, sizeof list);
+        char list[400], head[400], body[800], hint[200] = "";
         const char *sug = pp_bake_closest_name(name, sk->joint_names, sk->joint_count);
         if (sug) snprintf(hint, sizeof hint, " did you mean '%.150s'?", sug);
-        snprintf(body, sizeof body, "%.20s joint '%.100s' not found in the character;%s joints are %.400s", what, name,
-                 hint, list);
+        snprintf(head, sizeof head, "%.20s joint '%.100s' not found in the character;%s joints are ", what, name, hint);
+        pp_bake_name_list(sk->joint_names, sk->joint_count, list, list_room(m, head, sizeof list));
+        snprintf(body, sizeof body, "%s%s", head, list);
         return pp_manifest_error(m, pos, diag, PP_ERR_NOT_FOUND, body);
     }
     *out = j;
@@ -566,7 +569,7 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, i
         memset(&id, 0, sizeof id);
         r = pp_import_clip(imp, &cd, &id);
         if (r == PP_ERR_NOT_FOUND && mc->animation && imp->error_part == PP_IMPORT_PART_ANIMATION) {
-            char list[400] = "", body[1100], hint[200] = "";
+            char list[400] = "", head[700], body[1100], hint[200] = "";
             pp_diag ld = {0};
             pp_import_animation_info *info = NULL;
             uint32_t count = 0;
@@ -574,15 +577,19 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, i
                 const char **names = (const char **)malloc(((size_t)count + 1) * sizeof(char *));
                 if (names) {
                     for (uint32_t k = 0; k < count; ++k) names[k] = info[k].name;
-                    pp_bake_name_list(names, count, list, sizeof list);
                     const char *best = pp_bake_closest_name(mc->animation, names, count);
                     if (best) snprintf(hint, sizeof hint, " did you mean '%.150s'?", best);
+                    snprintf(head, sizeof head, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are ",
+                             mc->name, mc->animation, cd.source_path, hint);
+                    pp_bake_name_list(names, count, list, list_room(m, head, sizeof list));
                     free(names);
                 }
             }
             free(info);
-            snprintf(body, sizeof body, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are %.400s",
-                     mc->name, mc->animation, cd.source_path, hint, list[0] ? list : "(none)");
+            if (!list[0]) /* the file could not be listed */
+                snprintf(head, sizeof head, "clip '%.100s': animation '%.100s' not found in '%.200s';%s animations are ",
+                         mc->name, mc->animation, cd.source_path, hint);
+            snprintf(body, sizeof body, "%s%s", head, list[0] ? list : "(none)");
             pp_manifest_error(m, mc->animation_pos, diag, r, body);
         } else if (r != PP_OK) {
             char what[300];

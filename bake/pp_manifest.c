@@ -412,7 +412,8 @@ static int ends_with(const char *s, const char *suffix) {
     return 1;
 }
 
-/* A plain scalar made of digits (an index), with the value; -1 when it is no integer. */
+/* Whether n is a plain scalar of digits (an index: *is_index = 1, *out = its value; a
+ * sign makes an error); 0 after an error. Quoted "3" is no index (it is a name). */
 static int plain_index(ctx *c, const yaml_node_t *n, const char *key, uint32_t *out, int *is_index) {
     const char *s = scalar(n);
     *is_index = 0;
@@ -531,8 +532,8 @@ static int parse_clip_span(ctx *c, const yaml_node_t *n, const char *key, pp_man
         size_t m2 = path_push_index(c, (size_t)i);
         if (!get_clip_float(c, e[i], "range", &clip->range[i])) return 0;
         if (clip->range[i] < 0.0f)
-            return fail(c, e[i], PP_ERR_SCHEMA, "'range' starts at %g s: times are >= 0 (%s)", (double)clip->range[i],
-                        unit);
+            return fail(c, e[i], PP_ERR_SCHEMA, "'range' %s at %g s: times are >= 0 (%s)", i ? "ends" : "starts",
+                        (double)clip->range[i], unit);
         path_pop(c, m2);
     }
     if (!(clip->range[1] > clip->range[0])) {

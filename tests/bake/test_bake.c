@@ -548,7 +548,8 @@ static void test_import_names(void) {
         PP_CHECK_MSG(strstr(d.message, cases[i].needle) != NULL, "want '%s': %s", cases[i].needle, d.message);
         if (i == 0) PP_CHECK_MSG(strstr(d.message, "did you mean 'Walking_A'? animations are "), "%s", d.message);
         /* 41 joints or 76 animations do not fit: whole names, then how many more */
-        PP_CHECK_MSG(strstr(d.message, " more; see --inspect"), "%s", d.message);
+        size_t ml = strlen(d.message), tl = strlen(" more; see --inspect");
+        PP_CHECK_MSG(ml > tl && strcmp(d.message + ml - tl, " more; see --inspect") == 0, "%s", d.message);
         pp_manifest_destroy(m);
     }
 }
