@@ -1470,29 +1470,16 @@ static float wrap_pi(float a) {
 static float twist_y(pp_quat q) { return wrap_pi(2.0f * atan2f(q.y, q.w)); }
 
 /* Net heading change of a clip, never a per-frame yaw unwrapped (that turned a mocap hop
- * whose hips pitch past the vertical into a full turn: -352 instead of +8 degrees). The
- * facing of the motion joint is its twist about +Y relative to frame 0 (defined under any
- * pitch or roll short of 180 degrees); its circular mean over the first and over the last
- * tenth of the clip averages out the in-cycle sway; their difference is wrapped to
- * (-180, 180] and extended from the windows' centres to the whole clip (a constant turn
- * rate comes out exact). The path is not used: a take with a side step before it walks
- * (CMU 131_01) has a path that "turns" 166 degrees while the body does not. */
+ * whose hips pitch past the vertical into a full turn: -352 instead of +8 degrees): the
+ * twist about +Y of the motion joint's last rotation relative to its first, wrapped to
+ * (-180, 180]. The twist is defined under any pitch or roll short of 180 degrees. The two
+ * ends are the same phase of a cycle, so a straight cycle whose hips sway turns exactly 0
+ * (windows averaged at both ends would not be: they see opposite halves of the sway). The
+ * path is not used: a take with a side step before it walks (CMU 131_01) has a path that
+ * "turns" 166 degrees while the body does not. */
 static float net_turn(const pp_quat *rot, uint32_t n) {
     if (n < 2) return 0.0f;
-    uint32_t w = n / 10 > 0 ? n / 10 : 1;
-    double s0 = 0, c0 = 0, s1 = 0, c1 = 0;
-    for (uint32_t i = 0; i < w; ++i) {
-        float t0 = twist_y(pp_quat_mul(rot[i], pp_quat_conjugate(rot[0])));
-        float t1 = twist_y(pp_quat_mul(rot[n - 1 - i], pp_quat_conjugate(rot[0])));
-        s0 += sin(t0);
-        c0 += cos(t0);
-        s1 += sin(t1);
-        c1 += cos(t1);
-    }
-    /* the windows' means sit at frames (w-1)/2 and n-1-(w-1)/2: extend their rate to the clip */
-    double span = (double)(n - 1) - (double)(w - 1);
-    double scale = span > 0.0 ? (double)(n - 1) / span : 1.0;
-    return (float)(scale * (double)wrap_pi((float)(atan2(s1, c1) - atan2(s0, c0))));
+    return twist_y(pp_quat_mul(rot[n - 1], pp_quat_conjugate(rot[0])));
 }
 
 /* Moves the motion joint's horizontal travel and heading into root motion: the pose is

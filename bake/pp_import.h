@@ -54,10 +54,9 @@
  * displacement from frame 0; yaw = the clip's net heading change spread linearly over the
  * clip (cycles that end facing where they began get none: the in-cycle hip sway stays in
  * the pose). The net turn is never a per-frame yaw unwrapped (that turned a mocap hop
- * whose hips pitch past vertical into a full turn): it is the change of the motion
- * joint's twist about +Y between its circular means over the first and the last tenth of
- * the clip, wrapped to (-180, 180] degrees and extended from the windows' centres to the
- * whole clip (exact for a constant turn rate). The pose is re-centred so the motion joint
+ * whose hips pitch past vertical into a full turn): it is the twist about +Y of the
+ * motion joint's last rotation relative to its first, wrapped to (-180, 180] degrees
+ * (defined under any pitch or roll). The pose is re-centred so the motion joint
  * stays above the model origin: world(f) = T(position) * Ry(yaw) * pose(f).
  * clip.speed = net horizontal travel / duration. Without extraction clips keep their
  * travel and speed is 0 (pp_analysis measures it). A take of 3 s or more that is not

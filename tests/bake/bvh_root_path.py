@@ -7,11 +7,9 @@ Prints one line: "duration=S chord=M speed=V turn=D path_turn=P" where
   chord      horizontal distance (metres: file units * SCALE) between the root positions at
              FIRST and LAST; speed = chord / duration;
   turn       the body's net turn in degrees (positive from +Z towards +X): the root's
-             rotation matrix from its Euler channels (in file order), relative to frame
-             FIRST, its +Z axis projected on the ground gives a heading per frame; the
-             circular means of the headings over the first and the last tenth of the
-             frames, their difference wrapped to (-180, 180] and scaled from the windows'
-             centres to the whole span;
+             rotation matrices from its Euler channels (in file order) at FIRST and LAST,
+             the relative rotation R(LAST) R(FIRST)^T applied to +Z and projected on the
+             ground: its heading, within (-180, 180];
   path_turn  the change of direction of the path: total-least-squares lines through each
              half of the horizontal root positions, the angle between them doubled (what a
              path-based heading would say; printed to show why it is not used)."""
@@ -91,18 +89,9 @@ def main():
     pts = [(x * scale, z * scale) for (x, z), _ in part]
     duration = (last - first) * frame_time
     chord = math.hypot(pts[-1][0] - pts[0][0], pts[-1][1] - pts[0][1])
-    inv0 = transpose(part[0][1])
-    headings = []
-    for _, m in part:
-        rel = mul(m, inv0)
-        headings.append(math.atan2(rel[0][2], rel[2][2]))  # rel * (0, 0, 1), on the ground
+    rel = mul(part[-1][1], transpose(part[0][1]))
+    turn = math.atan2(rel[0][2], rel[2][2])  # rel * (0, 0, 1), on the ground
     n = len(part)
-    w = max(1, n // 10)
-
-    def circ_mean(hs):
-        return math.atan2(sum(math.sin(h) for h in hs), sum(math.cos(h) for h in hs))
-
-    turn = wrap(circ_mean(headings[n - w:]) - circ_mean(headings[:w])) * (n - 1) / ((n - 1) - (w - 1))
     mid = (n - 1) // 2
     path_turn = 2 * wrap(fitted_heading(pts[mid:]) - fitted_heading(pts[:mid + 1]))
     print("duration=%.6f chord=%.6f speed=%.6f turn=%.4f path_turn=%.4f" % (

@@ -448,7 +448,7 @@ out:
  * tangent turns by turn_deg in total (chord speed `speed` m/s; travel 0 = in place), face
  * along it (Yrotation), and pitch forward past the vertical (up to 100 deg) mid-take: the
  * motion that once unwrapped a +8 deg hop into -352 deg. */
-static void write_hop(const char *path, uint32_t frames, double turn_deg, double speed, int travel) {
+static void write_hop(const char *path, uint32_t frames, double turn_deg, double speed, int travel, double sway_deg) {
     FILE *f = fopen(path, "wb");
     if (!f) return;
     fputs("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 1 0\n  CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation "
@@ -465,10 +465,11 @@ static void write_hop(const char *path, uint32_t frames, double turn_deg, double
     double R = speed * T / (2.0 * sin(th / 2.0)); /* chord = 2 R sin(th / 2) = speed * T */
     for (uint32_t i = 0; i < frames; ++i) {
         double u = (double)i / (frames - 1), h = th * u;
-        double x = travel ? R * (1.0 - cos(h)) : 0.0, z = travel ? R * sin(h) : 0.0;
+        double x = travel && th != 0.0 ? R * (1.0 - cos(h)) : 0.0;
+        double z = !travel ? 0.0 : th != 0.0 ? R * sin(h) : speed * T * u;
         double pitch = 100.0 * sin(PP_PI * u) * sin(PP_PI * u);
         fprintf(f, "%.9f %.9f %.9f %.9f %.9f 0  0 -10 0  0 %.9f 0  0 0 0  0 %.9f 0  0 0 0\n", x,
-                1.0 + 0.1 * sin(PP_PI * u), z, h * 180.0 / PP_PI, pitch, 20.0 * sin(2 * PP_PI * u),
+                1.0 + 0.1 * sin(PP_PI * u), z, h * 180.0 / PP_PI + sway_deg * sin(2.0 * PP_PI * u), pitch, 20.0 * sin(2 * PP_PI * u),
                 -20.0 * sin(2 * PP_PI * u));
     }
     fclose(f);
@@ -480,11 +481,13 @@ static void test_heading(void) {
         PP_CHECK_MSG(0, "mkdtemp failed");
         return;
     }
-    char path[256], still[256];
+    char path[256], still[256], straight[256];
     snprintf(path, sizeof path, "%s/hop.bvh", dir);
+    snprintf(straight, sizeof straight, "%s/straight_sway.bvh", dir);
     snprintf(still, sizeof still, "%s/turn_in_place.bvh", dir);
-    write_hop(path, 241, 8.0, 0.356, 1); /* 4 s */
-    write_hop(still, 121, 8.0, 0.0, 0);
+    write_hop(path, 241, 8.0, 0.356, 1, 0.0); /* 4 s */
+    write_hop(still, 121, 8.0, 0.0, 0, 0.0);
+    write_hop(straight, 121, 0.0, 0.8, 1, 12.0);
     pp_imported *imp = NULL;
     pp_diag d = {0};
     pp_result r = pp_import_character(path, &(pp_import_desc){.frame_rate = 30, .unit_scale = 1}, &imp, &d);
@@ -496,6 +499,20 @@ static void test_heading(void) {
                                                        .loop = 0, .unit_scale = 1}, &d);
         PP_CHECK_MSG(r == PP_OK, "%s", d.message);
     }
+    /* a straight cycle whose hips sway 12 deg either way (and pitch past vertical): no turn */
+    pp_imported *sti = NULL;
+    if (pp_import_character(straight, &(pp_import_desc){.frame_rate = 30, .unit_scale = 1}, &sti, &d) == PP_OK &&
+        pp_import_clip(sti, &(pp_import_clip_desc){.name = "straight", .extract_root_motion = 1, .loop = 0}, &d) ==
+            PP_OK) {
+        const pp_clip *st = &sti->clips[0];
+        double sy = st->root_motion[st->frame_count - 1].yaw * 180.0 / PP_PI;
+        printf("  synthetic straight walk, hips swaying +-12 deg: net turn %+.4f deg, speed %.4f m/s\n", sy, st->speed);
+        PP_CHECK_MSG(fabs(sy) < 1e-3, "straight swaying walk turns %g deg", sy);
+        PP_CHECK_NEAR(st->speed, 0.8, 1e-4);
+    } else {
+        PP_CHECK_MSG(0, "%s", d.message);
+    }
+    pp_import_destroy(sti);
     if (r == PP_OK && imp->clip_count == 2) {
         const pp_clip *hop = &imp->clips[0], *turn = &imp->clips[1];
         for (uint32_t i = 0; i < imp->warning_count; ++i) /* a steady take: no speed warning */
@@ -568,6 +585,7 @@ static void test_heading(void) {
     }
     unlink(path);
     unlink(still);
+    unlink(straight);
     rmdir(dir);
 }
 
