@@ -142,6 +142,15 @@ pp_result pp_bake_resolve_joint(const pp_manifest *manifest, const pp_skeleton *
  * textures (imp as pp_bake_import_manifest left it). */
 void pp_bake_desc_from_manifest(const pp_manifest *manifest, const pp_imported *imp, const pp_rig_info *rig,
                                 pp_bake_desc *out_desc);
+/* Names in messages. pp_bake_name_list writes "a, b, c" into out and never cuts a name:
+ * when the rest does not fit, the list ends with "and N more; see --inspect"; empty names
+ * read "#i (unnamed)". pp_bake_closest_name is the "did you mean" candidate: whole names
+ * and the parts after a namespace prefix (':', '|', '/') compared case-insensitively, so
+ * "LeftFoot" finds "mixamorig:LeftFoot" and "Idle" finds "Armature|Idle"; NULL when nothing
+ * is close (edit distance above a third of the word + 1); never an empty name. */
+void pp_bake_name_list(const char *const *names, uint32_t count, char *out, size_t size);
+const char *pp_bake_closest_name(const char *word, const char *const *names, uint32_t count);
+
 
 /* ---- validating a baked pack (puppet-info --check) ----------------------------------
  * Re-measures a deterministic sample of probes of every lookup table in a loaded pack from

@@ -134,9 +134,7 @@ static uint32_t locomotion_clips(const pp_manifest *m, const pp_imported *imp, p
     return n;
 }
 
-/* 1 for joints some mesh vertex is weighted to (or a rigid mesh hangs on); NULL when the
- * character has no mesh (then every joint may be a foot). Caller frees. */
-static uint8_t *deform_mask(const pp_imported *imp) {
+uint8_t *pp_rig_deform_mask(const pp_imported *imp) {
     const uint32_t jc = imp->skeleton.joint_count;
     if (!imp->mesh_count || !jc) return NULL;
     uint8_t *m = (uint8_t *)calloc(jc, 1);
@@ -164,7 +162,7 @@ static pp_result decide_feet(const pp_manifest *m, const pp_imported *imp, const
         if (hints[1] < 0) hints[1] = gr;
     }
     /* joints that move vertices (a rig's IK and control bones do not) */
-    uint8_t *deform = deform_mask(imp);
+    uint8_t *deform = pp_rig_deform_mask(imp);
     pp_result r = pp_analysis_detect_feet(sk, loco, loco_n, deform, hints, 2, &out->detected, diag);
     free(deform);
     if (r != PP_OK) return r;
@@ -365,7 +363,7 @@ pp_result pp_rig_prepare(const pp_manifest *m, pp_imported *imp, pp_rig_info *ou
             loco_n = locomotion_clips(m, imp, loco, flags);
             int32_t hints[2] = {imp->left_foot, imp->right_foot};
             pp_feet_report again;
-            uint8_t *deform = deform_mask(imp);
+            uint8_t *deform = pp_rig_deform_mask(imp);
             pp_result rr = pp_analysis_detect_feet(&imp->skeleton, loco, loco_n, deform, hints, 2, &again, diag);
             free(deform);
             if (rr == PP_OK &&

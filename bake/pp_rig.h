@@ -73,6 +73,10 @@ pp_result pp_rig_prepare(const pp_manifest *m, pp_imported *imp, pp_rig_info *ou
                          pp_diag *diag);
 void pp_rig_info_free(pp_rig_info *info);
 
+/* 1 for joints some mesh vertex is weighted to (or a rigid mesh hangs on); NULL when the
+ * character has no mesh (then every joint may be a foot) or out of memory. Caller frees. */
+uint8_t *pp_rig_deform_mask(const pp_imported *imp);
+
 /* Turns the imported character by yaw radians about +Y (model space): see above. */
 void pp_rig_turn(pp_imported *imp, float yaw);
 
