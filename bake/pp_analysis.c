@@ -510,10 +510,6 @@ pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, u
         for (uint32_t f = 0; f < nfr; ++f) down += hts[(size_t)f * jc + j] <= ground + ground_band;
         if ((float)down >= 0.15f * (float)nfr && down > 0) leaves[nl++] = j;
     }
-    if (getenv("PP_DEBUG_FEET")) {
-        fprintf(stderr, "detect: %u frames, ground %.3f, height %.3f, band %.3f\n", nfr, (double)ground, (double)height, (double)ground_band);
-        for (uint32_t li = 0; li < nl; ++li) fprintf(stderr, "  leaf %s\n", sk->joint_names[leaves[li]]);
-    }
     /* contact joint of each leaf: climb while the joint stays within the foot band of the
      * leaf (its median height over the leaf's ground frames) and while it is no ancestor of
      * another leg's leaf (one that is on the ground at other times: a different leg) */
@@ -543,9 +539,6 @@ pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, u
             const float rise = tmp[n / 2];
             const pp_vec3 br = pp_mat4_translation(&model[b]);
             const float horiz = sqrtf((br.x - leaf_rest.x) * (br.x - leaf_rest.x) + (br.z - leaf_rest.z) * (br.z - leaf_rest.z));
-            if (getenv("PP_DEBUG_FEET"))
-                fprintf(stderr, "  %s -> %s: %.3f above, %.3f across (bands %.3f / %.3f, leg %.3f)\n", sk->joint_names[j],
-                        sk->joint_names[b], (double)rise, (double)horiz, (double)foot_band, (double)flat_band, (double)leg);
             const int on_foot = rise <= foot_band || (rise <= flat_band && horiz >= 0.5f * rise);
             if (!on_foot || (deform_or_null && !deform_or_null[b])) break;
             int other_leg = 0;

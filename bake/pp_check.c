@@ -216,6 +216,9 @@ void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list
                 /* a loop is one steady cycle by construction; a take that is no loop can start,
                  * stop or change pace */
                 if (cl->flags & PP_CLIP_LOOP) continue;
+                /* root-motion takes: the importer warns already, over 1 s windows of the root
+                 * (pp_import.c); here the in-place ones, stance by stance */
+                if ((cl->flags & PP_CLIP_ROOT_MOTION) && cl->root_motion) continue;
                 float sp_v[64], sp_t[64], sorted[64];
                 uint32_t n = stance_speeds(d->skeleton, cl, sp_v, sp_t, 64);
                 if (n < 3) continue;

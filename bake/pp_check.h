@@ -19,7 +19,8 @@
  *   warning  lookup-monotone   the measured probes fold back along the speed axis
  *   warning  turning           a clip turns more than 30 degrees per cycle in a space of
  *                              straight locomotion
- *   warning  speed-variation   a clip's speed varies more than 15% over its take
+ *   warning  speed-variation   an in-place take (not a loop) whose stance speeds vary more
+ *                              than 15% (root-motion takes: the importer's warning)
  *   warning  no-feet           no feet: speeds come from root motion only
  *   warning  many-legs         more leg ends than PP_MAX_FEET reach the ground
  *
