@@ -11,6 +11,7 @@
  *    Quaternius, the KayKit mannequin with clips from Med_*.glb libraries; contacts found, walk < run; CMU 131_01 foot vs root speed within 5%. */
 #include "pp_bake.h"
 #include "pp_rig.h"
+#include "pp_check.h"
 #include "pp_import.h"
 #include "pp_lookup.h"
 #include "pp_pack.h"
@@ -817,6 +818,117 @@ static void test_name_helpers(void) {
     PP_CHECK(strstr(out, "more") == NULL);
 }
 
+
+/* pp_check_bake on the fixture: a clean bake raises nothing; a walk that turns (root
+ * motion yaw), an in-place take that slows down, and a probe table that folds back each
+ * raise their class; feet detection finds the fixture's two feet. */
+static uint32_t bake_and_check(fixture_bake *fb, pp_check_list *checks) {
+    pp_bake_result r;
+    pp_diag d = {0};
+    memset(checks, 0, sizeof *checks);
+    pp_result res = pp_bake_run(&fb->desc, &r, &d);
+    PP_CHECK_MSG(res == PP_OK, "%s", d.message);
+    if (res != PP_OK) return 0;
+    pp_check_bake(&fb->desc, &r, checks);
+    for (uint32_t i = 0; i < checks->count; ++i) printf("    [%s] %s\n", checks->items[i].cls, checks->items[i].message);
+    pp_bake_result_free(&r);
+    return checks->count;
+}
+
+static void test_checks(void) {
+    fixture_bake fb;
+    pp_check_list checks;
+    /* clean: in place and with root motion */
+    for (int rm = 0; rm < 2; ++rm) {
+        if (!fixture_bake_init(&fb, rm, 9)) { PP_CHECK(0); return; }
+        PP_CHECK_EQ_INT(bake_and_check(&fb, &checks), 0);
+        /* the feet the clips show are the fixture's */
+        pp_feet_report fr;
+        pp_diag d = {0};
+        PP_CHECK(pp_analysis_detect_feet(&fb.f->skeleton, fb.f->clips, fb.f->clip_count, NULL, NULL, 0, &fr, &d) == PP_OK);
+        PP_CHECK_EQ_INT(fr.count, 2);
+        PP_CHECK(fr.count == 2 && fr.joints[0] == fb.f->left_foot && fr.joints[1] == fb.f->right_foot);
+        pp_fixture_destroy(fb.f);
+    }
+    /* turning: the root-motion walk turns 60 degrees over its cycle */
+    if (!fixture_bake_init(&fb, 1, 9)) { PP_CHECK(0); return; }
+    {
+        pp_clip clips[PP_FIXTURE_MAX_CLIPS];
+        memcpy(clips, fb.f->clips, sizeof clips);
+        const pp_clip *w = &fb.f->clips[1];
+        pp_root_sample *rm = (pp_root_sample *)malloc(sizeof *rm * w->frame_count);
+        PP_CHECK(rm != NULL && w->root_motion != NULL);
+        if (rm && w->root_motion) {
+            for (uint32_t i = 0; i < w->frame_count; ++i) {
+                rm[i] = w->root_motion[i];
+                rm[i].yaw = 1.0472f * (float)i / (float)(w->frame_count - 1);
+            }
+            clips[1].root_motion = rm;
+            fb.desc.clips = clips;
+            bake_and_check(&fb, &checks);
+            PP_CHECK(pp_check_has(&checks, "turning") && !pp_check_errors(&checks));
+        }
+        free(rm);
+    }
+    pp_fixture_destroy(fb.f);
+    /* speed-variation: an in-place take (no loop) that walks one cycle, then the same
+     * cycle at half the pace (every frame twice) */
+    if (!fixture_bake_init(&fb, 0, 9)) { PP_CHECK(0); return; }
+    {
+        pp_clip clips[PP_FIXTURE_MAX_CLIPS];
+        memcpy(clips, fb.f->clips, sizeof clips);
+        const pp_clip *w = &fb.f->clips[1];
+        const uint32_t jc = w->joint_count, n = w->frame_count - 1; /* the loop's last frame = first */
+        const uint32_t total = n * 3 + 1;
+        pp_transform *fr = (pp_transform *)malloc(sizeof *fr * jc * total);
+        PP_CHECK(fr != NULL);
+        if (fr) {
+            for (uint32_t i = 0; i < total; ++i) {
+                uint32_t src = i < n ? i : (i - n) / 2 % n;
+                memcpy(fr + (size_t)i * jc, w->frames + (size_t)src * jc, sizeof *fr * jc);
+            }
+            clips[1].frames = fr;
+            clips[1].frame_count = total;
+            clips[1].duration = w->duration * (float)(total - 1) / (float)n;
+            clips[1].flags &= ~(uint32_t)PP_CLIP_LOOP;
+            fb.desc.clips = clips;
+            bake_and_check(&fb, &checks);
+            PP_CHECK(pp_check_has(&checks, "speed-variation"));
+            for (uint32_t i = 0; i < checks.count; ++i)
+                if (!strcmp(checks.items[i].cls, "speed-variation"))
+                    PP_CHECK_MSG(strstr(checks.items[i].message, "clip 'walk'") && strstr(checks.items[i].message, "range: ["),
+                                 "%s", checks.items[i].message);
+        }
+        free(fr);
+    }
+    /* lookup-monotone: a measured table whose speed goes down along the axis */
+    {
+        fb.desc.clips = fb.f->clips;
+        pp_bake_result r;
+        pp_diag d = {0};
+        if (pp_bake_run(&fb.desc, &r, &d) == PP_OK) {
+            pp_lookup_table *t = &r.spaces[0].probe.table;
+            float *u = (float *)malloc(sizeof(float) * t->probe_count * t->dim);
+            if (u) {
+                memcpy(u, t->probe_u, sizeof(float) * t->probe_count * t->dim);
+                u[4 * t->dim] = u[6 * t->dim] + 0.5f; /* probe 4 faster than probe 5 next to it */
+                const float *keep = t->probe_u;
+                t->probe_u = u;
+                memset(&checks, 0, sizeof checks);
+                pp_check_bake(&fb.desc, &r, &checks);
+                t->probe_u = keep;
+                PP_CHECK(pp_check_has(&checks, "lookup-monotone"));
+                for (uint32_t i = 0; i < checks.count; ++i) printf("    [%s] %s\n", checks.items[i].cls, checks.items[i].message);
+                free(u);
+            }
+            pp_bake_result_free(&r);
+        } else {
+            PP_CHECK_MSG(0, "%s", d.message);
+        }
+    }
+    pp_fixture_destroy(fb.f);
+}
+
 int main(void) {
     PP_RUN(test_analysis_in_place);
     PP_RUN(test_analysis_root_motion);
@@ -832,5 +944,6 @@ int main(void) {
     PP_RUN(test_import_names);
     PP_RUN(test_mesh_selection_knight);
     PP_RUN(test_name_helpers);
+    PP_RUN(test_checks);
     return pp_test_finish();
 }
