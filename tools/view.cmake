@@ -6,6 +6,7 @@
 #   puppet-view    the command (bin/puppet-view)
 pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+include(${CMAKE_SOURCE_DIR}/tools/phone/phone.cmake)   # the phone bridge (issue 12)
 
 add_library(pp_view_logic STATIC ${CMAKE_SOURCE_DIR}/tools/view/pp_view_logic.c)
 target_include_directories(pp_view_logic PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
@@ -48,6 +49,11 @@ if(GLFW_FOUND)
   target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_GLFW=1)
 endif()
 install(TARGETS puppet-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET pp_phone_server)
+  target_link_libraries(puppet-view PRIVATE pp_phone_server)
+  target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_PHONE=1
+    PP_PHONE_WEB_DIR="${CMAKE_SOURCE_DIR}/web/phone")
+endif()
 
 # A pack from the test fixtures for the render tests (no bake needed).
 set(_view_tmp ${CMAKE_BINARY_DIR}/test-tmp/view)
