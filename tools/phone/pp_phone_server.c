@@ -515,6 +515,7 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
     info.protocols = s->protocols;
     info.mounts = &s->mount;
     info.options = LWS_SERVER_OPTION_DO_SSL_GLOBAL_INIT | LWS_SERVER_OPTION_DISABLE_IPV6;
+    info.alpn = "http/1.1"; /* WebSocket upgrades the classic way on every browser */
     info.ssl_cert_filepath = s->cert;
     info.ssl_private_key_filepath = s->key;
     info.user = s;

@@ -25,6 +25,11 @@
 #if defined(PP_VIEW_HAVE_CHARACTER)
 #include "pp_trace.h"
 #endif
+#if defined(PP_VIEW_HAVE_PHONE)
+#include "pp_phone_record.h"
+#include "pp_phone_server.h"
+#include <signal.h>
+#endif
 #if defined(PP_VIEW_HAVE_GLFW)
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
@@ -43,6 +48,11 @@ typedef struct options {
     float p[3];
     uint32_t width, height, fps, frame_count;
     bool follow, bone_meshes, no_hud, bench, quiet, headless, window, print_hud;
+    /* the phone bridge (issue 12) */
+    bool phone, no_qr;
+    const char *listen, *cert, *key, *web, *phone_frames, *phone_stats;
+    uint32_t controllers;
+    double phone_seconds;
 } options;
 
 /* Longest runtime step (s): the rate of the traces (60 Hz), see run_headless. */
@@ -82,6 +92,18 @@ static void usage(FILE *f) {
             "  --window           open the desktop window even with --frame-count; with --frame-count N\n"
             "                     it draws N frames at a fixed step of 1/fps and exits (smoke test)\n"
             "  --quiet            nothing on stdout\n"
+            "Phone as the controller (needs --sm; see README 'A phone as the controller'):\n"
+            "  --phone            serve the phone page and pose stream over HTTPS/WSS, print its URL + QR\n"
+            "  --listen ADDR[:PORT]  where (default 127.0.0.1:8443; 0.0.0.0 for the LAN; port 0: any)\n"
+            "  --cert PEM --key PEM  a real certificate (default: self-signed, generated once)\n"
+            "  --controllers N    phones that may connect at once (default 1)\n"
+            "  --web DIR          the page's folder (default: web/phone of the source tree)\n"
+            "  --phone-seconds S  no window: serve for S seconds (0: until Ctrl-C), then exit\n"
+            "  --phone-frames F   no window: the character's frames as JSON lines (puppet-run --out keys)\n"
+            "  --phone-stats F    the protocol counters as JSON at exit (also printed)\n"
+            "  --no-qr            print the URL without the QR code\n"
+            "  With --phone, --record PATH writes the session (steps of 1/64 s) at exit and on R;\n"
+            "  puppet-run --trace PATH --dt 0.015625 replays it to the same frames.\n"
             "Desktop keys:\n%s",
             pp_view_help_text());
 }
@@ -178,6 +200,30 @@ static int parse_args(int argc, char **argv, options *o) {
         else if (!strcmp(a, "--quiet")) o->quiet = true;
         else if (!strcmp(a, "--window")) o->window = true;
         else if (!strcmp(a, "--print-hud")) { o->print_hud = true; o->headless = true; }
+        else if (!strcmp(a, "--phone")) o->phone = true;
+        else if (!strcmp(a, "--no-qr")) o->no_qr = true;
+        else if (!strcmp(a, "--listen")) { NEED_VALUE(); o->listen = v; }
+        else if (!strcmp(a, "--cert")) { NEED_VALUE(); o->cert = v; }
+        else if (!strcmp(a, "--key")) { NEED_VALUE(); o->key = v; }
+        else if (!strcmp(a, "--web")) { NEED_VALUE(); o->web = v; }
+        else if (!strcmp(a, "--phone-frames")) { NEED_VALUE(); o->phone_frames = v; }
+        else if (!strcmp(a, "--phone-stats")) { NEED_VALUE(); o->phone_stats = v; }
+        else if (!strcmp(a, "--controllers")) {
+            NEED_VALUE();
+            if (!parse_u32(v, 1, 8, &o->controllers)) {
+                fprintf(stderr, "puppet-view: --controllers wants 1..8 (got '%s')\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--phone-seconds")) {
+            NEED_VALUE();
+            char *end = NULL;
+            o->phone_seconds = strtod(v, &end);
+            if (end == v || *end || !(o->phone_seconds >= 0.0 && o->phone_seconds <= 1e7)) {
+                fprintf(stderr, "puppet-view: --phone-seconds wants seconds >= 0 (got '%s')\n", v);
+                return 2;
+            }
+            o->headless = true;
+        }
         else if (a[0] == '-' || o->pack) {
             fprintf(stderr, "puppet-view: unexpected argument '%s' (see --help)\n", a);
             return 2;
@@ -192,6 +238,16 @@ static int parse_args(int argc, char **argv, options *o) {
         fprintf(stderr, "puppet-view: --clip/--blend play without a character; drop --sm or them\n");
         return 2;
     }
+    if (!o->phone && (o->listen || o->cert || o->key || o->web || o->controllers || o->phone_frames ||
+                      o->phone_stats || o->phone_seconds > 0.0)) {
+        fprintf(stderr, "puppet-view: --listen/--cert/--key/--controllers/--web/--phone-* need --phone\n");
+        return 2;
+    }
+    if (o->phone && (!o->sm || o->trace || o->frames || o->video || o->strip || o->bench || o->print_hud)) {
+        fprintf(stderr, "puppet-view: --phone drives a character: it needs --sm and takes no --trace, --frames, "
+                        "--video, --strip, --bench or --print-hud\n");
+        return 2;
+    }
     if (o->window && o->headless) {
         fprintf(stderr, "puppet-view: --window cannot be combined with --frames/--video/--strip/--bench\n");
         return 2;
@@ -200,7 +256,7 @@ static int parse_args(int argc, char **argv, options *o) {
         const char *d = getenv("DISPLAY"), *w = getenv("WAYLAND_DISPLAY");
         if ((!d || !*d) && (!w || !*w)) o->headless = true;
     }
-    o->follow = camera < 0 ? o->headless : camera == 1;
+    o->follow = camera < 0 ? (o->headless || o->phone) : camera == 1;
     return 0;
 }
 
@@ -486,6 +542,206 @@ done:
     return rc;
 }
 
+/* ---- the phone bridge (issue 12) ------------------------------------------------------
+ * Kept apart from the rest: the server (tools/phone/pp_phone_server.h) turns the phones'
+ * streams into one checked, interpolated pose; every runtime step (PP_PHONE_RECORD_DT)
+ * that pose goes through the recorder (tools/phone/pp_phone_record.h), which hands the
+ * runtime exactly what puppet-run computes from the recorded trace. Before any phone
+ * pose, and whenever the server has none, the last pose is held with the touch up. */
+
+#if defined(PP_VIEW_HAVE_PHONE)
+typedef struct phone_bridge {
+    pp_phone_server *server;
+    pp_phone_record rec;
+    pp_phone_sample last;      /* the last pose from the server (or the rest pose) */
+    pp_phone_hud hud;
+    char hud_line[256];
+    FILE *frames;              /* --phone-frames (to a .part file, renamed at the end) */
+    char frames_tmp[4200];
+    bool record_failed;
+} phone_bridge;
+
+static volatile sig_atomic_t g_phone_stop = 0;
+static void on_phone_signal(int sig) {
+    (void)sig;
+    g_phone_stop = 1;
+}
+
+static pp_result phone_bridge_open(phone_bridge *b, const options *o, pp_diag *d) {
+    memset(b, 0, sizeof *b);
+    pp_phone_record_init(&b->rec);
+    /* the traces' rest pose: 1.2 m up, 1 m behind the character, looking along +Z */
+    b->last.position = pp_v3(0.0f, 1.2f, -1.0f);
+    b->last.orientation = (pp_quat){0.0f, 1.0f, 0.0f, 0.0f};
+    pp_phone_server_desc sd;
+    memset(&sd, 0, sizeof sd);
+    sd.listen_or_null = o->listen;
+    sd.cert_path = o->cert;
+    sd.key_path = o->key;
+    sd.web_dir = o->web ? o->web : PP_PHONE_WEB_DIR;
+    sd.controllers = o->controllers;
+    sd.quiet = o->quiet;
+    sd.no_qr = o->no_qr;
+    pp_result r = pp_phone_server_create(&sd, &b->server, d);
+    if (r != PP_OK) return r;
+    if (o->phone_frames) {
+        snprintf(b->frames_tmp, sizeof b->frames_tmp, "%s.part", o->phone_frames);
+        b->frames = fopen(b->frames_tmp, "w");
+        if (!b->frames) return pp_diag_set(d, PP_ERR_IO, NULL, 0, 0, "--phone-frames %s: %s", o->phone_frames, strerror(errno));
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_phone_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    return PP_OK;
+}
+
+/* The sample for the next runtime step (time = steps / 64 s). */
+static void phone_bridge_sample(phone_bridge *b, double now, pp_phone_sample *out) {
+    pp_phone_sample s;
+    if (pp_phone_server_step(b->server, now, &s, &b->hud)) b->last = s;
+    else b->last.touch = false;
+    pp_phone_hud_format(&b->hud, b->hud_line, sizeof b->hud_line);
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    /* the server only hands out finite, in-range poses, so this cannot fail but on OOM
+     * (then the trace is lost, the live session goes on) */
+    if (pp_phone_record_step(&b->rec, &b->last, out, &d) != PP_OK && !b->record_failed) {
+        b->record_failed = true;
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+    }
+}
+
+static void json_f(FILE *f, float v) {
+    if (isfinite(v)) fprintf(f, "%.6g", (double)v);
+    else fputs("null", f);
+}
+
+/* One frame in puppet-run --out's format for the keys the viewer knows. */
+static void phone_bridge_frame(phone_bridge *b, const pp_phone_sample *s, const pp_view_scene_frame *f) {
+    pp_phone_server_set_character(b->server, f->state, f->held);
+    if (!b->frames) return;
+    FILE *o = b->frames;
+    fprintf(o, "{\"t\":%.6f,\"state\":\"%s\",\"held\":%s,\"p\":[", s->time, f->state ? f->state : "",
+            f->held ? "true" : "false");
+    for (uint32_t i = 0; i < f->p_dim && i < 3; ++i) {
+        if (i) fputc(',', o);
+        json_f(o, f->p[i]);
+    }
+    fputs("],\"u\":[", o);
+    json_f(o, f->u[0]);
+    fputc(',', o);
+    json_f(o, f->u[1]);
+    fputs("],\"u_proj\":[", o);
+    json_f(o, f->u_projected[0]);
+    fputc(',', o);
+    json_f(o, f->u_projected[1]);
+    fputs("],\"speed_factor\":", o);
+    json_f(o, f->speed_factor);
+    fprintf(o, ",\"phone\":[%.9g,%.9g,%.9g],\"touch\":%d,\"latency_ms\":%.2f,\"joints\":[", (double)s->position.x,
+            (double)s->position.y, (double)s->position.z, s->touch ? 1 : 0, b->hud.latency_ms);
+    for (uint32_t j = 0; j < f->joint_count; ++j) {
+        pp_vec3 p = pp_mat4_translation(&f->world[j]);
+        fputs(j ? ",[" : "[", o);
+        json_f(o, p.x);
+        fputc(',', o);
+        json_f(o, p.y);
+        fputc(',', o);
+        json_f(o, p.z);
+        fputc(']', o);
+    }
+    fputs("]}\n", o);
+}
+
+/* Writes the session trace to path (the whole session: puppet-run replays it from the
+ * character's start). */
+static void phone_bridge_write_trace(phone_bridge *b, const char *path, bool quiet, char *msg, size_t msg_cap) {
+    char *text = pp_phone_record_text(&b->rec);
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    if (!text) snprintf(msg, msg_cap, "nothing recorded");
+    else if (pp_view_trace_write(path, text, &d) == PP_OK)
+        snprintf(msg, msg_cap, "recorded %llu steps to %s (puppet-run --dt 0.015625)", (unsigned long long)b->rec.steps,
+                 path);
+    else snprintf(msg, msg_cap, "%s", d.message);
+    free(text);
+    if (!quiet) printf("phone: %s\n", msg);
+}
+
+static int phone_bridge_close(phone_bridge *b, const options *o) {
+    int rc = 0;
+    char msg[1024];
+    if (o->record && b->server) phone_bridge_write_trace(b, o->record, o->quiet, msg, sizeof msg);
+    if (b->frames) {
+        bool ok = fclose(b->frames) == 0;
+        b->frames = NULL;
+        if (ok && rename(b->frames_tmp, o->phone_frames) == 0) b->frames_tmp[0] = '\0';
+        else {
+            fprintf(stderr, "puppet-view: --phone-frames %s: %s\n", o->phone_frames, strerror(errno));
+            rc = 1;
+        }
+    }
+    if (b->frames_tmp[0]) remove(b->frames_tmp);
+    if (b->server) {
+        pp_phone_server_counters c;
+        pp_phone_server_get_counters(b->server, &c);
+        char json[2048];
+        pp_phone_counters_json(&c, json, sizeof json);
+        if (!o->quiet) printf("phone-counters: %s\n", json);
+        if (o->phone_stats) {
+            FILE *f = fopen(o->phone_stats, "w");
+            if (!f || fprintf(f, "%s\n", json) < 0 || fclose(f) != 0) {
+                fprintf(stderr, "puppet-view: --phone-stats %s: %s\n", o->phone_stats, strerror(errno));
+                rc = 1;
+            }
+        }
+    }
+    pp_phone_server_destroy(b->server);
+    pp_phone_record_free(&b->rec);
+    return rc;
+}
+
+/* No window: serve, step the character at 1/64 s on the wall clock, for --phone-seconds. */
+static int run_phone_headless(const options *o, pp_view_scene *scene) {
+    pp_diag d;
+    memset(&d, 0, sizeof d);
+    phone_bridge b;
+    if (phone_bridge_open(&b, o, &d) != PP_OK) {
+        fprintf(stderr, "puppet-view: %s\n", d.message);
+        phone_bridge_close(&b, o);
+        return 1;
+    }
+    const double dt = PP_PHONE_RECORD_DT, start = now_s();
+    double next = start;
+    int rc = 0;
+    while (!g_phone_stop && (o->phone_seconds <= 0.0 || now_s() - start < o->phone_seconds)) {
+        for (double t = now_s(); t < next; t = now_s()) {
+            pp_phone_server_service(b.server, 0);
+            const double left = next - now_s();
+            if (left > 0.0) {
+                struct timespec ts = {0, (long)((left < 0.001 ? left : 0.001) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+        pp_phone_server_service(b.server, 0);
+        next += dt;
+        if (now_s() - next > 0.25) next = now_s(); /* fell far behind (suspended): no burst */
+        pp_phone_sample s;
+        phone_bridge_sample(&b, now_s(), &s);
+        pp_view_scene_frame f;
+        if (pp_view_scene_update(scene, &s, (float)dt, &f, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: t = %.4f s: %s\n", s.time, d.message);
+            rc = 1;
+            break;
+        }
+        phone_bridge_frame(&b, &s, &f);
+    }
+    if (phone_bridge_close(&b, o) != 0) rc = 1;
+    return rc;
+}
+#endif
+
 /* ---- desktop ------------------------------------------------------------------------- */
 
 #if defined(PP_VIEW_HAVE_GLFW)
@@ -542,6 +798,10 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     memset(&d, 0, sizeof d);
     pp_view_renderer *ren = NULL;
     int rc = 1;
+#if defined(PP_VIEW_HAVE_PHONE)
+    phone_bridge phone;
+    memset(&phone, 0, sizeof phone);
+#endif
 #if defined(PP_VIEW_HAVE_CHARACTER)
     pp_trace trace;
     memset(&trace, 0, sizeof trace);
@@ -563,7 +823,16 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     pp_view_skate_init(&skate, 1.0f);
     /* fixed runtime step: 1/fps, split so that no step exceeds MAX_STEP_S (see run_headless) */
     const double frame_dt = 1.0 / (double)o->fps;
-    const float dt = (float)(frame_dt / ceil(frame_dt / MAX_STEP_S - 1e-9));
+    float dt = (float)(frame_dt / ceil(frame_dt / MAX_STEP_S - 1e-9));
+#if defined(PP_VIEW_HAVE_PHONE)
+    if (o->phone) {
+        dt = (float)PP_PHONE_RECORD_DT; /* the recorder's step: exact replay */
+        if (phone_bridge_open(&phone, o, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: %s\n", d.message);
+            goto done;
+        }
+    }
+#endif
 #if defined(PP_VIEW_HAVE_CHARACTER)
     /* --trace on the desktop: replay it (looping), the camera is the recorded phone. */
     uint64_t replay_step = 0;
@@ -587,6 +856,9 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     uint32_t drawn = 0;
     while (!glfwWindowShouldClose(win) && (!bounded || drawn < bounded)) {
         glfwPollEvents();
+#if defined(PP_VIEW_HAVE_PHONE)
+        if (phone.server) pp_phone_server_service(phone.server, 0);
+#endif
         double t = now_s();
         frame_ms = (float)((t - last) * 1e3);
         acc += t - last;
@@ -640,6 +912,17 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
                 ++replay_step;
             }
 #endif
+#if defined(PP_VIEW_HAVE_PHONE)
+            if (phone.server) {
+                phone_bridge_sample(&phone, now_s(), &s);
+                if (was_recording && !logic.recording) { /* R in phone mode: the session so far */
+                    uint32_t n_ignored = 0;
+                    free(pp_view_logic_record_stop(&logic, &n_ignored));
+                    phone_bridge_write_trace(&phone, o->record ? o->record : "puppet-view.trace", o->quiet, msg,
+                                             sizeof msg);
+                }
+            }
+#endif
             if (was_recording && !logic.recording) {
                 uint32_t n = 0;
                 char *text = pp_view_logic_record_stop(&logic, &n);
@@ -653,6 +936,9 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
             double a = now_s();
             if (pp_view_scene_update(scene, &s, dt, &f, &d) != PP_OK) snprintf(msg, sizeof msg, "%s", d.message);
             else have_frame = true;
+#if defined(PP_VIEW_HAVE_PHONE)
+            if (phone.server && have_frame) phone_bridge_frame(&phone, &s, &f);
+#endif
             update_ms = (float)((now_s() - a) * 1e3);
             pp_view_skate_add(&skate, f.feet, f.foot_contact, f.foot_count, dt);
         }
@@ -676,7 +962,14 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         }
         pp_view_hud h;
         fill_hud(&h, &f, &skate, frame_ms, update_ms, logic.recording, msg);
-        pp_view_hud_format(&h, hud, sizeof hud);
+        size_t hud_len = pp_view_hud_format(&h, hud, sizeof hud);
+#if defined(PP_VIEW_HAVE_PHONE)
+        /* HUD hook: the phone's line (controller, mode, rate, latency, drops) under the rest;
+         * the pairing QR is pp_phone_server_qr(phone.server, &w) for a renderer that draws it */
+        if (phone.server && hud_len + 2 < sizeof hud)
+            snprintf(hud + hud_len, sizeof hud - hud_len, "\n%s", phone.hud_line);
+#endif
+        (void)hud_len;
         pp_view_draw draw;
         memset(&draw, 0, sizeof draw);
         draw.hide_hud = o->no_hud;
@@ -696,6 +989,13 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         goto done;
     }
     if (bounded && !o->quiet) printf("window: drew %u frames (%ux%u)\n", drawn, o->width, o->height);
+#if defined(PP_VIEW_HAVE_PHONE)
+    if (logic.recording && phone.server) {
+        uint32_t n = 0;
+        free(pp_view_logic_record_stop(&logic, &n));
+        if (!o->record) phone_bridge_write_trace(&phone, "puppet-view.trace", o->quiet, msg, sizeof msg);
+    }
+#endif
     if (logic.recording) {
         uint32_t n = 0;
         char *text = pp_view_logic_record_stop(&logic, &n);
@@ -706,6 +1006,9 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
     pp_view_logic_free(&logic);
     rc = 0;
 done:
+#if defined(PP_VIEW_HAVE_PHONE)
+    if (o->phone && phone_bridge_close(&phone, o) != 0) rc = 1;
+#endif
 #if defined(PP_VIEW_HAVE_CHARACTER)
     if (have_trace) pp_trace_free(&trace);
 #endif
@@ -737,6 +1040,15 @@ int main(int argc, char **argv) {
         return 1;
     }
     int rc;
+#if defined(PP_VIEW_HAVE_PHONE)
+    if (o.phone && o.headless) rc = run_phone_headless(&o, scene);
+    else
+#else
+    if (o.phone) {
+        fprintf(stderr, "puppet-view: built without the phone bridge (libwebsockets, libqrencode, OpenSSL)\n");
+        rc = 1;
+    } else
+#endif
     if (o.headless) rc = run_headless(&o, scene);
     else {
 #if defined(PP_VIEW_HAVE_GLFW)
