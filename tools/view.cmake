@@ -114,3 +114,16 @@ if(TARGET puppet-bake AND TARGET pp_character)
   set_tests_properties(tools/view/cli-bad-sm PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED view_puppet
     PASS_REGULAR_EXPRESSION "typo.sm.yaml:2:[0-9]+: error: .*defualt.*view-exit-ok")
 endif()
+
+# The phone bridge end to end (issue 12): the real server headless on loopback, a real
+# WebSocket client (node ws), the replay through puppet-run. Skips without node/ws.
+if(TARGET pp_phone_server AND TARGET puppet-bake AND TARGET pp_character AND TARGET puppet-run)
+  find_program(PP_NODE node)
+  if(PP_NODE)
+    add_test(NAME tools/phone/ws
+      COMMAND ${PP_NODE} ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_ws_test.mjs $<TARGET_FILE:puppet-view>
+              ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml $<TARGET_FILE:puppet-run>
+              ${CMAKE_BINARY_DIR}/test-tmp/phone/ws)
+    set_tests_properties(tools/phone/ws PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 FIXTURES_REQUIRED view_puppet)
+  endif()
+endif()

@@ -237,11 +237,11 @@ pp_phone_event pp_phone_link_receive(pp_phone_link *link, const char *bytes, siz
     /* pose */
     if (!link->hello || !link->synced) return dropped(link, PP_PHONE_DROP_UNSYNCED, out_reason_or_null);
     const double t_phone = m->t_ms * 1e-3;
-    if (link->have_seq && (m->seq <= link->last_seq || !(t_phone > link->last_t_phone)))
-        return dropped(link, PP_PHONE_DROP_ORDER, out_reason_or_null);
     const double t_server = t_phone - link->offset_s;
     if (t_server < now - PP_PHONE_STALE_S || t_server > now + PP_PHONE_FUTURE_S)
         return dropped(link, PP_PHONE_DROP_STALE, out_reason_or_null);
+    if (link->have_seq && (m->seq <= link->last_seq || !(t_phone > link->last_t_phone)))
+        return dropped(link, PP_PHONE_DROP_ORDER, out_reason_or_null);
     const double prev_t = link->last_t_phone;
     const bool had = link->have_seq && link->pose_count > 0;
     link->have_seq = true;
