@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the npm peer tools the tests use (gltf-validator, ajv-cli) into
+# Installs the npm peer tools the tests use (gltf-validator, ajv-cli; ws, playwright-core,
+# iwer for the phone bridge tests) into
 # tools/node/node_modules from the committed lock file. Tests that need them
 # skip when node is absent.
 set -euo pipefail

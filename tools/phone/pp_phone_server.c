@@ -47,6 +47,7 @@ typedef struct slot {
     size_t rx_len;
     bool rx_over;
     double last_pose_at;
+    double latency_s;          /* of the pose last handed out (state messages) */
 } slot;
 
 typedef struct session_data { /* lws per-connection user data */
@@ -292,9 +293,9 @@ static int on_writeable(pp_phone_server *s, slot *sl) {
     } else if (sl->want_state) {
         sl->want_state = false;
         const pp_phone_link *l = &sl->link;
-        snprintf(msg, sizeof msg, "state %s %d %.1f %.1f %llu %d", s->state[0] ? s->state : "-", s->held ? 1 : 0,
+        snprintf(msg, sizeof msg, "state %s %d %.1f %.1f %llu %d %.1f", s->state[0] ? s->state : "-", s->held ? 1 : 0,
                  l->rtt_s * 1e3, l->rate_hz, (unsigned long long)pp_phone_counters_drops(&l->counters),
-                 (int)(sl - s->slots) == s->active ? 1 : 0);
+                 (int)(sl - s->slots) == s->active ? 1 : 0, sl->latency_s * 1e3);
         if (send_text(sl->wsi, msg)) return -1;
     }
     if (sl->want_welcome || sl->want_ping || sl->want_state || sl->want_bye) lws_callback_on_writable(sl->wsi);
@@ -614,6 +615,7 @@ bool pp_phone_server_step(pp_phone_server *s, double now, pp_phone_sample *out, 
         pp_phone_sample smp;
         pp_phone_info info;
         pp_phone_status st = pp_phone_link_sample(&sl->link, now, &smp, &info);
+        sl->latency_s = st == PP_PHONE_STATUS_LIVE ? info.latency_s : 0.0;
         if ((int)i != active || st == PP_PHONE_STATUS_NONE) continue;
         *out = smp;
         have = true;

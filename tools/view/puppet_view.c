@@ -639,8 +639,9 @@ static void phone_bridge_frame(phone_bridge *b, const pp_phone_sample *s, const 
     json_f(o, f->u_projected[1]);
     fputs("],\"speed_factor\":", o);
     json_f(o, f->speed_factor);
-    fprintf(o, ",\"phone\":[%.9g,%.9g,%.9g],\"touch\":%d,\"latency_ms\":%.2f,\"joints\":[", (double)s->position.x,
-            (double)s->position.y, (double)s->position.z, s->touch ? 1 : 0, b->hud.latency_ms);
+    fprintf(o, ",\"phone\":[%.9g,%.9g,%.9g],\"touch\":%d,\"mode\":\"%s\",\"latency_ms\":%.2f,\"joints\":[",
+            (double)s->position.x, (double)s->position.y, (double)s->position.z, s->touch ? 1 : 0,
+            b->hud.active_slot >= 0 ? pp_phone_mode_name(b->hud.mode) : "-", b->hud.latency_ms);
     for (uint32_t j = 0; j < f->joint_count; ++j) {
         pp_vec3 p = pp_mat4_translation(&f->world[j]);
         fputs(j ? ",[" : "[", o);

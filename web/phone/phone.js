@@ -15,7 +15,7 @@
   const ui = { mode: $('mode'), why: $('why'), status: $('status'), pad: $('pad'), start: $('start') };
 
   let ws = null, welcome = null, pinged = false, seq = 0, touch = false, mode = 'none', why = '';
-  let rtt = 0, character = '-', held = false, active = false, lastSend = 0, sent = 0, rate = 0;
+  let rtt = 0, latency = 0, character = '-', held = false, active = false, lastSend = 0, sent = 0, rate = 0;
   let yawOffset = 0, origin = null;          // recentre: heading and (6DoF) floor position
   let orient = null;                         // latest DeviceOrientation quaternion (world from phone)
 
@@ -73,6 +73,12 @@
   function onXRFrame(time, xrFrame) {
     const session = xrFrame.session;
     session.requestAnimationFrame(onXRFrame);
+    const layer = session.renderState.baseLayer;
+    if (xrGl && layer) { // nothing drawn: clear to transparent
+      xrGl.bindFramebuffer(xrGl.FRAMEBUFFER, layer.framebuffer);
+      xrGl.clearColor(0, 0, 0, 0);
+      xrGl.clear(xrGl.COLOR_BUFFER_BIT);
+    }
     const pose = xrFrame.getViewerPose(xrSpace);
     if (!pose) return;
     const p = pose.transform.position, o = pose.transform.orientation;
@@ -82,7 +88,7 @@
     const d = rotate(r, [p.x - origin[0], 0, p.z - origin[2]]);
     send([REST[0] + d[0], p.y, REST[2] + d[2]], qmul(r, q));
   }
-  let xrSpace = null;
+  let xrSpace = null, xrGl = null;
   function recentre6(p, q) { origin = p; yawOffset = heading(q); }
   function recentre() {
     if (mode === '6dof') { origin = null; }
@@ -125,10 +131,10 @@
       requestAnimationFrame(frame3dof);
     };
     if (typeof DeviceOrientationEvent.requestPermission === 'function') {
-      // iOS: only from a user gesture
+      // iOS (and recent Chrome): only from a user gesture
       ui.start.textContent = 'Tap to allow motion sensors';
       ui.start.classList.add('show');
-      ui.why.textContent = reason + '; iOS needs permission for the motion sensors';
+      ui.why.textContent = reason + '; this browser asks permission for the motion sensors (tap the button)';
       ui.start.onclick = async () => {
         ui.start.classList.remove('show');
         try {
@@ -154,6 +160,10 @@
       try {
         const session = await navigator.xr.requestSession('immersive-ar', {
           requiredFeatures: ['local-floor'], optionalFeatures: ['dom-overlay'], domOverlay: { root: document.body } });
+        // frames come only with a base layer: a transparent WebGL layer (the camera shows through)
+        const gl = document.createElement('canvas').getContext('webgl', { xrCompatible: true, alpha: true });
+        if (gl) session.updateRenderState({ baseLayer: new XRWebGLLayer(session, gl) });
+        xrGl = gl;
         xrSpace = await session.requestReferenceSpace('local-floor');
         session.addEventListener('selectstart', (e) => down({ preventDefault() {}, target: null }));
         session.addEventListener('selectend', () => up());
@@ -174,7 +184,7 @@
       const f = String(m.data).split(' ');
       if (f[0] === 'ping') pinged = true, ws.send(`pong ${f[1]} ${f[2]} ${performance.now().toFixed(3)}`);
       else if (f[0] === 'welcome') { welcome = f; sessionStorage.setItem('puppetphone-session', f[2]); }
-      else if (f[0] === 'state') { character = f[1]; held = f[2] === '1'; rtt = Number(f[3]); active = f[6] === '1'; }
+      else if (f[0] === 'state') { character = f[1]; held = f[2] === '1'; rtt = Number(f[3]); active = f[6] === '1'; latency = Number(f[7]) || 0; }
       else if (f[0] === 'bye') ui.status.textContent = `server says bye: ${f[1]}`;
     };
     ws.onclose = () => {
@@ -188,7 +198,7 @@
   }
   setInterval(() => {
     const st = !ws ? 'starting' : ws.readyState === 1 ? (welcome ? 'connected' : 'pairing') : 'reconnecting';
-    ui.status.textContent = `${st} | ${mode} | ${rate.toFixed(0)} Hz | rtt ${rtt.toFixed(0)} ms\n` +
+    ui.status.textContent = `${st} | ${mode} | ${rate.toFixed(0)} Hz | latency ${latency.toFixed(0)} ms | rtt ${rtt.toFixed(0)} ms\n` +
       `character: ${character}${held ? ' (held)' : ''}${active ? '' : ' | another phone drives'}`;
   }, 250);
 

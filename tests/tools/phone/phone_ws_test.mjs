@@ -124,8 +124,12 @@ try {
   // flood: 3000 valid poses back to back (the rate limit is 250/s)
   for (let i = 0; i < 3000; ++i) pose(a, { x: 0, z, touch: 1, t: phoneNow() + i * 1e-3 });
   await sleep(150);
-  await stream(a, 300, () => ({ x: 0, z, touch: 1 }));
+  // keep streaming until the viewer reports the character held (state messages), then
   // disconnect mid-grab (no close handshake)
+  const tHeld = Date.now();
+  do await stream(a, 100, () => ({ x: 0, z, touch: 1 }));
+  while (!(a.states.length && a.states.at(-1)[2] === '1') && Date.now() - tHeld < 3000);
+  check(a.states.at(-1)[2] === '1', 'held before the disconnect (state message)');
   a.ws.terminate();
   await sleep(400);
   // reconnect with the session: the finger is still down, it must lift before it grabs
