@@ -304,7 +304,8 @@ pp_phone_status pp_phone_link_sample(pp_phone_link *link, double now, pp_phone_s
                                      pp_phone_info *info_or_null) {
     pp_phone_info info;
     memset(&info, 0, sizeof info);
-    double target = (link->transit_mean_s > 0.0 ? link->transit_mean_s : 0.0) + link->interval_s + 3.0 * link->jitter_s;
+    const double jitter = link->jitter_s > PP_PHONE_MIN_JITTER_S ? link->jitter_s : PP_PHONE_MIN_JITTER_S;
+    double target = (link->transit_mean_s > 0.0 ? link->transit_mean_s : 0.0) + 0.5 * link->interval_s + 2.0 * jitter;
     if (target < PP_PHONE_MIN_DELAY_S) target = PP_PHONE_MIN_DELAY_S;
     if (target > PP_PHONE_MAX_DELAY_S) target = PP_PHONE_MAX_DELAY_S;
     /* the delay follows its target by at most PP_PHONE_DELAY_SLEW s per s, so the
@@ -344,8 +345,21 @@ pp_phone_status pp_phone_link_sample(pp_phone_link *link, double now, pp_phone_s
     const pp_phone_pose *newest = pose_at(link, link->pose_count - 1);
     pp_phone_pose r;
     if (t >= newest->t_phone) {
+        /* a late packet: go on along the last velocity for at most one send interval (no
+         * kink when it arrives a little late), then hold */
         r = *newest;
         info.extrapolated = true;
+        if (link->pose_count >= 2) {
+            const pp_phone_pose *prev = pose_at(link, link->pose_count - 2);
+            const double span = newest->t_phone - prev->t_phone;
+            double ahead = t - newest->t_phone;
+            if (ahead > link->interval_s) ahead = link->interval_s;
+            if (span > 1e-4 && span < 0.1 && prev->touch == newest->touch) {
+                const float w = (float)(ahead / span);
+                r.position = pp_v3_add(newest->position, pp_v3_scale(pp_v3_sub(newest->position, prev->position), w));
+                r.t_phone = newest->t_phone + ahead;
+            }
+        }
     } else if (t <= pose_at(link, 0)->t_phone) {
         r = *pose_at(link, 0);
     } else {

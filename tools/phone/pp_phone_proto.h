@@ -21,12 +21,13 @@
  * Timeline
  *   Accepted poses are kept in phone time (strictly increasing). pp_phone_link_sample
  *   reads the timeline at phone time (now - delay) + offset, with delay = mean transit
- *   (arrival minus capture, on the server clock) + measured send interval + 3 x transit
- *   jitter (its mean absolute deviation), clamped to [PP_PHONE_MIN_DELAY_S, PP_PHONE_MAX_DELAY_S]
- *   and followed at most PP_PHONE_DELAY_SLEW s per s:
- *   late packets still arrive before they are needed, so the stick sees a smooth
- *   interpolation (position lerp, orientation nlerp, touch of the pose at or before).
- *   Past the newest pose it holds the newest (no extrapolation).
+ *   (arrival minus capture, on the server clock) + half the send interval + 2 x transit
+ *   jitter (its mean absolute deviation, at least PP_PHONE_MIN_JITTER_S), clamped to
+ *   [PP_PHONE_MIN_DELAY_S, PP_PHONE_MAX_DELAY_S] and followed at most PP_PHONE_DELAY_SLEW
+ *   s per s: position lerp, orientation nlerp, touch of the pose at or before. Past the
+ *   newest pose (a packet later than the delay allows) the position goes on along the
+ *   last velocity for at most one send interval, then holds (orientation and touch are
+ *   the newest's). tools/phone/jitter_bench.mjs measures the result through the server.
  *
  * Letting go
  *   No accepted pose for more than PP_PHONE_SILENCE_S, or pp_phone_link_release (the
@@ -67,6 +68,7 @@ extern "C" {
 #define PP_PHONE_FUTURE_S 0.1           /* a pose from further in the future is dropped */
 #define PP_PHONE_SILENCE_S 0.25         /* no pose for this long releases the grab */
 #define PP_PHONE_MIN_DELAY_S 0.004
+#define PP_PHONE_MIN_JITTER_S 0.001     /* floor of the jitter term (timer granularity) */
 #define PP_PHONE_MAX_DELAY_S 0.15
 #define PP_PHONE_DELAY_SLEW 0.05       /* s of delay change per s */
 #define PP_PHONE_TIMELINE 64            /* poses kept */

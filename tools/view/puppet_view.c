@@ -559,6 +559,8 @@ typedef struct phone_bridge {
     FILE *frames;              /* --phone-frames (to a .part file, renamed at the end) */
     char frames_tmp[4200];
     bool record_failed;
+    bool have_clock;
+    double clock;              /* the steps' own clock: uniform 1/64 s, re-anchored to the wall */
 } phone_bridge;
 
 static volatile sig_atomic_t g_phone_stop = 0;
@@ -599,8 +601,14 @@ static pp_result phone_bridge_open(phone_bridge *b, const options *o, pp_diag *d
 
 /* The sample for the next runtime step (time = steps / 64 s). */
 static void phone_bridge_sample(phone_bridge *b, double now, pp_phone_sample *out) {
+    /* The timeline is read at uniform times, one step apart: reading it at the wall time
+     * of each step (which wakes up within a millisecond or so) would add that scatter to
+     * the stick (1 ms at 1.4 m/s is 1.4 mm, a jerk of ~1000 m/s^3 at 64 Hz). */
+    if (!b->have_clock || fabs(b->clock + PP_PHONE_RECORD_DT - now) > 0.05) b->clock = now;
+    else b->clock += PP_PHONE_RECORD_DT;
+    b->have_clock = true;
     pp_phone_sample s;
-    if (pp_phone_server_step(b->server, now, &s, &b->hud)) b->last = s;
+    if (pp_phone_server_step(b->server, b->clock, &s, &b->hud)) b->last = s;
     else b->last.touch = false;
     pp_phone_hud_format(&b->hud, b->hud_line, sizeof b->hud_line);
     pp_diag d;

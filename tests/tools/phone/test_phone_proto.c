@@ -258,10 +258,14 @@ static void test_silence_and_disconnect_release(void) {
     /* silence: 0.2 s still live, past 0.25 s released at the same place */
     PP_CHECK(pp_phone_link_sample(&l, t + 0.2, &s, NULL) == PP_PHONE_STATUS_LIVE);
     PP_CHECK(s.touch);
+    /* late packets: the stick goes on for one send interval at most, then holds */
+    PP_CHECK(s.position.x > held_at.x && s.position.x < held_at.x + 0.06f);
+    const pp_vec3 last_out = s.position;
     PP_CHECK(pp_phone_link_sample(&l, t + 0.3, &s, NULL) == PP_PHONE_STATUS_RELEASED);
     PP_CHECK(!s.touch);
     PP_CHECK(l.counters.releases_silence == 1);
-    PP_CHECK_NEAR(s.position.x, held_at.x, 0.02);
+    /* let go exactly where the stick was: no jump */
+    PP_CHECK(s.position.x == last_out.x && s.position.y == last_out.y && s.position.z == last_out.z);
     /* the stream comes back with the finger still down: no re-grab until a lift */
     t += 0.4;
     for (int i = 0; i < 30; ++i, t += 1.0 / 60.0) {
