@@ -561,22 +561,25 @@ void pp_phone_server_service(pp_phone_server *s, int timeout_ms) {
 }
 
 bool pp_phone_server_step(pp_phone_server *s, double now, pp_phone_sample *out, pp_phone_hud *hud) {
-    s->now = now;
+    /* pings and arrivals are timed on the wall clock; `now` (the caller's step clock, close
+     * to it) only says where the timeline is read */
+    const double wall = mono_now();
+    s->now = wall;
     const uint32_t n = s->desc.controllers;
     for (uint32_t i = 0; i < n; ++i) {
         slot *sl = &s->slots[i];
-        if (sl->reserved && now - sl->reserved_at > RESERVE_TIMEOUT_S) sl->reserved = false;
+        if (sl->reserved && wall - sl->reserved_at > RESERVE_TIMEOUT_S) sl->reserved = false;
         if (!sl->connected) continue;
-        if (now >= sl->next_ping && !sl->want_ping) {
-            if (pp_phone_link_ping(&sl->link, now, sl->ping_msg, sizeof sl->ping_msg)) sl->want_ping = true;
+        if (wall >= sl->next_ping && !sl->want_ping) {
+            if (pp_phone_link_ping(&sl->link, wall, sl->ping_msg, sizeof sl->ping_msg)) sl->want_ping = true;
             sl->pings_sent++;
             /* five quick pings for a first estimate, then every PING_PERIOD_S */
-            sl->next_ping = now + (sl->pings_sent < 5 ? 0.05 : PING_PERIOD_S);
+            sl->next_ping = wall + (sl->pings_sent < 5 ? 0.05 : PING_PERIOD_S);
             lws_callback_on_writable(sl->wsi);
         }
-        if (now >= sl->next_state) {
+        if (wall >= sl->next_state) {
             sl->want_state = true;
-            sl->next_state = now + STATE_PERIOD_S;
+            sl->next_state = wall + STATE_PERIOD_S;
             lws_callback_on_writable(sl->wsi);
         }
     }

@@ -70,8 +70,9 @@ typedef struct pp_phone_hud {
     bool touch;
 } pp_phone_hud;
 
-/* The pose to use at server time now (monotonic s): false while no phone has sent one.
- * Also schedules pings and the state messages the page shows. out->time is not set. */
+/* The pose to use at time now (CLOCK_MONOTONIC s; a steady step clock that follows the
+ * wall within a few ms): false while no phone has sent one. Also schedules pings and the
+ * state messages the page shows (on the wall clock). out->time is not set. */
 bool pp_phone_server_step(pp_phone_server *server, double now, pp_phone_sample *out, pp_phone_hud *hud_or_null);
 
 /* Tells the phones the character's state (shown on the page). */

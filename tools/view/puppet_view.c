@@ -560,7 +560,7 @@ typedef struct phone_bridge {
     char frames_tmp[4200];
     bool record_failed;
     bool have_clock;
-    double clock;              /* the steps' own clock: uniform 1/64 s, re-anchored to the wall */
+    double clock;              /* the steps' own clock: 1/64 s apart, slewed towards the wall */
 } phone_bridge;
 
 static volatile sig_atomic_t g_phone_stop = 0;
@@ -604,8 +604,8 @@ static void phone_bridge_sample(phone_bridge *b, double now, pp_phone_sample *ou
     /* The timeline is read at uniform times, one step apart: reading it at the wall time
      * of each step (which wakes up within a millisecond or so) would add that scatter to
      * the stick (1 ms at 1.4 m/s is 1.4 mm, a jerk of ~1000 m/s^3 at 64 Hz). */
-    if (!b->have_clock || fabs(b->clock + PP_PHONE_RECORD_DT - now) > 0.05) b->clock = now;
-    else b->clock += PP_PHONE_RECORD_DT;
+    if (!b->have_clock || fabs(b->clock + PP_PHONE_RECORD_DT - now) > 0.1) b->clock = now;
+    else b->clock += PP_PHONE_RECORD_DT + 0.05 * (now - b->clock - PP_PHONE_RECORD_DT); /* follows the wall */
     b->have_clock = true;
     pp_phone_sample s;
     if (pp_phone_server_step(b->server, b->clock, &s, &b->hud)) b->last = s;
