@@ -118,6 +118,10 @@ endif()
 # The phone bridge end to end (issue 12): the real server headless on loopback, a real
 # WebSocket client (node ws), the replay through puppet-run. Skips without node/ws.
 if(TARGET pp_phone_server AND TARGET puppet-bake AND TARGET pp_character AND TARGET puppet-run)
+  add_test(NAME tools/phone/cli
+    COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_cli_test.sh $<TARGET_FILE:puppet-view>
+            ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_BINARY_DIR}/test-tmp/phone/cli)
+  set_tests_properties(tools/phone/cli PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED view_puppet)
   find_program(PP_NODE node)
   if(PP_NODE)
     add_test(NAME tools/phone/ws
