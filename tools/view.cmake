@@ -4,6 +4,7 @@
 #   pp_view_logic  input -> phone pose -> trace, HUD text (no GL; tested windowless)
 #   pp_view_core   scene (pack, meshes, animation / character) + GL renderer + EGL context
 #   puppet-view    the command (bin/puppet-view)
+#   pp_phone_*     the phone bridge (--phone), tools/phone/phone.cmake
 pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
 include(${CMAKE_SOURCE_DIR}/tools/phone/phone.cmake)   # the phone bridge (issue 12)

@@ -5,6 +5,8 @@
  *               [--strip FILE.png] [--camera phone|follow] [--bone-meshes] [--no-hud]
  *               [--window] [--print-hud]
  *               [--record PATH] [--bench]
+ *               [--phone [--listen ADDR[:PORT]] [--cert PEM --key PEM] [--controllers N] [--web DIR]
+ *                        [--phone-seconds S] [--phone-frames F.jsonl] [--phone-stats F.json] [--no-qr]]
  *               [--quiet] [--help] [--version]
  *
  * Headless (--frames, --video or --bench, or no display): renders at a fixed step of 1/fps
@@ -15,6 +17,11 @@
  * writes); --video pipes raw RGBA frames to ffmpeg (when on PATH) into FILE.mp4, renamed
  * into place only when ffmpeg succeeds. Exit codes: 0 ok, 1 failure (message on stderr),
  * 2 bad usage.
+ *
+ * --phone (issue 12, the section "the phone bridge" below): a phone drives the character
+ * through tools/phone/ (schemas/phone.md); the runtime then steps at 1/64 s and the
+ * session is recorded so that puppet-run --dt 0.015625 replays it to the same frames.
+ * Without a display (or with --phone-seconds) it serves without rendering.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_view_logic.h"

@@ -305,7 +305,63 @@ static void test_no_sample_before_data(void) {
     PP_CHECK(l.counters.received == 10);
 }
 
+/* Random bytes and mutated valid messages: never a crash, never a non-finite sample, every
+ * message counted once (accepted or dropped). */
+static void test_mutations_never_reach_the_output(void) {
+    pp_phone_link l;
+    pp_phone_link_init(&l, 0.0);
+    phone ph = {5.0, 0};
+    sync(&l, &ph, 0.0, 0.0);
+    uint32_t rng = 777u;
+    const char *seeds[] = {"pose 5 5100.000 0.1 1.2 -1 0 1 0 0 1", "pong 2 0.000 5000.5", "hello 1 3dof",
+                           "pose 9 5200.5 -0.25 1.1 -0.9 0.1 0.99 0 0.05 0"};
+    const char alphabet[] = "0123456789 .-+eEnaifNAIF\x01pose";
+    char buf[PP_PHONE_MAX_MESSAGE + 8];
+    uint64_t messages = l.counters.received, bad_versions = 0;
+    pp_phone_sample s;
+    for (int it = 0; it < 20000; ++it) {
+        rng = rng * 1664525u + 1013904223u;
+        size_t n;
+        const double now = 1.0 + it * 0.005;
+        if (rng & 1u) { /* mutate a seed: a current pose (its own seq and time) or another message */
+            char cur[128];
+            const char *seed = seeds[(rng >> 1) % 4];
+            if ((rng >> 3) & 1u) {
+                snprintf(cur, sizeof cur, "pose %u %.3f %.4f 1.2 -1 0 1 0 0 %u", ++ph.seq, (now + ph.offset) * 1e3,
+                         0.001 * it, (rng >> 5) & 1u);
+                seed = cur;
+            }
+            n = strlen(seed);
+            memcpy(buf, seed, n);
+            const int edits = (int)((rng >> 6) % 3); /* 0: the seed as is */
+            for (int k = 0; k < edits; ++k) {
+                rng = rng * 1664525u + 1013904223u;
+                buf[(rng >> 8) % n] = alphabet[(rng >> 20) % (sizeof alphabet - 1)];
+            }
+        } else { /* random bytes, any length up to past the limit */
+            n = (rng >> 4) % (sizeof buf);
+            for (size_t k = 0; k < n; ++k) {
+                rng = rng * 1664525u + 1013904223u;
+                buf[k] = (char)(rng >> 24);
+            }
+        }
+        if (pp_phone_link_receive(&l, buf, n, now, NULL, NULL) == PP_PHONE_EVENT_BAD_VERSION) ++bad_versions;
+        ++messages;
+        if (pp_phone_link_sample(&l, now, &s, NULL) != PP_PHONE_STATUS_NONE) {
+            PP_CHECK(isfinite(s.position.x) && isfinite(s.position.y) && isfinite(s.position.z));
+            PP_CHECK(fabs(s.position.x) <= PP_PHONE_MAX_POSITION + 1.0 && fabs(s.position.y) <= PP_PHONE_MAX_POSITION + 1.0);
+            PP_CHECK(fabsf(pp_quat_dot(s.orientation, s.orientation) - 1.0f) < 1e-3f);
+        }
+    }
+    const pp_phone_counters *k = &l.counters;
+    PP_CHECK(k->received == messages);
+    PP_CHECK(k->poses + k->pongs + k->hellos + pp_phone_counters_drops(k) + bad_versions == k->received);
+    printf("  20000 mutated messages: %llu poses accepted, %llu dropped\n", (unsigned long long)k->poses,
+           (unsigned long long)pp_phone_counters_drops(k));
+}
+
 int main(void) {
+    PP_RUN(test_mutations_never_reach_the_output);
     PP_RUN(test_parse_valid);
     PP_RUN(test_parse_rejects);
     PP_RUN(test_clock_sync);
