@@ -258,8 +258,9 @@ static pp_result ensure_cert(pp_phone_server *s, pp_diag *diag) {
         return pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "cannot create %s: %s", dir, strerror(errno));
     snprintf(s->cert, sizeof s->cert, "%s/puppetphone-cert.pem", dir);
     snprintf(s->key, sizeof s->key, "%s/puppetphone-key.pem", dir);
-    if (cert_usable(s->cert, s->key, s->iface)) return PP_OK;
-    pp_result r = generate_cert(s->cert, s->key, s->iface, diag);
+    /* the address phones will use: the listen address, or the LAN address picked for 0.0.0.0 */
+    if (cert_usable(s->cert, s->key, s->url_host)) return PP_OK;
+    pp_result r = generate_cert(s->cert, s->key, s->url_host, diag);
     if (r == PP_OK && !s->desc.quiet) printf("phone: generated a self-signed certificate %s\n", s->cert);
     return r;
 }
@@ -494,7 +495,10 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
     if (r == PP_OK && (!desc->web_dir || access(desc->web_dir, R_OK) != 0))
         r = pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "the phone page folder %s is missing (web/phone in the source tree)",
                         desc->web_dir ? desc->web_dir : "(none)");
-    if (r == PP_OK) r = ensure_cert(s, diag);
+    if (r == PP_OK) {
+        pick_url_host(s);
+        r = ensure_cert(s, diag);
+    }
     if (r != PP_OK) {
         free(s);
         return r;
@@ -533,7 +537,6 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
         int p = lws_get_vhost_listen_port(vh);
         if (p > 0) s->port = p;
     }
-    pick_url_host(s);
     if (!new_token(s)) {
         pp_phone_server_destroy(s);
         return pp_diag_set(diag, PP_ERR_INTERNAL, NULL, 0, 0, "no random bytes for the pairing token");
@@ -591,12 +594,27 @@ bool pp_phone_server_step(pp_phone_server *s, double now, pp_phone_sample *out, 
         keep = l->have_output && l->last_output.touch && s->slots[active].connected;
     }
     if (!keep) {
-        double best = -1.0;
-        for (uint32_t i = 0; i < n; ++i) {
+        /* a phone whose finger is down (and was lifted once since it came: not latched)
+         * takes over; else the current one stays while it streams; else the latest */
+        int touching = -1;
+        for (uint32_t i = 0; i < n && touching < 0; ++i) {
             const slot *sl = &s->slots[i];
-            if (sl->link_live && sl->connected && sl->last_pose_at > best) {
-                best = sl->last_pose_at;
-                active = (int)i;
+            const pp_phone_link *l = &sl->link;
+            if (sl->link_live && sl->connected && l->pose_count && !l->latch &&
+                l->poses[(l->pose_head + PP_PHONE_TIMELINE - 1) % PP_PHONE_TIMELINE].touch)
+                touching = (int)i;
+        }
+        const bool streaming = active >= 0 && active < (int)n && s->slots[active].connected &&
+                               s->slots[active].link_live && wall - s->slots[active].last_pose_at < PP_PHONE_SILENCE_S;
+        if (touching >= 0) active = touching;
+        else if (!streaming) {
+            double best = -1.0;
+            for (uint32_t i = 0; i < n; ++i) {
+                const slot *sl = &s->slots[i];
+                if (sl->link_live && sl->connected && sl->last_pose_at > best) {
+                    best = sl->last_pose_at;
+                    active = (int)i;
+                }
             }
         }
     }

@@ -18,12 +18,13 @@
  *   With cert_path/key_path NULL: DIR/puppetphone-cert.pem and -key.pem under
  *   $XDG_CONFIG_HOME/puppetphone (else ~/.config/puppetphone), generated on first use
  *   (ECDSA P-256, self-signed, names: localhost, the host name, host.local, 127.0.0.1,
- *   ::1 and the machine's IPv4 addresses) and reused; regenerated when the listen address
- *   is not among its names.
+ *   ::1 and the machine's IPv4 addresses) and reused; regenerated when the address of the
+ *   URL (the listen address, or for 0.0.0.0 the first LAN address) is not among its names.
  *
  * Which phone drives
- *   The active slot keeps driving while its touch is down; otherwise the slot with the
- *   most recent accepted pose takes over.
+ *   The active slot keeps driving while its touch is down; otherwise a phone that reports
+ *   its touch down takes over, else the active one stays while it streams, else the slot
+ *   with the most recent accepted pose.
  *
  * Ownership and threading: pp_phone_server_create allocates the server (libc allocator)
  *   and the lws context; destroy frees both. Single-threaded: service and step are called

@@ -211,5 +211,58 @@ if (r.status === 0) {
   check(rep.length === frames.length + 1, `replay ${rep.length} frames = live ${frames.length} + the closing hold`);
   check(differ < 0, differ < 0 ? 'replay frames identical to the live ones' : `replay differs at frame ${differ}`);
 }
+// --controllers 2: two phones connect; the one holding the touch drives, the other takes
+// over once it lets go
+{
+  const work2 = path.join(work, 'two');
+  fs.mkdirSync(work2, { recursive: true });
+  const frames2 = path.join(work2, 'frames.jsonl'), stats2 = path.join(work2, 'stats.json');
+  const srv = spawn(view, [pack, '--sm', sm, '--phone', '--listen', '127.0.0.1:0', '--controllers', '2', '--phone-seconds', '5',
+    '--phone-frames', frames2, '--phone-stats', stats2, '--no-qr'],
+    { env: { ...process.env, XDG_CONFIG_HOME: path.join(work, 'config') }, stdio: ['ignore', 'pipe', 'inherit'] });
+  const ex2 = new Promise((r) => srv.on('exit', (code) => r(code)));
+  tokens.length = 0;
+  srv.stdout.on('data', (d) => {
+    for (const m of String(d).matchAll(/phone: open https:\/\/127\.0\.0\.1:(\d+)\/\?t=([0-9a-f]{32})/g)) {
+      port = Number(m[1]);
+      tokens.push(m[2]);
+    }
+    waiters.splice(0).forEach((w) => w());
+  });
+  try {
+    await waitFor(() => tokens.length > 0, 15000, 'the URL (two controllers)');
+    const ca = fs.readFileSync(path.join(work, 'config', 'puppetphone', 'puppetphone-cert.pem'));
+    const a = await connect(`?t=${tokens[0]}`, ca);
+    await waitFor(() => tokens.length > 1, 3000, 'a second token');
+    const b = await connect(`?t=${tokens[1]}`, ca);
+    check(a.welcome.slot === 0 && b.welcome.slot === 1, 'two controllers paired in slots 0 and 1');
+    a.ws.send('hello 1 6dof');
+    b.ws.send('hello 1 3dof');
+    await waitFor(() => a.pongs >= 2 && b.pongs >= 2, 3000, 'pings (two controllers)');
+    await sleep(100);
+    const both = async (ms, fa, fb) => { const t0 = Date.now(); while (Date.now() - t0 < ms) { pose(a, fa); pose(b, fb); await sleep(16); } };
+    await both(300, { x: 0, touch: 0 }, { x: 0.05, touch: 0 });
+    await both(800, { x: 0, touch: 1 }, { x: 0.05, touch: 0 });   // a holds: a drives
+    await both(300, { x: 0, touch: 0 }, { x: 0.05, touch: 0 });
+    await both(300, { x: -0.02, touch: 0 }, { x: 0.05, touch: 0 });
+    a.ws.close();                                                  // a leaves: b drives
+    const t0 = Date.now();
+    while (Date.now() - t0 < 800) { pose(b, { x: 0.05, touch: 1 }); await sleep(16); }
+    b.ws.close();
+  } catch (e) {
+    console.log(`FAIL: two controllers: ${e.message}`);
+    failures++;
+  }
+  check((await ex2) === 0, 'two-controller server exit 0');
+  const fr = fs.readFileSync(frames2, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
+  const st2 = JSON.parse(fs.readFileSync(stats2, 'utf8'));
+  check(st2.refused_busy === 0 && st2.pairings === 2, `two controllers: refused_busy ${st2.refused_busy}, pairings ${st2.pairings}`);
+  const aDrives = fr.filter((f) => f.touch && Math.abs(f.phone[0]) < 1e-6 && f.held).length;
+  const bDrives = fr.filter((f) => f.touch && Math.abs(f.phone[0] - 0.05) < 1e-6).length;
+  const mixed = fr.filter((f) => f.touch && Math.abs(f.phone[0]) > 1e-6 && Math.abs(f.phone[0] - 0.05) > 1e-6).length;
+  check(aDrives > 20, `the phone holding the touch drives (${aDrives} frames held by a)`);
+  check(bDrives > 20, `the other phone takes over when it leaves (${bDrives} frames touched by b)`);
+  check(mixed === 0, `no touching frame mixes the two phones (${mixed})`);
+}
 console.log(failures ? `${failures} failed` : 'all passed');
 process.exit(failures ? 1 : 0);
