@@ -6,6 +6,7 @@
 // behind the character, and the stick pivots there. The whole screen is the touch
 // (hold = grab); a double tap recentres (the current heading becomes "towards the
 // character"). Poses are sent every display frame, timestamped with performance.now().
+// The phone buzzes when the viewer reports the character grabbed and let go.
 'use strict';
 (() => {
   const PROTOCOL = 1;
@@ -104,11 +105,11 @@
     const now = performance.now();
     if (now - lastTap < 300) recentre();
     lastTap = now;
-    if (!touch) { touch = true; ui.pad.classList.add('touch'); if (navigator.vibrate) navigator.vibrate(25); }
+    if (!touch) { touch = true; ui.pad.classList.add('touch'); }
   }
   function up(e) {
     if (e && e.touches && e.touches.length) return;
-    if (touch) { touch = false; ui.pad.classList.remove('touch'); if (navigator.vibrate) navigator.vibrate(12); }
+    if (touch) { touch = false; ui.pad.classList.remove('touch'); }
   }
   addEventListener('touchstart', down, { passive: false });
   addEventListener('touchend', up);
@@ -184,7 +185,11 @@
       const f = String(m.data).split(' ');
       if (f[0] === 'ping') pinged = true, ws.send(`pong ${f[1]} ${f[2]} ${performance.now().toFixed(3)}`);
       else if (f[0] === 'welcome') { welcome = f; sessionStorage.setItem('puppetphone-session', f[2]); }
-      else if (f[0] === 'state') { character = f[1]; held = f[2] === '1'; rtt = Number(f[3]); active = f[6] === '1'; latency = Number(f[7]) || 0; }
+      else if (f[0] === 'state') {
+        const nowHeld = f[2] === '1';
+        // a short buzz when the character is really grabbed, a shorter one when it is let go
+        if (nowHeld !== held && navigator.vibrate) navigator.vibrate(nowHeld ? 30 : 12);
+        character = f[1]; held = nowHeld; rtt = Number(f[3]); active = f[6] === '1'; latency = Number(f[7]) || 0; }
       else if (f[0] === 'bye') ui.status.textContent = `server says bye: ${f[1]}`;
     };
     ws.onclose = () => {

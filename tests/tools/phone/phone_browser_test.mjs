@@ -62,8 +62,13 @@ const marks = {};
 try {
   browser = await chromium.launch({ executablePath: browserPath, headless: true, timeout: 30000,
     args: ['--no-sandbox', `--ignore-certificate-errors-spki-list=${spki}`, '--use-fake-ui-for-media-stream'] });
-  const phoneContext = () => browser.newContext({ viewport: { width: 390, height: 760 }, deviceScaleFactor: 2,
-                                                  isMobile: true, hasTouch: true });
+  const phoneContext = async () => {
+    const ctx = await browser.newContext({ viewport: { width: 390, height: 760 }, deviceScaleFactor: 2,
+                                           isMobile: true, hasTouch: true });
+    // record the page's vibrations (headless chromium has no vibrator)
+    await ctx.addInitScript(() => { window.__buzz = []; navigator.vibrate = (p) => { window.__buzz.push(p); return true; }; });
+    return ctx;
+  };
   const touch = (cdp, type) => cdp.send('Input.dispatchTouchEvent',
     { type, touchPoints: type === 'touchEnd' ? [] : [{ x: 195, y: 420 }] });
 
@@ -95,6 +100,8 @@ try {
     if (docs) await page.screenshot({ path: path.join(docs, 'phone-6dof.png') });
     await touch(cdp, 'touchEnd');
     await sleep(400);
+    const buzz = await page.evaluate(() => window.__buzz);
+    check(buzz.includes(30) && buzz.includes(12), `6DoF: the phone buzzed on grab and release (${JSON.stringify(buzz)})`);
     await ctx.close();
     await sleep(600);
   }
