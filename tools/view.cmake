@@ -4,8 +4,10 @@
 #   pp_view_logic  input -> phone pose -> trace, HUD text (no GL; tested windowless)
 #   pp_view_core   scene (pack, meshes, animation / character) + GL renderer + EGL context
 #   puppet-view    the command (bin/puppet-view)
+#   pp_phone_*     the phone bridge (--phone), tools/phone/phone.cmake
 pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+include(${CMAKE_SOURCE_DIR}/tools/phone/phone.cmake)   # the phone bridge (issue 12)
 
 add_library(pp_view_logic STATIC ${CMAKE_SOURCE_DIR}/tools/view/pp_view_logic.c)
 target_include_directories(pp_view_logic PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
@@ -48,6 +50,11 @@ if(GLFW_FOUND)
   target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_GLFW=1)
 endif()
 install(TARGETS puppet-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET pp_phone_server)
+  target_link_libraries(puppet-view PRIVATE pp_phone_server)
+  target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_PHONE=1
+    PP_PHONE_WEB_DIR="${CMAKE_SOURCE_DIR}/web/phone")
+endif()
 
 # A pack from the test fixtures for the render tests (no bake needed).
 set(_view_tmp ${CMAKE_BINARY_DIR}/test-tmp/view)
@@ -127,4 +134,29 @@ if(TARGET puppet-bake AND TARGET pp_character)
             sh $<TARGET_FILE:puppet-view> ${_view_tmp}/puppet.pack ${_view_tmp}/typo.sm.yaml ${_view_tmp}/bad-sm-frames)
   set_tests_properties(tools/view/cli-bad-sm PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED view_puppet
     PASS_REGULAR_EXPRESSION "typo.sm.yaml:2:[0-9]+: error: .*defualt.*view-exit-ok")
+endif()
+
+# The phone bridge end to end (issue 12): the real server headless on loopback, a real
+# WebSocket client (node ws), the replay through puppet-run. Skips without node/ws.
+if(TARGET pp_phone_server AND TARGET puppet-bake AND TARGET pp_character AND TARGET puppet-run)
+  add_test(NAME tools/phone/cli
+    COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_cli_test.sh $<TARGET_FILE:puppet-view>
+            ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_BINARY_DIR}/test-tmp/phone/cli)
+  set_tests_properties(tools/phone/cli PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED view_puppet)
+  find_program(PP_NODE node)
+  if(PP_NODE)
+    add_test(NAME tools/phone/ws
+      COMMAND ${PP_NODE} ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_ws_test.mjs $<TARGET_FILE:puppet-view>
+              ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml $<TARGET_FILE:puppet-run>
+              ${CMAKE_BINARY_DIR}/test-tmp/phone/ws)
+    set_tests_properties(tools/phone/ws PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 FIXTURES_REQUIRED view_puppet)
+    # The page in Debian's chromium (playwright-core), 6DoF through iwer's emulated WebXR
+    # device and 3DoF through emulated device orientation. Skips without chromium.
+    add_test(NAME tools/phone/browser
+      COMMAND ${PP_NODE} ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_browser_test.mjs $<TARGET_FILE:puppet-view>
+              ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml $<TARGET_FILE:puppet-run>
+              ${CMAKE_BINARY_DIR}/test-tmp/phone/browser)
+    set_tests_properties(tools/phone/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90 FIXTURES_REQUIRED view_puppet
+      RUN_SERIAL TRUE)
+  endif()
 endif()
