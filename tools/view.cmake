@@ -156,7 +156,7 @@ if(TARGET pp_phone_server AND TARGET puppet-bake AND TARGET pp_character AND TAR
       COMMAND ${PP_NODE} ${CMAKE_SOURCE_DIR}/tests/tools/phone/phone_browser_test.mjs $<TARGET_FILE:puppet-view>
               ${_view_tmp}/puppet.pack ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml $<TARGET_FILE:puppet-run>
               ${CMAKE_BINARY_DIR}/test-tmp/phone/browser)
-    set_tests_properties(tools/phone/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90 FIXTURES_REQUIRED view_puppet
+    set_tests_properties(tools/phone/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 FIXTURES_REQUIRED view_puppet
       RUN_SERIAL TRUE)
   endif()
 endif()

@@ -36,7 +36,7 @@ let failures = 0;
 const check = (ok, what) => { console.log(`${ok ? 'ok' : 'FAIL'}: ${what}`); if (!ok) failures++; };
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-const SECONDS = 22;
+const SECONDS = 45; // a ceiling: the test stops the server once the browser is done (loaded machines start chromium slowly)
 const child = spawn(view, [pack, '--sm', sm, '--phone', '--listen', '127.0.0.1:0', '--phone-seconds', String(SECONDS),
   '--phone-frames', files.frames, '--phone-stats', files.stats, '--record', files.trace, '--no-qr'],
   { env: { ...process.env, XDG_CONFIG_HOME: path.join(work, 'config') }, stdio: ['ignore', 'pipe', 'inherit'] });
