@@ -850,6 +850,26 @@ static void test_checks(void) {
         PP_CHECK(fr.count == 2 && fr.joints[0] == fb.f->left_foot && fr.joints[1] == fb.f->right_foot);
         pp_fixture_destroy(fb.f);
     }
+    /* no feet: a pose whose only joint near the ground is the root (everything else lifted
+     * 1 m by the pelvis): no leaf reaches the ground, nothing is called a foot */
+    if (fixture_bake_init(&fb, 0, 9)) {
+        const pp_skeleton *sk = &fb.f->skeleton;
+        pp_transform *pose = (pp_transform *)malloc(sizeof *pose * sk->joint_count);
+        if (pose) {
+            memcpy(pose, sk->rest, sizeof *pose * sk->joint_count);
+            pose[fb.f->pelvis].translation.y += 1.0f;
+            pp_clip lifted = fb.f->clips[0];
+            lifted.frames = pose;
+            lifted.frame_count = 1;
+            lifted.duration = 0.0f;
+            pp_feet_report fr;
+            pp_diag d = {0};
+            PP_CHECK(pp_analysis_detect_feet(sk, &lifted, 1, NULL, NULL, 0, &fr, &d) == PP_OK);
+            PP_CHECK_EQ_INT(fr.count, 0);
+            free(pose);
+        }
+        pp_fixture_destroy(fb.f);
+    }
     /* turning: the root-motion walk turns 60 degrees over its cycle */
     if (!fixture_bake_init(&fb, 1, 9)) { PP_CHECK(0); return; }
     {
