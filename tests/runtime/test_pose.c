@@ -719,6 +719,61 @@ static void test_sync_contact_share(void) {
     PP_CHECK_NEAR(r[1], 0.6, 1e-6);
 }
 
+
+/* Four feet (a quadruped's joints 10..13: LF, RF, LH, RH). Walk (lateral sequence, three
+ * paws down) against trot (diagonal pairs land together) against gallop (rotary, with a
+ * flight): the layers' orders differ, so registration falls back to the longest run of
+ * touchdowns they share; at the shared phase where the lead's touchdown of such a key
+ * falls, every layer's clip is at its own touchdown of it. */
+static void test_sync_quadruped(void) {
+    pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 24});
+    if (!f) { PP_CHECK(f != NULL); return; }
+    enum { LF = 10, RF = 11, LH = 12, RH = 13 };
+    const pp_contact walk_c[4] = {{LH, 0.0f, 0.75f}, {LF, 0.25f, 1.0f}, {RH, 0.5f, 0.25f}, {RF, 0.75f, 0.5f}};
+    const pp_contact trot_c[4] = {{LH, 0.0f, 0.5f}, {RF, 0.0f, 0.5f}, {RH, 0.5f, 1.0f}, {LF, 0.5f, 1.0f}};
+    const pp_contact gallop_c[4] = {{LH, 0.0f, 0.3125f}, {RH, 0.125f, 0.4375f}, {RF, 0.375f, 0.6875f}, {LF, 0.5f, 0.8125f}};
+    pp_clip walk = f->clips[1], trot = f->clips[1], gallop = f->clips[2];
+    walk.contacts = walk_c; walk.contact_count = 4; walk.sync_phase = 0.0f;
+    trot.contacts = trot_c; trot.contact_count = 4; trot.sync_phase = 0.0f;
+    gallop.contacts = gallop_c; gallop.contact_count = 4; gallop.sync_phase = 0.0f;
+    const pp_clip *pairs[2][2] = {{&walk, &trot}, {&trot, &gallop}};
+    for (int p = 0; p < 2; ++p) {
+        pp_sync_markers m[2];
+        pp_sync_markers_of(pairs[p][0], &m[0]);
+        pp_sync_markers_of(pairs[p][1], &m[1]);
+        PP_CHECK_EQ_INT(m[0].count, 8);
+        PP_CHECK_EQ_INT(m[1].count, 8);   /* feet landing together share a phase, not drop the set */
+        pp_sync_clip layers[2] = {{pairs[p][0], 0.5f}, {pairs[p][1], 0.5f}};
+        /* every touchdown both clips have: find the shared phase where layer 0 reaches it,
+         * then layer 1 must be at its own touchdown of the same foot there, for the keys
+         * that registration kept (at least two: the sync marker and one more) */
+        uint32_t agree = 0;
+        for (uint32_t k = 0; k < 4; ++k) {
+            const uint32_t foot = walk_c[k].joint;
+            float t0 = -1.0f, t1 = -1.0f;
+            for (uint32_t q = 0; q < 4; ++q) {
+                if (pairs[p][0]->contacts[q].joint == foot) t0 = pairs[p][0]->contacts[q].start;
+                if (pairs[p][1]->contacts[q].joint == foot) t1 = pairs[p][1]->contacts[q].start;
+            }
+            /* scan the shared phase for layer 0's ratio crossing t0 */
+            float best = 1.0f, at1 = -1.0f;
+            for (int i = 0; i < 4096; ++i) {
+                float ph = (float)i / 4096.0f, r[2];
+                pp_sync_ratios_markers(layers, m, 2, ph, PP_SYNC_CONTACTS, r, NULL);
+                float d = fabsf(r[0] - t0);
+                if (d > 0.5f) d = 1.0f - d;
+                if (d < best) { best = d; at1 = r[1]; }
+            }
+            float e = fabsf(at1 - t1);
+            if (e > 0.5f) e = 1.0f - e;
+            if (e < 2e-3f) ++agree;
+        }
+        printf("  quadruped pair %d: %u of 4 touchdowns land together\n", p, agree);
+        PP_CHECK_MSG(agree >= 2, "pair %d: %u touchdowns registered", p, agree);
+    }
+    pp_fixture_destroy(f);
+}
+
 /* The fused blend under PP_SYNC_CONTACTS is the reference blend at pp_sync_ratios. */
 static void test_sync_contacts_blend(void) {
     pp_fixture *f = pp_fixture_create(&(pp_fixture_desc){.joint_count = 41, .seed = 5});
@@ -809,6 +864,7 @@ int main(void) {
     PP_RUN(test_sync_registration);
     PP_RUN(test_sync_contact_share);
     PP_RUN(test_sync_contacts_blend);
+    PP_RUN(test_sync_quadruped);
     PP_RUN(test_sync_contacts_root_velocity);
     return pp_test_finish();
 }
