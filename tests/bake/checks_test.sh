@@ -63,6 +63,9 @@ refused standing standing-clip "clip 'idle' is placed at speed = 0.5"
 manifest order "" '[{clip: idle, at: [0]}, {clip: run, at: [0.5]}, {clip: walk, at: [1]}]'
 refused order speed-order "clip 'run' at 0.5 measures"
 
+manifest facing_x "  forward: +x" "$std_points"
+refused facing_x facing-mismatch "character.forward is +x but clip 'walk' walks +z"
+
 manifest facing "  forward: -z" "$std_points"
 refused facing facing-mismatch "character.forward is -z but clip 'walk' walks +z"
 grep -q "facing.bake.yaml:[0-9]*:[0-9]*: character.forward" "$work/facing.err" && ok "facing-mismatch names file:line:col" \
