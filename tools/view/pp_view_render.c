@@ -688,6 +688,25 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
     if (!draw->hide_hud && draw->help_text) {
         text_box(r, 12, (float)r->height * 0.5f, scale, draw->help_text, fg);
     }
+    if (!draw->hide_hud && draw->qr && draw->qr_width > 0 && draw->qr_width <= 177) {
+        /* integer pixels per module, at most a third of the frame's height, 4-module quiet
+         * zone (what phone cameras need to lock on) */
+        const uint32_t n = draw->qr_width, total = n + 8;
+        uint32_t px = (uint32_t)((float)r->height * 0.34f) / total;
+        if (px < 2) px = 2;
+        const float side = (float)(px * total), x0 = (float)r->width - side - 14,
+                    y0 = (float)r->height - side - 14 - (draw->qr_caption ? 14.0f * scale : 0.0f);
+        static const uint8_t white[4] = {255, 255, 255, 255}, black[4] = {0, 0, 0, 255};
+        flat_rect(r, x0, y0, x0 + side, y0 + side, white);
+        for (uint32_t y = 0; y < n; ++y)
+            for (uint32_t x = 0; x < n; ++x)
+                if (draw->qr[y * n + x]) {
+                    const float mx = x0 + (float)((x + 4) * px), my = y0 + (float)((y + 4) * px);
+                    flat_rect(r, mx, my, mx + (float)px, my + (float)px, black);
+                }
+        if (draw->qr_caption) text_box(r, x0, y0 + side + 6, scale, draw->qr_caption, fg);
+        flat_draw(r, GL_TRIANGLES, &ortho);
+    }
     uint32_t bn = 0;
     const float *bv = NULL;
     float umin[2], umax[2];

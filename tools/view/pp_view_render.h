@@ -74,6 +74,11 @@ typedef struct pp_view_draw {
     const char *help_text;     /* NULL = hidden */
     bool inset;                /* lookup inset (needs pp_view_scene_border) */
     bool draw_phone;           /* a small phone box at the stick's origin (third-person view) */
+    /* the phone bridge's pairing QR code (--phone): qr_width x qr_width modules, 1 = dark,
+     * drawn in the bottom-right corner with its quiet zone; NULL = none */
+    const uint8_t *qr;
+    uint32_t qr_width;
+    const char *qr_caption;    /* one line under it (the URL); NULL = none */
 } pp_view_draw;
 
 void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const pp_view_scene_frame *frame,

@@ -985,8 +985,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         fill_hud(&h, &f, &skate, frame_ms, update_ms, logic.recording, msg);
         size_t hud_len = pp_view_hud_format(&h, hud, sizeof hud);
 #if defined(PP_VIEW_HAVE_PHONE)
-        /* HUD hook: the phone's line (controller, mode, rate, latency, drops) under the rest;
-         * the pairing QR is pp_phone_server_qr(phone.server, &w) for a renderer that draws it */
+        /* the phone's line (controller, mode, rate, latency, drops) under the rest */
         if (phone.server && hud_len + 2 < sizeof hud)
             snprintf(hud + hud_len, sizeof hud - hud_len, "\n%s", phone.hud_line);
 #endif
@@ -998,6 +997,13 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         draw.help_text = logic.show_help ? pp_view_help_text() : NULL;
         draw.inset = true;
         draw.draw_phone = o->follow;
+#if defined(PP_VIEW_HAVE_PHONE)
+        /* the pairing QR code while no phone is connected (the terminal shows it too) */
+        if (phone.server && phone.hud.connected == 0) {
+            draw.qr = pp_phone_server_qr(phone.server, &draw.qr_width);
+            draw.qr_caption = pp_phone_server_url(phone.server);
+        }
+#endif
         pp_view_render_frame(ren, &cam, &f, &draw);
         int ww, wh;
         glfwGetFramebufferSize(win, &ww, &wh);

@@ -662,6 +662,53 @@ static void check_real_pack(const char *pack, const char *clip) {
 static const char *g_real_pack, *g_real_clip;
 static void test_real_pack(void) { check_real_pack(g_real_pack, g_real_clip); }
 
+
+/* The pairing QR code in the HUD: a module pattern drawn black on white in the bottom-right
+ * corner, one square per module, read back from the pixels exactly. */
+static void test_qr_hud(void) {
+    pp_view_scene_desc sd = walk_desc();
+    pp_diag d = {0};
+    pp_view_scene *scene = NULL;
+    pp_view_renderer *r = NULL;
+    if (pp_view_scene_create(&sd, &scene, &d) != PP_OK || pp_view_renderer_create(W, H, scene, &r, &d) != PP_OK) {
+        PP_CHECK_MSG(0, "%s", d.message);
+        pp_view_scene_destroy(scene);
+        return;
+    }
+    enum { N = 21 };
+    uint8_t qr[N * N];
+    for (uint32_t i = 0; i < N * N; ++i) qr[i] = (uint8_t)((i * 7u + i / N) % 3u == 0u);
+    pp_phone_sample s;
+    memset(&s, 0, sizeof s);
+    s.orientation = pp_quat_identity();
+    pp_view_scene_frame f;
+    PP_CHECK(pp_view_scene_update(scene, &s, 1.0f / 30.0f, &f, &d) == PP_OK);
+    pp_view_camera cam = test_camera();
+    pp_view_draw draw;
+    memset(&draw, 0, sizeof draw);
+    draw.qr = qr;
+    draw.qr_width = N;
+    pp_view_render_frame(r, &cam, &f, &draw);
+    static uint8_t px[W * H * 4];
+    pp_view_render_read(r, px);
+    /* the same geometry the renderer uses: integer pixels per module, 4-module quiet zone */
+    const uint32_t total = N + 8, m = (uint32_t)((float)H * 0.34f) / total < 2 ? 2 : (uint32_t)((float)H * 0.34f) / total;
+    const uint32_t side = m * total, x0 = W - side - 14, y0 = H - side - 14;
+    uint32_t wrong = 0;
+    for (uint32_t y = 0; y < N; ++y)
+        for (uint32_t x = 0; x < N; ++x) {
+            const uint32_t cx = x0 + (x + 4) * m + m / 2, cy = y0 + (y + 4) * m + m / 2;
+            const uint8_t v = px[(cy * W + cx) * 4];
+            if ((qr[y * N + x] && v > 40) || (!qr[y * N + x] && v < 215)) ++wrong;
+        }
+    const uint8_t quiet = px[((y0 + m) * W + x0 + m) * 4];
+    printf("  QR %ux%u modules at %u px each: %u of %u modules read back wrong; quiet zone %u\n", N, N, m, wrong, N * N, quiet);
+    PP_CHECK_EQ_INT(wrong, 0);
+    PP_CHECK(quiet > 215);
+    pp_view_renderer_destroy(r);
+    pp_view_scene_destroy(scene);
+}
+
 int main(int argc, char **argv) {
     pp_diag d = {0};
     if (argc > 2 && strcmp(argv[1], "--real") == 0) {
@@ -703,6 +750,7 @@ int main(int argc, char **argv) {
     PP_RUN(test_character_where_runtime_says);
     PP_RUN(test_repeatable);
     PP_RUN(test_bad_inputs);
+    PP_RUN(test_qr_hud);
     pp_view_egl_destroy(g_egl);
     return pp_test_finish();
 }
