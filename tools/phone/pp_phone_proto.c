@@ -305,7 +305,11 @@ pp_phone_status pp_phone_link_sample(pp_phone_link *link, double now, pp_phone_s
     pp_phone_info info;
     memset(&info, 0, sizeof info);
     const double jitter = link->jitter_s > PP_PHONE_MIN_JITTER_S ? link->jitter_s : PP_PHONE_MIN_JITTER_S;
-    double target = (link->transit_mean_s > 0.0 ? link->transit_mean_s : 0.0) + 0.5 * link->interval_s + 2.0 * jitter;
+    /* a quarter interval + one jitter (mean absolute deviation) of margin: under 20 +- 20 ms
+     * Wi-Fi-like jitter this adds 13 ms (under a frame) at a jerk 15x below the newest
+     * packet's; half an interval + 2 x jitter was smoother (jerk 212 against ~600 m/s^3) but
+     * added 27 ms (1.6 frames): late packets are covered by the bounded extrapolation */
+    double target = (link->transit_mean_s > 0.0 ? link->transit_mean_s : 0.0) + 0.25 * link->interval_s + jitter;
     if (target < PP_PHONE_MIN_DELAY_S) target = PP_PHONE_MIN_DELAY_S;
     if (target > PP_PHONE_MAX_DELAY_S) target = PP_PHONE_MAX_DELAY_S;
     /* the delay follows its target by at most PP_PHONE_DELAY_SLEW s per s, so the

@@ -21,8 +21,8 @@
  * Timeline
  *   Accepted poses are kept in phone time (strictly increasing). pp_phone_link_sample
  *   reads the timeline at phone time (now - delay) + offset, with delay = mean transit
- *   (arrival minus capture, on the server clock) + half the send interval + 2 x transit
- *   jitter (its mean absolute deviation, at least PP_PHONE_MIN_JITTER_S), clamped to
+ *   (arrival minus capture, on the server clock) + a quarter of the send interval + the
+ *   transit jitter (its mean absolute deviation, at least PP_PHONE_MIN_JITTER_S), clamped to
  *   [PP_PHONE_MIN_DELAY_S, PP_PHONE_MAX_DELAY_S] and followed at most PP_PHONE_DELAY_SLEW
  *   s per s: position lerp, orientation nlerp, touch of the pose at or before. Past the
  *   newest pose (a packet later than the delay allows) the position goes on along the
