@@ -263,10 +263,23 @@ pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_
         if (side == 0 && rc > 0 && longest_len < n)
             out->sync_phase = out->contacts[longest].start;
     }
+    /* a clip that travels in its frames (root motion not extracted: the hips walk off)
+     * moves the body's centroid; its planted feet stand still in the model frame */
+    pp_vec3 body = pp_v3(0, 0, 0);
+    if (r == PP_OK && n > 1 && dt > 0.0f && !(clip->root_motion && (clip->flags & PP_CLIP_ROOT_MOTION))) {
+        for (uint32_t j = 0; j < jc; ++j)
+            body = pp_v3_add(body, pp_v3_sub(pp_mat4_translation(&model[(size_t)(n - 1) * jc + j]),
+                                             pp_mat4_translation(&model[j])));
+        body = pp_v3_scale(pp_v3(body.x, 0.0f, body.z), 1.0f / ((float)jc * (float)(n - 1) * dt));
+    }
     pp_free(&d.allocator, model);
     pp_free(&d.allocator, scratch);
     if (r != PP_OK) return r;
-    if (clip->root_motion && (clip->flags & PP_CLIP_ROOT_MOTION) && clip->frame_count > 1 && clip->duration > 0.0f) {
+    const float body_speed = sqrtf(body.x * body.x + body.z * body.z);
+    const float feet_speed = travel_n ? sqrtf(travel.x * travel.x + travel.z * travel.z) / (float)travel_n : 0.0f;
+    if (body_speed > 0.05f && body_speed > 0.5f * feet_speed) {
+        travel = body;
+    } else if (clip->root_motion && (clip->flags & PP_CLIP_ROOT_MOTION) && clip->frame_count > 1 && clip->duration > 0.0f) {
         pp_vec3 disp = pp_v3_sub(clip->root_motion[clip->frame_count - 1].position, clip->root_motion[0].position);
         travel = pp_v3(disp.x / clip->duration, 0.0f, disp.z / clip->duration);
     } else if (travel_n) {

@@ -76,8 +76,9 @@ typedef struct pp_clip_analysis {
     uint32_t method;                 /* pp_measure_method of `speed` */
     pp_foot_stats feet[PP_MAX_FEET]; /* in desc.feet order */
     /* direction of travel in the clip's model frame (unit, horizontal; 0 when the clip
-     * does not travel): root motion's displacement, else opposite to the mean velocity of
-     * the planted feet (in-place clips: the ground moves backwards under them) */
+     * does not travel): root motion's displacement; a clip that travels in its frames
+     * (root motion not extracted) by the body's centroid; else opposite to the mean
+     * velocity of the planted feet (in-place clips: the ground moves backwards under them) */
     pp_vec3 travel_dir;
     float travel_speed;              /* m/s, the length of that mean velocity */
 } pp_clip_analysis;
