@@ -128,7 +128,9 @@ static uint32_t locomotion_clips(const pp_manifest *m, const pp_imported *imp, p
     int any = 0;
     for (uint32_t i = 0; i < imp->clip_count; ++i) any |= flags[i];
     for (uint32_t i = 0; i < imp->clip_count; ++i) {
-        if (!any) flags[i] = 1; /* no measured space: every clip is locomotion */
+        /* no measured space: every clip shows the feet and votes on the facing (flag 2),
+         * but none is held to the facing checks, which are about locomotion */
+        if (!any) flags[i] = 2;
         if (flags[i]) out[n++] = imp->clips[i];
     }
     return n;
@@ -277,14 +279,14 @@ static pp_result decide_facing(const pp_manifest *m, pp_imported *imp, const int
     uint32_t votes[6] = {0};
     for (uint32_t i = 0; i < imp->clip_count; ++i) {
         pp_rig_clip *rc = &out->clips[i];
-        rc->locomotion = loco_flags[i];
+        rc->locomotion = loco_flags[i] == 1;
         pp_clip_analysis a;
         pp_diag ad_diag = {0};
         if (pp_analysis_run(&ad, &imp->clips[i], &a, &ad_diag) != PP_OK) continue;
         rc->travel_speed = a.travel_speed;
         rc->dir = a.travel_dir;
         rc->facing = a.travel_speed > moving ? pp_facing_of(a.travel_dir) : PP_FACING_NONE;
-        if (rc->locomotion && rc->facing != PP_FACING_NONE) votes[rc->facing]++;
+        if (loco_flags[i] && rc->facing != PP_FACING_NONE) votes[rc->facing]++;
     }
     out->rest_facing = rest_pose_facing(sk, out->feet, out->foot_count);
     /* the clips' verdict: the most common axis among moving locomotion clips */
