@@ -32,7 +32,7 @@ file(GLOB PP_CHARACTER_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/runtime
 foreach(src ${PP_CHARACTER_TESTS})
   get_filename_component(name ${src} NAME_WE)
   set(_needs_probe OFF)
-  if(name MATCHES "locomotion|determinism|puppet")
+  if(name MATCHES "locomotion|determinism|puppet|motion")
     set(_needs_probe ON)
   endif()
   if(_needs_probe AND NOT TARGET pp_probe)

@@ -560,6 +560,52 @@ static void start_blend(pp_character *ch, float T, float dt) {
     ch->blend_T = T;
 }
 
+#ifdef PP_HAVE_PHYSICS
+/* World (or model, root_or_null NULL) position of joint j of local pose `local`, through
+ * ch->world as scratch. */
+static pp_vec3 joint_position(pp_character *ch, const pp_transform *local, uint32_t j) {
+    pp_local_to_model_job job = {ch->def->skeleton, local, ch->world, ch->joint_count, NULL};
+    if (pp_local_to_model_run(&job) != PP_OK) return pp_v3(0, 0, 0);
+    return pp_mat4_translation(&ch->world[j]);
+}
+
+/* Where to stand the character to get up (false: nowhere, the ragdoll's placement is not
+ * finite): the ragdoll's pelvis dropped to the floor, turned so that the get-up clip's
+ * first frame lies along the body: its pelvis -> chest line (horizontal) onto the
+ * ragdoll's, its pelvis onto the ragdoll's. A clip that starts upright, or a body that
+ * lies along neither, keeps the ragdoll's ground frame (facing pelvis -> chest). Without
+ * this a clip that lies head at -Z would sweep the body round on the floor while it
+ * blends in. ch->pose and ch->world are scratch here (the frame overwrites both). */
+static bool getup_placement(pp_character *ch, const pp_clip *gc, pp_transform *out) {
+    pp_ragdoll_ground_frame(ch->ragdoll, out);
+    if (!pp_isfinitef(out->translation.x) || !pp_isfinitef(out->translation.z)) return false;
+    const pp_ragdoll_def *rd = ch->def->ragdoll;
+    pp_ragdoll_body_info pelvis, chest;
+    if (!gc || !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_root_body(rd), &pelvis) ||
+        !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_chest_body(rd), &chest) || pelvis.joint == chest.joint ||
+        pelvis.joint < 0 || chest.joint < 0)
+        return true;
+    const pp_transform id = pp_transform_identity();
+    if (pp_ragdoll_read_pose(ch->ragdoll, &id, ch->pose, ch->joint_count, NULL) != PP_OK) return true;
+    const pp_vec3 rp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
+    const pp_vec3 rc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
+    sample_clip(gc, 0.0f, ch->pose, ch->joint_count);
+    const pp_vec3 cp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
+    const pp_vec3 cc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
+    const pp_vec3 dr = pp_v3_sub(rc, rp), dc = pp_v3_sub(cc, cp);
+    const float hr = hypotf(dr.x, dr.z), hc = hypotf(dc.x, dc.z);
+    /* lying: the torso line is mostly horizontal, in the body and in the clip */
+    if (!(hr > 0.5f * fabsf(dr.y)) || !(hc > 0.5f * fabsf(dc.y)) || hr < 1e-4f || hc < 1e-4f) return true;
+    const float yaw = atan2f(dr.x, dr.z) - atan2f(dc.x, dc.z);
+    const pp_quat q = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
+    const pp_vec3 off = pp_quat_rotate(q, pp_v3(cp.x, 0.0f, cp.z));
+    if (!pp_isfinitef(yaw) || !pp_isfinitef(off.x) || !pp_isfinitef(off.z)) return true;
+    out->rotation = q;
+    out->translation = pp_v3(rp.x - off.x, out->translation.y, rp.z - off.z);
+    return true;
+}
+#endif
+
 static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, float dt) {
     (void)from_ragdoll;
     (void)dt;
@@ -609,11 +655,11 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
         memcpy(ch->aux, ch->local, sizeof(pp_transform) * ch->joint_count);
 #ifdef PP_HAVE_PHYSICS
         if (ch->ragdoll && from_ragdoll && !ch->ragdoll_failed) {
-            /* stand the character where the ragdoll lies, facing from pelvis to head, and
-             * re-express the ragdoll's pose in that placement so the blend does not pop */
+            /* stand the character where the ragdoll lies, turned so the get-up clip's first
+             * frame lies along the body, and re-express the ragdoll's pose in that placement
+             * so the blend does not pop */
             pp_transform g;
-            pp_ragdoll_ground_frame(ch->ragdoll, &g);
-            if (pp_isfinitef(g.translation.x) && pp_isfinitef(g.translation.z) &&
+            if (getup_placement(ch, ch->face_down ? b->clip2 : b->clip, &g) &&
                 pp_ragdoll_read_pose(ch->ragdoll, &g, ch->aux, ch->joint_count, NULL) == PP_OK) {
                 ch->root = pp_v3(g.translation.x, ch->stick.desc.floor_y, g.translation.z);
                 ch->yaw = 2.0f * atan2f(g.rotation.y, g.rotation.w);
@@ -840,7 +886,10 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
             ch->takeoff_y = tgt.y;
             ch->air_time = 0.0f;
             ch->jump_stage = JUMP_AIR;
-            ch->stage_blend_pending = jp->stage_blend;   /* the next frame samples mid_jump */
+            /* the next frame samples mid_jump: its pose blends in while the root rises
+             * onto the stick (return_time), not faster: the squat's arms and legs swing
+             * into the air pose, and in stage_blend alone that is a pop */
+            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->return_time);
         }
         break;
     case JUMP_AIR: {
@@ -858,13 +907,19 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
         float step = dt / JUMP_MIN_ARC_TIME;
         ch->jump_ratio = pp_clampf(ratio, ch->jump_ratio, ch->jump_ratio + step);
         sample_clip(b->clip, ch->jump_ratio, ch->pose, ch->joint_count);
+        /* from where the squat left the root onto the stick in return_time, height too:
+         * at take-off the stick is already well above the ground (it rose through the
+         * anticipation), and following it at once would lift the body in one frame */
         float s = jp->return_time > 0.0f ? smoothstep01(ch->air_time / jp->return_time) : 1.0f;
         ch->root.x = ch->takeoff_root.x + (tgt.x - ch->takeoff_root.x) * s;
         ch->root.z = ch->takeoff_root.z + (tgt.z - ch->takeoff_root.z) * s;
-        ch->root.y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
+        const float air_y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
+        ch->root.y = ch->takeoff_root.y + (air_y - ch->takeoff_root.y) * s;
         if (jf.landed && ch->fault == PP_JUMP_OK) {
             ch->jump_stage = JUMP_LANDING;
-            ch->stage_blend_pending = jp->stage_blend;
+            /* the air pose (arms up) blends into the landing crouch over the landing, not
+             * in stage_blend: that swings the arms down in a few frames */
+            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->landing_time);
             ch->clip_time = 0.0f;
         }
         break;

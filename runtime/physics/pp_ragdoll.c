@@ -666,6 +666,7 @@ uint32_t pp_ragdoll_def_body_count(const pp_ragdoll_def *def) { return def ? def
 uint32_t pp_ragdoll_def_joint_count(const pp_ragdoll_def *def) { return def ? def->joint_count : 0u; }
 float pp_ragdoll_def_total_mass(const pp_ragdoll_def *def) { return def ? def->total_mass : 0.0f; }
 int32_t pp_ragdoll_def_root_body(const pp_ragdoll_def *def) { return def ? def->root_body : -1; }
+int32_t pp_ragdoll_def_chest_body(const pp_ragdoll_def *def) { return def ? def->chest_body : -1; }
 uint32_t pp_ragdoll_def_nonuniform_count(const pp_ragdoll_def *def) { return def ? def->nonuniform_count : 0u; }
 
 int32_t pp_ragdoll_def_joint_body(const pp_ragdoll_def *def, uint32_t joint) {

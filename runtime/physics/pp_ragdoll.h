@@ -211,6 +211,9 @@ float pp_ragdoll_def_total_mass(const pp_ragdoll_def *def);
 uint32_t pp_ragdoll_def_nonuniform_count(const pp_ragdoll_def *def);
 /* The root body (the pelvis: facing and the ground frame use it). */
 int32_t pp_ragdoll_def_root_body(const pp_ragdoll_def *def);
+/* The torso body the facing and the ground frame aim at (the deepest chest-like torso
+ * body; the root body when there is none). */
+int32_t pp_ragdoll_def_chest_body(const pp_ragdoll_def *def);
 /* Body index of a joint, or -1 (no body). */
 int32_t pp_ragdoll_def_joint_body(const pp_ragdoll_def *def, uint32_t joint);
 /* false when body is out of range. */

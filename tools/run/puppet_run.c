@@ -10,12 +10,17 @@
  * --metrics replays the same trace three times (lookup, baseline, thresholds) and prints
  * foot skate and speed tracking error side by side; --metrics-json writes them.
  * --bench N updates N characters on the trace and prints microseconds per character
- * update by stage. Output files are written atomically: a failed run leaves none.
+ * update by stage. --motion prints the output's continuity (pp_motion.h: joint and root
+ * speed and acceleration, the body's turn rate, against the clips' own, per state change
+ * and over all frames); --motion-limit bounds them. Output files are written atomically:
+ * a failed run leaves none.
  * Exit codes: 0 ok, 1 bad input (message on stderr), 2 bad usage, 3 metrics asked for and
- * nothing measured (the character never held, never on the ground: the table says n/a and why).
+ * nothing measured (the character never held, never on the ground: the table says n/a and why),
+ * 4 a --motion-limit exceeded (a pop or a spin).
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_character.h"
+#include "pp_motion.h"
 #include "pp_pack_write.h"
 #include "pp_trace.h"
 
@@ -69,6 +74,7 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]\n"
             "                  [--metrics-json PATH] [--mapping NAME] [--dt SECONDS] [--bench N] [--quiet]\n"
+            "                  [--motion] [--motion-limit accel=R,turn=R,speed=R] [--p-smoothing SECONDS]\n"
             "Replays a phone trace (schemas/trace.md) through a character of PACK driven by the\n"
             "state machine SM.yaml, at a fixed timestep.\n"
             "  --out PATH           frames as JSON lines (time, state, p, u, u', speed factor,\n"
@@ -80,10 +86,18 @@ static void usage(FILE *f) {
             "  --dt SECONDS         fixed timestep (default 1/60)\n"
             "  --bench N            time N characters on the trace, per stage\n"
             "  --quiet              no summary on stdout\n"
+            "  --motion             continuity of the output against the clips' own: joint speed\n"
+            "                       (character frame), joint and root acceleration, body turn rate,\n"
+            "                       per state change and over all frames\n"
+            "  --motion-limit L     exit 4 when a figure exceeds its ratio to the clips' own, e.g.\n"
+            "                       accel=3,turn=4,speed=6 (ragdoll frames are not bounded)\n"
+            "  --p-smoothing S      low-pass the blend parameters over S seconds (0..10)\n"
             "  --help, --version\n"
             "Delivered speed is signed along the requested direction (a backwards walk is a\n"
             "negative speed). A figure with no samples reads n/a with the reason.\n"
-            "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured.\n");
+            "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured,\n"
+            "4 a --motion-limit exceeded.\n"
+            "Example: puppet-run puppet.pack --sm puppet.sm.yaml --trace jump_valid.trace --motion\n");
 }
 
 static void write_frame(strbuf *b, const pp_character_frame *f) {
@@ -146,7 +160,7 @@ static const char *speed_na(const run_result *r) {
 static float g_p_smoothing = 0.0f;
 
 static pp_result replay(const pp_character_def *def, const pp_trace *trace, double dt, pp_mapping mapping,
-                        strbuf *frames_or_null, run_result *out, pp_diag *diag) {
+                        strbuf *frames_or_null, pp_motion_check *motion_or_null, run_result *out, pp_diag *diag) {
     memset(out, 0, sizeof *out);
     pp_character_desc cd;
     memset(&cd, 0, sizeof cd);
@@ -172,6 +186,7 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             if (k) out->state_changes++;
         }
         if (k > 0) pp_metrics_add(&m, &f, (float)dt);
+        if (motion_or_null) pp_motion_check_add(motion_or_null, &f, (float)dt);
         out->frames++;
         out->held_frames += f.held;
         out->loco_frames += f.p_dim > 0;
@@ -290,9 +305,101 @@ static int bench(const pp_character_def *def, const pp_trace *trace, double dt, 
     return 0;
 }
 
+static const char *joint_name(const pp_pack *pack, uint32_t j) {
+    if (j == PP_MOTION_ROOT) return "root";
+    const pp_skeleton *sk = pp_pack_skeleton(pack);
+    return j < sk->joint_count && sk->joint_names && sk->joint_names[j] ? sk->joint_names[j] : "?";
+}
+
+static const char *state_name(const pp_character_def *def, uint32_t s) {
+    const pp_sm_state_info *st = pp_sm_def_state(pp_character_def_sm(def), s);
+    return st ? st->name : "?";
+}
+
+/* Bounds on the motion figures as multiples of the clips' own: joint and root
+ * acceleration, the body joint's turn rate, joint speed in the character's frame. 0 =
+ * unbounded. */
+typedef struct motion_limits { double accel, turn, speed; } motion_limits;
+
+static bool parse_motion_limits(const char *text, motion_limits *out) {
+    motion_limits l = *out;
+    const char *p = text;
+    while (*p) {
+        const char *eq = strchr(p, '=');
+        if (!eq) return false;
+        char *e;
+        double v = strtod(eq + 1, &e);
+        if (e == eq + 1 || (*e && *e != ',') || !(v > 0.0 && v <= 1000.0)) return false;
+        const size_t n = (size_t)(eq - p);
+        if (n == 5 && !strncmp(p, "accel", 5)) l.accel = v;
+        else if (n == 4 && !strncmp(p, "turn", 4)) l.turn = v;
+        else if (n == 5 && !strncmp(p, "speed", 5)) l.speed = v;
+        else return false;
+        p = *e ? e + 1 : e;
+    }
+    if (!(l.accel > 0.0 || l.turn > 0.0 || l.speed > 0.0)) return false;
+    *out = l;
+    return true;
+}
+
+/* Prints the motion table (out NULL: nothing) and returns how many rows exceed a limit
+ * (animated frames and changes into animated states; ragdoll frames are physics and
+ * only reported). */
+static int motion_print(FILE *out, const pp_pack *pack, const pp_character_def *def, const pp_motion_reference *ref,
+                        const pp_motion_summary *s, const motion_limits *limit) {
+    const double ra = ref->joint_accel > 0.0f ? (double)ref->joint_accel : 1.0;
+    const double rv = ref->joint_speed > 0.0f ? (double)ref->joint_speed : 1.0;
+    const double rt = ref->body_turn > 0.0f ? (double)ref->body_turn : 1.0;
+    int over = 0;
+    if (out) {
+        const pp_clip *sc = ref->speed_clip >= 0 ? pp_pack_clip(pack, (uint32_t)ref->speed_clip) : NULL;
+        const pp_clip *ac = ref->accel_clip >= 0 ? pp_pack_clip(pack, (uint32_t)ref->accel_clip) : NULL;
+        const pp_clip *tc = ref->turn_clip >= 0 ? pp_pack_clip(pack, (uint32_t)ref->turn_clip) : NULL;
+        fprintf(out, "  motion: the clips' own joint speed %.2f m/s (%s, %s), acceleration %.1f m/s^2 (%s, %s), %s turn "
+                     "%.2f rad/s (%s)\n",
+               (double)ref->joint_speed, sc ? sc->name : "-", joint_name(pack, ref->speed_joint),
+               (double)ref->joint_accel, ac ? ac->name : "-", joint_name(pack, ref->accel_joint),
+               joint_name(pack, ref->body_joint), (double)ref->body_turn, tc ? tc->name : "-");
+        fprintf(out, "  %-28s %9s %7s %11s %7s %9s %11s %9s %7s  %s\n", "", "joint spd", "", "joint acc", "", "root spd",
+                "root acc", "body turn", "", "worst accel at");
+        fprintf(out, "  %-28s %9s %7s %11s %7s %9s %11s %9s %7s\n", "", "m/s", "x clips", "m/s^2", "x clips", "m/s", "m/s^2",
+                "rad/s", "x clips");
+    }
+    for (uint32_t i = 0; i < 2u + (s->change_count < PP_MOTION_MAX_CHANGES ? s->change_count : PP_MOTION_MAX_CHANGES); ++i) {
+        const pp_motion_peaks *p;
+        char label[64];
+        bool bounded;
+        if (i == 0) { p = &s->animated; snprintf(label, sizeof label, "animated frames"); bounded = true; }
+        else if (i == 1) { p = &s->ragdoll; snprintf(label, sizeof label, "ragdoll frames"); bounded = false; }
+        else {
+            const pp_motion_change *c = &s->changes[i - 2];
+            p = &c->peaks;
+            snprintf(label, sizeof label, "%.20s>%.20s %.2fs", state_name(def, c->from), state_name(def, c->to), c->time);
+            const pp_sm_state_info *st = pp_sm_def_state(pp_character_def_sm(def), c->to);
+            bounded = !(st && st->logic == PP_SM_LOGIC_RAGDOLL);
+        }
+        if (!p->frames) continue;
+        const bool bad_accel = limit->accel > 0.0 && ((double)p->accel.value > limit->accel * ra ||
+                                                      (double)p->root_accel.value > limit->accel * ra);
+        const bool bad_turn = limit->turn > 0.0 && (double)p->body_turn.value > limit->turn * rt;
+        const bool bad_speed = limit->speed > 0.0 && (double)p->speed.value > limit->speed * rv;
+        const bool bad = bounded && (bad_accel || bad_turn || bad_speed);
+        over += bad;
+        if (out)
+            fprintf(out, "  %-28s %9.2f %7.2f %11.1f %7.2f %9.2f %11.1f %9.2f %7.2f  %.3fs %s %s; turn %.3fs %s%s\n", label,
+                    (double)p->speed.value, (double)p->speed.value / rv, (double)p->accel.value,
+                    (double)p->accel.value / ra, (double)p->root_speed.value, (double)p->root_accel.value,
+                    (double)p->body_turn.value, (double)p->body_turn.value / rt, p->accel.time,
+                    state_name(def, p->accel.state), joint_name(pack, p->accel.joint), p->body_turn.time,
+                    state_name(def, p->body_turn.state), bad ? "  OVER" : "");
+    }
+    return over;
+}
+
 int main(int argc, char **argv) {
     const char *pack_path = NULL, *sm_path = NULL, *trace_path = NULL, *out_path = NULL, *mjson = NULL;
-    bool metrics = false, quiet = false;
+    bool metrics = false, quiet = false, motion_report = false;
+    motion_limits limits = {0.0, 0.0, 0.0};
     pp_mapping out_mapping = PP_MAPPING_LOOKUP;
     double dt = 1.0 / 60.0;
     long bench_n = 0;
@@ -302,6 +409,14 @@ int main(int argc, char **argv) {
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         if (!strcmp(a, "--version")) { printf("puppet-run %s\n", PP_VERSION_STRING); return 0; }
         if (!strcmp(a, "--metrics")) metrics = true;
+        else if (!strcmp(a, "--motion")) motion_report = true;
+        else if (!strcmp(a, "--motion-limit") && has_next) {
+            if (!parse_motion_limits(argv[++i], &limits)) {
+                fprintf(stderr, "puppet-run: --motion-limit takes NAME=RATIO[,NAME=RATIO...] with NAME accel, turn or "
+                                "speed and RATIO in (0, 1000], not '%s'\n", argv[i]);
+                return 2;
+            }
+        }
         else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = true;
         else if (!strcmp(a, "--sm") && has_next) sm_path = argv[++i];
         else if (!strcmp(a, "--trace") && has_next) trace_path = argv[++i];
@@ -349,6 +464,8 @@ int main(int argc, char **argv) {
     pp_trace trace = {0};
     int rc = 1;
     strbuf frames = {0}, js = {0};
+    pp_motion_check motion;
+    memset(&motion, 0, sizeof motion);
     if (pp_pack_load_file(pack_path, NULL, &pack, &d) != PP_OK) goto done;
     if (pp_sm_def_load_file(sm_path, NULL, &sm, &d) != PP_OK) goto done;
     if (pp_trace_load_file(trace_path, NULL, &trace, &d) != PP_OK) goto done;
@@ -362,9 +479,19 @@ int main(int argc, char **argv) {
     }
     run_result res[PP_MAPPING_COUNT_];
     const bool want_metrics = metrics || mjson;
+    const bool want_motion = motion_report || limits.accel > 0.0 || limits.turn > 0.0 || limits.speed > 0.0;
+    pp_motion_reference mref;
+    if (want_motion) {
+        if (pp_motion_reference_of_pack(pack, (float)dt, NULL, &mref, &d) != PP_OK) goto done;
+        if (pp_motion_check_init(&motion, def, NULL) != PP_OK) {
+            pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+            goto done;
+        }
+    }
     for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
         if ((m == 0 || want_metrics || m == (int)out_mapping) &&
-            replay(def, &trace, dt, (pp_mapping)m, out_path && m == (int)out_mapping ? &frames : NULL, &res[m], &d) != PP_OK)
+            replay(def, &trace, dt, (pp_mapping)m, out_path && m == (int)out_mapping ? &frames : NULL,
+                   want_motion && m == 0 ? &motion : NULL, &res[m], &d) != PP_OK)
             goto done;
     if (frames.oom || js.oom) { pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory"); goto done; }
     if (mjson) {
@@ -411,14 +538,26 @@ int main(int argc, char **argv) {
         }
     }
     rc = 0;
-    if (want_metrics && skate_na(&res[0]) && speed_na(&res[0])) {
+    if (want_motion) {
+        pp_motion_summary ms;
+        pp_motion_check_finish(&motion, &ms);
+        int over = motion_print(quiet ? NULL : stdout, pack, def, &mref, &ms, &limits);
+        if (over) {
+            fprintf(stderr, "puppet-run: motion: %d figure(s) over the limits (accel %gx, turn %gx, speed %gx the "
+                            "clips' own; 0 = unbounded): a pop or a spin (the rows marked OVER in --motion)\n",
+                    over, limits.accel, limits.turn, limits.speed);
+            rc = 4;
+        }
+    }
+    if (rc == 0 && want_metrics && skate_na(&res[0]) && speed_na(&res[0])) {
         /* metrics asked for and nothing measured: a table of n/a is not a result */
         fprintf(stderr, "puppet-run: metrics: nothing was measured (foot skate: %s; speed error: %s)\n",
                 skate_na(&res[0]), speed_na(&res[0]));
         rc = 3;
     }
 done:
-    if (rc != 0 && d.message[0]) fprintf(stderr, "puppet-run: %s\n", d.message);
+    pp_motion_check_free(&motion);
+    if (rc != 0 && rc != 4 && d.message[0]) fprintf(stderr, "puppet-run: %s\n", d.message);
     free(frames.p);
     free(js.p);
     pp_trace_free(&trace);

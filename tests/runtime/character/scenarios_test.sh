@@ -2,21 +2,26 @@
 # scenarios_test.sh PUPPET_RUN PACK SRC WORK: the paper's state machine
 # (content/puppet/puppet.sm.yaml) on the baked default puppet, one scenario trace each
 # (content/puppet/traces/): the state sequence puppet-run reports must be exactly the
-# expected one, and the run must be deterministic (two runs, identical frames).
+# expected one, the output must not pop or spin (--motion-limit: joint and root
+# acceleration within 3x the clips' own, the body's turn rate within 4x, joint speed in
+# the character's frame within 6x; the take-off pop was 12x, the get-up spin 4.5x), and
+# the run must be deterministic (two runs, identical frames).
 set -u
 run=${1:?puppet-run}; pack=${2:?pack}; src=${3:?src}; work=${4:?work}
 [ -f "$pack" ] || { echo "SKIP: $pack not baked"; exit 77; }
 mkdir -p "$work"
 pass=0; fail=0
+limits=accel=3,turn=4,speed=6
 expect() { # trace expected-states
   local t="$src/content/puppet/traces/$1.trace" want="$2" out="$work/$1.jsonl"
-  local log; log=$("$run" "$pack" --sm "$src/content/puppet/puppet.sm.yaml" --trace "$t" --out "$out" --metrics 2>&1)
+  local log; log=$("$run" "$pack" --sm "$src/content/puppet/puppet.sm.yaml" --trace "$t" --out "$out" --metrics \
+                      --motion-limit "$limits" 2>&1)
   local rc=$?
   local got; got=$(printf '%s\n' "$log" | sed -n 's/.*states: \([^ ]*\).*/\1/p' | head -1)
   if [ $rc -eq 0 ] && [ "$got" = "$want" ]; then
     echo "ok   $1: $got"; pass=$((pass + 1))
   else
-    echo "FAIL $1: rc $rc, states '$got', expected '$want'"; printf '%s\n' "$log" | tail -5; fail=$((fail + 1))
+    echo "FAIL $1: rc $rc, states '$got', expected '$want'"; printf '%s\n' "$log" | tail -12; fail=$((fail + 1))
   fi
 }
 expect speed_sweep      locomotion
