@@ -43,7 +43,8 @@ const char *pp_sm_logic_name(pp_sm_logic logic) {
     return (unsigned)logic < (unsigned)PP_SM_LOGIC_COUNT_ ? logic_names[logic] : NULL;
 }
 
-enum { P_NUM, P_BOOL, P_STR };
+/* P_NUM_OR_OFF: 0 (off) or a number in [min, max] */
+enum { P_NUM, P_BOOL, P_STR, P_NUM_OR_OFF };
 typedef struct param_spec {
     pp_sm_logic logic;
     const char *name;
@@ -59,7 +60,7 @@ static const param_spec param_specs[] = {
     {PP_SM_LOGIC_LOCOMOTION, "blendspace", P_STR, OFF(locomotion.blendspace), 0, "locomotion", 0, 0},
     {PP_SM_LOGIC_LOCOMOTION, "turn_rate", P_NUM, OFF(locomotion.turn_rate), 10.0f, NULL, 0.0f, 1000.0f},
     {PP_SM_LOGIC_LOCOMOTION, "facing_min_speed", P_NUM, OFF(locomotion.facing_min_speed), 0.1f, NULL, 0.0f, 100.0f},
-    {PP_SM_LOGIC_LOCOMOTION, "stride_match", P_NUM, OFF(locomotion.stride_match), 0.0f, NULL, 0.0f, 8.0f},
+    {PP_SM_LOGIC_LOCOMOTION, "stride_match", P_NUM_OR_OFF, OFF(locomotion.stride_match), 0.0f, NULL, 1.0f, 8.0f},
     {PP_SM_LOGIC_LOCOMOTION, "foot_ik", P_BOOL, OFF(locomotion.foot_ik), 0.0f, NULL, 0, 1},
     {PP_SM_LOGIC_CLIP, "clip", P_STR, OFF(clip.clip), 0, NULL, 0, 0},
     {PP_SM_LOGIC_CLIP, "loop", P_BOOL, OFF(clip.loop), 0.0f, NULL, 0, 1},
@@ -101,6 +102,8 @@ struct pp_sm_def {
     const char **var_names;        /* [var_count] slot -> name */
     const char *name;
     pp_sm_blend blend;
+    int32_t *param_pos;            /* [state_count * PARAM_SPEC_COUNT * 2] line, col; 0 = defaulted */
+    char file[256];                /* as given to the loader (messages of the pack binding) */
 };
 
 /* ---- load: scratch build ------------------------------------------------------------- */
@@ -132,6 +135,7 @@ typedef struct build {
     uint16_t cand[PP_SM_MAX_STATES * PP_SM_MAX_TRANSITIONS];
     uint32_t cand_start[PP_SM_MAX_STATES + 1];
     bool never[PP_SM_MAX_TRANSITIONS];
+    int32_t param_pos[PP_SM_MAX_STATES][PARAM_SPEC_COUNT][2];   /* of each given param's value */
 } build;
 
 static int node_line(const yaml_node_t *n) { return n ? (int)n->start_mark.line + 1 : 1; }
@@ -389,7 +393,7 @@ static int load_params(build *b, pp_sm_state_info *st, const yaml_node_t *params
         if (ps->logic != st->logic) continue;
         allowed[count++] = ps->name;
         char *field = (char *)st + ps->offset;
-        if (ps->type == P_NUM) {
+        if (ps->type == P_NUM || ps->type == P_NUM_OR_OFF) {
             float f = ps->def_num;
             memcpy(field, &f, sizeof f);
         } else if (ps->type == P_BOOL) {
@@ -417,9 +421,18 @@ static int load_params(build *b, pp_sm_state_info *st, const yaml_node_t *params
                             logic_names[st->logic]);
             continue;
         }
-        if (ps->type == P_NUM) {
+        const size_t si = (size_t)(st - b->states);
+        if (si < PP_SM_MAX_STATES) {
+            b->param_pos[si][i][0] = node_line(v);
+            b->param_pos[si][i][1] = node_col(v);
+        }
+        if (ps->type == P_NUM || ps->type == P_NUM_OR_OFF) {
             double d;
-            if (get_number(b, v, kpath, ps->min, ps->max, &d) < 0) return -1;
+            const bool off = ps->type == P_NUM_OR_OFF;
+            if (get_number(b, v, kpath, off ? 0.0 : ps->min, ps->max, &d) < 0) return -1;
+            if (off && d != 0.0 && d < ps->min)
+                return errf(b, PP_ERR_SCHEMA, v, "%s = %g: 0 (off) or a value in [%g, %g]", kpath, d, (double)ps->min,
+                            (double)ps->max);
             float f = (float)d;
             memcpy(field, &f, sizeof f);
         } else if (ps->type == P_BOOL) {
@@ -764,6 +777,7 @@ static pp_result finalise(build *b, pp_sm_def **out) {
     const size_t o_cand = off; off = align_up(off + sizeof(uint16_t) * cand_count);
     const size_t o_code = off; off = align_up(off + sizeof(pp_expr_op) * b->code_count);
     const size_t o_vars = off; off = align_up(off + sizeof(const char *) * b->slot_count);
+    const size_t o_ppos = off; off = align_up(off + sizeof(int32_t) * 2u * PARAM_SPEC_COUNT * b->state_count);
     const size_t o_pool = off; off += b->pool_used + 1;
     char *mem = (char *)a.alloc(off, 16, a.user);
     if (!mem) return pp_diag_set(b->diag, PP_ERR_OUT_OF_MEMORY, b->file, 0, 0, "out of memory (%zu bytes)", off);
@@ -783,6 +797,10 @@ static pp_result finalise(build *b, pp_sm_def **out) {
     d->cand = (uint16_t *)(void *)(mem + o_cand);
     d->code = (pp_expr_op *)(void *)(mem + o_code);
     d->var_names = (const char **)(void *)(mem + o_vars);
+    d->param_pos = (int32_t *)(void *)(mem + o_ppos);
+    for (uint32_t s = 0; s < b->state_count; ++s)
+        memcpy(d->param_pos + (size_t)s * PARAM_SPEC_COUNT * 2u, b->param_pos[s], sizeof(int32_t) * 2u * PARAM_SPEC_COUNT);
+    snprintf(d->file, sizeof d->file, "%s", b->file ? b->file : "<memory>");
     char *pool = mem + o_pool;
     memcpy(pool, b->pool, b->pool_used);
     if (b->state_count) memcpy(d->states, b->states, sizeof(pp_sm_state_info) * b->state_count);
@@ -936,6 +954,23 @@ int32_t pp_sm_def_find_var(const pp_sm_def *def, const char *name) {
 uint32_t pp_sm_def_warning_count(const pp_sm_def *def) { return def->warning_count; }
 const char *pp_sm_def_name(const pp_sm_def *def) { return def->name ? def->name : ""; }
 pp_sm_blend pp_sm_def_blend(const pp_sm_def *def) { return def->blend; }
+const char *pp_sm_def_file(const pp_sm_def *def) { return def->file; }
+
+bool pp_sm_def_param_position(const pp_sm_def *def, uint32_t state, const char *param, int *out_line, int *out_col) {
+    if (state >= def->state_count) return false;
+    const pp_sm_state_info *st = &def->states[state];
+    *out_line = st->line;
+    *out_col = st->col;
+    for (size_t i = 0; param && i < PARAM_SPEC_COUNT; ++i) {
+        if (param_specs[i].logic != st->logic || strcmp(param_specs[i].name, param) != 0) continue;
+        const int32_t *pos = def->param_pos + ((size_t)state * PARAM_SPEC_COUNT + i) * 2u;
+        if (pos[0] <= 0) return false;
+        *out_line = pos[0];
+        *out_col = pos[1];
+        return true;
+    }
+    return false;
+}
 
 /* ---- graph --------------------------------------------------------------------------- */
 

@@ -27,7 +27,7 @@
  *
  * Logics and their params (pp_sm_logic; defaults in brackets)
  *   locomotion  blendspace ["locomotion"], turn_rate rad/s [10], facing_min_speed m/s [0.1],
- *               stride_match [0 = off; r >= 1: play rate within [1/r, r] x nominal],
+ *               stride_match [0 = off; r in [1, 8]: play rate within [1/r, r] x nominal],
  *               foot_ik [false: lock planted feet with two-bone IK (pp_ik.h)]
  *   clip        clip (required), loop [false], speed [1]
  *   jump        clip ["mid_jump"], anticipation s [0.1], landing_clip ["idle_crouched"],
@@ -209,6 +209,14 @@ const char *pp_sm_def_name(const pp_sm_def *def);                               
  *   blended into the new state's pose. */
 typedef enum pp_sm_blend { PP_SM_BLEND_INERTIALIZE = 0, PP_SM_BLEND_CROSSFADE = 1 } pp_sm_blend;
 pp_sm_blend pp_sm_def_blend(const pp_sm_def *def);
+/* The file name given to the loader ("<memory>" when none): hosts that bind the machine
+ * to a pack position their errors in it. */
+const char *pp_sm_def_file(const pp_sm_def *def);
+/* Where state's param (a key of its logic's params) is written: true and the value's
+ * line and column; false when the param took its default (or is not one of the logic's),
+ * and then the state's own line and column. false with the outputs untouched for a bad
+ * state index. */
+bool pp_sm_def_param_position(const pp_sm_def *def, uint32_t state, const char *param, int *out_line, int *out_col);
 
 /* The machine as a Graphviz graph (states as boxes, the default double-bordered, the
  * initial bold; edges labelled "[priority] condition (crossfade ms)"; any-state edges

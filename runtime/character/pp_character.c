@@ -7,7 +7,9 @@
 #include "pp_ragdoll.h"
 #endif
 
+#include <assert.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,30 +117,78 @@ static void list_blendspaces(const pp_pack *pack, char *buf, size_t cap) {
     if (n == 0) snprintf(buf, cap, "(none)");
 }
 
-static pp_result find_clip(const pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
-                           const char *what, const char *name, const pp_clip **out, pp_diag *diag) {
+/* The closest of count names to name (edit distance at most a third of its length,
+ * at least 2), or NULL. */
+static const char *closest(const char *name, const char *(*name_at)(const pp_pack *, uint32_t), const pp_pack *pack,
+                           uint32_t count) {
+    const char *best = NULL;
+    uint32_t best_d = UINT32_MAX;
+    const size_t len = strlen(name);
+    const uint32_t limit = (uint32_t)(len / 3u > 2u ? len / 3u : 2u);
+    for (uint32_t i = 0; i < count; ++i) {
+        const char *c = name_at(pack, i);
+        if (!c) continue;
+        uint32_t d = pp_expr_edit_distance(name, len, c);
+        if (d <= limit && d < best_d) { best = c; best_d = d; }
+    }
+    return best;
+}
+static const char *clip_name_at(const pp_pack *p, uint32_t i) { return pp_pack_clip(p, i)->name; }
+static const char *bs_name_at(const pp_pack *p, uint32_t i) { return pp_pack_blendspace(p, i)->name; }
+
+/* A binding error positioned like the loader's: file:line:col at the state's param
+ * (at the state when the param took its default, which the message then says). */
+static pp_result bind_error(const pp_character_def *def, uint32_t state, const char *param, pp_result code,
+                            pp_diag *diag, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+static pp_result bind_error(const pp_character_def *def, uint32_t state, const char *param, pp_result code,
+                            pp_diag *diag, const char *fmt, ...) {
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    int line = 0, col = 0;
+    const bool given = pp_sm_def_param_position(def->sm, state, param, &line, &col);
+    return pp_diag_set(diag, code, pp_sm_def_file(def->sm), line, col, "%s%s", msg,
+                       given ? "" : " (the default: the state does not set it)");
+}
+
+static pp_result find_clip(const pp_character_def *def, const char *pack_name, uint32_t state, const char *what,
+                           const char *name, const pp_clip **out, pp_diag *diag) {
+    const pp_sm_state_info *st = pp_sm_def_state(def->sm, state);
     int32_t i = name ? pp_pack_find_clip(def->pack, name) : -1;
     if (i < 0) {
         char list[400];
         list_clips(def->pack, list, sizeof list);
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s' (line %d): %s '%s' not found in %s; clips are %s", st->name, st->line,
-                           what, name ? name : "(none)", pack_name, list);
+        const char *best = name ? closest(name, clip_name_at, def->pack, pp_pack_clip_count(def->pack)) : NULL;
+        char hint[128] = "";
+        if (best) snprintf(hint, sizeof hint, " (did you mean '%.64s'?)", best);
+        return bind_error(def, state, what, PP_ERR_NOT_FOUND, diag,
+                          "state '%s': %s '%s' is not a clip of %s%s; its clips are %s", st->name, what,
+                          name ? name : "(none)", pack_name, hint, list);
     }
     *out = pp_pack_clip(def->pack, (uint32_t)i);
     return PP_OK;
 }
 
-static pp_result bind_loco(pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
-                           loco_bind *lb, pp_diag *diag) {
+static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_t state, loco_bind *lb,
+                           pp_diag *diag) {
+    const pp_sm_state_info *st = pp_sm_def_state(def->sm, state);
     const char *name = st->params.locomotion.blendspace ? st->params.locomotion.blendspace : "locomotion";
     int32_t bi = pp_pack_find_blendspace(def->pack, name);
     if (bi < 0) {
         char list[400];
         list_blendspaces(def->pack, list, sizeof list);
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s' (line %d): blend space '%s' not found in %s; blend spaces are %s",
-                           st->name, st->line, name, pack_name, list);
+        const char *best = closest(name, bs_name_at, def->pack, pp_pack_blendspace_count(def->pack));
+        char hint[128] = "";
+        if (best) snprintf(hint, sizeof hint, " (did you mean '%.64s'?)", best);
+        return bind_error(def, state, "blendspace", PP_ERR_NOT_FOUND, diag,
+                          "state '%s': blendspace '%s' is not a blend space of %s%s; its blend spaces are %s",
+                          st->name, name, pack_name, hint, list);
     }
     memset(lb, 0, sizeof *lb);
     lb->bs_index = (uint32_t)bi;
@@ -147,15 +197,13 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, const p
     lb->facing_min_speed = st->params.locomotion.facing_min_speed;
     lb->stride_match = st->params.locomotion.stride_match;
     lb->foot_ik = st->params.locomotion.foot_ik;
-    if (lb->stride_match > 0.0f && lb->stride_match < 1.0f)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
-                           "state '%s' (line %d): stride_match %g: 0 (off) or a play-rate bound >= 1", st->name,
-                           st->line, (double)lb->stride_match);
+    /* the loader checked the params (stride_match: 0 or in [1, 8]) */
+    assert(lb->stride_match == 0.0f || lb->stride_match >= 1.0f);
     lb->table = pp_lookup_find(def->tables, def->table_count, lb->bs_index);
     if (!lb->table)
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s': blend space '%s' has no lookup table in %s (section LOOK): "
-                           "bake the pack with puppet-bake", st->name, name, pack_name);
+        return bind_error(def, state, "blendspace", PP_ERR_NOT_FOUND, diag,
+                          "state '%s': blend space '%s' has no lookup table in %s (section LOOK): "
+                          "bake the pack with puppet-bake", st->name, name, pack_name);
     if (lb->table->dim != lb->bs->dim)
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "%s: lookup table of blend space '%s' has %u axes, the blend space %u", pack_name,
@@ -235,20 +283,20 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         switch (st->logic) {
         case PP_SM_LOGIC_LOCOMOTION:
             b->loco = (int32_t)def->loco_count;
-            r = bind_loco(def, pack_name, st, &def->locos[def->loco_count++], diag);
+            r = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], diag);
             break;
         case PP_SM_LOGIC_CLIP:
-            r = find_clip(def, pack_name, st, "clip", st->params.clip.clip, &b->clip, diag);
+            r = find_clip(def, pack_name, s, "clip", st->params.clip.clip, &b->clip, diag);
             break;
         case PP_SM_LOGIC_JUMP:
-            r = find_clip(def, pack_name, st, "clip", st->params.jump.clip, &b->clip, diag);
+            r = find_clip(def, pack_name, s, "clip", st->params.jump.clip, &b->clip, diag);
             if (r == PP_OK)
-                r = find_clip(def, pack_name, st, "landing_clip", st->params.jump.landing_clip, &b->clip2, diag);
+                r = find_clip(def, pack_name, s, "landing_clip", st->params.jump.landing_clip, &b->clip2, diag);
             break;
         case PP_SM_LOGIC_GET_UP:
-            r = find_clip(def, pack_name, st, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, diag);
+            r = find_clip(def, pack_name, s, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, diag);
             if (r == PP_OK)
-                r = find_clip(def, pack_name, st, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
+                r = find_clip(def, pack_name, s, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
                               diag);
             break;
         default: break;

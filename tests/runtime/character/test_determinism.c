@@ -166,7 +166,8 @@ static void test_failed_runs_write_nothing(void) {
     if (f) fclose(f);
     err = NULL;
     if (file_bytes(TMP "bad.err", &err) > 0)
-        PP_CHECK_MSG(strstr(err, "clip 'get_upp' not found") != NULL, "%s", err);
+        PP_CHECK_MSG(strstr(err, "badclip.sm.yaml:6:46: error: state 'up': face_up_clip 'get_upp' is not a clip of") != NULL,
+                     "%s", err);
     free(err);
     PP_CHECK(run("--help > /dev/null") == 0);
     PP_CHECK(run("--version > /dev/null") == 0);

@@ -35,16 +35,21 @@ static void test_bind_errors(void) {
     pp_diag d = {0};
     const char *bad_clip =
         "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion}\n  rag: {logic: ragdoll}\n"
-        "  jump: {logic: jump, params: {clip: mid_jmp, landing_clip: idle}}\n";
+        "  jump: {logic: jump, params: {clip: run, landing_clip: crouch_idel}}\n";
     pp_sm_def *sm = load_sm(bad_clip, &d);
     PP_CHECK_MSG(sm != NULL, "%s", d.message);
     if (!sm) return;
     pp_character_def *def = NULL;
     PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_ERR_NOT_FOUND);
     PP_CHECK(def == NULL);
-    PP_CHECK_MSG(strstr(d.message, "state 'jump'") && strstr(d.message, "clip 'mid_jmp' not found") &&
+    /* positioned like the loader's errors, at the param's value, with a suggestion and
+     * the valid names */
+    PP_CHECK_MSG(strstr(d.message, "test.sm.yaml:6:57: error: state 'jump': landing_clip 'crouch_idel' is not a clip of") &&
+                     strstr(d.message, "(did you mean 'crouch_idle'?)") &&
                      strstr(d.message, "idle, walk, run, crouch_idle, crouch_walk"),
                  "message: %s", d.message);
+    PP_CHECK_EQ_INT(d.line, 6);
+    PP_CHECK_EQ_INT(d.col, 57);
     pp_sm_def_destroy(sm);
 
     const char *bad_bs = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion, params: {blendspace: loco2}}\n"
@@ -52,20 +57,32 @@ static void test_bind_errors(void) {
     sm = load_sm(bad_bs, &d);
     if (!sm) return;
     PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_ERR_NOT_FOUND);
-    PP_CHECK_MSG(strstr(d.message, "blend space 'loco2' not found") && strstr(d.message, "locomotion"), "%s",
-                 d.message);
+    PP_CHECK_MSG(strstr(d.message, "test.sm.yaml:4:50: error: state 'loco': blendspace 'loco2' is not a blend space") &&
+                     strstr(d.message, "its blend spaces are locomotion"),
+                 "%s", d.message);
+    pp_sm_def_destroy(sm);
+    /* a defaulted name that the pack lacks: positioned at the state, and said so */
+    const char *bad_default = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion}\n  rag: {logic: ragdoll}\n"
+                              "  up: {logic: get_up, params: {face_down_clip: idle}}\n";
+    sm = load_sm(bad_default, &d);
+    if (!sm) return;
+    PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_ERR_NOT_FOUND);
+    PP_CHECK_MSG(strstr(d.message, "test.sm.yaml:6:3: error: state 'up': face_up_clip 'get_up'") &&
+                     strstr(d.message, "(the default: the state does not set it)"),
+                 "%s", d.message);
     pp_sm_def_destroy(sm);
 
-    /* stride_match between 0 and 1 is neither off nor a play-rate bound */
+    /* stride_match between 0 and 1 is neither off nor a play-rate bound: the loader
+     * refuses it, at its value (parameter checks live in one place, pp_sm) */
     const char *bad_stride = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion, params: {stride_match: 0.5}}\n"
                              "  rag: {logic: ragdoll}\n";
     sm = load_sm(bad_stride, &d);
-    PP_CHECK_MSG(sm != NULL, "%s", d.message);
-    if (sm) {
-        PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_ERR_INVALID_ARGUMENT);
-        PP_CHECK_MSG(strstr(d.message, "state 'loco'") && strstr(d.message, "stride_match 0.5"), "%s", d.message);
-        pp_sm_def_destroy(sm);
-    }
+    PP_CHECK(sm == NULL);
+    PP_CHECK_EQ_INT(d.code, PP_ERR_SCHEMA);
+    PP_CHECK_MSG(strstr(d.message, "test.sm.yaml:4:52: error: states.loco.params.stride_match = 0.5: 0 (off) or a "
+                                   "value in [1, 8]"),
+                 "%s", d.message);
+    pp_sm_def_destroy(sm);
     /* a pack without lookup table */
     cf_pack plain;
     PP_CHECK_EQ_INT(cf_pack_create(&plain, 0, &d), PP_OK);
