@@ -70,6 +70,13 @@ if(TARGET puppet-bake AND TARGET test_puppet)
             ${CMAKE_BINARY_DIR}/test-tmp/character/scenarios)
   set_tests_properties(runtime/character/scenarios PROPERTIES FIXTURES_REQUIRED character_puppet
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # puppet-run --check: every warning and binding error of a machine against the pack
+  add_test(NAME runtime/character/check
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/character/check_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/character/check)
+  set_tests_properties(runtime/character/check PROPERTIES FIXTURES_REQUIRED character_puppet
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # A real character (RobotExpressive from ../shared/data; skips without it): bake, speed

@@ -275,31 +275,49 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         if (r != PP_OK) goto fail;
     }
     def->state_count = pp_sm_def_state_count(sm);
-    for (uint32_t s = 0; s < def->state_count && r == PP_OK; ++s) {
-        const pp_sm_state_info *st = pp_sm_def_state(sm, s);
-        state_bind *b = &def->states[s];
-        b->logic = st->logic;
-        b->loco = -1;
-        switch (st->logic) {
-        case PP_SM_LOGIC_LOCOMOTION:
-            b->loco = (int32_t)def->loco_count;
-            r = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], diag);
-            break;
-        case PP_SM_LOGIC_CLIP:
-            r = find_clip(def, pack_name, s, "clip", st->params.clip.clip, &b->clip, diag);
-            break;
-        case PP_SM_LOGIC_JUMP:
-            r = find_clip(def, pack_name, s, "clip", st->params.jump.clip, &b->clip, diag);
-            if (r == PP_OK)
-                r = find_clip(def, pack_name, s, "landing_clip", st->params.jump.landing_clip, &b->clip2, diag);
-            break;
-        case PP_SM_LOGIC_GET_UP:
-            r = find_clip(def, pack_name, s, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, diag);
-            if (r == PP_OK)
-                r = find_clip(def, pack_name, s, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
-                              diag);
-            break;
-        default: break;
+    {
+        /* each name the machine gives (clip, blend space) is bound; with on_bind_error
+         * every failure is reported and binding goes on, the first one fails the create */
+        pp_result first = PP_OK;
+        pp_diag first_diag;
+        memset(&first_diag, 0, sizeof first_diag);
+        for (uint32_t s = 0; s < def->state_count; ++s) {
+            const pp_sm_state_info *st = pp_sm_def_state(sm, s);
+            state_bind *b = &def->states[s];
+            b->logic = st->logic;
+            b->loco = -1;
+            pp_result e[2] = {PP_OK, PP_OK};
+            pp_diag ed[2];
+            memset(ed, 0, sizeof ed);
+            switch (st->logic) {
+            case PP_SM_LOGIC_LOCOMOTION:
+                b->loco = (int32_t)def->loco_count;
+                e[0] = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], &ed[0]);
+                break;
+            case PP_SM_LOGIC_CLIP:
+                e[0] = find_clip(def, pack_name, s, "clip", st->params.clip.clip, &b->clip, &ed[0]);
+                break;
+            case PP_SM_LOGIC_JUMP:
+                e[0] = find_clip(def, pack_name, s, "clip", st->params.jump.clip, &b->clip, &ed[0]);
+                e[1] = find_clip(def, pack_name, s, "landing_clip", st->params.jump.landing_clip, &b->clip2, &ed[1]);
+                break;
+            case PP_SM_LOGIC_GET_UP:
+                e[0] = find_clip(def, pack_name, s, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, &ed[0]);
+                e[1] = find_clip(def, pack_name, s, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
+                                 &ed[1]);
+                break;
+            default: break;
+            }
+            for (int k = 0; k < 2; ++k) {
+                if (e[k] == PP_OK) continue;
+                if (first == PP_OK) { first = e[k]; first_diag = ed[k]; }
+                if (desc.on_bind_error) desc.on_bind_error(desc.user, &ed[k]);
+            }
+            if (first != PP_OK && !desc.on_bind_error) break;
+        }
+        if (first != PP_OK) {
+            r = first;
+            if (diag) *diag = first_diag;
         }
     }
     if (r != PP_OK) goto fail;
@@ -1442,9 +1460,14 @@ pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def,
     pp_ragdoll_destroy(old_ragdoll);
 #endif
     pp_sm_step step;
+    const pp_sm_logic old_logic = ch->def->states[ch->sm.state].logic;
     pp_sm_instance_rebind(&ch->sm, new_def->sm, &step);
     ch->def = new_def;
-    if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
+    if (!step.changed && new_def->states[ch->sm.state].logic != old_logic) {
+        /* the state kept its name but not its logic: start the new logic afresh */
+        ch->fading = false;
+        enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);
+    } else if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
         enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);   /* the new ragdoll starts from the pose */
     } else if (step.changed) {
         ch->fading = false;

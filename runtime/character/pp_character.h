@@ -124,6 +124,12 @@ typedef struct pp_character pp_character;
 typedef struct pp_character_def_desc {
     pp_allocator allocator;    /* zero = libc */
     const char *pack_name;     /* for messages; NULL = "pack" */
+    /* Binding errors (a clip or blend space the pack lacks, a blend space without lookup
+     * table), positioned in the machine's file like the loader's errors. NULL: the first
+     * fails the create. Set: each is reported here, binding goes on through every state,
+     * and the create then fails with the first (diag holds it): a checker lists them all. */
+    void (*on_bind_error)(void *user, const pp_diag *error);
+    void *user;
 } pp_character_def_desc;
 
 pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,

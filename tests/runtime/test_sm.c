@@ -750,6 +750,44 @@ static void test_update_cost(void) {
     pp_sm_def_destroy(def);
 }
 
+
+/* Where each param is written (hosts position their binding errors there) and the file
+ * name the loader was given; a defaulted param answers the state's position. */
+static void test_param_positions(void) {
+    pp_diag d = {0};
+    const char *text = "version: 1\ndefault: rag\nstates:\n  loco:\n    logic: locomotion\n    params:\n"
+                       "      turn_rate: 4\n      stride_match: 2\n  rag: {logic: ragdoll}\n";
+    pp_sm_def *def = NULL;
+    PP_CHECK_EQ_INT(pp_sm_def_load_memory(text, strlen(text), "pos.sm.yaml", NULL, &def, &d), PP_OK);
+    if (!def) return;
+    PP_CHECK(strcmp(pp_sm_def_file(def), "pos.sm.yaml") == 0);
+    int line = -1, col = -1;
+    PP_CHECK(pp_sm_def_param_position(def, 0, "stride_match", &line, &col));
+    PP_CHECK_EQ_INT(line, 8);
+    PP_CHECK_EQ_INT(col, 21);
+    PP_CHECK(pp_sm_def_param_position(def, 0, "turn_rate", &line, &col));
+    PP_CHECK_EQ_INT(line, 7);
+    PP_CHECK_EQ_INT(col, 18);
+    PP_CHECK(!pp_sm_def_param_position(def, 0, "blendspace", &line, &col));   /* defaulted: the state */
+    PP_CHECK_EQ_INT(line, 4);
+    PP_CHECK_EQ_INT(col, 3);
+    PP_CHECK(!pp_sm_def_param_position(def, 0, "settle_time", &line, &col));  /* not a locomotion param */
+    line = -7;
+    PP_CHECK(!pp_sm_def_param_position(def, 9, "turn_rate", &line, &col));    /* bad index: untouched */
+    PP_CHECK_EQ_INT(line, -7);
+    pp_sm_def_destroy(def);
+    /* stride_match: 0 (off) or [1, 8]: the loader's check, positioned at the value */
+    const char *bad = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion, params: {stride_match: 0.5}}\n"
+                      "  rag: {logic: ragdoll}\n";
+    PP_CHECK_EQ_INT(pp_sm_def_load_memory(bad, strlen(bad), "s.sm.yaml", NULL, &def, &d), PP_ERR_SCHEMA);
+    PP_CHECK_EQ_INT(d.line, 4);
+    PP_CHECK_EQ_INT(d.col, 52);
+    const char *off = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion, params: {stride_match: 0}}\n"
+                      "  rag: {logic: ragdoll}\n";
+    PP_CHECK_EQ_INT(pp_sm_def_load_memory(off, strlen(off), "s.sm.yaml", NULL, &def, &d), PP_OK);
+    pp_sm_def_destroy(def);
+}
+
 int main(void) {
     PP_RUN(test_puppet_machine);
     PP_RUN(test_dot);
@@ -761,6 +799,7 @@ int main(void) {
     PP_RUN(test_errors);
     PP_RUN(test_schema_cases_agree);
     PP_RUN(test_warnings);
+    PP_RUN(test_param_positions);
     PP_RUN(test_allocations);
     PP_RUN(test_mutations);
     PP_RUN(test_update_cost);

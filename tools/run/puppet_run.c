@@ -1,7 +1,12 @@
 /* puppet-run: replays a phone trace through a runtime character, headless.
  *
  *   puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]
- *              [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet]
+ *              [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet] [--motion]
+ *   puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]
+ *
+ * --check validates a machine against a pack without a trace: every loader warning
+ * (unreachable state, a transition that never fires) and every binding error (an unknown
+ * clip or blend space, positioned file:line:col at the param), then the graph (--dot).
  *
  * Fixed timestep (default 1/60 s): step k is at trace start + k * dt, the trace is
  * interpolated there (pp_trace_sample_at), so the output depends only on the inputs:
@@ -75,8 +80,12 @@ static void usage(FILE *f) {
             "usage: puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]\n"
             "                  [--metrics-json PATH] [--mapping NAME] [--dt SECONDS] [--bench N] [--quiet]\n"
             "                  [--motion] [--motion-limit accel=R,turn=R,speed=R] [--p-smoothing SECONDS]\n"
+            "       puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]\n"
             "Replays a phone trace (schemas/trace.md) through a character of PACK driven by the\n"
-            "state machine SM.yaml, at a fixed timestep.\n"
+            "state machine SM.yaml, at a fixed timestep. The loader's warnings go to stderr.\n"
+            "  --check              no trace: check SM.yaml against PACK, print every warning and\n"
+            "                       every binding error (file:line:col), exit 1 on errors\n"
+            "  --dot PATH           with --check: the machine as a Graphviz graph; written atomically\n"
             "  --out PATH           frames as JSON lines (time, state, p, u, u', speed factor,\n"
             "                       root transform, joint positions); written atomically\n"
             "  --metrics            foot skate and speed error for lookup, baseline, thresholds\n"
@@ -97,7 +106,8 @@ static void usage(FILE *f) {
             "negative speed). A figure with no samples reads n/a with the reason.\n"
             "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured,\n"
             "4 a --motion-limit exceeded.\n"
-            "Example: puppet-run puppet.pack --sm puppet.sm.yaml --trace jump_valid.trace --motion\n");
+            "Examples: puppet-run puppet.pack --sm puppet.sm.yaml --trace jump_valid.trace --motion\n"
+            "          puppet-run --check puppet.pack --sm puppet.sm.yaml --dot puppet.dot\n");
 }
 
 static void write_frame(strbuf *b, const pp_character_frame *f) {
@@ -396,9 +406,85 @@ static int motion_print(FILE *out, const pp_pack *pack, const pp_character_def *
     return over;
 }
 
+/* Loader warnings and binding errors, printed as they come ("file:l:c: warning: ..."). */
+typedef struct report { uint32_t warnings, errors; bool quiet; } report;
+
+static void on_sm_warning(void *user, pp_sm_warning id, const pp_diag *w) {
+    (void)id;
+    report *r = (report *)user;
+    r->warnings++;
+    if (!r->quiet) fprintf(stderr, "%s\n", w->message);
+}
+
+static void on_bind_error(void *user, const pp_diag *e) {
+    report *r = (report *)user;
+    r->errors++;
+    fprintf(stderr, "%s\n", e->message);
+}
+
+/* --check: the machine against the pack, no trace. Every loader warning and every
+ * binding error; the graph with --dot when there are no errors. */
+static int check(const char *pack_path, const char *sm_path, const char *dot_path) {
+    pp_diag d = {0};
+    pp_pack *pack = NULL;
+    pp_sm_def *sm = NULL;
+    pp_character_def *def = NULL;
+    char *dot = NULL;
+    int rc = 1;
+    report rep = {0, 0, false};
+    pp_sm_desc smd;
+    memset(&smd, 0, sizeof smd);
+    smd.on_warning = on_sm_warning;
+    smd.user = &rep;
+    if (pp_pack_load_file(pack_path, NULL, &pack, &d) != PP_OK) { fprintf(stderr, "%s\n", d.message); goto done; }
+    if (pp_sm_def_load_file(sm_path, &smd, &sm, &d) != PP_OK) {
+        /* the loader stops at its first error: nothing after it can be trusted */
+        fprintf(stderr, "%s\n", d.message);
+        rep.errors++;
+        goto summary;
+    }
+    pp_character_def_desc dd;
+    memset(&dd, 0, sizeof dd);
+    dd.pack_name = pack_path;
+    dd.on_bind_error = on_bind_error;
+    dd.user = &rep;
+    if (pp_character_def_create(pack, sm, &dd, &def, &d) != PP_OK) {
+        if (rep.errors == 0) { fprintf(stderr, "%s\n", d.message); rep.errors++; }
+        goto summary;
+    }
+    if (pp_character_def_warning(def)[0]) {
+        fprintf(stderr, "%s: warning: %s\n", pack_path, pp_character_def_warning(def));
+        rep.warnings++;
+    }
+    if (dot_path) {
+        size_t len = 0;
+        char probe[1];
+        pp_sm_def_write_dot(sm, probe, sizeof probe, &len);
+        dot = (char *)malloc(len + 1);
+        if (!dot || pp_sm_def_write_dot(sm, dot, len + 1, NULL) != PP_OK) {
+            fprintf(stderr, "puppet-run: out of memory writing the graph\n");
+            goto done;
+        }
+        if (pp_file_write_atomic(dot_path, dot, len, &d) != PP_OK) { fprintf(stderr, "puppet-run: %s\n", d.message); goto done; }
+    }
+summary:
+    printf("%s against %s: %u error(s), %u warning(s)", sm_path, pack_path, rep.errors, rep.warnings);
+    if (sm) printf("; %u states, %u transitions", pp_sm_def_state_count(sm), pp_sm_def_transition_count(sm));
+    if (dot_path && rep.errors == 0 && dot) printf("; graph written to %s", dot_path);
+    printf("\n");
+    rc = rep.errors ? 1 : 0;
+done:
+    free(dot);
+    pp_character_def_destroy(def);
+    pp_sm_def_destroy(sm);
+    pp_pack_destroy(pack);
+    return rc;
+}
+
 int main(int argc, char **argv) {
     const char *pack_path = NULL, *sm_path = NULL, *trace_path = NULL, *out_path = NULL, *mjson = NULL;
-    bool metrics = false, quiet = false, motion_report = false;
+    bool metrics = false, quiet = false, motion_report = false, check_only = false;
+    const char *dot_path = NULL;
     motion_limits limits = {0.0, 0.0, 0.0};
     pp_mapping out_mapping = PP_MAPPING_LOOKUP;
     double dt = 1.0 / 60.0;
@@ -410,6 +496,8 @@ int main(int argc, char **argv) {
         if (!strcmp(a, "--version")) { printf("puppet-run %s\n", PP_VERSION_STRING); return 0; }
         if (!strcmp(a, "--metrics")) metrics = true;
         else if (!strcmp(a, "--motion")) motion_report = true;
+        else if (!strcmp(a, "--check")) check_only = true;
+        else if (!strcmp(a, "--dot") && has_next) dot_path = argv[++i];
         else if (!strcmp(a, "--motion-limit") && has_next) {
             if (!parse_motion_limits(argv[++i], &limits)) {
                 fprintf(stderr, "puppet-run: --motion-limit takes NAME=RATIO[,NAME=RATIO...] with NAME accel, turn or "
@@ -452,6 +540,17 @@ int main(int argc, char **argv) {
         } else if (!pack_path) pack_path = a;
         else { fprintf(stderr, "puppet-run: unexpected argument '%s'\n", a); return 2; }
     }
+    if (dot_path && !check_only) {
+        fprintf(stderr, "puppet-run: --dot goes with --check (see --help)\n");
+        return 2;
+    }
+    if (check_only) {
+        if (!pack_path || !sm_path || trace_path) {
+            fprintf(stderr, "puppet-run: --check takes PACK and --sm, and no --trace (see --help)\n");
+            return 2;
+        }
+        return check(pack_path, sm_path, dot_path);
+    }
     if (!pack_path || !sm_path || !trace_path) {
         fprintf(stderr, "puppet-run: PACK, --sm and --trace are required\n");
         usage(stderr);
@@ -467,7 +566,12 @@ int main(int argc, char **argv) {
     pp_motion_check motion;
     memset(&motion, 0, sizeof motion);
     if (pp_pack_load_file(pack_path, NULL, &pack, &d) != PP_OK) goto done;
-    if (pp_sm_def_load_file(sm_path, NULL, &sm, &d) != PP_OK) goto done;
+    report warn = {0, 0, quiet};
+    pp_sm_desc smd;
+    memset(&smd, 0, sizeof smd);
+    smd.on_warning = on_sm_warning;   /* the loader's warnings: unreachable states, dead transitions */
+    smd.user = &warn;
+    if (pp_sm_def_load_file(sm_path, &smd, &sm, &d) != PP_OK) goto done;
     if (pp_trace_load_file(trace_path, NULL, &trace, &d) != PP_OK) goto done;
     pp_character_def_desc dd = {0};
     dd.pack_name = pack_path;

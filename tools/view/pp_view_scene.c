@@ -108,6 +108,7 @@ struct pp_view_scene {
     float last_yaw;
 #endif
     char reload_error[768];
+    char sm_warnings[1536];        /* the state machine loader's warnings, one per line */
     /* lookup border (HUD inset) */
     pp_lookup_border borders[MAX_BORDERS];
     uint32_t border_count;
@@ -511,6 +512,15 @@ static pp_result make_character(pp_view_scene *s, const pp_sm_def *sm, pp_vec3 p
 }
 #endif
 
+#if defined(PP_VIEW_HAVE_CHARACTER)
+/* pp_sm_desc.on_warning: "file:l:c: warning: ..." lines into a buffer */
+static void collect_sm_warning(void *user, pp_sm_warning id, const pp_diag *w) {
+    (void)id;
+    char *buf = (char *)user;
+    warn_line(buf, 1536, "%s", w->message);
+}
+#endif
+
 pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **out, pp_diag *diag) {
     *out = NULL;
     if (!desc || !desc->pack_path) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "no pack given");
@@ -579,7 +589,11 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
 
     if (desc->sm_path) {
 #if defined(PP_VIEW_HAVE_CHARACTER)
-        r = pp_sm_def_load_file(desc->sm_path, NULL, &s->sm, diag);
+        pp_sm_desc smd;
+        memset(&smd, 0, sizeof smd);
+        smd.on_warning = collect_sm_warning;
+        smd.user = s->sm_warnings;
+        r = pp_sm_def_load_file(desc->sm_path, &smd, &s->sm, diag);
         if (r != PP_OK) goto fail;
         file_stamp(desc->sm_path, &s->sm_mtime, &s->sm_size);
         r = make_character(s, s->sm, desc->position, desc->yaw, &s->cdef, &s->ch, diag);
@@ -803,19 +817,29 @@ bool pp_view_scene_poll_reload(pp_view_scene *s, const char **out_error) {
     memset(&d, 0, sizeof d);
     pp_sm_def *sm = NULL;
     pp_character_def *cdef = NULL;
-    pp_character *ch = NULL;
-    if (pp_sm_def_load_file(s->sm_path, NULL, &sm, &d) != PP_OK ||
-        make_character(s, sm, s->last_root, s->last_yaw, &cdef, &ch, &d) != PP_OK) {
+    char warnings[sizeof s->sm_warnings] = "";
+    pp_sm_desc smd;
+    memset(&smd, 0, sizeof smd);
+    smd.on_warning = collect_sm_warning;
+    smd.user = warnings;
+    pp_character_def_desc dd;
+    memset(&dd, 0, sizeof dd);
+    dd.pack_name = s->pack_path;
+    /* the character moves onto the new machine (pp_character_rebind): it keeps its state,
+     * time and pose where the new machine has a state of that name */
+    if (pp_sm_def_load_file(s->sm_path, &smd, &sm, &d) != PP_OK ||
+        pp_character_def_create(s->pack, sm, &dd, &cdef, &d) != PP_OK ||
+        pp_character_rebind(s->ch, cdef, NULL, &d) != PP_OK) {
+        pp_character_def_destroy(cdef);
         pp_sm_def_destroy(sm);
         snprintf(s->reload_error, sizeof s->reload_error, "%s", d.message);
         return true;
     }
-    pp_character_destroy(s->ch);
     pp_character_def_destroy(s->cdef);
     pp_sm_def_destroy(s->sm);
     s->sm = sm;
     s->cdef = cdef;
-    s->ch = ch;
+    memcpy(s->sm_warnings, warnings, sizeof warnings);
     s->reload_error[0] = '\0';
     return true;
 #else
@@ -831,6 +855,7 @@ const pp_view_texture *pp_view_scene_texture(const pp_view_scene *s, uint32_t i)
     return i < s->texture_count ? &s->textures[i] : NULL;
 }
 const char *pp_view_scene_warnings(const pp_view_scene *s) { return s->warnings; }
+const char *pp_view_scene_sm_warnings(const pp_view_scene *s) { return s->sm_warnings; }
 void pp_view_scene_bounds(const pp_view_scene *s, pp_vec3 *out_min, pp_vec3 *out_max) {
     *out_min = s->bounds_min;
     *out_max = s->bounds_max;

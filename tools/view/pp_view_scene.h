@@ -21,9 +21,12 @@
  *   - character (desc.sm_path set and the build has runtime/character, PP_VIEW_HAVE_CHARACTER):
  *     each update feeds the phone sample to pp_character_update; the HUD values (state,
  *     p, u, u', speed factor) come from its frame. The state machine file is watched
- *     (pp_view_scene_poll_reload): when it changes and loads, the character is re-created
- *     on the new machine at the current root position and facing; when it does not load,
- *     the previous machine keeps running and the error is kept for the HUD.
+ *     (pp_view_scene_poll_reload): when it changes and loads, the character moves onto
+ *     the new machine (pp_character_rebind: it keeps its state, time and pose where the
+ *     new machine has a state of that name, else enters its default); when it does not
+ *     load, the previous machine keeps running and the error is kept for the HUD. The
+ *     loader's warnings (unreachable state, a transition that never fires) of the machine
+ *     in use: pp_view_scene_sm_warnings.
  *   - clip: desc.clip names a clip (default: the first clip) played in a loop at its own
  *     duration, the root placed at desc.position / desc.yaw (plus the clip's root motion).
  *   - blend: desc.blend names a blend space and desc.blend_p its parameters: the clips
@@ -131,6 +134,9 @@ uint32_t pp_view_scene_texture_count(const pp_view_scene *scene);
 const pp_view_texture *pp_view_scene_texture(const pp_view_scene *scene, uint32_t index);
 /* Load warnings, one per line ("" when none): dropped textures. */
 const char *pp_view_scene_warnings(const pp_view_scene *scene);
+/* The state machine loader's warnings for the machine in use, one "file:l:c: warning: ..."
+ * per line ("" when none); replaced on each successful reload. */
+const char *pp_view_scene_sm_warnings(const pp_view_scene *scene);
 /* Axis-aligned box of the drawn meshes skinned to the skeleton's rest pose, character at
  * the origin (metres); computed once at load. */
 void pp_view_scene_bounds(const pp_view_scene *scene, pp_vec3 *out_min, pp_vec3 *out_max);

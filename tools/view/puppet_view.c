@@ -664,8 +664,12 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         if (t - last_poll > 0.5) {
             last_poll = t;
             const char *err = NULL;
-            if (pp_view_scene_poll_reload(scene, &err))
-                snprintf(msg, sizeof msg, "%s", err && err[0] ? err : "state machine reloaded");
+            if (pp_view_scene_poll_reload(scene, &err)) {
+                const char *w = pp_view_scene_sm_warnings(scene);
+                if (err && err[0]) snprintf(msg, sizeof msg, "%s", err);
+                else snprintf(msg, sizeof msg, "state machine reloaded%s%.*s", w[0] ? "; " : "", (int)strcspn(w, "\n"), w);
+                if (!(err && err[0]) && w[0]) fprintf(stderr, "puppet-view: reloaded:\n%s", w);
+            }
         }
         if (!have_frame && bounded) {
             fprintf(stderr, "puppet-view: %s\n", msg[0] ? msg : "the first update failed");
@@ -752,6 +756,7 @@ int main(int argc, char **argv) {
             p += n;
             if (*p == '\n') ++p;
         }
+        fputs(pp_view_scene_sm_warnings(scene), stderr);   /* "file:l:c: warning: ..." lines */
     }
     int rc;
     if (o.headless) rc = run_headless(&o, scene);

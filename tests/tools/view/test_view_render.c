@@ -337,6 +337,18 @@ static void test_character_and_reload(void) {
     pp_trace_sample_at(&tr, t0 + k / 30.0, &s);
     PP_CHECK(pp_view_scene_update(scene, &s, 1.0f / 30.0f, &f, &d) == PP_OK);
     PP_CHECK(pp_v3_len(pp_v3_sub(f.root, before)) < 0.2f);
+    PP_CHECK(pp_view_scene_sm_warnings(scene)[0] == '\0');
+    /* A machine with a warning: it loads, the character keeps its state, the warning is
+     * there for the HUD and the terminal, positioned like the loader's errors. */
+    PP_CHECK(write_text(sm_path, "version: 1\ndefault: locomotion\nstates:\n  locomotion: {logic: locomotion}\n"
+                                 "  lonely: {logic: ragdoll}\n"));
+    PP_CHECK(pp_view_scene_poll_reload(scene, &err));
+    PP_CHECK_MSG(err && err[0] == '\0', "%s", err ? err : "");
+    const char *w = pp_view_scene_sm_warnings(scene);
+    PP_CHECK_MSG(strstr(w, ":5:3: warning: state 'lonely' is unreachable") != NULL, "%s", w);
+    pp_trace_sample_at(&tr, t0 + (k + 1) / 30.0, &s);
+    PP_CHECK(pp_view_scene_update(scene, &s, 1.0f / 30.0f, &f, &d) == PP_OK);
+    PP_CHECK(f.state && strcmp(f.state, "locomotion") == 0);
     pp_view_renderer_destroy(r);
     pp_view_scene_destroy(scene);
     pp_trace_free(&tr);
