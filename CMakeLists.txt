@@ -124,3 +124,16 @@ foreach(frag ${PP_FRAGMENTS})
     include(${CMAKE_SOURCE_DIR}/${frag})
   endif()
 endforeach()
+
+# Every tool's --help: a usage synopsis that lists every option, exit codes and an
+# example; one wording for usage errors (tests/tools/cli_help_test.sh).
+set(_pp_cli_tools "")
+foreach(t puppet-bake puppet-info puppet-bench puppet-gen puppet-sheet puppet-run puppet-view)
+  if(TARGET ${t})
+    list(APPEND _pp_cli_tools $<TARGET_FILE:${t}>)
+  endif()
+endforeach()
+if(_pp_cli_tools)
+  add_test(NAME tools/cli_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_help_test.sh ${_pp_cli_tools})
+  set_tests_properties(tools/cli_help PROPERTIES TIMEOUT 60)
+endif()

@@ -66,7 +66,9 @@ static const char help_text[] =
     "  3  I/O error (cannot read or write a file)\n"
     "  4  internal error (out of memory, a library failure)\n"
     "\n"
-    "A failed or interrupted bake leaves any previous PACK untouched and no partial file.\n";
+    "A failed or interrupted bake leaves any previous PACK untouched and no partial file.\n"
+    "\n"
+    "example: puppet-bake content/puppet/puppet.bake.yaml -o build/puppet.pack --report build/puppet.report.json\n";
 
 static int exit_for(pp_result r) {
     switch (r) {
@@ -177,18 +179,18 @@ int main(int argc, char **argv) {
         } else if (!strcmp(a, "--json")) {
             inspect_json = 1;
         } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "puppet-bake: unknown option '%s'\n%s", a, usage_text);
+            fprintf(stderr, "puppet-bake: unknown option '%s' (see puppet-bake --help)\n%s", a, usage_text);
             return EXIT_USAGE;
         } else if (!manifest_path) {
             manifest_path = a;
         } else {
-            fprintf(stderr, "puppet-bake: one manifest only (got '%s' and '%s')\n%s", manifest_path, a,
-                    usage_text);
+            fprintf(stderr, "puppet-bake: unexpected argument '%s': one manifest only, '%s' is given (see puppet-bake --help)\n%s",
+                    a, manifest_path, usage_text);
             return EXIT_USAGE;
         }
         continue;
     missing_value:
-        fprintf(stderr, "puppet-bake: option '%s' needs a value\n%s", a, usage_text);
+        fprintf(stderr, "puppet-bake: option '%s' needs a value (see puppet-bake --help)\n%s", a, usage_text);
         return EXIT_USAGE;
     }
     if (inspect_path || inspect_json) {

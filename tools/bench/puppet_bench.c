@@ -286,7 +286,10 @@ static int pack_config(config *c, const pp_pack *pack, const char *clips, const 
 
 static void usage(FILE *o) {
     fprintf(o,
-            "usage: puppet-bench [options] [PACK --clips a,b,c [--weights 0.2,0.5,0.3]]\n"
+            "usage: puppet-bench [PACK --clips a,b,c [--weights 0.2,0.5,0.3]] [--batches N] [--batch-size N]\n"
+            "                    [--iterations N [--mode fused|reference] [--joints N] [--layers N]]\n"
+            "                    [--quiet] [--smoke]\n"
+            "       puppet-bench --help | --version\n"
             "Times the animation core: sample, blend, local-to-model, skinning; fused vs reference.\n"
             "  (no PACK)            fixture skeletons of 41 and 67 joints with 1, 3 and 4 clips\n"
             "  PACK --clips LIST    a baked pack; LIST names its clips (comma separated)\n"
@@ -300,7 +303,9 @@ static void usage(FILE *o) {
             "  --smoke              tiny run with self-checks (fused == reference, sane numbers, pack round trip)\n"
             "  --help, --version\n"
             "Instructions per update: run --iterations N1 and N2 under callgrind and divide the\n"
-            "difference of the totals by N2 - N1.\n");
+            "difference of the totals by N2 - N1.\n"
+            "exit codes: 0 ok, 1 bad pack or a failed self-check (--smoke), 2 usage error\n"
+            "example: puppet-bench build/puppet.pack --clips idle,walk,run --weights 0.2,0.5,0.3\n");
 }
 
 static int smoke_pack(const pp_fixture *f) {
@@ -353,7 +358,7 @@ int main(int argc, char **argv) {
         int takes = !strcmp(a, "--clips") || !strcmp(a, "--weights") || !strcmp(a, "--iterations") ||
                     !strcmp(a, "--mode") || !strcmp(a, "--batches") || !strcmp(a, "--batch-size") ||
                     !strcmp(a, "--joints") || !strcmp(a, "--layers");
-        if (takes && !v) { fprintf(stderr, "puppet-bench: %s needs a value (see --help)\n", a); return 2; }
+        if (takes && !v) { fprintf(stderr, "puppet-bench: option '%s' needs a value (see puppet-bench --help)\n", a); return 2; }
         if (!strcmp(a, "--clips")) { clips = v; ++i; }
         else if (!strcmp(a, "--weights")) { weights = v; ++i; }
         else if (!strcmp(a, "--mode")) { mode = v; ++i; }
@@ -366,12 +371,12 @@ int main(int argc, char **argv) {
             if (!parse_u32(v, dst)) { fprintf(stderr, "puppet-bench: %s: '%s' is not a positive integer\n", a, v); return 2; }
             ++i;
         } else if (a[0] == '-') {
-            fprintf(stderr, "puppet-bench: unknown option '%s' (see --help)\n", a);
+            fprintf(stderr, "puppet-bench: unknown option '%s' (see puppet-bench --help)\n", a);
             return 2;
         } else if (!pack_path) {
             pack_path = a;
         } else {
-            fprintf(stderr, "puppet-bench: unexpected argument '%s'\n", a);
+            fprintf(stderr, "puppet-bench: unexpected argument '%s' (see puppet-bench --help)\n", a);
             return 2;
         }
     }

@@ -25,8 +25,9 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-gen [--puppet [--puppet-facing +z|-z] | --quadruped | --snowman-cage |\n"
             "                   --snowman-rig [--bottom R] [--middle R] [--head R]]\n"
-            "                  -o OUTPUT.glb [--design DESIGN.json] [-q]\n"
-            "       puppet-gen --all CONTENT_DIR [-q]\n"
+            "                  -o OUTPUT.glb [--design DESIGN.json] [--stats] [-q]\n"
+            "       puppet-gen --all CONTENT_DIR [--stats] [-q]\n"
+            "       puppet-gen --help | --version\n"
             "\n"
             "Generates PuppetPhone's default content as glTF 2.0 binary, byte-identical on every run.\n"
             "  --puppet         the puppet: 22-joint rig, skinned body, 7 clips (default)\n"
@@ -44,7 +45,9 @@ static void usage(FILE *f) {
             "  --design PATH    also write the clips' design figures (speeds, duty factors, contacts)\n"
             "  -q               quiet: no summary on stdout\n"
             "  --stats          measure each clip (FK): stance-foot speed, pelvis height, lowest vertex\n"
-            "  --help, --version\n");
+            "  --help, --version\n"
+            "exit codes: 0 ok, 1 generation or write failed, 2 usage error\n"
+            "example: puppet-gen --puppet -o content/puppet/puppet.glb --design build/puppet.design.json\n");
 }
 
 static int parse_radius(const char *opt, const char *s, float *out) {
@@ -177,7 +180,7 @@ int main(int argc, char **argv) {
             quiet = 1;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--all") || !strcmp(a, "--design")) {
             if (i + 1 >= argc) {
-                fprintf(stderr, "puppet-gen: %s needs a path\n", a);
+                fprintf(stderr, "puppet-gen: option '%s' needs a value (see puppet-gen --help)\n", a);
                 return 2;
             }
             if (!strcmp(a, "-o"))
@@ -192,7 +195,7 @@ int main(int argc, char **argv) {
             ++i;
             rig_opts = 1;
         } else {
-            fprintf(stderr, "puppet-gen: unknown argument '%s' (try --help)\n", a);
+            fprintf(stderr, "puppet-gen: %s '%s' (see puppet-gen --help)\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             return 2;
         }
     }
@@ -235,7 +238,7 @@ int main(int argc, char **argv) {
         return rc;
     }
     if (!out) {
-        fprintf(stderr, "puppet-gen: no output: give -o PATH (try --help)\n");
+        fprintf(stderr, "puppet-gen: no output: give -o PATH (see puppet-gen --help)\n");
         return 2;
     }
     return generate(w, &sd, out, design, quiet);

@@ -354,11 +354,16 @@ static int render_clip(const pp_imported *imp, const uint8_t *colors0, const pp_
 static void usage(FILE *f) {
     fprintf(f, "usage: puppet-sheet CHARACTER.glb -o DIR [--frames N] [--clip NAME] [--height PX] [--front]\n"
                "                    [--include-meshes A,B,... | --exclude-meshes A,B,...]\n"
+               "       puppet-sheet --help | --version\n"
                "Renders one contact sheet per clip (DIR/<clip>.png): N poses side by side, side view,\n"
                "skinned mesh + skeleton, ground line, feet in contact marked green (extras.contacts).\n"
                "--front: seen from the front instead (the character's left on the right).\n"
                "--include-meshes / --exclude-meshes: draw only / all but these meshes (names as in a\n"
-               "bake manifest's meshes: include / exclude).\n");
+               "bake manifest's meshes: include / exclude).\n"
+               "--frames N: poses per sheet, 1..32 (default 8); --height PX: 64..2048 (default 260);\n"
+               "--clip NAME: only this clip.\n"
+               "exit codes: 0 ok, 1 bad input (unreadable character, unknown clip), 2 usage error\n"
+               "example: puppet-sheet content/puppet/puppet.glb -o build/sheets --frames 10\n");
 }
 
 int main(int argc, char **argv) {
@@ -397,12 +402,12 @@ int main(int argc, char **argv) {
                 if (!strcmp(opt, "--frames")) frames = v; else height = v;
             }
         } else if (argv[i][0] == '-') {
-            fprintf(stderr, "puppet-sheet: unknown option '%s' (try --help)\n", argv[i]);
+            fprintf(stderr, "puppet-sheet: unknown option '%s' (see puppet-sheet --help)\n", argv[i]);
             return 2;
         } else if (!in) {
             in = argv[i];
         } else {
-            fprintf(stderr, "puppet-sheet: one input file only\n");
+            fprintf(stderr, "puppet-sheet: unexpected argument '%s' (see puppet-sheet --help)\n", argv[i]);
             return 2;
         }
     }

@@ -23,6 +23,7 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: " TOOL " [--json] [--quiet] PACK\n"
             "       " TOOL " --check [--quiet] PACK\n"
+            "       " TOOL " --help | --version\n"
             "\n"
             "Prints a summary of a baked PuppetPhone pack (format v%u): its sections with sizes and\n"
             "CRC-32C checksums, the skeleton's joints, the clips (frames, duration, rate, flags, speed)\n"
@@ -35,7 +36,8 @@ static void usage(FILE *f) {
             "  --help      this text\n"
             "  --version   the runtime version and the pack format it reads\n"
             "\n"
-            "Exit status: 0 ok, 1 invalid or unreadable pack, 2 usage error.\n",
+            "exit codes: 0 ok, 1 invalid or unreadable pack, 2 usage error\n"
+            "example: " TOOL " --check build/puppet.pack\n",
             PP_PACK_FORMAT_VERSION);
 }
 
@@ -253,10 +255,10 @@ int main(int argc, char **argv) {
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, TOOL ": unknown option '%s' (try --help)\n", a);
+            fprintf(stderr, TOOL ": unknown option '%s' (see " TOOL " --help)\n", a);
             return 2;
         } else if (path) {
-            fprintf(stderr, TOOL ": one PACK at a time ('%s' and '%s')\n", path, a);
+            fprintf(stderr, TOOL ": unexpected argument '%s': one PACK at a time (see " TOOL " --help)\n", a);
             return 2;
         } else {
             path = a;

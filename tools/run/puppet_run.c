@@ -81,6 +81,7 @@ static void usage(FILE *f) {
             "                  [--metrics-json PATH] [--mapping NAME] [--dt SECONDS] [--bench N] [--quiet]\n"
             "                  [--motion] [--motion-limit accel=R,turn=R,speed=R] [--p-smoothing SECONDS]\n"
             "       puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]\n"
+            "       puppet-run --help | --version\n"
             "Replays a phone trace (schemas/trace.md) through a character of PACK driven by the\n"
             "state machine SM.yaml, at a fixed timestep. The loader's warnings go to stderr.\n"
             "  --check              no trace: check SM.yaml against PACK, print every warning and\n"
@@ -101,12 +102,12 @@ static void usage(FILE *f) {
             "  --motion-limit L     exit 4 when a figure exceeds its ratio to the clips' own, e.g.\n"
             "                       accel=3,turn=4,speed=6 (ragdoll frames are not bounded)\n"
             "  --p-smoothing S      low-pass the blend parameters over S seconds (0..10)\n"
-            "  --help, --version\n"
+            "  --help, --version    this text; the version\n"
             "Delivered speed is signed along the requested direction (a backwards walk is a\n"
             "negative speed). A figure with no samples reads n/a with the reason.\n"
-            "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured,\n"
-            "4 a --motion-limit exceeded.\n"
-            "Examples: puppet-run puppet.pack --sm puppet.sm.yaml --trace jump_valid.trace --motion\n"
+            "exit codes: 0 ok, 1 bad input (--check: errors found), 2 usage error, 3 --metrics asked and\n"
+            "nothing was measured, 4 a --motion-limit exceeded\n"
+            "examples: puppet-run puppet.pack --sm puppet.sm.yaml --trace jump_valid.trace --motion\n"
             "          puppet-run --check puppet.pack --sm puppet.sm.yaml --dot puppet.dot\n");
 }
 
@@ -535,24 +536,29 @@ int main(int argc, char **argv) {
             bench_n = strtol(argv[++i], &e, 10);
             if (*e || bench_n < 1 || bench_n > 1000000) { fprintf(stderr, "puppet-run: --bench takes 1..1000000\n"); return 2; }
         } else if (a[0] == '-') {
-            fprintf(stderr, "puppet-run: unknown or incomplete option '%s' (see --help)\n", a);
+            static const char *const valued[] = {"--sm", "--trace", "--out", "--metrics-json", "--mapping", "--dt",
+                                                 "--p-smoothing", "--bench", "--motion-limit", "--dot"};
+            bool needs = false;
+            for (size_t k = 0; k < sizeof valued / sizeof valued[0]; ++k) needs = needs || !strcmp(a, valued[k]);
+            if (needs) fprintf(stderr, "puppet-run: option '%s' needs a value (see puppet-run --help)\n", a);
+            else fprintf(stderr, "puppet-run: unknown option '%s' (see puppet-run --help)\n", a);
             return 2;
         } else if (!pack_path) pack_path = a;
-        else { fprintf(stderr, "puppet-run: unexpected argument '%s'\n", a); return 2; }
+        else { fprintf(stderr, "puppet-run: unexpected argument '%s' (see puppet-run --help)\n", a); return 2; }
     }
     if (dot_path && !check_only) {
-        fprintf(stderr, "puppet-run: --dot goes with --check (see --help)\n");
+        fprintf(stderr, "puppet-run: --dot goes with --check (see puppet-run --help)\n");
         return 2;
     }
     if (check_only) {
         if (!pack_path || !sm_path || trace_path) {
-            fprintf(stderr, "puppet-run: --check takes PACK and --sm, and no --trace (see --help)\n");
+            fprintf(stderr, "puppet-run: --check takes PACK and --sm, and no --trace (see puppet-run --help)\n");
             return 2;
         }
         return check(pack_path, sm_path, dot_path);
     }
     if (!pack_path || !sm_path || !trace_path) {
-        fprintf(stderr, "puppet-run: PACK, --sm and --trace are required\n");
+        fprintf(stderr, "puppet-run: PACK, --sm and --trace are required (see puppet-run --help)\n");
         usage(stderr);
         return 2;
     }

@@ -65,8 +65,8 @@ static void usage(FILE *f) {
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
             "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
-            "                   [--bench]\n"
-            "                   [--window] [--print-hud] [--quiet]\n"
+            "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet]\n"
+            "       puppet-view --help | --version\n"
             "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
             "headless (EGL, no display needed) into PNG frames or a video.\n"
             "  --sm SM.yaml       drive a runtime character with this state machine (hot-reloaded)\n"
@@ -91,6 +91,10 @@ static void usage(FILE *f) {
             "  --window           open the desktop window even with --frame-count; with --frame-count N\n"
             "                     it draws N frames at a fixed step of 1/fps and exits (smoke test)\n"
             "  --quiet            nothing on stdout\n"
+            "exit codes: 0 ok, 1 bad input or a failed run (unreadable pack, state machine errors, no\n"
+            "EGL/window), 2 usage error\n"
+            "example: puppet-view build/puppet.pack --sm content/puppet/puppet.sm.yaml \\\n"
+            "           --trace content/puppet/traces/demo.trace --video build/demo.mp4\n"
             "Desktop keys:\n%s",
             pp_view_help_text());
 }
@@ -116,7 +120,7 @@ static int parse_args(int argc, char **argv, options *o) {
 #define NEED_VALUE()                                                             \
     do {                                                                         \
         if (!v) {                                                                \
-            fprintf(stderr, "puppet-view: %s needs a value\n", a);               \
+            fprintf(stderr, "puppet-view: option '%s' needs a value (see puppet-view --help)\n", a); \
             return 2;                                                            \
         }                                                                        \
         ++i;                                                                     \
@@ -189,13 +193,13 @@ static int parse_args(int argc, char **argv, options *o) {
         else if (!strcmp(a, "--window")) o->window = true;
         else if (!strcmp(a, "--print-hud")) { o->print_hud = true; o->headless = true; }
         else if (a[0] == '-' || o->pack) {
-            fprintf(stderr, "puppet-view: unexpected argument '%s' (see --help)\n", a);
+            fprintf(stderr, "puppet-view: %s '%s' (see puppet-view --help)\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             return 2;
         } else o->pack = a;
 #undef NEED_VALUE
     }
     if (!o->pack) {
-        fprintf(stderr, "puppet-view: no PACK given (see --help)\n");
+        fprintf(stderr, "puppet-view: no PACK given (see puppet-view --help)\n");
         return 2;
     }
     if (o->sm && (o->clip || o->blend)) {
