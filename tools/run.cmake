@@ -29,6 +29,7 @@ set(_sm_bad_cases
   unknown_transition_key "${_sm_ok}transitions:\n  - {from: walk, to: rag, when: held, crossfad: 0.1}\n"
   constant_named_like_var "version: 1\ndefault: rag\nconstants: {held: true}\nstates:\n  rag: {logic: ragdoll}\n"
   state_named_any     "version: 1\ndefault: rag\nstates:\n  rag: {logic: ragdoll}\n  any: {logic: ragdoll}\n"
+  stride_match_below_one "version: 1\ndefault: rag\nstates:\n  rag: {logic: ragdoll}\n  walk: {logic: locomotion, params: {stride_match: 0.5}}\n"
 )
 set(_sm_bad_files "")
 list(LENGTH _sm_bad_cases _n)
