@@ -32,7 +32,7 @@ file(GLOB PP_CHARACTER_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/runtime
 foreach(src ${PP_CHARACTER_TESTS})
   get_filename_component(name ${src} NAME_WE)
   set(_needs_probe OFF)
-  if(name MATCHES "locomotion|determinism|puppet")
+  if(name MATCHES "locomotion|determinism|puppet|motion")
     set(_needs_probe ON)
   endif()
   if(_needs_probe AND NOT TARGET pp_probe)
@@ -69,6 +69,13 @@ if(TARGET puppet-bake AND TARGET test_puppet)
             ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_SOURCE_DIR}
             ${CMAKE_BINARY_DIR}/test-tmp/character/scenarios)
   set_tests_properties(runtime/character/scenarios PROPERTIES FIXTURES_REQUIRED character_puppet
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # puppet-run --check: every warning and binding error of a machine against the pack
+  add_test(NAME runtime/character/check
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/character/check_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/character/check)
+  set_tests_properties(runtime/character/check PROPERTIES FIXTURES_REQUIRED character_puppet
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 

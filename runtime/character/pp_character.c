@@ -7,7 +7,9 @@
 #include "pp_ragdoll.h"
 #endif
 
+#include <assert.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,30 +117,78 @@ static void list_blendspaces(const pp_pack *pack, char *buf, size_t cap) {
     if (n == 0) snprintf(buf, cap, "(none)");
 }
 
-static pp_result find_clip(const pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
-                           const char *what, const char *name, const pp_clip **out, pp_diag *diag) {
+/* The closest of count names to name (edit distance at most a third of its length,
+ * at least 2), or NULL. */
+static const char *closest(const char *name, const char *(*name_at)(const pp_pack *, uint32_t), const pp_pack *pack,
+                           uint32_t count) {
+    const char *best = NULL;
+    uint32_t best_d = UINT32_MAX;
+    const size_t len = strlen(name);
+    const uint32_t limit = (uint32_t)(len / 3u > 2u ? len / 3u : 2u);
+    for (uint32_t i = 0; i < count; ++i) {
+        const char *c = name_at(pack, i);
+        if (!c) continue;
+        uint32_t d = pp_expr_edit_distance(name, len, c);
+        if (d <= limit && d < best_d) { best = c; best_d = d; }
+    }
+    return best;
+}
+static const char *clip_name_at(const pp_pack *p, uint32_t i) { return pp_pack_clip(p, i)->name; }
+static const char *bs_name_at(const pp_pack *p, uint32_t i) { return pp_pack_blendspace(p, i)->name; }
+
+/* A binding error positioned like the loader's: file:line:col at the state's param
+ * (at the state when the param took its default, which the message then says). */
+static pp_result bind_error(const pp_character_def *def, uint32_t state, const char *param, pp_result code,
+                            pp_diag *diag, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+static pp_result bind_error(const pp_character_def *def, uint32_t state, const char *param, pp_result code,
+                            pp_diag *diag, const char *fmt, ...) {
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    int line = 0, col = 0;
+    const bool given = pp_sm_def_param_position(def->sm, state, param, &line, &col);
+    return pp_diag_set(diag, code, pp_sm_def_file(def->sm), line, col, "%s%s", msg,
+                       given ? "" : " (the default: the state does not set it)");
+}
+
+static pp_result find_clip(const pp_character_def *def, const char *pack_name, uint32_t state, const char *what,
+                           const char *name, const pp_clip **out, pp_diag *diag) {
+    const pp_sm_state_info *st = pp_sm_def_state(def->sm, state);
     int32_t i = name ? pp_pack_find_clip(def->pack, name) : -1;
     if (i < 0) {
         char list[400];
         list_clips(def->pack, list, sizeof list);
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s' (line %d): %s '%s' not found in %s; clips are %s", st->name, st->line,
-                           what, name ? name : "(none)", pack_name, list);
+        const char *best = name ? closest(name, clip_name_at, def->pack, pp_pack_clip_count(def->pack)) : NULL;
+        char hint[128] = "";
+        if (best) snprintf(hint, sizeof hint, " (did you mean '%.64s'?)", best);
+        return bind_error(def, state, what, PP_ERR_NOT_FOUND, diag,
+                          "state '%s': %s '%s' is not a clip of %s%s; its clips are %s", st->name, what,
+                          name ? name : "(none)", pack_name, hint, list);
     }
     *out = pp_pack_clip(def->pack, (uint32_t)i);
     return PP_OK;
 }
 
-static pp_result bind_loco(pp_character_def *def, const char *pack_name, const pp_sm_state_info *st,
-                           loco_bind *lb, pp_diag *diag) {
+static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_t state, loco_bind *lb,
+                           pp_diag *diag) {
+    const pp_sm_state_info *st = pp_sm_def_state(def->sm, state);
     const char *name = st->params.locomotion.blendspace ? st->params.locomotion.blendspace : "locomotion";
     int32_t bi = pp_pack_find_blendspace(def->pack, name);
     if (bi < 0) {
         char list[400];
         list_blendspaces(def->pack, list, sizeof list);
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s' (line %d): blend space '%s' not found in %s; blend spaces are %s",
-                           st->name, st->line, name, pack_name, list);
+        const char *best = closest(name, bs_name_at, def->pack, pp_pack_blendspace_count(def->pack));
+        char hint[128] = "";
+        if (best) snprintf(hint, sizeof hint, " (did you mean '%.64s'?)", best);
+        return bind_error(def, state, "blendspace", PP_ERR_NOT_FOUND, diag,
+                          "state '%s': blendspace '%s' is not a blend space of %s%s; its blend spaces are %s",
+                          st->name, name, pack_name, hint, list);
     }
     memset(lb, 0, sizeof *lb);
     lb->bs_index = (uint32_t)bi;
@@ -147,15 +197,13 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, const p
     lb->facing_min_speed = st->params.locomotion.facing_min_speed;
     lb->stride_match = st->params.locomotion.stride_match;
     lb->foot_ik = st->params.locomotion.foot_ik;
-    if (lb->stride_match > 0.0f && lb->stride_match < 1.0f)
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
-                           "state '%s' (line %d): stride_match %g: 0 (off) or a play-rate bound >= 1", st->name,
-                           st->line, (double)lb->stride_match);
+    /* the loader checked the params (stride_match: 0 or in [1, 8]) */
+    assert(lb->stride_match == 0.0f || lb->stride_match >= 1.0f);
     lb->table = pp_lookup_find(def->tables, def->table_count, lb->bs_index);
     if (!lb->table)
-        return pp_diag_set(diag, PP_ERR_NOT_FOUND, NULL, 0, 0,
-                           "state '%s': blend space '%s' has no lookup table in %s (section LOOK): "
-                           "bake the pack with puppet-bake", st->name, name, pack_name);
+        return bind_error(def, state, "blendspace", PP_ERR_NOT_FOUND, diag,
+                          "state '%s': blend space '%s' has no lookup table in %s (section LOOK): "
+                          "bake the pack with puppet-bake", st->name, name, pack_name);
     if (lb->table->dim != lb->bs->dim)
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "%s: lookup table of blend space '%s' has %u axes, the blend space %u", pack_name,
@@ -227,31 +275,49 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         if (r != PP_OK) goto fail;
     }
     def->state_count = pp_sm_def_state_count(sm);
-    for (uint32_t s = 0; s < def->state_count && r == PP_OK; ++s) {
-        const pp_sm_state_info *st = pp_sm_def_state(sm, s);
-        state_bind *b = &def->states[s];
-        b->logic = st->logic;
-        b->loco = -1;
-        switch (st->logic) {
-        case PP_SM_LOGIC_LOCOMOTION:
-            b->loco = (int32_t)def->loco_count;
-            r = bind_loco(def, pack_name, st, &def->locos[def->loco_count++], diag);
-            break;
-        case PP_SM_LOGIC_CLIP:
-            r = find_clip(def, pack_name, st, "clip", st->params.clip.clip, &b->clip, diag);
-            break;
-        case PP_SM_LOGIC_JUMP:
-            r = find_clip(def, pack_name, st, "clip", st->params.jump.clip, &b->clip, diag);
-            if (r == PP_OK)
-                r = find_clip(def, pack_name, st, "landing_clip", st->params.jump.landing_clip, &b->clip2, diag);
-            break;
-        case PP_SM_LOGIC_GET_UP:
-            r = find_clip(def, pack_name, st, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, diag);
-            if (r == PP_OK)
-                r = find_clip(def, pack_name, st, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
-                              diag);
-            break;
-        default: break;
+    {
+        /* each name the machine gives (clip, blend space) is bound; with on_bind_error
+         * every failure is reported and binding goes on, the first one fails the create */
+        pp_result first = PP_OK;
+        pp_diag first_diag;
+        memset(&first_diag, 0, sizeof first_diag);
+        for (uint32_t s = 0; s < def->state_count; ++s) {
+            const pp_sm_state_info *st = pp_sm_def_state(sm, s);
+            state_bind *b = &def->states[s];
+            b->logic = st->logic;
+            b->loco = -1;
+            pp_result e[2] = {PP_OK, PP_OK};
+            pp_diag ed[2];
+            memset(ed, 0, sizeof ed);
+            switch (st->logic) {
+            case PP_SM_LOGIC_LOCOMOTION:
+                b->loco = (int32_t)def->loco_count;
+                e[0] = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], &ed[0]);
+                break;
+            case PP_SM_LOGIC_CLIP:
+                e[0] = find_clip(def, pack_name, s, "clip", st->params.clip.clip, &b->clip, &ed[0]);
+                break;
+            case PP_SM_LOGIC_JUMP:
+                e[0] = find_clip(def, pack_name, s, "clip", st->params.jump.clip, &b->clip, &ed[0]);
+                e[1] = find_clip(def, pack_name, s, "landing_clip", st->params.jump.landing_clip, &b->clip2, &ed[1]);
+                break;
+            case PP_SM_LOGIC_GET_UP:
+                e[0] = find_clip(def, pack_name, s, "face_up_clip", st->params.get_up.face_up_clip, &b->clip, &ed[0]);
+                e[1] = find_clip(def, pack_name, s, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
+                                 &ed[1]);
+                break;
+            default: break;
+            }
+            for (int k = 0; k < 2; ++k) {
+                if (e[k] == PP_OK) continue;
+                if (first == PP_OK) { first = e[k]; first_diag = ed[k]; }
+                if (desc.on_bind_error) desc.on_bind_error(desc.user, &ed[k]);
+            }
+            if (first != PP_OK && !desc.on_bind_error) break;
+        }
+        if (first != PP_OK) {
+            r = first;
+            if (diag) *diag = first_diag;
         }
     }
     if (r != PP_OK) goto fail;
@@ -560,6 +626,52 @@ static void start_blend(pp_character *ch, float T, float dt) {
     ch->blend_T = T;
 }
 
+#ifdef PP_HAVE_PHYSICS
+/* World (or model, root_or_null NULL) position of joint j of local pose `local`, through
+ * ch->world as scratch. */
+static pp_vec3 joint_position(pp_character *ch, const pp_transform *local, uint32_t j) {
+    pp_local_to_model_job job = {ch->def->skeleton, local, ch->world, ch->joint_count, NULL};
+    if (pp_local_to_model_run(&job) != PP_OK) return pp_v3(0, 0, 0);
+    return pp_mat4_translation(&ch->world[j]);
+}
+
+/* Where to stand the character to get up (false: nowhere, the ragdoll's placement is not
+ * finite): the ragdoll's pelvis dropped to the floor, turned so that the get-up clip's
+ * first frame lies along the body: its pelvis -> chest line (horizontal) onto the
+ * ragdoll's, its pelvis onto the ragdoll's. A clip that starts upright, or a body that
+ * lies along neither, keeps the ragdoll's ground frame (facing pelvis -> chest). Without
+ * this a clip that lies head at -Z would sweep the body round on the floor while it
+ * blends in. ch->pose and ch->world are scratch here (the frame overwrites both). */
+static bool getup_placement(pp_character *ch, const pp_clip *gc, pp_transform *out) {
+    pp_ragdoll_ground_frame(ch->ragdoll, out);
+    if (!pp_isfinitef(out->translation.x) || !pp_isfinitef(out->translation.z)) return false;
+    const pp_ragdoll_def *rd = ch->def->ragdoll;
+    pp_ragdoll_body_info pelvis, chest;
+    if (!gc || !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_root_body(rd), &pelvis) ||
+        !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_chest_body(rd), &chest) || pelvis.joint == chest.joint ||
+        pelvis.joint < 0 || chest.joint < 0)
+        return true;
+    const pp_transform id = pp_transform_identity();
+    if (pp_ragdoll_read_pose(ch->ragdoll, &id, ch->pose, ch->joint_count, NULL) != PP_OK) return true;
+    const pp_vec3 rp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
+    const pp_vec3 rc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
+    sample_clip(gc, 0.0f, ch->pose, ch->joint_count);
+    const pp_vec3 cp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
+    const pp_vec3 cc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
+    const pp_vec3 dr = pp_v3_sub(rc, rp), dc = pp_v3_sub(cc, cp);
+    const float hr = hypotf(dr.x, dr.z), hc = hypotf(dc.x, dc.z);
+    /* lying: the torso line is mostly horizontal, in the body and in the clip */
+    if (!(hr > 0.5f * fabsf(dr.y)) || !(hc > 0.5f * fabsf(dc.y)) || hr < 1e-4f || hc < 1e-4f) return true;
+    const float yaw = atan2f(dr.x, dr.z) - atan2f(dc.x, dc.z);
+    const pp_quat q = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
+    const pp_vec3 off = pp_quat_rotate(q, pp_v3(cp.x, 0.0f, cp.z));
+    if (!pp_isfinitef(yaw) || !pp_isfinitef(off.x) || !pp_isfinitef(off.z)) return true;
+    out->rotation = q;
+    out->translation = pp_v3(rp.x - off.x, out->translation.y, rp.z - off.z);
+    return true;
+}
+#endif
+
 static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, float dt) {
     (void)from_ragdoll;
     (void)dt;
@@ -609,11 +721,11 @@ static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, flo
         memcpy(ch->aux, ch->local, sizeof(pp_transform) * ch->joint_count);
 #ifdef PP_HAVE_PHYSICS
         if (ch->ragdoll && from_ragdoll && !ch->ragdoll_failed) {
-            /* stand the character where the ragdoll lies, facing from pelvis to head, and
-             * re-express the ragdoll's pose in that placement so the blend does not pop */
+            /* stand the character where the ragdoll lies, turned so the get-up clip's first
+             * frame lies along the body, and re-express the ragdoll's pose in that placement
+             * so the blend does not pop */
             pp_transform g;
-            pp_ragdoll_ground_frame(ch->ragdoll, &g);
-            if (pp_isfinitef(g.translation.x) && pp_isfinitef(g.translation.z) &&
+            if (getup_placement(ch, ch->face_down ? b->clip2 : b->clip, &g) &&
                 pp_ragdoll_read_pose(ch->ragdoll, &g, ch->aux, ch->joint_count, NULL) == PP_OK) {
                 ch->root = pp_v3(g.translation.x, ch->stick.desc.floor_y, g.translation.z);
                 ch->yaw = 2.0f * atan2f(g.rotation.y, g.rotation.w);
@@ -840,7 +952,10 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
             ch->takeoff_y = tgt.y;
             ch->air_time = 0.0f;
             ch->jump_stage = JUMP_AIR;
-            ch->stage_blend_pending = jp->stage_blend;   /* the next frame samples mid_jump */
+            /* the next frame samples mid_jump: its pose blends in while the root rises
+             * onto the stick (return_time), not faster: the squat's arms and legs swing
+             * into the air pose, and in stage_blend alone that is a pop */
+            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->return_time);
         }
         break;
     case JUMP_AIR: {
@@ -858,13 +973,19 @@ static void run_jump(pp_character *ch, uint32_t state, float dt) {
         float step = dt / JUMP_MIN_ARC_TIME;
         ch->jump_ratio = pp_clampf(ratio, ch->jump_ratio, ch->jump_ratio + step);
         sample_clip(b->clip, ch->jump_ratio, ch->pose, ch->joint_count);
+        /* from where the squat left the root onto the stick in return_time, height too:
+         * at take-off the stick is already well above the ground (it rose through the
+         * anticipation), and following it at once would lift the body in one frame */
         float s = jp->return_time > 0.0f ? smoothstep01(ch->air_time / jp->return_time) : 1.0f;
         ch->root.x = ch->takeoff_root.x + (tgt.x - ch->takeoff_root.x) * s;
         ch->root.z = ch->takeoff_root.z + (tgt.z - ch->takeoff_root.z) * s;
-        ch->root.y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
+        const float air_y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
+        ch->root.y = ch->takeoff_root.y + (air_y - ch->takeoff_root.y) * s;
         if (jf.landed && ch->fault == PP_JUMP_OK) {
             ch->jump_stage = JUMP_LANDING;
-            ch->stage_blend_pending = jp->stage_blend;
+            /* the air pose (arms up) blends into the landing crouch over the landing, not
+             * in stage_blend: that swings the arms down in a few frames */
+            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->landing_time);
             ch->clip_time = 0.0f;
         }
         break;
@@ -1339,9 +1460,14 @@ pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def,
     pp_ragdoll_destroy(old_ragdoll);
 #endif
     pp_sm_step step;
+    const pp_sm_logic old_logic = ch->def->states[ch->sm.state].logic;
     pp_sm_instance_rebind(&ch->sm, new_def->sm, &step);
     ch->def = new_def;
-    if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
+    if (!step.changed && new_def->states[ch->sm.state].logic != old_logic) {
+        /* the state kept its name but not its logic: start the new logic afresh */
+        ch->fading = false;
+        enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);
+    } else if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
         enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);   /* the new ragdoll starts from the pose */
     } else if (step.changed) {
         ch->fading = false;

@@ -81,8 +81,11 @@ static void usage(FILE *f) {
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
             "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
-            "                   [--bench]\n"
-            "                   [--window] [--print-hud] [--quiet]\n"
+            "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet]\n"
+            "       puppet-view PACK --sm SM.yaml --phone [--listen ADDR[:PORT]] [--cert PEM --key PEM]\n"
+            "                   [--controllers N] [--web DIR] [--phone-seconds S] [--phone-frames F]\n"
+            "                   [--phone-stats F] [--no-qr] [--record PATH]\n"
+            "       puppet-view --help | --version\n"
             "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
             "headless (EGL, no display needed) into PNG frames or a video.\n"
             "  --sm SM.yaml       drive a runtime character with this state machine (hot-reloaded)\n"
@@ -114,11 +117,15 @@ static void usage(FILE *f) {
             "  --controllers N    phones that may connect at once (default 1)\n"
             "  --web DIR          the page's folder (default: web/phone of the source tree)\n"
             "  --phone-seconds S  no window: serve for S seconds (0: until Ctrl-C), then exit\n"
-            "  --phone-frames F   no window: the character's frames as JSON lines (puppet-run --out keys)\n"
+            "  --phone-frames F   no window: the character's frames as JSON lines (puppet-run's frame keys)\n"
             "  --phone-stats F    the protocol counters as JSON at exit (also printed)\n"
             "  --no-qr            print the URL without the QR code\n"
             "  With --phone, --record PATH writes the session (steps of 1/64 s) at exit and on R;\n"
-            "  puppet-run --trace PATH --dt 0.015625 replays it to the same frames.\n"
+            "  puppet-run replays it at a step of 0.015625 s to the same frames.\n"
+            "exit codes: 0 ok, 1 bad input or a failed run (unreadable pack, state machine errors, no\n"
+            "EGL/window), 2 usage error\n"
+            "example: puppet-view build/puppet.pack --sm content/puppet/puppet.sm.yaml \\\n"
+            "           --trace content/puppet/traces/demo.trace --video build/demo.mp4\n"
             "Desktop keys:\n%s",
             pp_view_help_text());
 }
@@ -144,7 +151,7 @@ static int parse_args(int argc, char **argv, options *o) {
 #define NEED_VALUE()                                                             \
     do {                                                                         \
         if (!v) {                                                                \
-            fprintf(stderr, "puppet-view: %s needs a value\n", a);               \
+            fprintf(stderr, "puppet-view: option '%s' needs a value (see puppet-view --help)\n", a); \
             return 2;                                                            \
         }                                                                        \
         ++i;                                                                     \
@@ -241,13 +248,13 @@ static int parse_args(int argc, char **argv, options *o) {
             o->headless = true;
         }
         else if (a[0] == '-' || o->pack) {
-            fprintf(stderr, "puppet-view: unexpected argument '%s' (see --help)\n", a);
+            fprintf(stderr, "puppet-view: %s '%s' (see puppet-view --help)\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             return 2;
         } else o->pack = a;
 #undef NEED_VALUE
     }
     if (!o->pack) {
-        fprintf(stderr, "puppet-view: no PACK given (see --help)\n");
+        fprintf(stderr, "puppet-view: no PACK given (see puppet-view --help)\n");
         return 2;
     }
     if (o->sm && (o->clip || o->blend)) {
@@ -965,8 +972,12 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         if (t - last_poll > 0.5) {
             last_poll = t;
             const char *err = NULL;
-            if (pp_view_scene_poll_reload(scene, &err))
-                snprintf(msg, sizeof msg, "%s", err && err[0] ? err : "state machine reloaded");
+            if (pp_view_scene_poll_reload(scene, &err)) {
+                const char *w = pp_view_scene_sm_warnings(scene);
+                if (err && err[0]) snprintf(msg, sizeof msg, "%s", err);
+                else snprintf(msg, sizeof msg, "state machine reloaded%s%.*s", w[0] ? "; " : "", (int)strcspn(w, "\n"), w);
+                if (!(err && err[0]) && w[0]) fprintf(stderr, "puppet-view: reloaded:\n%s", w);
+            }
         }
         if (!have_frame && bounded) {
             fprintf(stderr, "puppet-view: %s\n", msg[0] ? msg : "the first update failed");
@@ -1076,6 +1087,7 @@ int main(int argc, char **argv) {
             p += n;
             if (*p == '\n') ++p;
         }
+        fputs(pp_view_scene_sm_warnings(scene), stderr);   /* "file:l:c: warning: ..." lines */
     }
     int rc;
 #if defined(PP_VIEW_HAVE_PHONE)
