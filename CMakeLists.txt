@@ -48,14 +48,16 @@ enable_testing()
 find_package(PkgConfig REQUIRED)
 
 # ---------------------------------------------------------------------------
-# Runtime: pure C11, libc + libm (+ libyaml for text content). Every runtime/*.c
-# is part of the library; each module is one header + one .c.
-file(GLOB PP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.c)
-file(GLOB PP_RUNTIME_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.h)
+# Runtime: pure C11, libc + libm (+ libyaml for text content). Every runtime/*.c and
+# runtime/world/*.c (the scene and the world, issue 14) is part of the library; each
+# module is one header + one .c.
+file(GLOB PP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.c ${CMAKE_SOURCE_DIR}/runtime/world/*.c)
+file(GLOB PP_RUNTIME_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.h ${CMAKE_SOURCE_DIR}/runtime/world/*.h)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 add_library(pp_runtime STATIC ${PP_RUNTIME_SOURCES})
 target_include_directories(pp_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/runtime>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/runtime/world>
   $<INSTALL_INTERFACE:include/puppetphone>)
 target_link_libraries(pp_runtime PUBLIC m PRIVATE PkgConfig::YAML)
 set_target_properties(pp_runtime PROPERTIES OUTPUT_NAME puppetphone POSITION_INDEPENDENT_CODE ON)
@@ -78,7 +80,8 @@ target_compile_definitions(pp_testsupport PUBLIC
   PP_SHARED_DIR="${PP_SHARED_DIR}" PP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PP_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
-file(GLOB PP_RUNTIME_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/runtime/test_*.c)
+file(GLOB PP_RUNTIME_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/runtime/test_*.c
+     ${CMAKE_SOURCE_DIR}/tests/runtime/world/test_*.c)
 foreach(src ${PP_RUNTIME_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -97,7 +100,7 @@ endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/pp_headers_check.c CONTENT "${_hdr_includes}int pp_headers_check_c(void);\nint pp_headers_check_c(void) { return 0; }\n")
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/pp_headers_check.cc CONTENT "${_hdr_includes}int pp_headers_check_cc() { return 0; }\n")
 add_library(pp_headers_check OBJECT ${CMAKE_BINARY_DIR}/pp_headers_check.c ${CMAKE_BINARY_DIR}/pp_headers_check.cc)
-target_include_directories(pp_headers_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime)
+target_include_directories(pp_headers_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime ${CMAKE_SOURCE_DIR}/runtime/world)
 
 # ---------------------------------------------------------------------------
 # The rest of the tree: each area owns a CMake fragment (targets + their tests).
@@ -113,6 +116,7 @@ set(PP_FRAGMENTS
   tools/gen.cmake           # puppet-gen (default content)
   runtime/physics.cmake     # ODE ragdoll (pp_runtime_physics)
   runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
+  runtime/world.cmake       # the scene file's schema test (the world's sources are in pp_runtime)
   tools/run.cmake           # puppet-run
   tools/view.cmake          # puppet-view
 )

@@ -24,12 +24,14 @@
 static const char *const var_names[PP_SM_VAR_COUNT_] = {
     "stick_speed", "stick_height", "vertical_velocity", "held", "touch", "ground_distance",
     "time_in_state", "clip_finished", "jump_valid", "jump_landed", "ragdoll_settled",
-    "facing_up", "facing_down",
+    "facing_up", "facing_down", "object_distance", "object_bearing", "object_height", "object_size",
+    "object_kind", "holding", "box_contact",
 };
 static const pp_expr_type var_types[PP_SM_VAR_COUNT_] = {
     PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_BOOL, PP_EXPR_BOOL, PP_EXPR_NUMBER,
     PP_EXPR_NUMBER, PP_EXPR_BOOL, PP_EXPR_BOOL, PP_EXPR_BOOL, PP_EXPR_BOOL, PP_EXPR_BOOL,
-    PP_EXPR_BOOL,
+    PP_EXPR_BOOL, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER,
+    PP_EXPR_BOOL, PP_EXPR_BOOL,
 };
 static const char *const logic_names[PP_SM_LOGIC_COUNT_] = {"locomotion", "clip", "jump", "ragdoll", "get_up"};
 

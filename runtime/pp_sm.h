@@ -43,7 +43,9 @@
  * the host's extra variables (desc.extra_vars, slots after PP_SM_VAR_COUNT_). The host
  * writes them into instance.vars before pp_sm_update; time_in_state is written by the
  * machine. Bools are 0/1. A non-finite value is unexpected input: the update moves to
- * the default state (cause PP_SM_CAUSE_UNEXPECTED) instead of guessing.
+ * the default state (cause PP_SM_CAUSE_UNEXPECTED) instead of guessing. The world
+ * variables (object_distance, object_bearing, object_height, object_size, object_kind,
+ * holding, box_contact) are written by pp_world_context_write (runtime/world/pp_world.h).
  *
  * Errors (compiler-grade: "file:line:col: error: ...", codes stable)
  *   PP_ERR_PARSE     YAML syntax, expression syntax
@@ -116,6 +118,15 @@ typedef enum pp_sm_var {
     PP_SM_VAR_RAGDOLL_SETTLED,     /* bool: the ragdoll rests (speed below settle_speed long enough) */
     PP_SM_VAR_FACING_UP,           /* bool: the settled ragdoll lies on its back */
     PP_SM_VAR_FACING_DOWN,         /* bool: the settled ragdoll lies on its front */
+    /* the world (runtime/world/pp_world.h, pp_world_character_context); without a world:
+       object_distance 1000 (PP_WORLD_FAR), object_kind 0, the others 0 / false */
+    PP_SM_VAR_OBJECT_DISTANCE,     /* number m: horizontal, root to the nearest free object's surface */
+    PP_SM_VAR_OBJECT_BEARING,      /* number deg (-180, 180]: its direction from the facing, + = left */
+    PP_SM_VAR_OBJECT_HEIGHT,       /* number m: its grab point above the floor */
+    PP_SM_VAR_OBJECT_SIZE,         /* number m: its radius (a box prop's bounding radius) */
+    PP_SM_VAR_OBJECT_KIND,         /* number: 0 none, 1 snowball, 2 prop (pp_object_kind) */
+    PP_SM_VAR_HOLDING,             /* bool: the character holds an object */
+    PP_SM_VAR_BOX_CONTACT,         /* bool: the character's bounds touch a box (within 2 cm) */
     PP_SM_VAR_COUNT_
 } pp_sm_var;
 

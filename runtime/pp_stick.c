@@ -11,8 +11,7 @@
 static bool finite3(pp_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 static bool finite4(pp_quat q) { return isfinite(q.x) && isfinite(q.y) && isfinite(q.z) && isfinite(q.w); }
 
-/* Slab test. Returns the entry distance in [0, max_t] or -1; inside the box: 0. */
-static float ray_box(pp_vec3 o, pp_vec3 d, const pp_aabb *b, float max_t) {
+float pp_ray_aabb(pp_vec3 o, pp_vec3 d, const pp_aabb *b, float max_t) {
     float t0 = 0.0f, t1 = max_t;
     const float *oo = &o.x, *dd = &d.x, *lo = &b->min.x, *hi = &b->max.x;
     for (int i = 0; i < 3; ++i) {
@@ -37,6 +36,44 @@ static float ray_box(pp_vec3 o, pp_vec3 d, const pp_aabb *b, float max_t) {
 static bool point_in_box(pp_vec3 p, const pp_aabb *b) {
     return p.x >= b->min.x && p.x <= b->max.x && p.y >= b->min.y && p.y <= b->max.y && p.z >= b->min.z &&
            p.z <= b->max.z;
+}
+
+bool pp_aabb_contains(const pp_aabb *b, pp_vec3 p) { return point_in_box(p, b); }
+
+float pp_stick_cast(pp_vec3 from, pp_vec3 dir, float len, float floor_y, const pp_aabb *boxes, uint32_t box_count,
+                    int32_t *out_box_or_null) {
+    float t_hit = len;
+    int32_t box = -1;
+    if (dir.y < -1e-6f && from.y >= floor_y) {
+        float t = (floor_y - from.y) / dir.y;
+        if (t < t_hit) t_hit = t;
+    }
+    for (uint32_t i = 0; i < box_count; ++i) {
+        if (point_in_box(from, &boxes[i])) continue;
+        float t = pp_ray_aabb(from, dir, &boxes[i], len);
+        if (t >= 0.0f && t < t_hit) t_hit = t, box = (int32_t)i;
+    }
+    if (out_box_or_null) *out_box_or_null = box;
+    return t_hit;
+}
+
+bool pp_stick_shorten(pp_vec3 from, pp_vec3 to, float floor_y, const pp_aabb *boxes, uint32_t box_count,
+                      float clearance, float min_length, pp_vec3 *out_end, int32_t *out_box_or_null) {
+    *out_end = to;
+    if (out_box_or_null) *out_box_or_null = -1;
+    pp_vec3 seg = pp_v3_sub(to, from);
+    float len = pp_v3_len(seg);
+    if (!(len > 1e-6f)) return false;
+    pp_vec3 dir = pp_v3_scale(seg, 1.0f / len);
+    float t_hit = pp_stick_cast(from, dir, len, floor_y, boxes, box_count, out_box_or_null);
+    if (!(t_hit < len - 1e-5f)) {
+        if (out_box_or_null) *out_box_or_null = -1;
+        return false;
+    }
+    float t = t_hit - clearance;
+    if (t < min_length) t = min_length < len ? min_length : len;
+    *out_end = pp_v3_add(from, pp_v3_scale(dir, t));
+    return true;
 }
 
 static bool box_ok(const pp_aabb *b) {
@@ -152,7 +189,7 @@ pp_result pp_stick_update(pp_stick *stick, const pp_phone_sample *sample, const 
     o.phone_position = p;
     o.phone_orientation = q;
     o.ray_direction = pp_quat_rotate(q, d->forward);
-    const float hit = ray_box(p, o.ray_direction, &character->bounds, d->max_grab_distance);
+    const float hit = pp_ray_aabb(p, o.ray_direction, &character->bounds, d->max_grab_distance);
     o.pointing = hit >= 0.0f;
 
     /* Touch edges. */
@@ -181,28 +218,12 @@ pp_result pp_stick_update(pp_stick *stick, const pp_phone_sample *sample, const 
         pp_vec3 target = pp_v3_add(p, pp_quat_rotate(q, s->local_anchor));
         pp_vec3 grab = pp_v3_add(p, pp_quat_rotate(q, s->local_grab));
         /* Cast along the stick (phone -> target) against the floor and the boxes. */
-        pp_vec3 seg = pp_v3_sub(target, p);
-        float len = pp_v3_len(seg);
-        if (len > 1e-6f) {
-            pp_vec3 dir = pp_v3_scale(seg, 1.0f / len);
-            float t_hit = len;
-            if (dir.y < -1e-6f && p.y >= d->floor_y) {
-                float t = (d->floor_y - p.y) / dir.y;
-                if (t < t_hit) t_hit = t;
-            }
-            for (uint32_t i = 0; i < d->box_count; ++i) {
-                if (point_in_box(p, &d->boxes[i])) continue;
-                float t = ray_box(p, dir, &d->boxes[i], len);
-                if (t >= 0.0f && t < t_hit) t_hit = t;
-            }
-            if (t_hit < len - 1e-5f) {
-                float t = t_hit - d->clearance;
-                if (t < d->min_length) t = d->min_length < len ? d->min_length : len;
-                pp_vec3 shortened = pp_v3_add(p, pp_v3_scale(dir, t));
-                grab = pp_v3_add(grab, pp_v3_sub(shortened, target));
-                target = shortened;
-                o.shortened = true;
-            }
+        pp_vec3 shortened;
+        if (pp_stick_shorten(p, target, d->floor_y, d->boxes, d->box_count, d->clearance, d->min_length, &shortened,
+                             NULL)) {
+            grab = pp_v3_add(grab, pp_v3_sub(shortened, target));
+            target = shortened;
+            o.shortened = true;
         }
         if (target.y < d->floor_y) {
             grab.y += d->floor_y - target.y;

@@ -133,6 +133,25 @@ pp_result pp_stick_update(pp_stick *stick, const pp_phone_sample *sample, const 
 /* Lets go without a touch-up (e.g. the character was removed). */
 void pp_stick_release(pp_stick *stick);
 
+/* ---- the geometry the stick uses, shared with the world (runtime/world/pp_world.h) ---- */
+
+/* Slab test of the ray origin + t dir, t in [0, max_t] (dir need not be unit; t is in its
+ * units): the entry t, 0 when origin is inside the box, -1 on a miss. */
+float pp_ray_aabb(pp_vec3 origin, pp_vec3 dir, const pp_aabb *box, float max_t);
+bool pp_aabb_contains(const pp_aabb *box, pp_vec3 p);   /* faces included */
+/* First contact of the segment from + t dir, t in [0, len] (dir unit), with the floor plane
+ * y = floor_y (only when from is on or above it and the segment descends) and the boxes (a
+ * box that contains from is ignored): t of the contact, len when nothing is in the way.
+ * *out_box_or_null: index of the box hit first, -1 for the floor or nothing. */
+float pp_stick_cast(pp_vec3 from, pp_vec3 dir, float len, float floor_y, const pp_aabb *boxes, uint32_t box_count,
+                    int32_t *out_box_or_null);
+/* The stick's shortening rule (see Model): when the segment from -> to meets the floor or a
+ * box, *out_end stops clearance before the contact (never nearer than min_length to from,
+ * nor beyond to) and the call returns true; else *out_end = to and it returns false. The
+ * floor clamp of the end (end.y >= floor_y) is the caller's. */
+bool pp_stick_shorten(pp_vec3 from, pp_vec3 to, float floor_y, const pp_aabb *boxes, uint32_t box_count,
+                      float clearance, float min_length, pp_vec3 *out_end, int32_t *out_box_or_null);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,241 @@
+/* pp_world.c: world instance, object / ray / segment queries, the machine's world context.
+ * Boxes and the floor go through the MotionStick's own geometry (pp_stick.h). */
+#include "pp_world.h"
+
+#include <assert.h>
+#include <math.h>
+#include <string.h>
+
+#include "pp_sm.h"
+
+static bool finite3(pp_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+static pp_quat yaw_quat(float yaw) { return pp_quat_axis_angle(pp_v3(0.0f, 1.0f, 0.0f), yaw); }
+
+void pp_world_init(pp_world *w, const pp_scene *scene) {
+    assert(w);
+    memset(w, 0, sizeof *w);
+    w->scene = scene;
+    if (!scene) return;
+    w->floor_y = scene->floor_y;
+    w->boxes = scene->boxes;
+    w->box_count = scene->box_count;
+    for (uint32_t i = 0; i < scene->object_count; ++i) {
+        const pp_scene_object *so = &scene->objects[i];
+        pp_world_object *o = &w->objects[i];
+        o->kind = so->kind;
+        o->shape = so->shape;
+        o->position = so->position;
+        o->rotation = yaw_quat(so->yaw);
+        o->radius = so->radius;
+        o->max_radius = so->max_radius;
+        o->half_extents = so->half_extents;
+        o->grab = so->grab;
+        o->held_by = -1;
+    }
+    w->object_count = scene->object_count;
+    w->character_count = scene->character_count;
+}
+
+pp_result pp_world_add_object(pp_world *w, const pp_world_object *o, uint32_t *out_index) {
+    assert(w && o);
+    if (w->object_count >= PP_WORLD_MAX_OBJECTS) return PP_ERR_LIMIT;
+    if ((o->kind != PP_OBJECT_SNOWBALL && o->kind != PP_OBJECT_PROP) || !finite3(o->position) || !finite3(o->grab) ||
+        !(o->radius > 0.0f) || !isfinite(o->radius) || !(o->max_radius >= o->radius) || !isfinite(o->max_radius) ||
+        !finite3(o->half_extents) || !(o->half_extents.x > 0.0f && o->half_extents.y > 0.0f && o->half_extents.z > 0.0f) ||
+        !(pp_quat_dot(o->rotation, o->rotation) > 0.25f))
+        return PP_ERR_INVALID_ARGUMENT;
+    w->objects[w->object_count] = *o;
+    w->objects[w->object_count].rotation = pp_quat_normalize(o->rotation);
+    if (out_index) *out_index = w->object_count;
+    ++w->object_count;
+    return PP_OK;
+}
+
+pp_result pp_world_set_character_bounds(pp_world *w, uint32_t slot, const pp_aabb *b) {
+    assert(w);
+    if (slot >= PP_WORLD_MAX_CHARACTERS) return PP_ERR_INVALID_ARGUMENT;
+    if (b && !(finite3(b->min) && finite3(b->max) && b->min.x <= b->max.x && b->min.y <= b->max.y &&
+               b->min.z <= b->max.z))
+        return PP_ERR_INVALID_ARGUMENT;
+    w->character_present[slot] = b != NULL;
+    if (b) w->character_bounds[slot] = *b;
+    if (slot >= w->character_count) w->character_count = slot + 1;
+    return PP_OK;
+}
+
+pp_result pp_world_hold(pp_world *w, uint32_t object, int32_t slot) {
+    assert(w);
+    if (object >= w->object_count || slot < -1 || slot >= PP_WORLD_MAX_CHARACTERS) return PP_ERR_INVALID_ARGUMENT;
+    pp_world_object *o = &w->objects[object];
+    if (slot >= 0 && o->held_by >= 0 && o->held_by != slot) return PP_ERR_INVALID_ARGUMENT;
+    o->held_by = slot;
+    return PP_OK;
+}
+
+pp_vec3 pp_world_object_grab_point(const pp_world_object *o) {
+    return pp_v3_add(o->position, pp_quat_rotate(o->rotation, o->grab));
+}
+
+/* Horizontal distance from p to the object's footprint (0 inside it). */
+static float footprint_distance(const pp_world_object *o, pp_vec3 p) {
+    const float dx = p.x - o->position.x, dz = p.z - o->position.z;
+    if (o->shape == PP_SHAPE_SPHERE) return fmaxf(0.0f, hypotf(dx, dz) - o->radius);
+    /* into the box's frame (yaw only affects x, z; a full rotation is projected) */
+    const pp_vec3 l = pp_quat_rotate(pp_quat_conjugate(o->rotation), pp_v3(dx, 0.0f, dz));
+    const float ex = fmaxf(0.0f, fabsf(l.x) - o->half_extents.x), ez = fmaxf(0.0f, fabsf(l.z) - o->half_extents.z);
+    return hypotf(ex, ez);
+}
+
+static void nearest_none(pp_world_nearest *out) {
+    memset(out, 0, sizeof *out);
+    out->object = -1;
+    out->kind = PP_OBJECT_NONE;
+    out->distance = PP_WORLD_FAR;
+}
+
+pp_result pp_world_nearest_object(const pp_world *w, pp_vec3 point, pp_world_nearest *out) {
+    assert(w && out);
+    nearest_none(out);
+    if (!finite3(point)) return PP_ERR_INVALID_ARGUMENT;
+    float best = PP_WORLD_FAR;
+    int32_t bi = -1;
+    for (uint32_t i = 0; i < w->object_count; ++i) {
+        const pp_world_object *o = &w->objects[i];
+        if (o->kind == PP_OBJECT_NONE || o->held_by >= 0) continue;
+        const float d = footprint_distance(o, point);
+        if (d < best) best = d, bi = (int32_t)i;
+    }
+    if (bi < 0) return PP_OK;
+    const pp_world_object *o = &w->objects[bi];
+    out->object = bi;
+    out->kind = o->kind;
+    out->distance = best;
+    const float dx = o->position.x - point.x, dz = o->position.z - point.z, h = hypotf(dx, dz);
+    out->direction = h > 1e-6f ? pp_v3(dx / h, 0.0f, dz / h) : pp_v3(0.0f, 0.0f, 0.0f);
+    out->size = o->radius;
+    out->grab_point = pp_world_object_grab_point(o);
+    out->height = out->grab_point.y - w->floor_y;
+    return PP_OK;
+}
+
+/* Ray vs sphere: entry t in [0, max_t] or -1; origin inside: -1 (ignored, like boxes). */
+static float ray_sphere(pp_vec3 o, pp_vec3 d, pp_vec3 c, float r, float max_t) {
+    const pp_vec3 oc = pp_v3_sub(o, c);
+    const float b = pp_v3_dot(oc, d), cc = pp_v3_dot(oc, oc) - r * r;
+    if (cc <= 0.0f) return -1.0f;
+    const float disc = b * b - cc;
+    if (disc < 0.0f) return -1.0f;
+    const float t = -b - sqrtf(disc);
+    return t >= 0.0f && t <= max_t ? t : -1.0f;
+}
+
+static float ray_object(const pp_world_object *ob, pp_vec3 o, pp_vec3 d, float max_t) {
+    if (ob->shape == PP_SHAPE_SPHERE) return ray_sphere(o, d, ob->position, ob->radius, max_t);
+    const pp_quat inv = pp_quat_conjugate(ob->rotation);
+    const pp_vec3 lo = pp_quat_rotate(inv, pp_v3_sub(o, ob->position)), ld = pp_quat_rotate(inv, d);
+    const pp_aabb box = {pp_v3_scale(ob->half_extents, -1.0f), ob->half_extents};
+    if (pp_aabb_contains(&box, lo)) return -1.0f;
+    return pp_ray_aabb(lo, ld, &box, max_t);
+}
+
+pp_result pp_world_ray_cast(const pp_world *w, pp_vec3 origin, pp_vec3 dir, float max_distance, pp_world_hit *out) {
+    assert(w && out);
+    memset(out, 0, sizeof *out);
+    out->kind = PP_WORLD_HIT_NONE;
+    out->index = -1;
+    out->distance = max_distance;
+    const float dl = pp_v3_len(dir);
+    if (!finite3(origin) || !finite3(dir) || !(dl > 1e-9f) || !(max_distance >= 0.0f) || !isfinite(max_distance))
+        return PP_ERR_INVALID_ARGUMENT;
+    const pp_vec3 d = pp_v3_scale(dir, 1.0f / dl);
+    int32_t box = -1;
+    float best = pp_stick_cast(origin, d, max_distance, w->floor_y, w->boxes, w->box_count, &box);
+    if (best < max_distance) {
+        out->kind = box >= 0 ? PP_WORLD_HIT_BOX : PP_WORLD_HIT_FLOOR;
+        out->index = box;
+    }
+    for (uint32_t i = 0; i < w->object_count; ++i) {
+        if (w->objects[i].kind == PP_OBJECT_NONE) continue;
+        const float t = ray_object(&w->objects[i], origin, d, best);
+        if (t >= 0.0f && t < best) best = t, out->kind = PP_WORLD_HIT_OBJECT, out->index = (int32_t)i;
+    }
+    for (uint32_t i = 0; i < w->character_count; ++i) {
+        if (!w->character_present[i] || pp_aabb_contains(&w->character_bounds[i], origin)) continue;
+        const float t = pp_ray_aabb(origin, d, &w->character_bounds[i], best);
+        if (t >= 0.0f && t < best) best = t, out->kind = PP_WORLD_HIT_CHARACTER, out->index = (int32_t)i;
+    }
+    out->distance = best;
+    out->point = pp_v3_add(origin, pp_v3_scale(d, best));
+    return PP_OK;
+}
+
+pp_result pp_world_shorten_segment(const pp_world *w, pp_vec3 from, pp_vec3 to, float clearance, float min_length,
+                                   pp_world_segment *out) {
+    assert(w && out);
+    memset(out, 0, sizeof *out);
+    out->end = to;
+    out->box = -1;
+    if (!finite3(from) || !finite3(to) || !(clearance >= 0.0f) || !isfinite(clearance) || !(min_length > 0.0f) ||
+        !isfinite(min_length))
+        return PP_ERR_INVALID_ARGUMENT;
+    int32_t box = -1;
+    pp_vec3 end;
+    if (pp_stick_shorten(from, to, w->floor_y, w->boxes, w->box_count, clearance, min_length, &end, &box)) {
+        out->shortened = true;
+        out->contact = box >= 0 ? PP_WORLD_HIT_BOX : PP_WORLD_HIT_FLOOR;
+        out->box = box;
+    }
+    if (end.y < w->floor_y) {
+        end.y = w->floor_y;
+        if (!out->shortened) out->contact = PP_WORLD_HIT_FLOOR;
+        out->shortened = true;
+    }
+    out->end = end;
+    return PP_OK;
+}
+
+static bool near_box(const pp_aabb *a, const pp_aabb *b, float gap) {
+    return a->min.x <= b->max.x + gap && a->max.x >= b->min.x - gap && a->min.y <= b->max.y + gap &&
+           a->max.y >= b->min.y - gap && a->min.z <= b->max.z + gap && a->max.z >= b->min.z - gap;
+}
+
+void pp_world_character_context(const pp_world *w, int32_t slot, pp_vec3 root, float yaw, const pp_aabb *bounds,
+                                pp_world_context *out) {
+    assert(out);
+    memset(out, 0, sizeof *out);
+    out->object_distance = PP_WORLD_FAR;
+    out->object_kind = PP_OBJECT_NONE;
+    if (!w) return;
+    pp_world_nearest n;
+    if (pp_world_nearest_object(w, root, &n) == PP_OK && n.object >= 0) {
+        out->object_distance = n.distance;
+        out->object_kind = n.kind;
+        out->object_size = n.size;
+        out->object_height = n.height;
+        if (n.direction.x != 0.0f || n.direction.z != 0.0f) {
+            float a = atan2f(n.direction.x, n.direction.z) - (isfinite(yaw) ? yaw : 0.0f);
+            a = fmodf(a, 2.0f * PP_PI);
+            if (a > PP_PI) a -= 2.0f * PP_PI;
+            if (a <= -PP_PI) a += 2.0f * PP_PI;
+            out->object_bearing = a * (180.0f / PP_PI);
+        }
+    }
+    if (slot >= 0)
+        for (uint32_t i = 0; i < w->object_count; ++i)
+            if (w->objects[i].kind != PP_OBJECT_NONE && w->objects[i].held_by == slot) out->holding = true;
+    if (bounds)
+        for (uint32_t i = 0; i < w->box_count && !out->box_contact; ++i)
+            out->box_contact = near_box(bounds, &w->boxes[i], PP_WORLD_CONTACT_GAP);
+}
+
+void pp_world_context_write(const pp_world_context *c, float *v) {
+    assert(c && v);
+    v[PP_SM_VAR_OBJECT_DISTANCE] = c->object_distance;
+    v[PP_SM_VAR_OBJECT_BEARING] = c->object_bearing;
+    v[PP_SM_VAR_OBJECT_HEIGHT] = c->object_height;
+    v[PP_SM_VAR_OBJECT_SIZE] = c->object_size;
+    v[PP_SM_VAR_OBJECT_KIND] = (float)c->object_kind;
+    v[PP_SM_VAR_HOLDING] = c->holding ? 1.0f : 0.0f;
+    v[PP_SM_VAR_BOX_CONTACT] = c->box_contact ? 1.0f : 0.0f;
+}

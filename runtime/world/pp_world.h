@@ -1,0 +1,162 @@
+/* pp_world.h: the world the characters live in (issue 14; paper 3.1, 3.2): the floor, the
+ * static boxes, the manipulable objects and the characters' bounds, and the queries the
+ * state machine's context and the MotionStick read. No GL, no allocation.
+ *
+ * Data vs instance
+ *   A pp_scene (pp_scene.h) is the immutable data loaded from a scene file. A pp_world is
+ *   one running instance of it: a plain caller-owned struct with fixed-size tables (no
+ *   allocation at all) holding what moves: each object's pose, radius (snowballs grow)
+ *   and holder, and each character's bounds as its host last reported them. It borrows
+ *   the scene's boxes: the scene must outlive the world. pp_world_init without a scene
+ *   gives an empty world (floor y = 0, nothing in it).
+ *
+ * Queries (all const, reentrant; a world is written by one thread at a time)
+ *   pp_world_nearest_object  the free object nearest to a point: horizontal distance to
+ *                            its surface, direction, kind, size, grab point
+ *   pp_world_ray_cast        what a ray meets first: floor, box, object or character
+ *                            (what the phone points at, paper Fig. 6)
+ *   pp_world_shorten_segment a segment stopped before the floor and the boxes: the
+ *                            MotionStick's own rule (pp_stick_shorten), not a copy
+ *   pp_world_character_context / pp_world_context_write
+ *                            the state machine's world variables for one character
+ *
+ * Bad inputs (non-finite points, a zero direction, a bad index) are caller bugs: the
+ * queries return PP_ERR_INVALID_ARGUMENT and write the "nothing" answer.
+ *
+ * Usage
+ *   pp_world world; pp_world_init(&world, scene);
+ *   stick desc: d.floor_y = world.floor_y; d.boxes = world.boxes; d.box_count = world.box_count;
+ *   per frame: pp_world_set_character_bounds(&world, slot, &bounds);
+ *              pp_world_context c; pp_world_character_context(&world, slot, root, yaw, &bounds, &c);
+ *              pp_world_context_write(&c, sm.vars);
+ */
+#ifndef PP_WORLD_H
+#define PP_WORLD_H
+
+#include "pp_base.h"
+#include "pp_math.h"
+#include "pp_scene.h"
+#include "pp_stick.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PP_WORLD_MAX_OBJECTS PP_SCENE_MAX_OBJECTS
+#define PP_WORLD_MAX_CHARACTERS PP_SCENE_MAX_CHARACTERS
+/* The distance a query reports when there is nothing: large but finite, because a
+ * non-finite context value sends the state machine to its default state. */
+#define PP_WORLD_FAR 1000.0f
+/* Bounds closer to a box than this count as touching it (box_contact). */
+#define PP_WORLD_CONTACT_GAP 0.02f
+
+typedef struct pp_world_object {
+    pp_object_kind kind;       /* PP_OBJECT_NONE: an empty slot */
+    pp_prop_shape shape;
+    pp_vec3 position;          /* centre, world */
+    pp_quat rotation;
+    float radius;              /* spheres; a box's bounding radius */
+    float max_radius;          /* snowball growth bound */
+    pp_vec3 half_extents;      /* boxes (spheres: radius on every axis) */
+    pp_vec3 grab;              /* grab point in the object's frame */
+    int32_t held_by;           /* character slot, -1 when free */
+} pp_world_object;
+
+typedef struct pp_world {
+    const pp_scene *scene;     /* borrowed, may be NULL */
+    float floor_y;
+    const pp_aabb *boxes;      /* the scene's (borrowed) */
+    uint32_t box_count;
+    uint32_t object_count;
+    pp_world_object objects[PP_WORLD_MAX_OBJECTS];
+    uint32_t character_count;  /* slots with bounds (the scene's characters first) */
+    bool character_present[PP_WORLD_MAX_CHARACTERS];
+    pp_aabb character_bounds[PP_WORLD_MAX_CHARACTERS];
+} pp_world;
+
+/* Objects at their scene pose, free; character slots for the scene's characters, absent
+ * until their bounds are set. */
+void pp_world_init(pp_world *world, const pp_scene *scene_or_null);
+
+/* Adds an object (tools, tests, a snowball made at run time). PP_ERR_LIMIT when full,
+ * PP_ERR_INVALID_ARGUMENT for a non-finite or non-positive size. */
+pp_result pp_world_add_object(pp_world *world, const pp_world_object *object, uint32_t *out_index_or_null);
+/* present = false removes the character from ray casts. */
+pp_result pp_world_set_character_bounds(pp_world *world, uint32_t slot, const pp_aabb *bounds_or_null);
+/* Grab / release: held_by = slot or -1. PP_ERR_INVALID_ARGUMENT for a bad index, or a
+ * grab of an object another character holds. */
+pp_result pp_world_hold(pp_world *world, uint32_t object, int32_t slot_or_minus_one);
+/* World position of an object's grab point. */
+pp_vec3 pp_world_object_grab_point(const pp_world_object *object);
+
+typedef struct pp_world_nearest {
+    int32_t object;            /* index, -1 when none */
+    pp_object_kind kind;       /* PP_OBJECT_NONE when none */
+    float distance;            /* m, horizontal, point to the object's surface (0 inside its
+                                  footprint); PP_WORLD_FAR when none */
+    pp_vec3 direction;         /* unit, horizontal, point -> object centre (0 when none or
+                                  right above it) */
+    float size;                /* m: sphere radius, box bounding radius */
+    float height;              /* m: the grab point above the floor */
+    pp_vec3 grab_point;        /* world */
+} pp_world_nearest;
+
+/* The nearest free object (held_by < 0) to point, by horizontal distance to its surface
+ * (ties: the lower index). */
+pp_result pp_world_nearest_object(const pp_world *world, pp_vec3 point, pp_world_nearest *out);
+
+typedef enum pp_world_hit_kind {
+    PP_WORLD_HIT_NONE = 0, PP_WORLD_HIT_FLOOR, PP_WORLD_HIT_BOX, PP_WORLD_HIT_OBJECT, PP_WORLD_HIT_CHARACTER
+} pp_world_hit_kind;
+
+typedef struct pp_world_hit {
+    pp_world_hit_kind kind;
+    int32_t index;             /* box, object or character slot; -1 for floor / none */
+    float distance;            /* along the unit ray; max_distance when none */
+    pp_vec3 point;
+} pp_world_hit;
+
+/* The first thing the ray origin + t dir (dir normalised here), t in [0, max_distance],
+ * meets. Like the stick, a box, sphere or character bounds that contains origin is
+ * ignored (the phone is inside it); the floor counts only from above. Objects are
+ * tested in their own frame (box props rotate). */
+pp_result pp_world_ray_cast(const pp_world *world, pp_vec3 origin, pp_vec3 dir, float max_distance,
+                            pp_world_hit *out);
+
+typedef struct pp_world_segment {
+    pp_vec3 end;               /* to, or where the segment stops before a contact */
+    bool shortened;
+    pp_world_hit_kind contact; /* FLOOR or BOX when shortened, else NONE */
+    int32_t box;               /* the box, -1 otherwise */
+} pp_world_segment;
+
+/* from -> to stopped clearance (>= 0) before the floor or a box, never nearer than
+ * min_length (> 0) to from; end.y is then kept on or above the floor (pp_stick's rule). */
+pp_result pp_world_shorten_segment(const pp_world *world, pp_vec3 from, pp_vec3 to, float clearance, float min_length,
+                                   pp_world_segment *out);
+
+/* What the state machine reads about the world (pp_sm.h PP_SM_VAR_OBJECT_* ...). */
+typedef struct pp_world_context {
+    float object_distance;     /* m, horizontal, root to the nearest free object's surface */
+    float object_bearing;      /* degrees in (-180, 180]: the object's direction relative to
+                                  the facing, counter-clockwise seen from above (+90: on the
+                                  character's left, +X when it faces +Z); 0 when none */
+    float object_height;       /* m, its grab point above the floor */
+    float object_size;         /* m, radius (box: bounding radius) */
+    pp_object_kind object_kind;
+    bool holding;              /* an object has held_by == this character's slot */
+    bool box_contact;          /* the character's bounds within PP_WORLD_CONTACT_GAP of a box */
+} pp_world_context;
+
+/* world_or_null NULL (no world): nothing near (distance PP_WORLD_FAR, kind none, the rest
+ * 0, false). slot < 0: a character the world does not know (holds nothing). bounds_or_null
+ * NULL: no box contact. */
+void pp_world_character_context(const pp_world *world_or_null, int32_t slot, pp_vec3 root, float yaw,
+                                const pp_aabb *bounds_or_null, pp_world_context *out);
+/* Writes the context into a pp_sm_instance's vars (the PP_SM_VAR_* world slots). */
+void pp_world_context_write(const pp_world_context *context, float *sm_vars);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PP_WORLD_H */
