@@ -1,5 +1,6 @@
 /* test_scene.c: the scene file loader (runtime/world/pp_scene.h): the default scene, every
  * error kind with its code and file:line:col, limits, paths, a failing allocator. */
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -212,6 +213,36 @@ static void test_limits(void) {
     PP_CHECK(pp_scene_load_memory("", 0, "empty.yaml", NULL, &s, &d) == PP_ERR_SCHEMA);
 }
 
+/* The loader agrees with the schema: every schema-level mistake of the schema test
+ * (runtime/world.cmake writes them into the build tree) fails to load, the minimal one
+ * loads. */
+static void test_schema_cases(void) {
+    const char *dir = PP_BINARY_DIR "/test-tmp/scene-schema";
+    DIR *d = opendir(dir);
+    PP_CHECK_MSG(d != NULL, "%s missing (configure writes it)", dir);
+    if (!d) return;
+    int bad_count = 0, ok_count = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        size_t n = strlen(e->d_name);
+        if (n < 11 || strcmp(e->d_name + n - 11, ".scene.yaml") != 0) continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        pp_scene *s = NULL;
+        pp_diag dg = {0};
+        pp_result r = pp_scene_load_file(path, NULL, &s, &dg);
+        if (strcmp(e->d_name, "minimal_ok.scene.yaml") == 0) {
+            PP_CHECK_MSG(r == PP_OK, "%s", dg.message);
+            ++ok_count;
+        } else {
+            PP_CHECK_MSG(r != PP_OK && dg.line > 0, "%s loads but the schema rejects it", e->d_name);
+            ++bad_count;
+        }
+        pp_scene_destroy(s);
+    }
+    closedir(d);
+    PP_CHECK(ok_count == 1 && bad_count >= 10);
+}
+
 static int allocs_left;
 static void *failing_alloc(size_t size, size_t align, void *user) {
     (void)user;
@@ -241,6 +272,7 @@ int main(void) {
     PP_RUN(test_defaults);
     PP_RUN(test_errors);
     PP_RUN(test_limits);
+    PP_RUN(test_schema_cases);
     PP_RUN(test_allocator);
     return pp_test_finish();
 }
