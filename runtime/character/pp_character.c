@@ -432,6 +432,8 @@ struct pp_character {
     bool prev_foot_contact[PP_CHARACTER_MAX_FEET];
     bool has_prev_feet;
     pp_character_frame frame;
+    const pp_world *world_ref;   /* borrowed, may be NULL (pp_character_desc.world) */
+    uint32_t world_slot;
 };
 
 #ifdef PP_HAVE_PHYSICS
@@ -462,6 +464,9 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     if ((unsigned)desc.mapping >= PP_MAPPING_COUNT_ || !(desc.p_smoothing >= 0.0f) || desc.p_smoothing > 10.0f || !pp_isfinitef(desc.yaw) || !pp_isfinitef(desc.position.x) ||
         !pp_isfinitef(desc.position.z))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc (mapping, position, yaw)");
+    if (desc.world && desc.world_slot >= PP_WORLD_MAX_CHARACTERS)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc: world_slot %u, at most %d",
+                           desc.world_slot, PP_WORLD_MAX_CHARACTERS - 1);
     pp_allocator a = pp_allocator_resolve(&desc.allocator);
     const uint32_t n = def->skeleton->joint_count;
     size_t head = (sizeof(pp_character) + 63) & ~(size_t)63;
@@ -492,6 +497,8 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     }
     ch->root = pp_v3(desc.position.x, ch->stick.desc.floor_y, desc.position.z);
     ch->yaw = desc.yaw;
+    ch->world_ref = desc.world;
+    ch->world_slot = desc.world_slot;
     memcpy(ch->pose, def->skeleton->rest, sizeof(pp_transform) * n);
     memcpy(ch->local, def->skeleton->rest, sizeof(pp_transform) * n);
     pp_sm_instance_init(&ch->sm, def->sm);
@@ -517,6 +524,18 @@ void pp_character_destroy(pp_character *ch) {
 
 const pp_sm_instance *pp_character_sm(const pp_character *ch) { return &ch->sm; }
 const pp_stick_output *pp_character_stick(const pp_character *ch) { return &ch->so; }
+
+pp_result pp_character_set_world(pp_character *ch, const pp_world *world, uint32_t slot) {
+    if (world && slot >= PP_WORLD_MAX_CHARACTERS) return PP_ERR_INVALID_ARGUMENT;
+    ch->world_ref = world;
+    ch->world_slot = slot;
+    return PP_OK;
+}
+
+pp_aabb pp_character_bounds(const pp_character *ch) {
+    pp_aabb b = {pp_v3_add(ch->def->local_bounds.min, ch->root), pp_v3_add(ch->def->local_bounds.max, ch->root)};
+    return b;
+}
 
 static float wrap_angle(float a) {
     while (a > PP_PI) a -= 2.0f * PP_PI;
@@ -1118,6 +1137,9 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     v[PP_SM_VAR_RAGDOLL_SETTLED] = ch->settled ? 1.0f : 0.0f;
     v[PP_SM_VAR_FACING_UP] = ch->face_up ? 1.0f : 0.0f;
     v[PP_SM_VAR_FACING_DOWN] = ch->face_down ? 1.0f : 0.0f;
+    pp_world_context wc;         /* no world: nothing near (see pp_world.h) */
+    pp_world_character_context(ch->world_ref, ch->world_ref ? (int32_t)ch->world_slot : -1, ch->root, ch->yaw, &sc.bounds, &wc);
+    pp_world_context_write(&wc, v);
     double t1 = now(prof);
     if (prof) prof->seconds[PP_STAGE_STICK] += t1 - t0;
     /* 3. state machine */

@@ -102,6 +102,7 @@
 #include "pp_jump.h"
 #include "pp_lookup.h"
 #include "pp_pose.h"
+#include "pp_world.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -147,6 +148,15 @@ typedef struct pp_character_desc {
     float yaw;                 /* initial facing, radians about +Y (0 faces +Z) */
     pp_mapping mapping;        /* locomotion's u -> p map (PP_MAPPING_LOOKUP) */
     float p_smoothing;         /* s, time constant of a low-pass on p (0 = none), 0..10 */
+    /* The world (runtime/world/pp_world.h), borrowed, optional: NULL = none (nothing near,
+     * as before worlds existed). Each update reads it for the machine's world variables
+     * (object_distance, object_bearing, object_height, object_size, object_kind, holding,
+     * box_contact; pp_world_character_context at the root, facing and bounds of the
+     * previous frame); world_slot is this character's slot in it (holding). It must
+     * outlive the character or be replaced with pp_character_set_world. The stick's floor
+     * and boxes stay desc.stick's: pp_world_fill_stick_desc copies the world's. */
+    const pp_world *world;
+    uint32_t world_slot;       /* < PP_WORLD_MAX_CHARACTERS */
 } pp_character_desc;
 
 pp_result pp_character_create(const pp_character_def *def, const pp_character_desc *desc_or_null,
@@ -223,6 +233,11 @@ pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def,
                               pp_diag *diag);
 
 const pp_sm_instance *pp_character_sm(const pp_character *ch);
+/* Replaces the borrowed world (NULL: none). PP_ERR_INVALID_ARGUMENT for a bad slot. */
+pp_result pp_character_set_world(pp_character *ch, const pp_world *world_or_null, uint32_t slot);
+/* The character's bounds in the world now (what the stick's ray must hit; the host
+ * reports them with pp_world_set_character_bounds). */
+pp_aabb pp_character_bounds(const pp_character *ch);
 const pp_stick_output *pp_character_stick(const pp_character *ch);
 
 /* ---- metrics (definitions: ../shared/design/expectations.md) ----------------------

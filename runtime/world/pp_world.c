@@ -73,6 +73,13 @@ pp_result pp_world_hold(pp_world *w, uint32_t object, int32_t slot) {
     return PP_OK;
 }
 
+void pp_world_fill_stick_desc(const pp_world *w, pp_stick_desc *d) {
+    assert(w && d);
+    d->floor_y = w->floor_y;
+    d->boxes = w->boxes;
+    d->box_count = w->box_count;
+}
+
 pp_vec3 pp_world_object_grab_point(const pp_world_object *o) {
     return pp_v3_add(o->position, pp_quat_rotate(o->rotation, o->grab));
 }

@@ -25,7 +25,7 @@
  *
  * Usage
  *   pp_world world; pp_world_init(&world, scene);
- *   stick desc: d.floor_y = world.floor_y; d.boxes = world.boxes; d.box_count = world.box_count;
+ *   pp_stick_desc d = {0}; pp_world_fill_stick_desc(&world, &d);   (or a pp_character_desc's .stick)
  *   per frame: pp_world_set_character_bounds(&world, slot, &bounds);
  *              pp_world_context c; pp_world_character_context(&world, slot, root, yaw, &bounds, &c);
  *              pp_world_context_write(&c, sm.vars);
@@ -86,6 +86,8 @@ pp_result pp_world_set_character_bounds(pp_world *world, uint32_t slot, const pp
 /* Grab / release: held_by = slot or -1. PP_ERR_INVALID_ARGUMENT for a bad index, or a
  * grab of an object another character holds. */
 pp_result pp_world_hold(pp_world *world, uint32_t object, int32_t slot_or_minus_one);
+/* Sets the stick's floor_y, boxes and box_count to the world's (the rest untouched). */
+void pp_world_fill_stick_desc(const pp_world *world, pp_stick_desc *desc);
 /* World position of an object's grab point. */
 pp_vec3 pp_world_object_grab_point(const pp_world_object *object);
 
