@@ -32,6 +32,8 @@ void pp_world_init(pp_world *w, const pp_scene *scene) {
         o->half_extents = so->half_extents;
         o->grab = so->grab;
         o->held_by = -1;
+        o->attach_joint = -1;
+        o->attach_rotation = pp_quat_identity();
     }
     w->object_count = scene->object_count;
     w->character_count = scene->character_count;
@@ -47,6 +49,8 @@ pp_result pp_world_add_object(pp_world *w, const pp_world_object *o, uint32_t *o
         return PP_ERR_INVALID_ARGUMENT;
     w->objects[w->object_count] = *o;
     w->objects[w->object_count].rotation = pp_quat_normalize(o->rotation);
+    w->objects[w->object_count].attach_joint = -1;
+    w->objects[w->object_count].attach_rotation = pp_quat_identity();
     if (out_index) *out_index = w->object_count;
     ++w->object_count;
     return PP_OK;
@@ -70,7 +74,42 @@ pp_result pp_world_hold(pp_world *w, uint32_t object, int32_t slot) {
     pp_world_object *o = &w->objects[object];
     if (slot >= 0 && o->held_by >= 0 && o->held_by != slot) return PP_ERR_INVALID_ARGUMENT;
     o->held_by = slot;
+    o->attach_joint = -1;
     return PP_OK;
+}
+
+pp_result pp_world_attach(pp_world *w, uint32_t object, int32_t slot, int32_t joint, pp_vec3 jp, pp_quat jr) {
+    assert(w);
+    if (slot < 0 || joint < 0 || !finite3(jp) || !(pp_quat_dot(jr, jr) > 0.25f)) return PP_ERR_INVALID_ARGUMENT;
+    pp_result r = pp_world_hold(w, object, slot);
+    if (r != PP_OK) return r;
+    pp_world_object *o = &w->objects[object];
+    const pp_quat inv = pp_quat_conjugate(pp_quat_normalize(jr));
+    o->attach_joint = joint;
+    o->attach_offset = pp_quat_rotate(inv, pp_v3_sub(o->position, jp));
+    o->attach_rotation = pp_quat_normalize(pp_quat_mul(inv, o->rotation));
+    return PP_OK;
+}
+
+void pp_world_follow(pp_world *w, uint32_t object, pp_vec3 jp, pp_quat jr) {
+    assert(w && object < w->object_count);
+    pp_world_object *o = &w->objects[object];
+    if (o->attach_joint < 0) return;
+    jr = pp_quat_normalize(jr);
+    o->position = pp_v3_add(jp, pp_quat_rotate(jr, o->attach_offset));
+    o->rotation = pp_quat_normalize(pp_quat_mul(jr, o->attach_rotation));
+}
+
+void pp_world_put_down(pp_world *w, uint32_t object) {
+    assert(w && object < w->object_count);
+    pp_world_object *o = &w->objects[object];
+    o->held_by = -1;
+    o->attach_joint = -1;
+    /* upright: keep the heading of its forward axis only */
+    const pp_vec3 f = pp_quat_rotate(o->rotation, pp_v3(0.0f, 0.0f, 1.0f));
+    const float yaw = (fabsf(f.x) + fabsf(f.z) > 1e-6f) ? atan2f(f.x, f.z) : 0.0f;
+    o->rotation = yaw_quat(yaw);
+    o->position.y = w->floor_y + (o->shape == PP_SHAPE_SPHERE ? o->radius : o->half_extents.y);
 }
 
 void pp_world_fill_stick_desc(const pp_world *w, pp_stick_desc *d) {

@@ -60,6 +60,11 @@ typedef struct pp_world_object {
     pp_vec3 half_extents;      /* boxes (spheres: radius on every axis) */
     pp_vec3 grab;              /* grab point in the object's frame */
     int32_t held_by;           /* character slot, -1 when free */
+    /* carried by a joint of its holder (pp_world_attach): the object's pose in the
+     * joint's frame; attach_joint -1 when held without one */
+    int32_t attach_joint;
+    pp_vec3 attach_offset;
+    pp_quat attach_rotation;
 } pp_world_object;
 
 typedef struct pp_world {
@@ -86,6 +91,15 @@ pp_result pp_world_set_character_bounds(pp_world *world, uint32_t slot, const pp
 /* Grab / release: held_by = slot or -1. PP_ERR_INVALID_ARGUMENT for a bad index, or a
  * grab of an object another character holds. */
 pp_result pp_world_hold(pp_world *world, uint32_t object, int32_t slot_or_minus_one);
+/* Held by slot and carried by its joint, whose world pose is (joint_position,
+ * joint_rotation) now: the object keeps its pose relative to it (pp_world_follow).
+ * PP_ERR_INVALID_ARGUMENT like pp_world_hold. */
+pp_result pp_world_attach(pp_world *world, uint32_t object, int32_t slot, int32_t joint, pp_vec3 joint_position,
+                          pp_quat joint_rotation);
+/* Moves an attached object with its joint's new world pose. */
+void pp_world_follow(pp_world *world, uint32_t object, pp_vec3 joint_position, pp_quat joint_rotation);
+/* Lets go and puts it down where it is: upright on its yaw, resting on the floor. */
+void pp_world_put_down(pp_world *world, uint32_t object);
 /* Sets the stick's floor_y, boxes and box_count to the world's (the rest untouched). */
 void pp_world_fill_stick_desc(const pp_world *world, pp_stick_desc *desc);
 /* World position of an object's grab point. */
