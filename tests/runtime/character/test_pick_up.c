@@ -217,6 +217,69 @@ static void test_carry(void) {
     PP_CHECK(pp_logic_pick_up.enter(&st, &g_params, &f) == PP_ERR_INVALID_ARGUMENT);   /* someone else holds it */
 }
 
+/* Largest second difference of any joint's world position between frames (m per frame^2),
+ * fed one frame at a time. */
+typedef struct pop_meter { pp_vec3 p0[MAX_J], p1[MAX_J]; int frames; float worst; } pop_meter;
+static void pop_add(pop_meter *m, uint32_t n) {
+    for (uint32_t j = 0; j < n; ++j) {
+        const pp_vec3 p = pp_mat4_translation(&g_model[j]);
+        if (m->frames >= 2) {
+            const float d = pp_v3_len(pp_v3_add(pp_v3_sub(p, pp_v3_scale(m->p1[j], 2.0f)), m->p0[j]));
+            if (d > m->worst) m->worst = d;
+        }
+        m->p0[j] = m->p1[j];
+        m->p1[j] = p;
+    }
+    ++m->frames;
+}
+
+/* Joint pops (issue 14: "no joint pop above the locomotion's own largest second
+ * difference"): pick_up's largest second difference of any joint's world position, from
+ * 8 directions to an object on the floor, against the fixture's own walk and run (root
+ * moving at their design speed), same 60 Hz. */
+static void test_pops(void) {
+    const uint32_t n = g_fix->skeleton.joint_count;
+    pop_meter loco = {0};
+    float loco_worst = 0.0f;
+    for (int c = 1; c <= 2; ++c, loco_worst = fmaxf(loco_worst, loco.worst), memset(&loco, 0, sizeof loco))
+        for (int k = 0; k < 120; ++k) {
+            const float t = (float)k * DT;
+            animate(&g_fix->clips[c], t);
+            pp_logic_frame f = frame_for(NULL, pp_v3(0, 0, g_fix->design_speed[c] * t), 0.0f);
+            PP_CHECK(pp_logic_pose_to_world(&f) == PP_OK);
+            pop_add(&loco, n);
+        }
+    float worst_pick = 0.0f;
+    for (int d = 0; d < 8; ++d) {
+        const float a = (float)d * PP_PI / 4.0f;
+        pp_world w;
+        pp_world_init(&w, NULL);
+        const pp_vec3 obj_at = pp_v3(0.0f, 0.15f, 0.0f);
+        const uint32_t obj = add_prop(&w, obj_at, 0.04f);
+        pp_logic_frame f = frame_for(&w, pp_v3(0.7f * sinf(a), 0, 0.7f * cosf(a)), a + 1.5f * PP_PI);
+        pp_pick_up_state st;
+        memset(&st, 0, sizeof st);
+        st.object = obj;
+        animate(&g_fix->clips[3], 0.0f);
+        PP_CHECK(pp_logic_pick_up.enter(&st, &g_params, &f) == PP_OK);
+        pop_meter m = {0};
+        PP_CHECK(pp_logic_pose_to_world(&f) == PP_OK);
+        pop_add(&m, n);
+        for (int k = 1; k <= 45; ++k) {
+            animate(&g_fix->clips[3], (float)k * DT);
+            f.dt = DT;
+            PP_CHECK(pp_logic_pick_up.update(&st, &g_params, &f) == PP_OK);
+            pop_add(&m, n);
+        }
+        if (m.worst > worst_pick) worst_pick = m.worst;
+    }
+    PP_CHECK(loco_worst > 0.0f && worst_pick > 0.0f);
+    PP_CHECK_MSG(worst_pick <= loco_worst, "pick_up pops: %g > %g m/frame^2", (double)worst_pick, (double)loco_worst);
+    printf("joint second difference at 60 Hz: walk+run %.2f mm/frame^2, pick_up (8 directions, floor) %.2f mm/frame^2 "
+           "(ratio %.2f)\n",
+           1000.0 * (double)loco_worst, 1000.0 * (double)worst_pick, (double)(worst_pick / loco_worst));
+}
+
 int main(void) {
     g_fix = pp_fixture_create(NULL);
     if (!g_fix || g_fix->skeleton.joint_count > MAX_J) {
@@ -232,6 +295,7 @@ int main(void) {
     PP_RUN(test_eight_directions_three_heights);
     PP_RUN(test_snowball_side);
     PP_RUN(test_carry);
+    PP_RUN(test_pops);
     int rc = pp_test_finish();
     pp_fixture_destroy(g_fix);
     return rc;
