@@ -116,13 +116,13 @@ set(PP_FRAGMENTS
   tools/gen.cmake           # puppet-gen (default content)
   runtime/physics.cmake     # ODE ragdoll (pp_runtime_physics)
   runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
-  runtime/world.cmake       # the scene file's schema test (the world's sources are in pp_runtime)
+  runtime/world.cmake       # scene schema test, scene fuzz harness (the world's sources are in pp_runtime)
   tools/run.cmake           # puppet-run
   tools/view.cmake          # puppet-view
 )
 foreach(frag ${PP_FRAGMENTS})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${frag})
-    if(PP_RUNTIME_ONLY AND NOT frag MATCHES "^tools/(info|bench)")
+    if(PP_RUNTIME_ONLY AND NOT frag MATCHES "^(tools/(info|bench)|runtime/world)")
       continue()
     endif()
     include(${CMAKE_SOURCE_DIR}/${frag})

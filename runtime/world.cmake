@@ -73,3 +73,23 @@ add_test(NAME content/scene-schema
           ${CMAKE_SOURCE_DIR}/schemas/scene.schema.json ${_scene_bad_dir}
           ${_scene_bad_dir}/minimal_ok.scene.yaml ${_scene_content})
 set_tests_properties(content/scene-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The scene loader's fuzz harness (tests/fuzz/fuzz_scene.c): replayed over its seed
+# corpus in every test build; a libFuzzer target with PP_FUZZ=ON and clang (run by
+# scripts/fuzz.sh with the others).
+add_executable(scene_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_scene.c ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.c)
+target_link_libraries(scene_fuzz_replay PRIVATE pp_runtime)
+add_test(NAME fuzz/scene-corpus-replay COMMAND scene_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/scene)
+set_tests_properties(fuzz/scene-corpus-replay PROPERTIES TIMEOUT 120)
+if(PP_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+  set(_scene_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_executable(fuzz_scene ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_scene.c ${PP_RUNTIME_SOURCES})
+  target_include_directories(fuzz_scene PRIVATE ${CMAKE_SOURCE_DIR}/runtime ${CMAKE_SOURCE_DIR}/runtime/world)
+  target_compile_options(fuzz_scene PRIVATE ${_scene_fuzz_flags})
+  target_link_options(fuzz_scene PRIVATE ${_scene_fuzz_flags})
+  target_link_libraries(fuzz_scene PRIVATE m PkgConfig::YAML)
+  if(NOT TARGET pp_fuzz_targets)
+    add_custom_target(pp_fuzz_targets)
+  endif()
+  add_dependencies(pp_fuzz_targets fuzz_scene)
+endif()

@@ -1,0 +1,3 @@
+version: 1
+boxes:
+  2nd: {min: [0, 0, 0], max: [1, 1, 1]}
