@@ -27,6 +27,8 @@ set(_scene_bad_cases
   box_prop_radius      "version: 1\nobjects:\n  p: {kind: prop, shape: box, size: [1, 1, 1], radius: 0.2, position: [0, 1, 0]}\n"
   quoted_number        "version: 1\nobjects:\n  b: {kind: snowball, position: [0, 0.2, 0], radius: \"0.2\"}\n"
   negative_radius      "version: 1\nobjects:\n  b: {kind: snowball, position: [0, 0.2, 0], radius: -0.2}\n"
+  prop_with_growth     "version: 1\nobjects:\n  p: {kind: prop, shape: sphere, radius: 0.1, position: [0, 1, 0], growth: 0.1}\n"
+  growth_out_of_range  "version: 1\nobjects:\n  b: {kind: snowball, position: [0, 0.2, 0], radius: 0.2, growth: 2}\n"
   yaw_out_of_range     "version: 1\nobjects:\n  p: {kind: prop, shape: sphere, radius: 0.1, position: [0, 1, 0], yaw: 720}\n"
   character_no_pack    "version: 1\ncharacters:\n  c: {state_machine: a.sm.yaml, position: [0, 0]}\n"
   character_3d_position "version: 1\ncharacters:\n  c: {pack: a.pack, state_machine: a.sm.yaml, position: [0, 0, 0]}\n"

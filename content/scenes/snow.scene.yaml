@@ -14,7 +14,7 @@ boxes:
   wall:  {min: [-3.0, 0.0, 3.0], max: [3.0, 0.6, 3.3], description: "a low wall the stick stops at"}
 
 objects:
-  ball_base:  {kind: snowball, position: [-1.0, 0.2, 1.0], radius: 0.2, max_radius: 0.5}
+  ball_base:  {kind: snowball, position: [-1.0, 0.2, 1.0], radius: 0.2, max_radius: 0.5, growth: 0.03}
   ball_body:  {kind: snowball, position: [0.8, 0.15, 1.6], radius: 0.15, max_radius: 0.35}
   ball_head:  {kind: snowball, position: [-0.6, 0.1, -1.2], radius: 0.1, max_radius: 0.25}
   box_gift:

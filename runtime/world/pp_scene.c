@@ -217,8 +217,8 @@ static int load_boxes(loader *l, const yaml_node_t *map) {
 }
 
 static int load_objects(loader *l, const yaml_node_t *map) {
-    static const char *const keys[] = {"kind", "position", "radius", "max_radius", "shape", "size", "yaw", "grab",
-                                       "description"};
+    static const char *const keys[] = {"kind", "position", "radius", "max_radius", "growth", "shape", "size", "yaw",
+                                       "grab", "description"};
     if (expect_kind(l, map, YAML_MAPPING_NODE, "objects") < 0 || check_keys(l, map, "objects", NULL, 0) < 0) return -1;
     pp_scene *s = l->scene;
     for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; ++p) {
@@ -260,6 +260,8 @@ static int load_objects(loader *l, const yaml_node_t *map) {
             o->shape = PP_SHAPE_SPHERE;
         } else {
             if (maxr) return errf(l, PP_ERR_SCHEMA, maxr, "%s.max_radius: only snowballs grow", path);
+            yaml_node_t *gr = map_get(l, v, "growth");
+            if (gr) return errf(l, PP_ERR_SCHEMA, gr, "%s.growth: only snowballs grow", path);
             if (!shape) return errf(l, PP_ERR_SCHEMA, v, "%s: missing key 'shape' (box or sphere)", path);
             snprintf(sub, sizeof sub, "%s.shape", path);
             if (expect_kind(l, shape, YAML_SCALAR_NODE, sub) < 0) return -1;
@@ -286,6 +288,10 @@ static int load_objects(loader *l, const yaml_node_t *map) {
             o->max_radius = fmaxf(o->radius, PP_SNOWBALL_DEFAULT_MAX_RADIUS);
             snprintf(sub, sizeof sub, "%s.max_radius", path);
             if (maxr && get_number(l, maxr, sub, (double)o->radius, 10.0, &o->max_radius) < 0) return -1;
+            o->growth = PP_SNOWBALL_DEFAULT_GROWTH;
+            yaml_node_t *gr = map_get(l, v, "growth");
+            snprintf(sub, sizeof sub, "%s.growth", path);
+            if (gr && get_number(l, gr, sub, 0.0, 1.0, &o->growth) < 0) return -1;
         }
         if (yaw) {
             snprintf(sub, sizeof sub, "%s.yaw", path);

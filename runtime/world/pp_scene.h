@@ -25,6 +25,8 @@
  *     radius      snowball and sphere prop (required for them), (0, 10] m
  *     max_radius  snowball only, the bound of its growth, [radius, 10] m, default
  *                 max(radius, 0.6)
+ *     growth      snowball only, m^2 of r^2 per m rolled, [0, 1], default 0.03
+ *                 (pp_world_roll: r = sqrt(r0^2 + growth * distance) up to max_radius)
  *     shape       prop only: box | sphere (required for props)
  *     size        box prop only: full extents [x, y, z], each (0, 20] m (required)
  *     yaw         props only, degrees, [-360, 360], default 0
@@ -79,6 +81,7 @@ extern "C" {
 #define PP_SCENE_MAX_TEXT (1u << 20)
 #define PP_SCENE_MAX_COORD 10000.0f
 #define PP_SNOWBALL_DEFAULT_MAX_RADIUS 0.6f
+#define PP_SNOWBALL_DEFAULT_GROWTH 0.03f     /* m^2 per m: 0.2 -> 0.5 m in 7 m rolled */
 
 typedef enum pp_object_kind {
     PP_OBJECT_NONE = 0,        /* "no object" in queries */
@@ -98,6 +101,7 @@ typedef struct pp_scene_object {
     float yaw;                 /* radians (the file says degrees) */
     float radius;              /* sphere shapes */
     float max_radius;          /* snowball growth bound (= radius for props) */
+    float growth;              /* snowball: m^2 of r^2 per m rolled (0 for props) */
     pp_vec3 half_extents;      /* box props (size / 2) */
     pp_vec3 grab;              /* grab point in the object's frame */
 } pp_scene_object;

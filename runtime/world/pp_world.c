@@ -29,6 +29,7 @@ void pp_world_init(pp_world *w, const pp_scene *scene) {
         o->rotation = yaw_quat(so->yaw);
         o->radius = so->radius;
         o->max_radius = so->max_radius;
+        o->growth = so->growth;
         o->half_extents = so->half_extents;
         o->grab = so->grab;
         o->held_by = -1;
@@ -45,7 +46,8 @@ pp_result pp_world_add_object(pp_world *w, const pp_world_object *o, uint32_t *o
     if ((o->kind != PP_OBJECT_SNOWBALL && o->kind != PP_OBJECT_PROP) || !finite3(o->position) || !finite3(o->grab) ||
         !(o->radius > 0.0f) || !isfinite(o->radius) || !(o->max_radius >= o->radius) || !isfinite(o->max_radius) ||
         !finite3(o->half_extents) || !(o->half_extents.x > 0.0f && o->half_extents.y > 0.0f && o->half_extents.z > 0.0f) ||
-        !(pp_quat_dot(o->rotation, o->rotation) > 0.25f))
+        !(pp_quat_dot(o->rotation, o->rotation) > 0.25f) || !(o->growth >= 0.0f) || !isfinite(o->growth) ||
+        !(o->rolled >= 0.0f) || !isfinite(o->rolled))
         return PP_ERR_INVALID_ARGUMENT;
     w->objects[w->object_count] = *o;
     w->objects[w->object_count].rotation = pp_quat_normalize(o->rotation);
@@ -110,6 +112,38 @@ void pp_world_put_down(pp_world *w, uint32_t object) {
     const float yaw = (fabsf(f.x) + fabsf(f.z) > 1e-6f) ? atan2f(f.x, f.z) : 0.0f;
     o->rotation = yaw_quat(yaw);
     o->position.y = w->floor_y + (o->shape == PP_SHAPE_SPHERE ? o->radius : o->half_extents.y);
+}
+
+pp_result pp_world_roll(pp_world *w, uint32_t object, pp_vec3 disp) {
+    assert(w);
+    if (object >= w->object_count || !finite3(disp)) return PP_ERR_INVALID_ARGUMENT;
+    pp_world_object *o = &w->objects[object];
+    if (o->kind != PP_OBJECT_SNOWBALL || o->held_by >= 0 || !(o->growth >= 0.0f) || !isfinite(o->growth))
+        return PP_ERR_INVALID_ARGUMENT;
+    const float d = hypotf(disp.x, disp.z);
+    if (!(d > 0.0f)) return PP_OK;
+    const float r0 = o->radius, rmax = fmaxf(o->max_radius, r0);
+    float r1 = r0, angle;
+    if (o->growth > 0.0f && r0 < rmax) {
+        const float s_cap = (rmax * rmax - r0 * r0) / o->growth;   /* distance until the cap */
+        if (d < s_cap) {
+            r1 = sqrtf(r0 * r0 + o->growth * d);
+            angle = 2.0f * (r1 - r0) / o->growth;
+        } else {
+            r1 = rmax;
+            angle = 2.0f * (rmax - r0) / o->growth + (d - s_cap) / rmax;
+        }
+    } else {
+        angle = d / r0;
+    }
+    const pp_vec3 dir = pp_v3(disp.x / d, 0.0f, disp.z / d);
+    const pp_vec3 axis = pp_v3_cross(pp_v3(0.0f, 1.0f, 0.0f), dir);
+    o->rotation = pp_quat_normalize(pp_quat_mul(pp_quat_axis_angle(axis, angle), o->rotation));
+    o->radius = r1;
+    o->half_extents = pp_v3(r1, r1, r1);
+    o->position = pp_v3(o->position.x + disp.x, w->floor_y + r1, o->position.z + disp.z);
+    o->rolled += d;
+    return PP_OK;
 }
 
 void pp_world_fill_stick_desc(const pp_world *w, pp_stick_desc *d) {

@@ -57,6 +57,8 @@ typedef struct pp_world_object {
     pp_quat rotation;
     float radius;              /* spheres; a box's bounding radius */
     float max_radius;          /* snowball growth bound */
+    float growth;              /* snowball: m^2 of r^2 per m rolled (pp_world_roll) */
+    float rolled;              /* m rolled so far */
     pp_vec3 half_extents;      /* boxes (spheres: radius on every axis) */
     pp_vec3 grab;              /* grab point in the object's frame */
     int32_t held_by;           /* character slot, -1 when free */
@@ -100,6 +102,17 @@ pp_result pp_world_attach(pp_world *world, uint32_t object, int32_t slot, int32_
 void pp_world_follow(pp_world *world, uint32_t object, pp_vec3 joint_position, pp_quat joint_rotation);
 /* Lets go and puts it down where it is: upright on its yaw, resting on the floor. */
 void pp_world_put_down(pp_world *world, uint32_t object);
+/* Rolls a free snowball on the floor by the horizontal displacement (its y is ignored):
+ * without slipping, growing with the distance rolled.
+ *   Growth law: the ball picks up the snow under its contact strip, whose width grows with
+ *   the ball (w ~ r), so dV/ds = 4 pi r^2 dr/ds ~ r: r dr/ds is constant and r^2 grows
+ *   linearly with the distance, r(s)^2 = r0^2 + growth * s, capped at max_radius (a real
+ *   ball gets too heavy to push; the cap keeps the radius bounded).
+ *   No slipping: the rotation angle is the integral of ds / r(s), in closed form
+ *   2 (r1 - r0) / growth while it grows, plus the distance / max_radius once capped; the
+ *   axis is up x direction. The centre rises with the radius (resting on the floor).
+ * PP_ERR_INVALID_ARGUMENT for a bad index, a prop, a held ball or a non-finite input. */
+pp_result pp_world_roll(pp_world *world, uint32_t object, pp_vec3 displacement);
 /* Sets the stick's floor_y, boxes and box_count to the world's (the rest untouched). */
 void pp_world_fill_stick_desc(const pp_world *world, pp_stick_desc *desc);
 /* World position of an object's grab point. */

@@ -33,6 +33,7 @@ static void test_default_scene(void) {
         PP_CHECK_EQ_INT(o->shape, PP_SHAPE_SPHERE);
         PP_CHECK_NEAR(o->radius, 0.2, 1e-6);
         PP_CHECK_NEAR(o->max_radius, 0.5, 1e-6);
+        PP_CHECK_NEAR(o->growth, PP_SNOWBALL_DEFAULT_GROWTH, 0.0);
     }
     if (gift >= 0) {
         const pp_scene_object *o = &s->objects[gift];
@@ -73,6 +74,8 @@ static void test_defaults(void) {
     if (!s) return;
     PP_CHECK_NEAR(s->objects[0].max_radius, PP_SNOWBALL_DEFAULT_MAX_RADIUS, 1e-6);
     PP_CHECK_NEAR(s->objects[1].max_radius, 0.9, 1e-6);   /* never below the radius */
+    PP_CHECK_NEAR(s->objects[0].growth, PP_SNOWBALL_DEFAULT_GROWTH, 0.0);
+    PP_CHECK_NEAR(s->objects[2].growth, 0.0, 0.0);        /* props do not grow */
     PP_CHECK_NEAR(s->objects[2].grab.x + s->objects[2].grab.y + s->objects[2].grab.z, 0.0, 0.0);
     PP_CHECK_NEAR(s->objects[2].max_radius, 0.1, 1e-6);
     PP_CHECK_NEAR(s->characters[0].position.x, 2.0, 0.0);
@@ -142,6 +145,10 @@ static const bad_text bad[] = {
      PP_ERR_SCHEMA, 3, 0, "[1, 1, 1]", "only props take 'size'"},
     {"prop without shape", "version: 1\nobjects:\n  p: {kind: prop, position: [0, 0.2, 0], radius: 0.2}\n", PP_ERR_SCHEMA,
      3, 0, "{kind", "missing key 'shape'"},
+    {"prop with growth", "version: 1\nobjects:\n  p: {kind: prop, shape: sphere, position: [0, 0.2, 0], radius: 0.2, growth: 0.1}\n",
+     PP_ERR_SCHEMA, 3, 0, "0.1}", "only snowballs grow"},
+    {"growth out of range", "version: 1\nobjects:\n  b: {kind: snowball, position: [0, 0.2, 0], radius: 0.2, growth: 2}\n",
+     PP_ERR_SCHEMA, 3, 0, "2}", "growth = 2 is out of range [0, 1]"},
     {"prop with max_radius", "version: 1\nobjects:\n  p: {kind: prop, shape: sphere, position: [0, 0.2, 0], radius: 0.2, max_radius: 1}\n",
      PP_ERR_SCHEMA, 3, 0, "1}", "only snowballs grow"},
     {"box prop with radius", "version: 1\nobjects:\n  p: {kind: prop, shape: box, size: [1, 1, 1], radius: 0.2, position: [0, 1, 0]}\n",

@@ -2,6 +2,7 @@
  * object, ray cast (what the phone points at), segment shortening (the stick's rule), the
  * state machine's world context; figures computed by hand in the comments. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "pp_sm.h"
@@ -353,6 +354,73 @@ static void test_add_object(void) {
     PP_CHECK(pp_world_hold(&w, PP_WORLD_MAX_OBJECTS, 0) == PP_ERR_INVALID_ARGUMENT);
 }
 
+/* Rolling (pp_world_roll): r^2 grows linearly with the distance up to max_radius, the
+ * rotation is the integral of ds / r (no slipping), the ball stays on the floor. */
+static void test_roll(void) {
+    pp_world w;
+    pp_world_init(&w, NULL);
+    w.floor_y = 0.1f;
+    pp_world_object o;
+    memset(&o, 0, sizeof o);
+    o.kind = PP_OBJECT_SNOWBALL;
+    o.shape = PP_SHAPE_SPHERE;
+    o.position = pp_v3(0, 0.3f, 0);
+    o.rotation = pp_quat_identity();
+    o.radius = 0.2f;
+    o.max_radius = 0.5f;
+    o.growth = PP_SNOWBALL_DEFAULT_GROWTH;
+    o.half_extents = pp_v3(0.2f, 0.2f, 0.2f);
+    o.held_by = -1;
+    uint32_t b = 0;
+    PP_CHECK(pp_world_add_object(&w, &o, &b) == PP_OK);
+    /* 0.2 -> 0.5 m: r^2 from 0.04 to 0.25 at 0.03 m^2/m is 7 m; roll it in 700 steps of 1 cm along +z */
+    for (int i = 0; i < 700; ++i) PP_CHECK(pp_world_roll(&w, b, pp_v3(0, 5.0f, 0.01f)) == PP_OK);
+    const pp_world_object *r = &w.objects[b];
+    PP_CHECK_NEAR(r->radius, 0.5, 2e-4);
+    PP_CHECK_NEAR(r->rolled, 7.0, 1e-3);
+    PP_CHECK_NEAR(r->position.z, 7.0, 1e-3);
+    PP_CHECK_NEAR(r->position.y, 0.1 + r->radius, 1e-6);   /* on the floor, y of the displacement ignored */
+    PP_CHECK_NEAR(r->half_extents.x, r->radius, 0.0);
+    /* no slipping: the angle about +x is the integral of ds / r(s), midpoint rule, 70000 steps */
+    double expect = 0.0;
+    for (int i = 0; i < 70000; ++i) {
+        const double s = (i + 0.5) * 1e-4;
+        expect += 1e-4 / sqrt(0.04 + 0.03 * s);
+    }
+    const pp_quat q = pp_quat_axis_angle(pp_v3(1, 0, 0), (float)fmod(expect, 2.0 * 3.14159265358979));
+    PP_CHECK_MSG(fabsf(pp_quat_dot(q, r->rotation)) > 1.0f - 1e-5f, "rotation off: expected %.4f rad about +x", expect);
+    printf("roll 0.2 -> %.4f m over %.3f m in 1 cm steps: rotation matches the integral of ds/r, %.3f rad\n",
+           (double)r->radius, (double)r->rolled, expect);
+    /* capped: 3 m more at 0.5 m turns by 3 / 0.5 = 6 rad, the radius stays */
+    const pp_quat before = r->rotation;
+    PP_CHECK(pp_world_roll(&w, b, pp_v3(0, 0, 3.0f)) == PP_OK);
+    PP_CHECK_NEAR(r->radius, 0.5, 2e-4);
+    const pp_quat turn = pp_quat_mul(r->rotation, pp_quat_conjugate(before));
+    PP_CHECK(fabsf(pp_quat_dot(turn, pp_quat_axis_angle(pp_v3(1, 0, 0), 6.0f))) > 1.0f - 1e-5f);
+    /* one long step equals many short ones (the closed form is exact) */
+    pp_world w2;
+    pp_world_init(&w2, NULL);
+    o.position = pp_v3(0, 0.2f, 0);
+    o.radius = 0.2f;
+    PP_CHECK(pp_world_add_object(&w2, &o, &b) == PP_OK);
+    PP_CHECK(pp_world_roll(&w2, b, pp_v3(0.0f, 0.0f, 10.0f)) == PP_OK);
+    PP_CHECK_NEAR(w2.objects[b].radius, 0.5, 1e-6);
+    PP_CHECK(fabsf(pp_quat_dot(w2.objects[b].rotation, r->rotation)) > 1.0f - 1e-4f);
+    /* sideways: the axis turns with the direction (rolling along +x turns about -z) */
+    pp_world_init(&w2, NULL);
+    o.growth = 0.0f;
+    PP_CHECK(pp_world_add_object(&w2, &o, &b) == PP_OK);
+    PP_CHECK(pp_world_roll(&w2, b, pp_v3(0.2f * 1.5f, 0.0f, 0.0f)) == PP_OK);
+    PP_CHECK(w2.objects[b].radius == 0.2f);   /* no growth */
+    PP_CHECK(fabsf(pp_quat_dot(w2.objects[b].rotation, pp_quat_axis_angle(pp_v3(0, 0, -1), 1.5f))) > 1.0f - 1e-5f);
+    /* refused: a held ball, a prop, NaN */
+    PP_CHECK(pp_world_hold(&w2, b, 0) == PP_OK);
+    PP_CHECK(pp_world_roll(&w2, b, pp_v3(0, 0, 1)) == PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK(pp_world_hold(&w2, b, -1) == PP_OK);
+    PP_CHECK(pp_world_roll(&w2, b, pp_v3(NAN, 0, 1)) == PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK(pp_world_roll(&w2, 7, pp_v3(0, 0, 1)) == PP_ERR_INVALID_ARGUMENT);
+}
+
 int main(void) {
     PP_RUN(test_init);
     PP_RUN(test_nearest);
@@ -361,5 +429,6 @@ int main(void) {
     PP_RUN(test_context);
     PP_RUN(test_machine_reads_world);
     PP_RUN(test_add_object);
+    PP_RUN(test_roll);
     return pp_test_finish();
 }

@@ -1,0 +1,3 @@
+version: 1
+objects:
+  b: {kind: snowball, position: [0, 0.2, 0], radius: 0.2, growth: 2}
