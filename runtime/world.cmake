@@ -95,3 +95,13 @@ if(PP_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
   endif()
   add_dependencies(pp_fuzz_targets fuzz_scene)
 endif()
+
+# puppet-run --scene on the baked puppet (tests/runtime/world/puppet_run_scene_test.sh).
+if(TARGET puppet-run AND TARGET puppet-bake AND TARGET test_puppet)
+  add_test(NAME runtime/world/puppet_run_scene
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/world/puppet_run_scene_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/world/puppet_run_scene)
+  set_tests_properties(runtime/world/puppet_run_scene PROPERTIES FIXTURES_REQUIRED character_puppet
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

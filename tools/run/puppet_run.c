@@ -2,6 +2,7 @@
  *
  *   puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]
  *              [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet]
+ *              [--scene SCENE.yaml [--character NAME]]
  *
  * Fixed timestep (default 1/60 s): step k is at trace start + k * dt, the trace is
  * interpolated there (pp_trace_sample_at), so the output depends only on the inputs:
@@ -9,6 +10,11 @@
  * parameters p, u and u', speed factor, root transform, world joint positions.
  * --metrics replays the same trace three times (lookup, baseline, thresholds) and prints
  * foot skate and speed tracking error side by side; --metrics-json writes them.
+ * --scene puts the character in a world (runtime/world/pp_scene.h): it starts where the
+ * scene places it (its first character, or --character NAME), the stick stops at the
+ * scene's floor and boxes, and each frame carries the machine's world variables
+ * ("world": object_distance, object_bearing, object_height, object_size, object_kind,
+ * holding, box_contact). Each replay starts from a fresh world.
  * --bench N updates N characters on the trace and prints microseconds per character
  * update by stage. Output files are written atomically: a failed run leaves none.
  * Exit codes: 0 ok, 1 bad input (message on stderr), 2 bad usage, 3 metrics asked for and
@@ -80,13 +86,20 @@ static void usage(FILE *f) {
             "  --dt SECONDS         fixed timestep (default 1/60)\n"
             "  --bench N            time N characters on the trace, per stage\n"
             "  --quiet              no summary on stdout\n"
+            "  --scene PATH         a scene (floor, boxes, objects): placement, stick contacts, world\n"
+            "                       variables in the frames\n"
+            "  --character NAME     which of the scene's characters (default: its first)\n"
             "  --help, --version\n"
             "Delivered speed is signed along the requested direction (a backwards walk is a\n"
             "negative speed). A figure with no samples reads n/a with the reason.\n"
             "Exit codes: 0 ok, 1 bad input, 2 usage, 3 --metrics asked and nothing was measured.\n");
 }
 
-static void write_frame(strbuf *b, const pp_character_frame *f) {
+/* The scene (--scene) and the character's placement in it. */
+static pp_scene *g_scene;
+static int32_t g_scene_character = -1;
+
+static void write_frame(strbuf *b, const pp_character_frame *f, const float *world_vars_or_null) {
     sb_printf(b, "{\"t\":%.6f,\"state\":\"%s\",\"held\":%s,\"fade\":", f->time, f->state_name, f->held ? "true" : "false");
     sb_float(b, f->fade);
     sb_printf(b, ",\"p\":[");
@@ -116,7 +129,22 @@ static void write_frame(strbuf *b, const pp_character_frame *f) {
         sb_float(b, p.x); sb_printf(b, ","); sb_float(b, p.y); sb_printf(b, ","); sb_float(b, p.z);
         sb_printf(b, "]");
     }
-    sb_printf(b, "]}\n");
+    sb_printf(b, "]");
+    if (world_vars_or_null) {
+        const float *v = world_vars_or_null;
+        sb_printf(b, ",\"world\":{\"object_distance\":");
+        sb_float(b, v[PP_SM_VAR_OBJECT_DISTANCE]);
+        sb_printf(b, ",\"object_bearing\":");
+        sb_float(b, v[PP_SM_VAR_OBJECT_BEARING]);
+        sb_printf(b, ",\"object_height\":");
+        sb_float(b, v[PP_SM_VAR_OBJECT_HEIGHT]);
+        sb_printf(b, ",\"object_size\":");
+        sb_float(b, v[PP_SM_VAR_OBJECT_SIZE]);
+        const char *kind = pp_object_kind_name((pp_object_kind)(int)v[PP_SM_VAR_OBJECT_KIND]);
+        sb_printf(b, ",\"object_kind\":\"%s\",\"holding\":%s,\"box_contact\":%s}", kind ? kind : "none",
+                  v[PP_SM_VAR_HOLDING] != 0.0f ? "true" : "false", v[PP_SM_VAR_BOX_CONTACT] != 0.0f ? "true" : "false");
+    }
+    sb_printf(b, "}\n");
 }
 
 typedef struct run_result {
@@ -152,6 +180,18 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     memset(&cd, 0, sizeof cd);
     cd.mapping = mapping;
     cd.p_smoothing = g_p_smoothing;
+    static pp_world world;
+    const uint32_t slot = g_scene_character >= 0 ? (uint32_t)g_scene_character : 0;
+    if (g_scene) {
+        pp_world_init(&world, g_scene);
+        pp_world_fill_stick_desc(&world, &cd.stick);
+        cd.world = &world;
+        cd.world_slot = slot;
+        if (g_scene_character >= 0) {
+            cd.position = g_scene->characters[g_scene_character].position;
+            cd.yaw = g_scene->characters[g_scene_character].yaw;
+        }
+    }
     pp_character *ch = NULL;
     pp_result r = pp_character_create(def, &cd, &ch, diag);
     if (r != PP_OK) return r;
@@ -178,7 +218,11 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
         for (uint32_t q = 0; q < f.foot_count && q < PP_CHARACTER_MAX_FEET; ++q)
             if (f.foot_contact[q]) { out->contact_frames++; break; }
         out->moving_frames += f.p_dim > 0 && f.requested_speed >= 0.1f;
-        if (frames_or_null) write_frame(frames_or_null, &f);
+        if (g_scene) {
+            const pp_aabb bounds = pp_character_bounds(ch);
+            pp_world_set_character_bounds(&world, slot, &bounds);
+        }
+        if (frames_or_null) write_frame(frames_or_null, &f, g_scene ? pp_character_sm(ch)->vars : NULL);
     }
     if (r == PP_OK) r = pp_metrics_finish(&m, &out->metrics);
     pp_metrics_free(&m);
@@ -292,6 +336,7 @@ static int bench(const pp_character_def *def, const pp_trace *trace, double dt, 
 
 int main(int argc, char **argv) {
     const char *pack_path = NULL, *sm_path = NULL, *trace_path = NULL, *out_path = NULL, *mjson = NULL;
+    const char *scene_path = NULL, *character_name = NULL;
     bool metrics = false, quiet = false;
     pp_mapping out_mapping = PP_MAPPING_LOOKUP;
     double dt = 1.0 / 60.0;
@@ -306,6 +351,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--sm") && has_next) sm_path = argv[++i];
         else if (!strcmp(a, "--trace") && has_next) trace_path = argv[++i];
         else if (!strcmp(a, "--out") && has_next) out_path = argv[++i];
+        else if (!strcmp(a, "--scene") && has_next) scene_path = argv[++i];
+        else if (!strcmp(a, "--character") && has_next) character_name = argv[++i];
         else if (!strcmp(a, "--metrics-json") && has_next) mjson = argv[++i];
         else if (!strcmp(a, "--mapping") && has_next) {
             const char *name = argv[++i];
@@ -352,6 +399,22 @@ int main(int argc, char **argv) {
     if (pp_pack_load_file(pack_path, NULL, &pack, &d) != PP_OK) goto done;
     if (pp_sm_def_load_file(sm_path, NULL, &sm, &d) != PP_OK) goto done;
     if (pp_trace_load_file(trace_path, NULL, &trace, &d) != PP_OK) goto done;
+    if (character_name && !scene_path) {
+        pp_diag_set(&d, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "--character needs --scene");
+        goto done;
+    }
+    if (scene_path) {
+        if (pp_scene_load_file(scene_path, NULL, &g_scene, &d) != PP_OK) goto done;
+        if (character_name) {
+            g_scene_character = pp_scene_find_character(g_scene, character_name);
+            if (g_scene_character < 0) {
+                pp_diag_set(&d, PP_ERR_NOT_FOUND, scene_path, 0, 0, "no character '%s' in the scene", character_name);
+                goto done;
+            }
+        } else if (g_scene->character_count > 0) {
+            g_scene_character = 0;
+        }
+    }
     pp_character_def_desc dd = {0};
     dd.pack_name = pack_path;
     if (pp_character_def_create(pack, sm, &dd, &def, &d) != PP_OK) goto done;
@@ -422,6 +485,7 @@ done:
     free(frames.p);
     free(js.p);
     pp_trace_free(&trace);
+    pp_scene_destroy(g_scene);
     pp_character_def_destroy(def);
     pp_sm_def_destroy(sm);
     pp_pack_destroy(pack);
