@@ -27,7 +27,8 @@
  *   2. context: stick_speed (ground speed of the target), stick_height (target height),
  *      vertical_velocity, held, touch, ground_distance = max(0, height - standing
  *      height), plus the logic's outputs of the previous frame (clip_finished, jump_*,
- *      ragdoll_*, facing_*).
+ *      ragdoll_*, facing_*), plus the world's (object_*, holding, box_contact; see
+ *      pp_character_desc.world; "nothing near" without a world).
  *   3. pp_sm_update; on a change the new state's logic starts. With a crossfade time the
  *      switch is blended as the machine's `blend` says (pp_sm_blend): inertialize (the
  *      default): the new state's pose plays at once and, per joint, the offset from the
