@@ -114,6 +114,7 @@ set(PP_FRAGMENTS
   runtime/physics.cmake     # ODE ragdoll (pp_runtime_physics)
   runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
   tools/run.cmake           # puppet-run
+  tests/web/web.cmake       # the WebAssembly runtime against the native one (make web)
   tools/view.cmake          # puppet-view
 )
 foreach(frag ${PP_FRAGMENTS})

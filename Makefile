@@ -1,12 +1,14 @@
 # Thin wrapper over CMake + Ninja. The two commands a user needs:
 #   make demo   install what is missing, build, bake the default character, run the main job
 #   make test   install what is missing, build, run every test (plain, ASan+UBSan, fuzz smoke)
+#   make web    the runtime in WebAssembly (emscripten) -> $(WEB_BUILD)/site/ for a static server
 SHELL := /bin/bash
-.PHONY: all deps build demo test test-plain test-asan test-fuzz node-deps bench clean
+.PHONY: all deps build demo test test-plain test-asan test-fuzz node-deps bench clean web bench-web
 
 BUILD      ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
+WEB_BUILD  ?= build-web
 JOBS       ?= $(shell nproc)
 FUZZ_SECONDS ?= 60
 # CI=true turns warnings into errors.
@@ -34,7 +36,7 @@ build: deps
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
-test: deps node-deps test-plain test-asan test-fuzz
+test: deps node-deps web test-plain test-asan test-fuzz
 	@echo "make test: all suites passed"
 
 test-plain: build
@@ -53,8 +55,29 @@ test-fuzz: deps
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pp_fuzz_targets
 	bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
+# The WebAssembly runtime (runtime/web/CMakeLists.txt): libyaml from Debian's source package
+# (scripts/web-deps.sh), the default puppet baked by the native puppet-bake into the site.
+# The plain ctest's web/replay compares it with the native build on every scenario trace.
+web: build
+	@bash scripts/web-deps.sh $(WEB_BUILD)/deps >/dev/null
+	@mkdir -p $(BUILD)/web
+	@test $(BUILD)/web/puppet.pack -nt content/puppet/puppet.bake.yaml -a $(BUILD)/web/puppet.pack -nt $(BUILD)/bin/puppet-bake || \
+	  $(BUILD)/bin/puppet-bake content/puppet/puppet.bake.yaml -o $(BUILD)/web/puppet.pack -j $(JOBS) -q
+	@test -f $(WEB_BUILD)/build.ninja || NODE_PATH=/usr/share/nodejs emcmake cmake -S runtime/web -B $(WEB_BUILD) -G Ninja \
+	  -DCMAKE_BUILD_TYPE=Release -DPP_WERROR=$(WERROR) -DPP_YAML_SOURCE_DIR=$(abspath $(WEB_BUILD))/deps/libyaml-0.2.5 \
+	  -DPP_WEB_PACK=$(abspath $(BUILD))/web/puppet.pack
+	NODE_PATH=/usr/share/nodejs cmake --build $(WEB_BUILD) -j $(JOBS)
+	@echo "make web: $(WEB_BUILD)/site/ holds the page, the module and the default puppet. Serve it over HTTPS"
+	@echo "  (a phone needs a secure context), e.g. from here: python3 -m http.server -d $(WEB_BUILD)/site 8000"
+	@echo "  then open http://localhost:8000/ (localhost counts as secure)"
+
+# Cost per character update, WASM in node vs native puppet-run, same machine, same run.
+bench-web: web
+	node tests/web/bench_web.mjs --module $(WEB_BUILD)/site/pp_web.js --run $(BUILD)/bin/puppet-run-nophysics \
+	  --pack $(BUILD)/web/puppet.pack --sm content/puppet/puppet.sm.yaml --traces content/puppet/traces
+
 bench: build
 	$(BUILD)/bin/puppet-bench
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) $(WEB_BUILD)

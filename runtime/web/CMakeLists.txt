@@ -1,0 +1,99 @@
+# runtime/web/CMakeLists.txt: the runtime in WebAssembly (issue 13), a project of its own
+# configured with Debian's emscripten (`make web`, which runs:
+#   emcmake cmake -S runtime/web -B build-web -G Ninja -DPP_YAML_SOURCE_DIR=... [-DPP_WEB_PACK=...]).
+#
+# What goes in: runtime/*.c and runtime/character/*.c (packs, pose jobs, lookup, state
+# machine, character, jump, traces) and the page's API runtime/web/pp_web.c. Left out:
+#   - the ODE ragdoll (runtime/physics): the character is built without PP_HAVE_PHYSICS and
+#     its ragdoll state uses the documented fallback (pp_character.h);
+#   - Draco (runtime/draco, C++): the web build reads joints only, no meshes yet.
+# libyaml (the state machine's parser) is compiled here from Debian's source package
+# (scripts/web-deps.sh fetches it with apt-get source): emscripten ships no libyaml.
+#
+# Output: build-web/site/ (pp_web.js + pp_web.wasm, the default state machine, the pack
+# when PP_WEB_PACK names one, index.html): everything a static server needs.
+cmake_minimum_required(VERSION 3.20)
+project(puppetphone_web C)
+
+if(NOT EMSCRIPTEN)
+  message(FATAL_ERROR "runtime/web is the emscripten build: configure it with emcmake (make web)")
+endif()
+
+option(PP_WERROR "Treat warnings as errors (CI)" OFF)
+set(PP_YAML_SOURCE_DIR "" CACHE PATH "libyaml source tree (scripts/web-deps.sh)")
+set(PP_WEB_PACK "" CACHE FILEPATH "baked pack copied into site/ as puppet.pack (optional)")
+if(NOT EXISTS "${PP_YAML_SOURCE_DIR}/src/api.c")
+  message(FATAL_ERROR "PP_YAML_SOURCE_DIR='${PP_YAML_SOURCE_DIR}' holds no libyaml source: run scripts/web-deps.sh")
+endif()
+
+get_filename_component(PP_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# The same optimisation level as the native Release build, for a fair cost comparison.
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+# libyaml 0.2.5 from Debian's source package (third-party: its own warnings are not ours).
+file(GLOB PP_YAML_SOURCES ${PP_YAML_SOURCE_DIR}/src/*.c)
+add_library(pp_yaml STATIC ${PP_YAML_SOURCES})
+target_include_directories(pp_yaml PUBLIC ${PP_YAML_SOURCE_DIR}/include)
+target_compile_definitions(pp_yaml PUBLIC YAML_DECLARE_STATIC
+  PRIVATE YAML_VERSION_MAJOR=0 YAML_VERSION_MINOR=2 YAML_VERSION_PATCH=5 YAML_VERSION_STRING="0.2.5")
+target_compile_options(pp_yaml PRIVATE -w)
+
+set(PP_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
+    -Wmissing-prototypes -Wvla -Wformat=2 -Wundef -Wcast-align -Wpointer-arith)
+if(PP_WERROR)
+  list(APPEND PP_C_WARNINGS -Werror)
+endif()
+
+file(GLOB PP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PP_SOURCE_DIR}/runtime/*.c)
+file(GLOB PP_CHARACTER_SOURCES CONFIGURE_DEPENDS ${PP_SOURCE_DIR}/runtime/character/*.c)
+add_executable(pp_web ${PP_RUNTIME_SOURCES} ${PP_CHARACTER_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/pp_web.c)
+target_include_directories(pp_web PRIVATE ${PP_SOURCE_DIR}/runtime ${PP_SOURCE_DIR}/runtime/character
+                           ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(pp_web PRIVATE ${PP_C_WARNINGS})
+target_link_libraries(pp_web PRIVATE pp_yaml)
+# clang's -Wcast-align (gcc's is silent on x86, where the native build runs) flags the
+# character's carving of its one allocation into aligned buffers (pp_character_create);
+# the offsets are aligned by construction. runtime/character belongs to another module:
+# the warning is off for those sources only, until they cast through void *.
+set_source_files_properties(${PP_CHARACTER_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-cast-align)
+
+set(PP_WEB_EXPORTS _malloc _free _pp_web_create _pp_web_destroy _pp_web_error _pp_web_warning _pp_web_version
+    _pp_web_load_pack _pp_web_load_sm _pp_web_create_character _pp_web_step _pp_web_load_trace
+    _pp_web_trace_start _pp_web_trace_end _pp_web_step_trace _pp_web_joint_count _pp_web_joint_name
+    _pp_web_joint_parent _pp_web_joint_positions _pp_web_world_matrices _pp_web_skinning_matrices _pp_web_time
+    _pp_web_state_name _pp_web_state_logic _pp_web_state_changed _pp_web_held _pp_web_p_dim _pp_web_p _pp_web_requested_speed
+    _pp_web_delivered_speed _pp_web_speed_factor _pp_web_root)
+string(REPLACE ";" "," _exports "${PP_WEB_EXPORTS}")
+set(_site ${CMAKE_BINARY_DIR}/site)
+set_target_properties(pp_web PROPERTIES SUFFIX ".js" RUNTIME_OUTPUT_DIRECTORY ${_site})
+# One factory, createPpWeb(options) -> Promise<Module>, usable from a page's <script> and
+# from node (require). Node 20's fetch cannot read file:// URLs: node callers pass the
+# module's bytes as options.wasmBinary (tests/web/pp_web_node.mjs).
+target_link_options(pp_web PRIVATE -O2 -sMODULARIZE=1 -sEXPORT_NAME=createPpWeb -sENVIRONMENT=web,node
+  -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=${_exports}
+  "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8")
+
+# The site's other files, copied when they change.
+set(_site_files "")
+foreach(pair "${PP_SOURCE_DIR}/content/puppet/puppet.sm.yaml|puppet.sm.yaml"
+             "${CMAKE_CURRENT_SOURCE_DIR}/site/index.html|index.html"
+             "${PP_SOURCE_DIR}/content/puppet/traces/demo.trace|demo.trace")
+  string(REPLACE "|" ";" pair "${pair}")
+  list(GET pair 0 _from)
+  list(GET pair 1 _to)
+  add_custom_command(OUTPUT ${_site}/${_to} COMMAND ${CMAKE_COMMAND} -E copy ${_from} ${_site}/${_to}
+                     DEPENDS ${_from} VERBATIM)
+  list(APPEND _site_files ${_site}/${_to})
+endforeach()
+if(PP_WEB_PACK)
+  add_custom_command(OUTPUT ${_site}/puppet.pack COMMAND ${CMAKE_COMMAND} -E copy ${PP_WEB_PACK} ${_site}/puppet.pack
+                     DEPENDS ${PP_WEB_PACK} VERBATIM)
+  list(APPEND _site_files ${_site}/puppet.pack)
+endif()
+add_custom_target(pp_web_site ALL DEPENDS ${_site_files})

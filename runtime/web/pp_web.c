@@ -1,0 +1,256 @@
+/* pp_web.c: the page's API over the runtime (see pp_web.h). */
+#include "pp_web.h"
+
+#include "pp_character.h"
+#include "pp_pack.h"
+#include "pp_sm.h"
+#include "pp_trace.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct pp_web {
+    pp_allocator alloc;
+    void *pack_bytes;            /* owned copy the pack borrows */
+    pp_pack *pack;
+    pp_sm_def *sm;
+    pp_character_def *def;
+    pp_character *ch;
+    pp_trace trace;
+    bool has_trace;
+    /* the last frame, flattened (allocated with the character, never per frame) */
+    uint32_t joint_count;
+    float *positions;            /* [joint_count * 3] */
+    float *world;                /* [joint_count * 16] */
+    float *skinning;             /* [joint_count * 16] */
+    pp_character_frame frame;
+    bool has_frame;
+    float root[7];
+    pp_diag diag;
+};
+
+static int ok(pp_web *w) {
+    memset(&w->diag, 0, sizeof w->diag);
+    return PP_OK;
+}
+
+static int fail(pp_web *w, pp_result r) {
+    if (w->diag.code == PP_OK || !w->diag.message[0])
+        pp_diag_set(&w->diag, r, NULL, 0, 0, "%s", pp_result_name(r));
+    return (int)r;
+}
+
+static void drop_character(pp_web *w) {
+    pp_character_destroy(w->ch);
+    w->ch = NULL;
+    free(w->positions);
+    free(w->world);
+    free(w->skinning);
+    w->positions = w->world = w->skinning = NULL;
+    w->joint_count = 0;
+    w->has_frame = false;
+    memset(&w->frame, 0, sizeof w->frame);
+}
+
+static void drop_def(pp_web *w) {
+    drop_character(w);
+    pp_character_def_destroy(w->def);
+    w->def = NULL;
+}
+
+pp_web *pp_web_create(void) {
+    pp_web *w = (pp_web *)calloc(1, sizeof *w);
+    if (w) w->alloc = pp_allocator_resolve(NULL);
+    return w;
+}
+
+void pp_web_destroy(pp_web *w) {
+    if (!w) return;
+    drop_def(w);
+    pp_sm_def_destroy(w->sm);
+    pp_pack_destroy(w->pack);
+    if (w->pack_bytes) w->alloc.free(w->pack_bytes, w->alloc.user);
+    if (w->has_trace) pp_trace_free(&w->trace);
+    free(w);
+}
+
+const char *pp_web_error(const pp_web *w) { return w ? w->diag.message : "no context (out of memory)"; }
+const char *pp_web_warning(const pp_web *w) { return w && w->def ? pp_character_def_warning(w->def) : ""; }
+const char *pp_web_version(void) { return PP_VERSION_STRING; }
+
+int pp_web_load_pack(pp_web *w, const void *bytes, size_t size) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    drop_def(w);
+    pp_pack_destroy(w->pack);
+    w->pack = NULL;
+    if (w->pack_bytes) w->alloc.free(w->pack_bytes, w->alloc.user);
+    w->pack_bytes = NULL;
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!bytes && size) return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "pack: no bytes"));
+    /* the pack loads zero-copy: keep an aligned copy for as long as it lives */
+    void *copy = w->alloc.alloc(size ? size : 1, 64, w->alloc.user);
+    if (!copy) return fail(w, pp_diag_set(&w->diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0,
+                                          "pack: out of memory for %zu bytes", size));
+    if (size) memcpy(copy, bytes, size);
+    pp_result r = pp_pack_load_memory(copy, size, NULL, &w->pack, &w->diag);
+    if (r != PP_OK) {
+        w->alloc.free(copy, w->alloc.user);
+        w->pack = NULL;
+        return fail(w, r);
+    }
+    w->pack_bytes = copy;
+    return ok(w);
+}
+
+int pp_web_load_sm(pp_web *w, const char *text, size_t size, const char *name) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    drop_def(w);
+    pp_sm_def_destroy(w->sm);
+    w->sm = NULL;
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!text && size) return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "state machine: no text"));
+    pp_result r = pp_sm_def_load_memory(text ? text : "", size, name, NULL, &w->sm, &w->diag);
+    if (r != PP_OK) { w->sm = NULL; return fail(w, r); }
+    return ok(w);
+}
+
+int pp_web_create_character(pp_web *w, float x, float z, float yaw) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!w->pack || !w->sm)
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                                   "load a pack and a state machine before creating the character"));
+    drop_character(w);
+    pp_result r;
+    if (!w->def) {
+        r = pp_character_def_create(w->pack, w->sm, NULL, &w->def, &w->diag);
+        if (r != PP_OK) { w->def = NULL; return fail(w, r); }
+    }
+    pp_character_desc cd;
+    memset(&cd, 0, sizeof cd);
+    cd.position = pp_v3(x, 0.0f, z);
+    cd.yaw = yaw;
+    r = pp_character_create(w->def, &cd, &w->ch, &w->diag);
+    if (r != PP_OK) { w->ch = NULL; return fail(w, r); }
+    const uint32_t n = pp_character_def_skeleton(w->def)->joint_count;
+    w->positions = (float *)calloc((size_t)n * 3u + 1u, sizeof(float));
+    w->world = (float *)calloc((size_t)n * 16u + 1u, sizeof(float));
+    w->skinning = (float *)calloc((size_t)n * 16u + 1u, sizeof(float));
+    if (!w->positions || !w->world || !w->skinning) {
+        drop_character(w);
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "character: out of memory"));
+    }
+    w->joint_count = n;
+    return ok(w);
+}
+
+static void flatten(pp_web *w) {
+    const pp_character_frame *f = &w->frame;
+    const pp_skeleton *sk = pp_character_def_skeleton(w->def);
+    const uint32_t n = f->joint_count < w->joint_count ? f->joint_count : w->joint_count;
+    for (uint32_t j = 0; j < n; ++j) {
+        const pp_mat4 *m = &f->world[j];
+        memcpy(w->world + 16u * j, m->m, sizeof m->m);
+        w->positions[3u * j + 0] = m->m[12];
+        w->positions[3u * j + 1] = m->m[13];
+        w->positions[3u * j + 2] = m->m[14];
+        if (sk->inverse_bind) {
+            pp_mat4 s;
+            pp_mat4_mul(&s, m, &sk->inverse_bind[j]);
+            memcpy(w->skinning + 16u * j, s.m, sizeof s.m);
+        } else {
+            memcpy(w->skinning + 16u * j, m->m, sizeof m->m);
+        }
+    }
+    w->root[0] = f->root_position.x; w->root[1] = f->root_position.y; w->root[2] = f->root_position.z;
+    w->root[3] = f->root_rotation.x; w->root[4] = f->root_rotation.y; w->root[5] = f->root_rotation.z;
+    w->root[6] = f->root_rotation.w;
+}
+
+static int step_sample(pp_web *w, const pp_phone_sample *s, float dt) {
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!w->ch)
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "no character: create one first"));
+    if (!(dt > 0.0f) || !isfinite(dt))
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "dt must be > 0 and finite"));
+    pp_character_frame f;
+    pp_result r = pp_character_update(w->ch, s, dt, &f, NULL, &w->diag);
+    if (r != PP_OK) return fail(w, r);
+    w->frame = f;
+    w->has_frame = true;
+    flatten(w);
+    return ok(w);
+}
+
+int pp_web_step(pp_web *w, double time, float px, float py, float pz, float qx, float qy, float qz, float qw,
+                int touch, float dt) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    pp_phone_sample s;
+    memset(&s, 0, sizeof s);
+    s.time = time;
+    s.position = pp_v3(px, py, pz);
+    s.orientation.x = qx; s.orientation.y = qy; s.orientation.z = qz; s.orientation.w = qw;
+    s.touch = touch != 0;
+    return step_sample(w, &s, dt);
+}
+
+int pp_web_load_trace(pp_web *w, const char *text, size_t size, const char *name) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    if (w->has_trace) pp_trace_free(&w->trace);
+    w->has_trace = false;
+    memset(&w->diag, 0, sizeof w->diag);
+    pp_result r = pp_trace_parse(text ? text : "", text ? size : 0, name, NULL, &w->trace, &w->diag);
+    if (r != PP_OK) return fail(w, r);
+    w->has_trace = true;
+    return ok(w);
+}
+
+double pp_web_trace_start(const pp_web *w) { return w && w->has_trace ? pp_trace_start(&w->trace) : 0.0; }
+double pp_web_trace_end(const pp_web *w) { return w && w->has_trace ? pp_trace_end(&w->trace) : 0.0; }
+
+int pp_web_step_trace(pp_web *w, double t, float dt) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    if (!w->has_trace) {
+        memset(&w->diag, 0, sizeof w->diag);
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "no trace loaded"));
+    }
+    pp_phone_sample s;
+    pp_trace_sample_at(&w->trace, t, &s);
+    return step_sample(w, &s, dt);
+}
+
+uint32_t pp_web_joint_count(const pp_web *w) { return w ? w->joint_count : 0; }
+const char *pp_web_joint_name(const pp_web *w, uint32_t joint) {
+    if (!w || !w->pack) return NULL;
+    const pp_skeleton *sk = pp_pack_skeleton(w->pack);
+    return joint < sk->joint_count ? sk->joint_names[joint] : NULL;
+}
+int32_t pp_web_joint_parent(const pp_web *w, uint32_t joint) {
+    if (!w || !w->pack) return -1;
+    const pp_skeleton *sk = pp_pack_skeleton(w->pack);
+    return joint < sk->joint_count ? sk->parents[joint] : -1;
+}
+const float *pp_web_joint_positions(const pp_web *w) { return w ? w->positions : NULL; }
+const float *pp_web_world_matrices(const pp_web *w) { return w ? w->world : NULL; }
+const float *pp_web_skinning_matrices(const pp_web *w) { return w ? w->skinning : NULL; }
+double pp_web_time(const pp_web *w) { return w && w->has_frame ? w->frame.time : 0.0; }
+const char *pp_web_state_name(const pp_web *w) {
+    return w && w->has_frame && w->frame.state_name ? w->frame.state_name : "";
+}
+const char *pp_web_state_logic(const pp_web *w) {
+    if (!w || !w->has_frame || !w->sm) return "";
+    const pp_sm_state_info *st = pp_sm_def_state(w->sm, w->frame.state);
+    const char *name = st ? pp_sm_logic_name(st->logic) : NULL;
+    return name ? name : "";
+}
+int pp_web_state_changed(const pp_web *w) { return w && w->has_frame && w->frame.state_changed; }
+int pp_web_held(const pp_web *w) { return w && w->has_frame && w->frame.held; }
+uint32_t pp_web_p_dim(const pp_web *w) { return w && w->has_frame ? w->frame.p_dim : 0; }
+const float *pp_web_p(const pp_web *w) { return w ? w->frame.p : NULL; }
+float pp_web_requested_speed(const pp_web *w) { return w && w->has_frame ? w->frame.requested_speed : 0.0f; }
+float pp_web_delivered_speed(const pp_web *w) {
+    return w && w->has_frame && w->frame.has_delivered_speed ? w->frame.delivered_speed : NAN;
+}
+float pp_web_speed_factor(const pp_web *w) { return w && w->has_frame ? w->frame.speed_factor : 0.0f; }
+const float *pp_web_root(const pp_web *w) { return w ? w->root : NULL; }

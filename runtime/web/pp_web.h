@@ -1,0 +1,100 @@
+/* pp_web.h: the thin C API the web page (and the node tests) drive the runtime through,
+ * built to WebAssembly by runtime/web/CMakeLists.txt (`make web`).
+ *
+ * Purpose
+ *   The page cannot hold C structs, so one opaque context carries what a page needs: the
+ *   pack bytes and the loaded pack, the state machine, the character def, one character,
+ *   an optional phone trace (replays, tests, demos) and the last frame, flattened into
+ *   float arrays the page reads straight out of the module's memory (HEAPF32).
+ *
+ * Ownership
+ *   pp_web_load_pack copies the bytes into one allocation that the pack borrows (packs
+ *   load zero-copy): the caller may free its buffer at once. Loading a pack or a state
+ *   machine destroys the character and its def (they borrow both); pp_web_create_character
+ *   binds them again. Pointers returned by the readers point into the context and stay
+ *   valid until the next step, load or destroy.
+ *
+ * Errors
+ *   Every fallible call returns a pp_result (0 = PP_OK); pp_web_error() is the message of
+ *   the last failure ("" after a success), with file:line:col for the state machine's text.
+ *   A failed load leaves the previous content unloaded (no half state): the page shows the
+ *   message instead of a blank canvas.
+ *
+ * Without physics
+ *   The web build has no ODE: the machine's ragdoll state uses the character's documented
+ *   fallback (pp_character.h: hold the last pose, hang from the stick while held, settle
+ *   settle_time after release, facing up). pp_web_warning() says so (the def's warning).
+ *
+ * Meshes
+ *   Not read yet: the web build carries no Draco decoder; the frames are joints only.
+ *
+ * Threading: one context, one thread. No global state: several contexts may coexist.
+ *
+ * Usage (C; the page does the same through Module._pp_web_*)
+ *   pp_web *w = pp_web_create();
+ *   pp_web_load_pack(w, bytes, size); pp_web_load_sm(w, text, len, "puppet.sm.yaml");
+ *   pp_web_create_character(w, 0, 0, 0);
+ *   each frame: pp_web_step(w, t, px, py, pz, qx, qy, qz, qw, touch, 1.0f / 60.0f);
+ *               pp_web_state_name(w), pp_web_joint_positions(w), pp_web_skinning_matrices(w)
+ *   pp_web_destroy(w);
+ */
+#ifndef PP_WEB_H
+#define PP_WEB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct pp_web pp_web;
+
+pp_web *pp_web_create(void);               /* NULL when out of memory */
+void pp_web_destroy(pp_web *w);
+const char *pp_web_error(const pp_web *w); /* message of the last failure, "" after a success */
+const char *pp_web_warning(const pp_web *w); /* the character def's warning ("" none) */
+const char *pp_web_version(void);
+
+/* Content. name is used in messages (NULL = "pack" / "<memory>"). */
+int pp_web_load_pack(pp_web *w, const void *bytes, size_t size);
+int pp_web_load_sm(pp_web *w, const char *text, size_t size, const char *name);
+/* Binds pack + machine (once per load) and makes a fresh character at (x, 0, z) facing
+ * yaw (radians about +Y). Replaces the current character. */
+int pp_web_create_character(pp_web *w, float x, float z, float yaw);
+
+/* One update with a phone sample (world position in m, orientation world-from-phone as a
+ * unit quaternion, touch 0/1); time strictly increasing, dt > 0. */
+int pp_web_step(pp_web *w, double time, float px, float py, float pz, float qx, float qy, float qz, float qw,
+                int touch, float dt);
+
+/* Traces (schemas/trace.md): replays and tests feed the same samples puppet-run does. */
+int pp_web_load_trace(pp_web *w, const char *text, size_t size, const char *name);
+double pp_web_trace_start(const pp_web *w);
+double pp_web_trace_end(const pp_web *w);
+/* Steps with the trace's sample at time t (pp_trace_sample_at). */
+int pp_web_step_trace(pp_web *w, double t, float dt);
+
+/* The last frame (zero before the first step). */
+uint32_t pp_web_joint_count(const pp_web *w);
+const char *pp_web_joint_name(const pp_web *w, uint32_t joint);  /* NULL out of range */
+int32_t pp_web_joint_parent(const pp_web *w, uint32_t joint);   /* -1 root or out of range */
+const float *pp_web_joint_positions(const pp_web *w);   /* [joint_count * 3] world, m */
+const float *pp_web_world_matrices(const pp_web *w);    /* [joint_count * 16] column-major */
+const float *pp_web_skinning_matrices(const pp_web *w); /* [joint_count * 16] world * inverse bind */
+double pp_web_time(const pp_web *w);
+const char *pp_web_state_name(const pp_web *w);          /* "" before the first step */
+const char *pp_web_state_logic(const pp_web *w);         /* "locomotion", "ragdoll", ...; "" before */
+int pp_web_state_changed(const pp_web *w);
+int pp_web_held(const pp_web *w);
+uint32_t pp_web_p_dim(const pp_web *w);
+const float *pp_web_p(const pp_web *w);                  /* [p_dim] blend parameters */
+float pp_web_requested_speed(const pp_web *w);           /* m/s */
+float pp_web_delivered_speed(const pp_web *w);           /* m/s, NaN when no stance foot */
+float pp_web_speed_factor(const pp_web *w);
+const float *pp_web_root(const pp_web *w);               /* [7]: position xyz, rotation xyzw */
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PP_WEB_H */

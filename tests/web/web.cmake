@@ -1,0 +1,27 @@
+# tests/web/web.cmake: the WebAssembly runtime's tests in the native build (issue 13).
+# The module itself is built apart with emscripten (`make web` -> build-web/); these tests
+# skip (77) when it is absent.
+#
+# puppet-run-nophysics: puppet-run over the same character sources without the ODE ragdoll
+# (no PP_HAVE_PHYSICS), i.e. the configuration of the web build, so that the WASM replay
+# can be compared frame by frame on every trace, ragdoll states included.
+set(PP_WEB_BUILD_DIR "${CMAKE_SOURCE_DIR}/build-web" CACHE PATH "emscripten build of runtime/web (make web)")
+if(TARGET puppet-run)
+  add_library(pp_character_nophysics STATIC ${PP_CHARACTER_SOURCES})
+  target_include_directories(pp_character_nophysics PUBLIC ${CMAKE_SOURCE_DIR}/runtime/character)
+  target_link_libraries(pp_character_nophysics PUBLIC pp_runtime m)
+  add_executable(puppet-run-nophysics ${CMAKE_SOURCE_DIR}/tools/run/puppet_run.c)
+  target_link_libraries(puppet-run-nophysics PRIVATE pp_character_nophysics)
+
+  add_test(NAME web/replay
+    COMMAND ${PP_NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/web/replay_test.mjs
+            --module ${PP_WEB_BUILD_DIR}/site/pp_web.js --run $<TARGET_FILE:puppet-run>
+            --run-nophysics $<TARGET_FILE:puppet-run-nophysics>
+            --pack ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack
+            --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml --traces ${CMAKE_SOURCE_DIR}/content/puppet/traces
+            --tmp ${CMAKE_BINARY_DIR}/test-tmp/web)
+  set_tests_properties(web/replay PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  if(TEST runtime/character/bake_puppet)
+    set_tests_properties(web/replay PROPERTIES FIXTURES_REQUIRED character_puppet)
+  endif()
+endif()
