@@ -7,6 +7,7 @@
 #include "pp_trace.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,6 +28,7 @@ struct pp_web {
     pp_character_frame frame;
     bool has_frame;
     float root[7];
+    char warning[512];
     pp_diag diag;
 };
 
@@ -76,7 +78,21 @@ void pp_web_destroy(pp_web *w) {
 }
 
 const char *pp_web_error(const pp_web *w) { return w ? w->diag.message : "no context (out of memory)"; }
-const char *pp_web_warning(const pp_web *w) { return w && w->def ? pp_character_def_warning(w->def) : ""; }
+const char *pp_web_warning(const pp_web *w) { return w && w->def ? w->warning : ""; }
+
+/* The def's own warning, else, when the machine has a ragdoll state, the web build's lack
+ * of physics (this build never defines PP_HAVE_PHYSICS). */
+static void set_warning(pp_web *w) {
+    const char *own = pp_character_def_warning(w->def);
+    bool ragdoll = false;
+    for (uint32_t i = 0; i < pp_sm_def_state_count(w->sm); ++i)
+        if (pp_sm_def_state(w->sm, i)->logic == PP_SM_LOGIC_RAGDOLL) ragdoll = true;
+    if (own[0]) snprintf(w->warning, sizeof w->warning, "%s", own);
+    else if (ragdoll)
+        snprintf(w->warning, sizeof w->warning, "no physics ragdoll in the web build: the ragdoll state holds the "
+                 "last pose, hangs from the stick while held and settles face up settle_time after release");
+    else w->warning[0] = '\0';
+}
 const char *pp_web_version(void) { return PP_VERSION_STRING; }
 
 int pp_web_load_pack(pp_web *w, const void *bytes, size_t size) {
@@ -126,6 +142,7 @@ int pp_web_create_character(pp_web *w, float x, float z, float yaw) {
     if (!w->def) {
         r = pp_character_def_create(w->pack, w->sm, NULL, &w->def, &w->diag);
         if (r != PP_OK) { w->def = NULL; return fail(w, r); }
+        set_warning(w);
     }
     pp_character_desc cd;
     memset(&cd, 0, sizeof cd);

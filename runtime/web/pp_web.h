@@ -23,7 +23,8 @@
  * Without physics
  *   The web build has no ODE: the machine's ragdoll state uses the character's documented
  *   fallback (pp_character.h: hold the last pose, hang from the stick while held, settle
- *   settle_time after release, facing up). pp_web_warning() says so (the def's warning).
+ *   settle_time after release, facing up). pp_web_warning() says so when the machine
+ *   has a ragdoll state (or gives the def's own warning).
  *
  * Meshes
  *   Not read yet: the web build carries no Draco decoder; the frames are joints only.

@@ -20,8 +20,14 @@ if(TARGET puppet-run)
             --pack ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack
             --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml --traces ${CMAKE_SOURCE_DIR}/content/puppet/traces
             --tmp ${CMAKE_BINARY_DIR}/test-tmp/web)
-  set_tests_properties(web/replay PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # the page's API: bad packs and machines give codes and readable messages; the readers
+  add_test(NAME web/api
+    COMMAND ${PP_NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/web/api_test.mjs
+            --module ${PP_WEB_BUILD_DIR}/site/pp_web.js --pack ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack
+            --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml
+            --trace ${CMAKE_SOURCE_DIR}/content/puppet/traces/speed_sweep.trace)
+  set_tests_properties(web/replay web/api PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   if(TEST runtime/character/bake_puppet)
-    set_tests_properties(web/replay PROPERTIES FIXTURES_REQUIRED character_puppet)
+    set_tests_properties(web/replay web/api PROPERTIES FIXTURES_REQUIRED character_puppet)
   endif()
 endif()
