@@ -33,8 +33,12 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# The same optimisation level as the native Release build, for a fair cost comparison.
-set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+# -O3 with WebAssembly SIMD (the counterpart of the SSE2 that every x86-64 native build
+# has): measured 1.4-1.5x native per character update against 2.0-2.2x at -O2 without it
+# (make bench-web), the same frames (web/replay). SIMD needs Chrome 91, Firefox 89,
+# Safari 16.4 or later; PP_WEB_OPT=-O2 builds a module for older browsers.
+set(PP_WEB_OPT "-O3 -msimd128" CACHE STRING "emcc optimisation flags (compile and link)")
+set(CMAKE_C_FLAGS_RELEASE "${PP_WEB_OPT} -DNDEBUG")
 
 # libyaml 0.2.5 from Debian's source package (third-party: its own warnings are not ours).
 file(GLOB PP_YAML_SOURCES ${PP_YAML_SOURCE_DIR}/src/*.c)
@@ -75,7 +79,8 @@ set_target_properties(pp_web PROPERTIES SUFFIX ".js" RUNTIME_OUTPUT_DIRECTORY ${
 # One factory, createPpWeb(options) -> Promise<Module>, usable from a page's <script> and
 # from node (require). Node 20's fetch cannot read file:// URLs: node callers pass the
 # module's bytes as options.wasmBinary (tests/web/pp_web_node.mjs).
-target_link_options(pp_web PRIVATE -O2 -sMODULARIZE=1 -sEXPORT_NAME=createPpWeb -sENVIRONMENT=web,node
+separate_arguments(_web_opt UNIX_COMMAND "${PP_WEB_OPT}")
+target_link_options(pp_web PRIVATE ${_web_opt} -sMODULARIZE=1 -sEXPORT_NAME=createPpWeb -sENVIRONMENT=web,node
   -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=${_exports}
   "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8")
 
