@@ -12,6 +12,15 @@ if(TARGET puppet-run)
   target_link_libraries(pp_character_nophysics PUBLIC pp_runtime m)
   add_executable(puppet-run-nophysics ${CMAKE_SOURCE_DIR}/tools/run/puppet_run.c)
   target_link_libraries(puppet-run-nophysics PRIVATE pp_character_nophysics)
+  # the page's API compiled natively too: the native warnings (-Werror in CI) see it, and
+  # its header compiles as C++
+  add_library(pp_web_native STATIC ${CMAKE_SOURCE_DIR}/runtime/web/pp_web.c)
+  target_include_directories(pp_web_native PUBLIC ${CMAKE_SOURCE_DIR}/runtime/web)
+  target_link_libraries(pp_web_native PUBLIC pp_character_nophysics)
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/pp_web_header_check.cc
+       CONTENT "#include \"pp_web.h\"\nint pp_web_header_check_cc() { return 0; }\n")
+  add_library(pp_web_header_check OBJECT ${CMAKE_BINARY_DIR}/pp_web_header_check.cc)
+  target_include_directories(pp_web_header_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime/web)
 
   add_test(NAME web/replay
     COMMAND ${PP_NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/web/replay_test.mjs
