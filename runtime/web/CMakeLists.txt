@@ -2,7 +2,7 @@
 # configured with Debian's emscripten (`make web`, which runs:
 #   emcmake cmake -S runtime/web -B build-web -G Ninja -DPP_YAML_SOURCE_DIR=... [-DPP_WEB_PACK=...]).
 #
-# What goes in: runtime/*.c and runtime/character/*.c (packs, pose jobs, lookup, state
+# What goes in: runtime/*.c, runtime/world/*.c and runtime/character/*.c (packs, pose jobs, lookup, state
 # machine, character, jump, traces) and the page's API runtime/web/pp_web.c. Left out:
 #   - the ODE ragdoll (runtime/physics): the character is built without PP_HAVE_PHYSICS and
 #     its ragdoll state uses the documented fallback (pp_character.h);
@@ -56,9 +56,10 @@ endif()
 
 file(GLOB PP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PP_SOURCE_DIR}/runtime/*.c)
 file(GLOB PP_CHARACTER_SOURCES CONFIGURE_DEPENDS ${PP_SOURCE_DIR}/runtime/character/*.c)
-add_executable(pp_web ${PP_RUNTIME_SOURCES} ${PP_CHARACTER_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/pp_web.c)
+file(GLOB PP_WORLD_SOURCES CONFIGURE_DEPENDS ${PP_SOURCE_DIR}/runtime/world/*.c)
+add_executable(pp_web ${PP_RUNTIME_SOURCES} ${PP_CHARACTER_SOURCES} ${PP_WORLD_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/pp_web.c)
 target_include_directories(pp_web PRIVATE ${PP_SOURCE_DIR}/runtime ${PP_SOURCE_DIR}/runtime/character
-                           ${CMAKE_CURRENT_SOURCE_DIR})
+                           ${PP_SOURCE_DIR}/runtime/world ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(pp_web PRIVATE ${PP_C_WARNINGS})
 target_link_libraries(pp_web PRIVATE pp_yaml)
 # clang's -Wcast-align (gcc's is silent on x86, where the native build runs) flags the
