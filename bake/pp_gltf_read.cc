@@ -292,12 +292,128 @@ uint32_t pow2_near(uint32_t v, uint32_t cap) {
     return p;
 }
 
+// Limits of what a glTF file may ask for (documented in pp_gltf_read.h).
+constexpr uint64_t kMaxBufferBytes = (uint64_t)1 << 31;   // one buffer, as the file limit
+constexpr uint64_t kMaxAccessorCount = (uint64_t)1 << 26;
+constexpr uint64_t kMaxDracoPoints = (uint64_t)1 << 24;    // decoded points or faces of one Draco mesh
+
+// A non-negative integer member of a JSON object, or def when absent; fails when present
+// and not an integer in [0, max].
+uint64_t json_uint(const nlohmann::json &o, const char *key, uint64_t def, uint64_t max, const std::string &what) {
+    auto it = o.find(key);
+    if (it == o.end()) return def;
+    if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<int64_t>() >= 0))
+        fail(PP_ERR_CORRUPT, what + ": " + key + " must be a non-negative integer");
+    uint64_t v = it->get<uint64_t>();
+    if (v > max)
+        fail(PP_ERR_LIMIT, what + ": " + key + " " + std::to_string(v) + " is more than the limit of " + std::to_string(max));
+    return v;
+}
+
+// Every buffer, buffer view and accessor checked against the lengths the file declares,
+// before tinygltf (and the Draco decoder behind it) reads a byte: a glb's buffer 0 fits
+// its BIN chunk, a view fits its buffer's byteLength, an accessor fits its view, every
+// componentType and type is known (an unknown one made tinygltf's size computation wrap).
+void check_layout(const nlohmann::json &j, bool binary, const unsigned char *bin, size_t bin_size) {
+    auto arr = [&](const char *k) -> const nlohmann::json & {
+        static const nlohmann::json empty = nlohmann::json::array();
+        auto it = j.find(k);
+        return it != j.end() && it->is_array() ? *it : empty;
+    };
+    const nlohmann::json &buffers = arr("buffers"), &views = arr("bufferViews"), &accessors = arr("accessors");
+    std::vector<uint64_t> buf_len(buffers.size(), 0), view_len(views.size(), 0), view_stride(views.size(), 0);
+    for (size_t i = 0; i < buffers.size(); ++i) {
+        std::string what = "buffer " + std::to_string(i);
+        const nlohmann::json &b = buffers[i];
+        if (!b.is_object()) fail(PP_ERR_CORRUPT, what + " is not an object");
+        if (!b.contains("byteLength")) fail(PP_ERR_CORRUPT, what + " has no byteLength");
+        buf_len[i] = json_uint(b, "byteLength", 0, kMaxBufferBytes, what);
+        if (i == 0 && binary && !b.contains("uri")) {
+            if (!bin) fail(PP_ERR_TRUNCATED, what + " refers to the glb BIN chunk, and the file has none");
+            if (buf_len[i] > bin_size)
+                fail(PP_ERR_TRUNCATED, what + ": byteLength " + std::to_string(buf_len[i]) +
+                                           " is more than the glb BIN chunk holds (" + std::to_string(bin_size) + " bytes)");
+        }
+    }
+    for (size_t i = 0; i < views.size(); ++i) {
+        std::string what = "buffer view " + std::to_string(i);
+        const nlohmann::json &v = views[i];
+        if (!v.is_object()) fail(PP_ERR_CORRUPT, what + " is not an object");
+        uint64_t b = json_uint(v, "buffer", UINT64_MAX, UINT64_MAX, what);
+        if (b >= buffers.size()) fail(PP_ERR_CORRUPT, what + ": buffer " + (b == UINT64_MAX ? std::string("missing") : std::to_string(b) + " does not exist"));
+        if (!v.contains("byteLength")) fail(PP_ERR_CORRUPT, what + " has no byteLength");
+        uint64_t off = json_uint(v, "byteOffset", 0, kMaxBufferBytes, what);
+        uint64_t len = json_uint(v, "byteLength", 0, kMaxBufferBytes, what);
+        if (off + len > buf_len[b])
+            fail(PP_ERR_TRUNCATED, what + ": bytes " + std::to_string(off) + ".." + std::to_string(off + len) +
+                                       " extend past the end of buffer " + std::to_string(b) + " (byteLength " +
+                                       std::to_string(buf_len[b]) + ")");
+        view_len[i] = len;
+        view_stride[i] = json_uint(v, "byteStride", 0, 252, what);
+        if (view_stride[i] != 0 && view_stride[i] < 4) fail(PP_ERR_CORRUPT, what + ": byteStride must be 4..252");
+    }
+    static const std::pair<const char *, int> types[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                          {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+    auto span_ok = [&](uint64_t view, uint64_t off, uint64_t count, uint64_t elem, uint64_t stride) {
+        // off + (count-1)*stride + elem <= view length; all terms are bounded (no wrap)
+        return count == 0 || off + (count - 1) * stride + elem <= view_len[view];
+    };
+    for (size_t i = 0; i < accessors.size(); ++i) {
+        std::string what = "accessor " + std::to_string(i);
+        const nlohmann::json &a = accessors[i];
+        if (!a.is_object()) fail(PP_ERR_CORRUPT, what + " is not an object");
+        uint64_t ct = json_uint(a, "componentType", 0, UINT64_MAX, what);
+        int cs = ct > 0 && ct < 6000 ? csize((int)ct) : 0;
+        if (cs == 0) fail(PP_ERR_CORRUPT, what + ": componentType " + std::to_string(ct) + " is not a glTF component type (5120..5126)");
+        auto t = a.find("type");
+        int nc = 0;
+        if (t != a.end() && t->is_string())
+            for (const auto &ty : types)
+                if (t->get<std::string>() == ty.first) nc = ty.second;
+        if (nc == 0) fail(PP_ERR_CORRUPT, what + ": type is not one of SCALAR, VEC2..4, MAT2..4");
+        if (!a.contains("count")) fail(PP_ERR_CORRUPT, what + " has no count");
+        uint64_t count = json_uint(a, "count", 0, kMaxAccessorCount, what);
+        uint64_t elem = (uint64_t)nc * (uint64_t)cs;
+        if (a.contains("bufferView")) {
+            uint64_t bv = json_uint(a, "bufferView", 0, UINT64_MAX, what);
+            if (bv >= views.size()) fail(PP_ERR_CORRUPT, what + ": buffer view " + std::to_string(bv) + " does not exist");
+            uint64_t off = json_uint(a, "byteOffset", 0, kMaxBufferBytes, what);
+            uint64_t stride = view_stride[bv] ? view_stride[bv] : elem;
+            if (stride < elem) fail(PP_ERR_CORRUPT, what + ": byte stride smaller than the element");
+            if (!span_ok(bv, off, count, elem, stride))
+                fail(PP_ERR_TRUNCATED, what + ": " + std::to_string(count) + " elements extend past the end of buffer view " +
+                                           std::to_string(bv) + " (byteLength " + std::to_string(view_len[bv]) + ")");
+        }
+        auto sp = a.find("sparse");
+        if (sp != a.end()) {
+            if (!sp->is_object()) fail(PP_ERR_CORRUPT, what + ": sparse is not an object");
+            uint64_t sc = json_uint(*sp, "count", 0, count, what + " sparse");
+            auto part = [&](const char *k, uint64_t el) {
+                auto pit = sp->find(k);
+                if (pit == sp->end() || !pit->is_object()) fail(PP_ERR_CORRUPT, what + ": sparse " + k + " missing");
+                uint64_t bv = json_uint(*pit, "bufferView", UINT64_MAX, UINT64_MAX, what + " sparse " + k);
+                if (bv >= views.size()) fail(PP_ERR_CORRUPT, what + ": sparse " + k + " buffer view does not exist");
+                uint64_t off = json_uint(*pit, "byteOffset", 0, kMaxBufferBytes, what + " sparse " + k);
+                if (!span_ok(bv, off, sc, el, el))
+                    fail(PP_ERR_TRUNCATED, what + ": sparse " + k + " extend past the end of buffer view " + std::to_string(bv));
+                return pit;
+            };
+            auto ix = part("indices", 4);  // bounded with the largest index size; refined below
+            uint64_t ict = json_uint(*ix, "componentType", 0, UINT64_MAX, what + " sparse indices");
+            if (ict != 5121 && ict != 5123 && ict != 5125)
+                fail(PP_ERR_CORRUPT, what + ": sparse indices componentType must be 5121, 5123 or 5125");
+            part("values", elem);
+        }
+    }
+}
+
 // tinygltf decodes KHR_draco_mesh_compression without checking indices and ignores a
 // failed decode (the accessors then silently read as zeros). Check it first: every
 // index in range, the Draco bytes decode, every referenced attribute exists.
-void check_draco(const std::string &json_text, const unsigned char *bin, size_t bin_size) {
+void check_draco(const std::string &json_text, bool binary, const unsigned char *bin, size_t bin_size) {
     nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return;  // tinygltf reports the syntax error
+    check_layout(j, binary, bin, bin_size);
     auto arr = [&](const char *k) -> const nlohmann::json & {
         static const nlohmann::json empty = nlohmann::json::array();
         auto it = j.find(k);
@@ -349,6 +465,9 @@ void check_draco(const std::string &json_text, const unsigned char *bin, size_t 
             if (!res.ok() || !res.value())
                 fail(PP_ERR_CORRUPT, what + ": Draco data cannot be decoded: " + res.status().error_msg_string());
             const draco::Mesh &dm = *res.value();
+            if (dm.num_points() > kMaxDracoPoints || dm.num_faces() > kMaxDracoPoints)
+                fail(PP_ERR_LIMIT, what + ": " + std::to_string(dm.num_points()) + " points, " + std::to_string(dm.num_faces()) +
+                                       " faces, more than the limit of " + std::to_string(kMaxDracoPoints));
             for (auto it = d["attributes"].begin(); it != d["attributes"].end(); ++it) {
                 long id = it.value().get<long>();
                 if (id < 0 || id > INT32_MAX || !dm.GetAttributeByUniqueId((uint32_t)id))
@@ -739,7 +858,7 @@ extern "C" pp_result pp_gltf_load(const char *path, const pp_gltf_load_desc *des
         } else {
             json_text.assign(reinterpret_cast<const char *>(bytes.data()), bytes.size());
         }
-        check_draco(json_text, bin, bin_size);
+        check_draco(json_text, binary, bin, bin_size);
         std::string base_dir = path;
         size_t slash = base_dir.find_last_of('/');
         base_dir = slash == std::string::npos ? std::string(".") : base_dir.substr(0, slash);

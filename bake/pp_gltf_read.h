@@ -17,6 +17,12 @@
  * the path and the problem (tinygltf's own error text included). Things that can be
  * ignored (an undecodable image, an unknown extension) become warnings in out->warnings.
  *
+ * Limits (checked on the JSON before tinygltf or Draco reads a byte; the diag names the
+ *   limit and the value): a file or a buffer at most 2 GiB; a glb's buffer 0 no longer
+ *   than its BIN chunk; every buffer view inside its buffer's declared byteLength, every
+ *   accessor (and sparse part) inside its view; componentType one of 5120..5126; accessor
+ *   count at most 2^26; a Draco mesh at most 2^24 points and 2^24 faces.
+ *
  * Usage
  *   pp_gltf *g; pp_diag d = {0};
  *   if (pp_gltf_load("Knight.glb", NULL, &g, &d) != PP_OK) { puts(d.message); return; }

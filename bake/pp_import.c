@@ -1013,6 +1013,32 @@ static uint32_t frame_count_for(float duration, float rate) {
     return (uint32_t)n + 1;
 }
 
+/* The clip's size against the PP_IMPORT_MAX_CLIP_* limits, before anything is allocated. */
+static pp_result check_clip_size(pp_imported *imp, const pp_import_clip_desc *d, const char *src, float duration,
+                                 float rate, uint32_t joint_count, pp_diag *diag) {
+    const char *nm = d->name ? d->name : d->animation ? d->animation : "";
+    const pp_import_part before = imp->error_part;
+    imp->error_part = PP_IMPORT_PART_RANGE;
+    if (!(duration <= PP_IMPORT_MAX_CLIP_SECONDS))
+        return pp_diag_set(diag, PP_ERR_LIMIT, src, 0, 0,
+                           "clip '%s' lasts %.6g s, more than the limit of %g s per clip "
+                           "(PP_IMPORT_MAX_CLIP_SECONDS): pick a part with start_time/end_time or frames",
+                           nm, (double)duration, (double)PP_IMPORT_MAX_CLIP_SECONDS);
+    uint32_t n = frame_count_for(duration, rate);
+    if (n > PP_IMPORT_MAX_CLIP_FRAMES)
+        return pp_diag_set(diag, PP_ERR_LIMIT, src, 0, 0,
+                           "clip '%s': %u frames at %g Hz, more than the limit of %u frames per clip "
+                           "(PP_IMPORT_MAX_CLIP_FRAMES): lower frame_rate or shorten the clip",
+                           nm, n, (double)rate, PP_IMPORT_MAX_CLIP_FRAMES);
+    if ((uint64_t)n * joint_count > PP_IMPORT_MAX_CLIP_TRANSFORMS)
+        return pp_diag_set(diag, PP_ERR_LIMIT, src, 0, 0,
+                           "clip '%s': %u frames x %u joints = %llu transforms, more than the limit of %u "
+                           "(PP_IMPORT_MAX_CLIP_TRANSFORMS): lower frame_rate or shorten the clip",
+                           nm, n, joint_count, (unsigned long long)n * joint_count, PP_IMPORT_MAX_CLIP_TRANSFORMS);
+    imp->error_part = before;
+    return PP_OK;
+}
+
 /* The part of a take to import: [start_time, end_time] seconds from its first key, or
  * source frames first_frame..last_frame. The take lasts `full` seconds and has key_count
  * frames, at key_times (seconds from the first key; NULL = k * frame_time). */
@@ -1288,6 +1314,7 @@ static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf
     }
     float t_begin = 0.0f, duration = a->end - a->start;
     if ((r = clip_range(imp, d, duration, key_times, key_count, 0.0f, src, &t_begin, &duration, diag))) goto done;
+    if ((r = check_clip_size(imp, d, src, duration, im->frame_rate, jc, diag))) goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
     cb->t_begin = t_begin;
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;
@@ -1392,6 +1419,7 @@ static pp_result clip_from_bvh(pp_imported *imp, import_impl *im, const pp_bvh *
     float t_begin = 0.0f, duration = (float)(b->frame_count - 1) * b->frame_time;
     if ((r = clip_range(imp, d, duration, NULL, b->frame_count, b->frame_time, src, &t_begin, &duration, diag)))
         goto done;
+    if ((r = check_clip_size(imp, d, src, duration, im->frame_rate, jc, diag))) goto done;
     cb->frame_count = frame_count_for(duration, im->frame_rate);
     cb->t_begin = t_begin;
     cb->duration = cb->frame_count > 1 ? duration : 0.0f;

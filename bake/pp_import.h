@@ -99,6 +99,12 @@ extern "C" {
 #endif
 
 #define PP_IMPORT_MAX_WARNINGS 64
+/* What one clip may ask for, checked before its frames are allocated (PP_ERR_LIMIT, the
+ * message names the limit and the value): its time range at most 600 s, at most 36000
+ * resampled frames (600 s at 60 Hz), frames x joints at most 2^22 transforms (168 MB). */
+#define PP_IMPORT_MAX_CLIP_SECONDS 600.0f
+#define PP_IMPORT_MAX_CLIP_FRAMES 36000u
+#define PP_IMPORT_MAX_CLIP_TRANSFORMS (1u << 22)
 
 typedef struct pp_import_desc {
     float frame_rate;            /* resampling rate, Hz; 0 = 30 */

@@ -24,6 +24,8 @@ static bool parse_number(const char *s, const char *e, double *out) {
     if (n == 0 || n >= sizeof buf) return false;
     memcpy(buf, s, n);
     buf[n] = '\0';
+    /* decimal only: strtod also takes hexadecimal floats (0x1p-1) */
+    if (strpbrk(buf, "xX")) return false;
     char *end = NULL;
     errno = 0;
     double v = strtod(buf, &end);
@@ -130,11 +132,17 @@ pp_result pp_trace_parse(const char *text, size_t size, const char *file,
         for (int k = 0; k < FIELD_COUNT && r == PP_OK; ++k) {
             int col = (int)(fs[k] - line) + 1;
             if (!parse_number(fs[k], fe[k], &v[k]))
-                r = pp_diag_set(diag, PP_ERR_PARSE, ps.file, ps.line, col, "field '%s' is not a number: '%.*s'",
+                r = pp_diag_set(diag, PP_ERR_PARSE, ps.file, ps.line, col, "field '%s' is not a decimal number: '%.*s'",
                                 names[k], (int)(fe[k] - fs[k] > 40 ? 40 : fe[k] - fs[k]), fs[k]);
-            else if (!isfinite(v[k]) || (k > 0 && k < 8 && fabs(v[k]) > 1e6))
-                r = pp_diag_set(diag, PP_ERR_CORRUPT, ps.file, ps.line, col, "field '%s' is %s",
-                                names[k], isfinite(v[k]) ? "out of range (|x| > 1e6)" : "not finite");
+            else if (!isfinite(v[k]))
+                r = pp_diag_set(diag, PP_ERR_CORRUPT, ps.file, ps.line, col, "field '%s' is not finite", names[k]);
+            else if (k == 0 && fabs(v[k]) > PP_TRACE_MAX_TIME)
+                r = pp_diag_set(diag, PP_ERR_LIMIT, ps.file, ps.line, col,
+                                "time %.9g s is beyond the limit of +-%g s (PP_TRACE_MAX_TIME)", v[k],
+                                PP_TRACE_MAX_TIME);
+            else if (k > 0 && k < 8 && fabs(v[k]) > 1e6)
+                r = pp_diag_set(diag, PP_ERR_CORRUPT, ps.file, ps.line, col, "field '%s' is %.9g, out of range (|x| > 1e6)",
+                                names[k], v[k]);
             else if (k == 8 && v[k] != 0.0 && v[k] != 1.0)
                 r = pp_diag_set(diag, PP_ERR_PARSE, ps.file, ps.line, col, "touch must be 0 or 1, got '%.*s'",
                                 (int)(fe[k] - fs[k] > 40 ? 40 : fe[k] - fs[k]), fs[k]);
@@ -144,6 +152,12 @@ pp_result pp_trace_parse(const char *text, size_t size, const char *file,
             r = pp_diag_set(diag, PP_ERR_CORRUPT, ps.file, ps.line, (int)(fs[0] - line) + 1,
                             "time %.9g does not increase (previous sample at %.9g)", v[0],
                             samples[count - 1].time);
+            break;
+        }
+        if (count > 0 && v[0] - samples[0].time > PP_TRACE_MAX_SPAN) {
+            r = pp_diag_set(diag, PP_ERR_LIMIT, ps.file, ps.line, (int)(fs[0] - line) + 1,
+                            "time %.9g s is %.9g s after the first sample, more than the limit of %g s per trace "
+                            "(PP_TRACE_MAX_SPAN)", v[0], v[0] - samples[0].time, PP_TRACE_MAX_SPAN);
             break;
         }
         double qn = sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
@@ -231,6 +245,21 @@ void pp_trace_free(pp_trace *trace) {
 double pp_trace_start(const pp_trace *trace) { return trace->sample_count ? trace->samples[0].time : 0.0; }
 double pp_trace_end(const pp_trace *trace) {
     return trace->sample_count ? trace->samples[trace->sample_count - 1].time : 0.0;
+}
+
+pp_result pp_trace_step_count(const pp_trace *trace, double dt, uint32_t *out_steps, pp_diag *diag) {
+    *out_steps = 0;
+    if (!(dt > 0.0) || !isfinite(dt))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "time step %g s must be positive and finite", dt);
+    const double span = pp_trace_end(trace) - pp_trace_start(trace);
+    const double n = floor(span / dt);  /* span >= 0 and finite for a parsed trace */
+    if (!(n >= 0.0) || !(n < (double)PP_TRACE_MAX_STEPS))
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0,
+                           "a %.9g s trace in steps of %g s takes %.6g steps, more than the limit of %u "
+                           "(PP_TRACE_MAX_STEPS): use a larger step or a shorter trace",
+                           span, dt, n + 1.0, PP_TRACE_MAX_STEPS);
+    *out_steps = (uint32_t)n + 1u;
+    return PP_OK;
 }
 
 void pp_trace_sample_at(const pp_trace *trace, double t, pp_phone_sample *out) {

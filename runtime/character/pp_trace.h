@@ -14,7 +14,9 @@
  *     PP_ERR_CORRUPT  NaN/Inf anywhere, time not strictly increasing, a quaternion whose
  *                     norm is off by more than PP_TRACE_QUAT_TOLERANCE (norms within it
  *                     are renormalised: recording round-off), no samples at all
- *     PP_ERR_LIMIT    more than PP_TRACE_MAX_SAMPLES samples
+ *     PP_ERR_LIMIT    more than PP_TRACE_MAX_SAMPLES samples, a time beyond
+ *                     +-PP_TRACE_MAX_TIME s, a span (last - first time) over PP_TRACE_MAX_SPAN s
+ *   Numbers are decimal: hexadecimal floats (0x1p-1, which strtod reads) are refused.
  *     PP_ERR_IO       the file cannot be read
  *
  * Ownership: pp_trace owns its sample array (allocated with the given allocator, stored
@@ -45,6 +47,9 @@ extern "C" {
 #define PP_TRACE_MAX_LINE 4096
 #define PP_TRACE_MAX_SAMPLES (1u << 24)
 #define PP_TRACE_QUAT_TOLERANCE 0.01f   /* accepted | |q| - 1 | */
+#define PP_TRACE_MAX_TIME 1e6           /* |time| in seconds */
+#define PP_TRACE_MAX_SPAN 86400.0       /* last - first time: one day */
+#define PP_TRACE_MAX_STEPS (1u << 24)   /* fixed steps a replay may take (pp_trace_step_count) */
 
 typedef struct pp_trace {
     uint32_t sample_count;
@@ -62,6 +67,12 @@ void pp_trace_free(pp_trace *trace);
 
 double pp_trace_start(const pp_trace *trace);
 double pp_trace_end(const pp_trace *trace);
+
+/* The number of fixed steps of dt seconds that replay the trace: floor(span / dt) + 1,
+ * computed without an unchecked float-to-integer cast. PP_ERR_INVALID_ARGUMENT when dt is
+ * not a positive finite number, PP_ERR_LIMIT (the diag names the count and the limit)
+ * beyond PP_TRACE_MAX_STEPS. */
+pp_result pp_trace_step_count(const pp_trace *trace, double dt, uint32_t *out_steps, pp_diag *diag);
 
 /* The phone sample at time t (clamped to the trace's span), with out->time = t. */
 void pp_trace_sample_at(const pp_trace *trace, double t, pp_phone_sample *out);

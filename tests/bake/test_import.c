@@ -1008,6 +1008,42 @@ static void test_clip_selection(void) {
     pp_import_destroy(ref);
 }
 
+/* Regression inputs of issue 17 (tests/fuzz/corpus/gltf/, from fuzzing): each is refused
+ * with a message naming the declared length or the limit, before any decoder reads past
+ * a buffer (ASan) or allocates from the wrapped size. */
+static void test_fuzz_findings(void) {
+    static const struct { const char *file; pp_result code; const char *says; } cases[] = {
+        /* buffers[0].byteLength 392 -> 196: Draco read past tinygltf's copy */
+        {"gltf_draco_overread_min.glb", PP_ERR_TRUNCATED, "extend past the end of buffer 0 (byteLength 196)"},
+        /* one componentType 5126 -> 5127: a size wrapped, 4.3 GB allocated */
+        {"gltf_draco_bad_componenttype_4GB.glb", PP_ERR_CORRUPT, "componentType 5127 is not a glTF component type"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/tests/fuzz/corpus/gltf/%s", PP_SOURCE_DIR, cases[i].file);
+        pp_imported *imp = NULL;
+        pp_diag d = {0};
+        pp_result r = pp_import_character(path, NULL, &imp, &d);
+        PP_CHECK_MSG(r == cases[i].code, "%s: %s (%s)", cases[i].file, pp_result_name(r), d.message);
+        PP_CHECK_MSG(strstr(d.message, cases[i].says) != NULL, "%s: %s", cases[i].file, d.message);
+        if (r == PP_OK) pp_import_destroy(imp);
+    }
+    /* one key at t = 1e6 s: a 160 MB pack before; now the clip's length is refused, named */
+    pp_imported *imp = NULL;
+    pp_diag d = {0};
+    pp_result r = pp_import_character(fixture("long4.gltf"), NULL, &imp, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (r) return;
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.animation = "Long"}, &d);
+    PP_CHECK_EQ_INT(r, PP_ERR_LIMIT);
+    PP_CHECK_MSG(strstr(d.message, "lasts 1e+06 s, more than the limit of 600 s") != NULL, "%s", d.message);
+    PP_CHECK_EQ_INT(imp->error_part, PP_IMPORT_PART_RANGE);
+    /* a part of it within the limit imports */
+    r = pp_import_clip(imp, &(pp_import_clip_desc){.animation = "Long", .name = "part", .end_time = 2.0f}, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    pp_import_destroy(imp);
+}
+
 int main(void) {
     PP_RUN(test_puppet_vertex_colors);
     PP_RUN(test_fixture_interpolation);
@@ -1023,6 +1059,7 @@ int main(void) {
     PP_RUN(test_robot_expressive);
     PP_RUN(test_quaternius);
     PP_RUN(test_truncated_glb);
+    PP_RUN(test_fuzz_findings);
     int rc = pp_test_finish();
     if (rc == 0 && g_shared_missing) pp_test_skip("../shared/data absent: the real-asset checks did not run");
     return rc;

@@ -157,8 +157,10 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     if (r != PP_OK) return r;
     pp_metrics m;
     pp_metrics_init(&m, NULL);
-    const double t0 = pp_trace_start(trace), t1 = pp_trace_end(trace);
-    const uint64_t steps = (uint64_t)floor((t1 - t0) / dt) + 1;
+    const double t0 = pp_trace_start(trace);
+    uint32_t step_count = 0;
+    r = pp_trace_step_count(trace, dt, &step_count, diag);
+    const uint64_t steps = step_count;
     size_t slen = 0;
     for (uint64_t k = 0; k < steps && r == PP_OK; ++k) {
         pp_phone_sample s;
@@ -238,8 +240,15 @@ static int bench(const pp_character_def *def, const pp_trace *trace, double dt, 
     pp_character_profile prof;
     memset(&prof, 0, sizeof prof);
     prof.now = clock_now;
-    const double t0 = pp_trace_start(trace), t1 = pp_trace_end(trace);
-    const uint64_t steps = (uint64_t)floor((t1 - t0) / dt) + 1;
+    const double t0 = pp_trace_start(trace);
+    uint32_t step_count = 0;
+    if (pp_trace_step_count(trace, dt, &step_count, &d) != PP_OK) {
+        fprintf(stderr, "puppet-run: %s\n", d.message);
+        for (uint32_t i = 0; i < count; ++i) pp_character_destroy(chs[i]);
+        free(chs);
+        return 1;
+    }
+    const uint64_t steps = step_count;
     /* small counts replay the trace several times (fresh characters each time, not
      * timed) so that every figure averages at least ~200k updates */
     uint64_t per_rep = steps * count, reps = per_rep >= 200000 ? 1 : (200000 + per_rep - 1) / per_rep;

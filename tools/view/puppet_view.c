@@ -316,7 +316,13 @@ static int run_headless(const options *o, pp_view_scene *scene) {
 #if defined(PP_VIEW_HAVE_CHARACTER)
     if (have_trace) {
         t0 = pp_trace_start(&trace);
-        if (!o->frame_count) frames = (uint32_t)floor((pp_trace_end(&trace) - t0) / dt) + 1;
+        if (!o->frame_count) {
+            pp_diag sd = {0};
+            if (pp_trace_step_count(&trace, dt, &frames, &sd) != PP_OK) {
+                fprintf(stderr, "puppet-view: %s: %s\n", o->trace, sd.message);
+                goto done;
+            }
+        }
     }
 #endif
     if (o->video) {

@@ -65,6 +65,12 @@ static void test_bad_lines(void) {
         {"puppet-trace 1\n1 0 0 0 0 0 0 1 0\n0.5 0 0 0 0 0 0 1 0\n", PP_ERR_CORRUPT, 3, 1, "does not increase"},
         {"puppet-trace 1\n0 0 0 0 0 0 0 0.5 0\n", PP_ERR_CORRUPT, 2, 9, "norm"},
         {"puppet-trace 1\n0 0 0 0 0 0 0 0 0\n", PP_ERR_CORRUPT, 2, 9, "norm"},
+        /* issue 17: hexadecimal floats refused; times and spans bounded, with their position */
+        {"puppet-trace 1\n0x1p-1 0 0 0 0 0 0 1 0\n", PP_ERR_PARSE, 2, 1, "not a decimal number: '0x1p-1'"},
+        {"puppet-trace 1\n0 0 0 0 0 0 0 1 0\n1e15 0 0 0 0 0 0 1 0\n", PP_ERR_LIMIT, 3, 1,
+         "time 1e+15 s is beyond the limit of +-1e+06 s"},
+        {"puppet-trace 1\n0 0 0 0 0 0 0 1 0\n 86400.5 0 0 0 0 0 0 1 0\n", PP_ERR_LIMIT, 3, 2,
+         "more than the limit of 86400 s per trace"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         pp_trace tr;
@@ -92,6 +98,37 @@ static void test_bad_lines(void) {
     longline[sizeof longline - 1] = '\n';
     PP_CHECK_EQ_INT(pp_trace_parse(longline, sizeof longline, "t.trace", NULL, &tr, &d), PP_ERR_PARSE);
     PP_CHECK_EQ_INT(d.line, 2);
+}
+
+/* The findings of issue 17 (tests/runtime/character/data/): a two-sample trace spanning
+ * 1e12 s (6e13 replay steps, never ended) and times of -1e300 (a float-to-integer overflow
+ * when counting steps) are refused at the offending time; the step count is checked. */
+static void test_fuzz_findings(void) {
+    static const struct { const char *file; int line; const char *says; } cases[] = {
+        {"trace_long_span_hang.trace", 3, "time 1e+12 s is beyond the limit"},
+        {"trace_span_cast_ub.trace", 2, "time -1e+300 s is beyond the limit"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/tests/fuzz/corpus/trace/%s", PP_SOURCE_DIR, cases[i].file);
+        pp_trace tr;
+        pp_diag d = {0};
+        PP_CHECK_EQ_INT(pp_trace_load_file(path, NULL, &tr, &d), PP_ERR_LIMIT);
+        PP_CHECK_MSG(d.line == cases[i].line && d.col == 1, "%s: at %d:%d (%s)", cases[i].file, d.line, d.col, d.message);
+        PP_CHECK_MSG(strstr(d.message, cases[i].says) != NULL, "%s", d.message);
+    }
+    /* the longest trace accepted still replays in a bounded number of steps */
+    pp_trace tr;
+    pp_diag d;
+    PP_CHECK_EQ_INT(parse("puppet-trace 1\n-1e6 0 0 0 0 0 0 1 0\n-913600 0 0 0 0 0 0 1 0\n", &tr, &d), PP_OK);
+    uint32_t steps = 0;
+    PP_CHECK_EQ_INT(pp_trace_step_count(&tr, 0.5, &steps, &d), PP_OK);
+    PP_CHECK_EQ_INT(steps, 86400u * 2u + 1u);
+    PP_CHECK_EQ_INT(pp_trace_step_count(&tr, 1e-3, &steps, &d), PP_ERR_LIMIT);
+    PP_CHECK_MSG(strstr(d.message, "more than the limit of 16777216") != NULL, "%s", d.message);
+    PP_CHECK_EQ_INT(steps, 0);
+    PP_CHECK_EQ_INT(pp_trace_step_count(&tr, 0.0, &steps, &d), PP_ERR_INVALID_ARGUMENT);
+    pp_trace_free(&tr);
 }
 
 static void test_missing_file(void) {
@@ -122,6 +159,7 @@ int main(void) {
     PP_RUN(test_good);
     PP_RUN(test_bad_lines);
     PP_RUN(test_missing_file);
+    PP_RUN(test_fuzz_findings);
     PP_RUN(test_committed_traces);
     return pp_test_finish();
 }
