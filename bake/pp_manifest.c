@@ -1,5 +1,6 @@
 /* pp_manifest.c: the bake manifest loader (libyaml document API, compiler-grade errors). */
 #include "pp_manifest.h"
+#include "pp_yaml.h"
 
 #include <yaml.h>
 
@@ -189,17 +190,15 @@ static void join_options(const char *const *options, char *out, size_t size) {
 static int check_map(ctx *c, const yaml_node_t *n, const char *const *allowed, const char *what) {
     if (n->type != YAML_MAPPING_NODE)
         return fail(c, n, PP_ERR_SCHEMA, "%s must be a mapping, got %s", what, type_name(n));
+    int first_dup = -1;
+    const int dup = pp_yaml_find_duplicate(&c->doc, n, &first_dup); /* linear */
     for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; ++p) {
         yaml_node_t *k = get_node(c, p->key);
         const char *ks = scalar(k);
         if (!ks) return fail(c, k, PP_ERR_SCHEMA, "keys of %s must be scalars", what);
-        for (yaml_node_pair_t *q = n->data.mapping.pairs.start; q < p; ++q) {
-            const char *qs = scalar(get_node(c, q->key));
-            if (qs && strcmp(qs, ks) == 0) {
-                pp_manifest_pos first = node_pos(get_node(c, q->key));
-                return fail(c, k, PP_ERR_SCHEMA, "duplicate key '%s' in %s (first at line %d)", ks,
-                            what, first.line);
-            }
+        if (p - n->data.mapping.pairs.start == dup) {
+            pp_manifest_pos first = node_pos(get_node(c, n->data.mapping.pairs.start[first_dup].key));
+            return fail(c, k, PP_ERR_SCHEMA, "duplicate key '%s' in %s (first at line %d)", ks, what, first.line);
         }
         if (!allowed) continue;
         int ok = 0;
@@ -253,9 +252,17 @@ static int get_double(ctx *c, const yaml_node_t *n, const char *key, double *out
     errno = 0;
     char *end = NULL;
     double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE)
+    if (end == s || *end != '\0')
         return fail(c, n, PP_ERR_SCHEMA, "'%s' must be a number, got '%s'", key, s);
-    if (!isfinite(v)) return fail(c, n, PP_ERR_SCHEMA, "'%s' is '%s': must be a finite number", key, s);
+    if (strpbrk(s, "xX"))
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' must be a decimal number, got '%s'", key, s);
+    /* every manifest number ends up in a 32-bit float: say so rather than "malformed" */
+    if (!isfinite(v) || fabs(v) > 3.4028234663852886e38)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' value '%s' is out of range for a 32-bit float (at most 3.4e38)", key, s);
+    if (v != 0.0 && fabs(v) < 1.17549435e-38)
+        return fail(c, n, PP_ERR_SCHEMA,
+                    "'%s' value '%s' is too small for a 32-bit float (it would become 0 or denormal): "
+                    "use 0 or a value of at least 1.2e-38", key, s);
     *out = v;
     return 1;
 }
@@ -280,8 +287,10 @@ static int get_int_range(ctx *c, const yaml_node_t *n, const char *key, long lo,
     errno = 0;
     char *end = NULL;
     long v = strtol(s, &end, 10);
-    if (end == s || *end != '\0' || errno == ERANGE)
+    if (end == s || *end != '\0')
         return fail(c, n, PP_ERR_SCHEMA, "'%s' must be an integer, got '%s'", key, s);
+    if (errno == ERANGE)
+        return fail(c, n, PP_ERR_SCHEMA, "'%s' is %s: out of range, must be in [%ld, %ld]", key, s, lo, hi);
     if (v < lo || v > hi)
         return fail(c, n, PP_ERR_SCHEMA, "'%s' is %ld: must be in [%ld, %ld]", key, v, lo, hi);
     *out = (int)v;
@@ -534,7 +543,8 @@ static int get_clip_float(ctx *c, const yaml_node_t *n, const char *key, float *
         char *end = NULL;
         double v = strtod(s, &end);
         if (end != s && *end == '\0' && (errno == ERANGE || !(fabs(v) <= 3.4028234663852886e38)))
-            return fail(c, n, PP_ERR_SCHEMA, "'%s' value '%s' is beyond the float range", key, s);
+            return fail(c, n, PP_ERR_SCHEMA, "'%s' value '%s' is out of range for a 32-bit float (at most 3.4e38)",
+                        key, s);
     }
     double v;
     if (!get_double(c, n, key, &v)) return 0;
@@ -749,8 +759,8 @@ static int parse_axis(ctx *c, const yaml_node_t *n, pp_manifest_axis *ax) {
             path_pop(c, m3);
         }
         if (!(ax->range[0] != ax->range[1]))
-            return fail(c, range, PP_ERR_SCHEMA, "'range' of axis '%s' is empty: a must differ from b",
-                        ax->name);
+            return fail(c, range, PP_ERR_SCHEMA, "'range' of axis '%s' is [%g, %g]: empty, its two ends must differ",
+                        ax->name, (double)ax->range[0], (double)ax->range[1]);
         path_pop(c, m2);
     }
     return 1;
@@ -1130,6 +1140,13 @@ pp_result pp_manifest_load_memory(const char *text, size_t size, const char *nam
     c.m = m;
     c.skip_files = desc ? desc->skip_file_checks : 0;
 
+    /* nesting and counts bounded on events, before libyaml builds the document */
+    const pp_yaml_limits lim = {PP_MANIFEST_MAX_TEXT, 0, 0, 0, "manifest"};
+    pp_result lr = pp_yaml_check(text, size, name, &lim, diag);
+    if (lr != PP_OK) {
+        arena_free(&ar);
+        return lr;
+    }
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) {
         arena_free(&ar);

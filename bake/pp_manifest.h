@@ -46,6 +46,9 @@ extern "C" {
 #define PP_MANIFEST_DEFAULT_FRAME_RATE 30.0f
 
 #define PP_MANIFEST_MAX_FEET 4   /* = PP_MAX_FEET (pp_clip.h) */
+/* The text: at most 1 MiB; nesting, entries per collection and nodes bounded by pp_yaml_check
+ * (PP_YAML_MAX_DEPTH 64, PP_YAML_MAX_ENTRIES 4096, PP_YAML_MAX_NODES) before the document is built. */
+#define PP_MANIFEST_MAX_TEXT ((size_t)1 << 20)
 
 /* character.forward: where the source's clips walk; the bake turns the character so it
  * walks +Z (the runtime's convention). AUTO: measured from the clips. */

@@ -44,7 +44,7 @@ uint32_t pp_expr_edit_distance(const char *a, size_t a_len, const char *b) {
     return row[b_len];
 }
 
-bool pp_expr_parse_number(const char *s, size_t len, double *out) {
+pp_expr_number pp_expr_scan_number(const char *s, size_t len, double *out) {
     size_t i = 0;
     bool neg = false;
     if (i < len && (s[i] == '+' || s[i] == '-')) neg = s[i++] == '-';
@@ -65,7 +65,7 @@ bool pp_expr_parse_number(const char *s, size_t len, double *out) {
             ++i, ++digits;
         }
     }
-    if (digits == 0) return false;
+    if (digits == 0) return PP_EXPR_NUMBER_SYNTAX;
     if (i < len && (s[i] == 'e' || s[i] == 'E')) {
         ++i;
         bool eneg = false;
@@ -75,19 +75,23 @@ bool pp_expr_parse_number(const char *s, size_t len, double *out) {
             if (e < 10000) e = e * 10 + (s[i] - '0');
             ++i, ++edigits;
         }
-        if (edigits == 0) return false;
+        if (edigits == 0) return PP_EXPR_NUMBER_SYNTAX;
         exp10 += eneg ? -e : e;
     }
-    if (i != len) return false;
+    if (i != len) return PP_EXPR_NUMBER_SYNTAX;
     double v = mant;
     if (mant != 0.0) {
-        if (exp10 > 400) return false;
+        if (exp10 > 400) return PP_EXPR_NUMBER_RANGE;
         if (exp10 < -400) v = 0.0;
         else v = exp10 < 0 ? mant / pow(10.0, -exp10) : mant * pow(10.0, exp10);
     }
-    if (!isfinite(v) || v > 3.4028234663852886e38) return false;
+    if (!isfinite(v) || v > 3.4028234663852886e38) return PP_EXPR_NUMBER_RANGE;
     *out = neg ? -v : v;
-    return true;
+    return PP_EXPR_NUMBER_OK;
+}
+
+bool pp_expr_parse_number(const char *s, size_t len, double *out) {
+    return pp_expr_scan_number(s, len, out) == PP_EXPR_NUMBER_OK;
 }
 
 /* ---- compiler ---------------------------------------------------------------------- */
@@ -224,8 +228,13 @@ static int syntax_error_here(parser *p, const char *expected) {
     if (p->tok.kind == T_BAD && (p->s[p->tok.start] == '&' || p->s[p->tok.start] == '|'))
         return fail(p, PP_ERR_PARSE, p->tok.start, p->s + p->tok.start, p->tok.len,
                     "unknown operator", ": use '&&' or '||'");
-    if (p->tok.kind == T_BAD && p->s[p->tok.start] >= '0' && p->s[p->tok.start] <= '9')
+    if (p->tok.kind == T_BAD && ((p->s[p->tok.start] >= '0' && p->s[p->tok.start] <= '9') || p->s[p->tok.start] == '.')) {
+        double ignored;
+        if (pp_expr_scan_number(p->s + p->tok.start, p->tok.len, &ignored) == PP_EXPR_NUMBER_RANGE)
+            return fail(p, PP_ERR_PARSE, p->tok.start, p->s + p->tok.start, p->tok.len, "number",
+                        " is out of range for a 32-bit float");
         return fail(p, PP_ERR_PARSE, p->tok.start, p->s + p->tok.start, p->tok.len, "malformed number", NULL);
+    }
     char buf[96];
     buf[0] = '\0';
     size_t l = strlen(expected);
@@ -434,6 +443,13 @@ pp_result pp_expr_compile(const pp_expr_compile_desc *desc, pp_expr_op *code, ui
         fail(&p, PP_ERR_LIMIT, 0, NULL, 0, "expression longer than 4096 bytes", NULL);
         return p.err;
     }
+    if (desc->var_count && !desc->vars)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "variable table: %u entries and no array",
+                           desc->var_count);
+    for (uint32_t i = 0; i < desc->var_count; ++i)
+        if (!desc->vars[i].name)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                               "variable table entry %u has no name (NULL)", i);
     for (size_t i = 0; i < p.n; ++i) {
         if (p.s[i] == '\0') {
             fail(&p, PP_ERR_PARSE, i, NULL, 0, "NUL byte inside the expression", NULL);

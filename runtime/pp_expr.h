@@ -123,6 +123,10 @@ uint32_t pp_expr_edit_distance(const char *a, size_t a_len, const char *b);
  * [+-]digits[.digits][(e|E)[+-]digits] (".5" and "5." allowed). Returns false for
  * anything else, including "inf"/"nan" and values that overflow a float. */
 bool pp_expr_parse_number(const char *s, size_t len, double *out);
+/* The same parse, saying why it failed: a number beyond float range (1e39) is
+ * PP_EXPR_NUMBER_RANGE, so that messages can say "out of range for a 32-bit float". */
+typedef enum pp_expr_number { PP_EXPR_NUMBER_OK = 0, PP_EXPR_NUMBER_SYNTAX = 1, PP_EXPR_NUMBER_RANGE = 2 } pp_expr_number;
+pp_expr_number pp_expr_scan_number(const char *s, size_t len, double *out);
 
 /* Stable name of a type ("number", "bool", "any"). */
 const char *pp_expr_type_name(pp_expr_type type);

@@ -5,6 +5,7 @@
  * state, reachability and never-firing warnings), finalise (one allocation holding
  * every table, strings rebased into it). libyaml's own parse buffers come from libc. */
 #include "pp_sm.h"
+#include "pp_yaml.h"
 
 #include <assert.h>
 #include <math.h>
@@ -227,15 +228,14 @@ static void join(char *out, size_t out_size, const char *const *names, size_t co
 
 /* Every key a plain scalar, no duplicates, each one in allowed. */
 static int check_keys(build *b, const yaml_node_t *map, const char *path, const char *const *allowed, size_t count) {
+    int first = -1;
+    const int dup = pp_yaml_find_duplicate(&b->doc, map, &first); /* linear */
     for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; ++p) {
         yaml_node_t *k = node_at(b, p->key);
         if (!is_scalar(k)) return errf(b, PP_ERR_SCHEMA, k, "%s: keys must be plain names", path);
-        for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < p; ++q) {
-            yaml_node_t *k2 = node_at(b, q->key);
-            if (is_scalar(k2) && slen(k2) == slen(k) && memcmp(sval(k2), sval(k), slen(k)) == 0)
-                return errf(b, PP_ERR_SCHEMA, k, "duplicate key '%.64s' in %s (first at line %d)", sval(k), path,
-                            node_line(k2));
-        }
+        if (p - map->data.mapping.pairs.start == dup)
+            return errf(b, PP_ERR_SCHEMA, k, "duplicate key '%.64s' in %s (first at line %d)", sval(k), path,
+                        node_line(node_at(b, map->data.mapping.pairs.start[first].key)));
         if (!allowed) continue;
         bool ok = false;
         for (size_t i = 0; i < count && !ok; ++i) ok = seq(k, allowed[i]);
@@ -280,7 +280,10 @@ static int get_number(build *b, const yaml_node_t *n, const char *path, double l
     if (n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
         return errf(b, PP_ERR_SCHEMA, n, "%s must be a number; remove the quotes around '%.32s'", path, sval(n));
     double v;
-    if (!pp_expr_parse_number(sval(n), slen(n), &v))
+    const pp_expr_number st = pp_expr_scan_number(sval(n), slen(n), &v);
+    if (st == PP_EXPR_NUMBER_RANGE)
+        return errf(b, PP_ERR_SCHEMA, n, "%s = %.32s is out of range for a 32-bit float", path, sval(n));
+    if (st != PP_EXPR_NUMBER_OK)
         return errf(b, PP_ERR_SCHEMA, n, "%s must be a number, got '%.32s'", path, sval(n));
     if (v < lo || v > hi) return errf(b, PP_ERR_SCHEMA, n, "%s = %g is out of range [%g, %g]", path, v, lo, hi);
     *out = v;
@@ -420,6 +423,9 @@ static int load_params(build *b, pp_sm_state_info *st, const yaml_node_t *params
         if (ps->type == P_NUM) {
             double d;
             if (get_number(b, v, kpath, ps->min, ps->max, &d) < 0) return -1;
+            /* stride_match is a play-rate bound r >= 1, or 0 (off): 0 < r < 1 has no meaning */
+            if (ps->offset == offsetof(pp_sm_state_info, params.locomotion.stride_match) && ps->logic == PP_SM_LOGIC_LOCOMOTION && d > 0.0 && d < 1.0)
+                return errf(b, PP_ERR_SCHEMA, v, "%s = %g: 0 (off) or a play-rate bound >= 1", kpath, d);
             float f = (float)d;
             memcpy(field, &f, sizeof f);
         } else if (ps->type == P_BOOL) {
@@ -832,8 +838,14 @@ pp_result pp_sm_def_load_memory(const char *text, size_t size, const char *file,
     b->diag = diag;
     b->err = PP_OK;
 
+    /* nesting and counts bounded on events, before libyaml builds the document */
+    const pp_yaml_limits lim = {PP_SM_MAX_TEXT, 0, 0, 0, "state machine"};
+    pp_result r = pp_yaml_check(b->text, size, file, &lim, diag);
+    if (r != PP_OK) {
+        a.free(b, a.user);
+        return r;
+    }
     yaml_parser_t parser;
-    pp_result r = PP_OK;
     if (!yaml_parser_initialize(&parser)) {
         a.free(b, a.user);
         return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, file, 0, 0, "out of memory (YAML parser)");

@@ -89,7 +89,7 @@ check_clip_bad "{animation: Clsh}" "5:21" "did you mean 'Armature|Clash'? animat
 check_clip_bad "{animation: Unnamed}" "5:21" "animation 'Unnamed' not found"
 check_clip_bad "{animation: [0, 1, 2], range: [0.5, 9]}" "5:39" "time range 0.5..9 s is outside the take: it lasts 2 s"
 check_clip_bad "{animation: [0, 1, 2], frames: [1, 3]}" "5:40" "frames 1..3 are outside the take: it has 3 frames (0..2), 2 s"
-check_clip_bad "{animation: 0, range: [0.5, 1e400]}" "5:37" "'range' value '1e400' is beyond the float range"
+check_clip_bad "{animation: 0, range: [0.5, 1e400]}" "5:37" "'range' value '1e400' is out of range for a 32-bit float"
 check_clip_bad "{animation: 0, range: [.nan, 1]}" "5:32" "'range' is '.nan': must be a finite number"
 check_clip_bad "{animation: 0, range: [1, 0.5]}" "5:35" "the end must come after the start"
 check_clip_bad "{animation: -2}" "5:21" "an index must be >= 0"

@@ -400,8 +400,8 @@ static void test_clip_selection(void) {
         {"{range: 3}", 17, "'range' must be a list of two numbers"},
         {"{range: [1, .nan]}", 21, "'range' is '.nan': must be a finite number"},
         {"{range: [-.inf, 1]}", 18, "'range' is '-.inf': must be a finite number"},
-        {"{range: [0, 1e39]}", 21, "'range' value '1e39' is beyond the float range"},
-        {"{range: [0, 1e400]}", 21, "'range' value '1e400' is beyond the float range"},
+        {"{range: [0, 1e39]}", 21, "'range' value '1e39' is out of range for a 32-bit float"},
+        {"{range: [0, 1e400]}", 21, "'range' value '1e400' is out of range for a 32-bit float"},
         {"{range: [-1, 2]}", 18, "'range' starts at -1 s: times are >= 0"},
         {"{range: [2, 2]}", 21, "'range' is [2, 2]: the end must come after the start"},
         {"{range: [0, \"2\"]}", 21, "'range' must be a number, got the string \"2\""},
@@ -418,6 +418,51 @@ static void test_clip_selection(void) {
     }
 }
 
+/* issue 17: numbers beyond float range at their own line:col with a message that says so;
+ * nesting, entries and size bounded before the document is built (20,000 clips took 1.5 s,
+ * 10^6 clips past 15 minutes). */
+static void test_fuzz_findings(void) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/tests/fuzz/corpus/manifest/manifest_inf_range_hand.bake.yaml", PP_SOURCE_DIR);
+    pp_manifest *m = NULL;
+    pp_diag d = {0};
+    PP_CHECK_EQ_INT(pp_manifest_load_file(path, &no_files, &m, &d), PP_ERR_SCHEMA);
+    PP_CHECK_MSG(d.line == 9 && d.col == 44 && strstr(d.message, "'range' value '-1e39' is out of range for a 32-bit float"),
+                 "%s", d.message);
+    const char *head = "character: {source: a.glb}\nclips: {idle: Idle}\n";
+    char buf[512];
+    snprintf(buf, sizeof buf, "%sframe_rate: 1e400\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 3, 13, "'frame_rate' value '1e400' is out of range for a 32-bit float");
+    snprintf(buf, sizeof buf, "%sframe_rate: 0x1e\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 3, 13, "must be a decimal number");
+    snprintf(buf, sizeof buf,
+             "%sblend_spaces:\n  b:\n    axes: [{name: h, kind: linear, range: [0, 1e-300]}]\n"
+             "    points: [{clip: idle, at: [0]}]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 5, 47, "'range' value '1e-300' is too small for a 32-bit float");
+    snprintf(buf, sizeof buf,
+             "%sblend_spaces:\n  b:\n    axes: [{name: h, kind: linear, range: [0, 1]}]\n"
+             "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n    grid: 12345678901234567890123\n",
+             "character: {source: a.glb}\nclips: {idle: Idle, walk: Walk}\n");
+    expect_error(buf, PP_ERR_SCHEMA, 7, 11, "'grid' is 12345678901234567890123: out of range, must be in [2, 257]");
+    const size_t cap = PP_MANIFEST_MAX_TEXT + 64;
+    char *t = (char *)malloc(cap + 1);
+    PP_CHECK(t != NULL);
+    if (!t) return;
+    size_t n = (size_t)snprintf(t, cap, "%sdescription: ", head);
+    memset(t + n, '[', PP_MANIFEST_MAX_TEXT - n);
+    t[PP_MANIFEST_MAX_TEXT] = '\0';
+    expect_error(t, PP_ERR_LIMIT, 3, 77, "nesting deeper than 64 levels");
+    n = (size_t)snprintf(t, cap, "character: {source: a.glb}\nclips:\n");
+    for (int i = 0; i < 20000; ++i) n += (size_t)snprintf(t + n, cap - n, "  c%d: Idle\n", i);
+    expect_error(t, PP_ERR_LIMIT, 4099, 3, "a mapping with more than 4096 keys");
+    while (n < PP_MANIFEST_MAX_TEXT + 8) t[n++] = '#';
+    t[n] = '\0';
+    m = NULL;
+    PP_CHECK_EQ_INT(pp_manifest_load_memory(t, n, "x.bake.yaml", &no_files, &m, &d), PP_ERR_LIMIT);
+    PP_CHECK_MSG(strstr(d.message, "more than the limit of 1048576 bytes") != NULL, "%s", d.message);
+    free(t);
+}
+
 int main(void) {
     PP_RUN(test_full_manifest);
     PP_RUN(test_defaults);
@@ -428,5 +473,6 @@ int main(void) {
     PP_RUN(test_out_of_memory);
     PP_RUN(test_edit_distance);
     PP_RUN(test_mesh_selection);
+    PP_RUN(test_fuzz_findings);
     return pp_test_finish();
 }

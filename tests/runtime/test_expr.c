@@ -122,6 +122,9 @@ static void test_errors(void) {
         {"   ", PP_EXPR_BOOL, PP_ERR_PARSE, 11, "empty"},
         {"speed > 1.2.3", PP_EXPR_BOOL, PP_ERR_PARSE, 19, "malformed number"},
         {"speed > 1x", PP_EXPR_BOOL, PP_ERR_PARSE, 19, "malformed number"},
+        /* issue 17: beyond float range, said so at the number's own column */
+        {"speed > 1e39", PP_EXPR_BOOL, PP_ERR_PARSE, 19, "number '1e39' is out of range for a 32-bit float"},
+        {"held && 3.5e38 < speed", PP_EXPR_BOOL, PP_ERR_PARSE, 19, "out of range for a 32-bit float"},
         {"mx(speed, 1) > 0", PP_EXPR_BOOL, PP_ERR_NOT_FOUND, 11, "did you mean 'max'"},
         {"max(speed) > 0", PP_EXPR_BOOL, PP_ERR_TYPE, 11, "takes 2 arguments, got 1"},
         {"abs(held) > 0", PP_EXPR_BOOL, PP_ERR_TYPE, 15, "must be a number"},
@@ -151,6 +154,27 @@ static void test_errors(void) {
     PP_CHECK(compile("held &&\n  spede > 1", PP_EXPR_BOOL, code, 64, &n, NULL, &diag) == PP_ERR_NOT_FOUND);
     PP_CHECK_EQ_INT(diag.line, 8);
     PP_CHECK_EQ_INT(diag.col, 3);
+}
+
+/* issue 17: a variable table entry with a NULL name (API misuse) is refused by the
+ * validation, not dereferenced by the "did you mean" of an unknown name. */
+static void test_null_name(void) {
+    const pp_expr_var bad[] = {{"speed", PP_EXPR_NUMBER, 0, 0.0f}, {NULL, PP_EXPR_NUMBER, 1, 0.0f}};
+    pp_expr_compile_desc d;
+    memset(&d, 0, sizeof d);
+    d.text = "sped > 1";
+    d.vars = bad;
+    d.var_count = 2;
+    d.slot_count = 2;
+    d.expect = PP_EXPR_BOOL;
+    pp_expr_op code[16];
+    uint32_t n = 5;
+    pp_diag diag = {0};
+    PP_CHECK_EQ_INT(pp_expr_compile(&d, code, 16, &n, NULL, &diag), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_MSG(strstr(diag.message, "entry 1 has no name") != NULL, "%s", diag.message);
+    PP_CHECK_EQ_INT(n, 0);
+    d.vars = NULL;
+    PP_CHECK_EQ_INT(pp_expr_compile(&d, code, 16, &n, NULL, &diag), PP_ERR_INVALID_ARGUMENT);
 }
 
 static void test_limits(void) {
@@ -370,6 +394,7 @@ int main(void) {
     PP_RUN(test_types_and_constants);
     PP_RUN(test_errors);
     PP_RUN(test_limits);
+    PP_RUN(test_null_name);
     PP_RUN(test_numbers_and_distance);
     PP_RUN(test_differential);
     PP_RUN(test_garbage);

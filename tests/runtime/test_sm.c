@@ -557,6 +557,68 @@ static void test_errors(void) {
     PP_CHECK(strstr(diag.message, "/nonexistent/x.sm.yaml") != NULL);
 }
 
+/* issue 17: the findings (tests/fuzz/corpus/sm/) and generated texts up to the size limit
+ * are refused at the offending place, in linear time (they took 5 s to past 15 minutes). */
+static pp_result load_big(const char *text, size_t n, pp_diag *diag) {
+    pp_sm_def *def = NULL;
+    memset(diag, 0, sizeof *diag);
+    pp_result r = pp_sm_def_load_memory(text, n, "big.yaml", NULL, &def, diag);
+    if (def) pp_sm_def_destroy(def);
+    return r;
+}
+
+static void test_fuzz_findings(void) {
+    static const struct { const char *file; pp_result code; int line, col; const char *says; } cases[] = {
+        {"sm_stride_match_0.5.sm.yaml", PP_ERR_SCHEMA, 39, 21, "stride_match = 0.5: 0 (off) or a play-rate bound >= 1"},
+        {"sm_deep_flow_40000.sm.yaml", PP_ERR_LIMIT, 4, 77, "nesting deeper than 64 levels"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/tests/fuzz/corpus/sm/%s", PP_SOURCE_DIR, cases[i].file);
+        pp_sm_def *def = NULL;
+        pp_diag d = {0};
+        pp_result r = pp_sm_def_load_file(path, NULL, &def, &d);
+        PP_CHECK_MSG(r == cases[i].code, "%s: %s (%s)", cases[i].file, pp_result_name(r), d.message);
+        PP_CHECK_MSG(d.line == cases[i].line && d.col == cases[i].col, "%s: at %d:%d (%s)", cases[i].file, d.line,
+                     d.col, d.message);
+        PP_CHECK_MSG(strstr(d.message, cases[i].says) != NULL, "%s", d.message);
+        if (def) pp_sm_def_destroy(def);
+    }
+    const size_t cap = PP_SM_MAX_TEXT;
+    char *t = (char *)malloc(cap + 1);
+    PP_CHECK(t != NULL);
+    if (!t) return;
+    pp_diag d;
+    /* 1 MiB of nested flow sequences (500k levels ran past 15 minutes) */
+    size_t n = (size_t)snprintf(t, cap, BASE_HEAD BASE_STATES "description: ");
+    memset(t + n, '[', cap - n);
+    PP_CHECK_EQ_INT(load_big(t, cap, &d), PP_ERR_LIMIT);
+    PP_CHECK_MSG(strstr(d.message, "nesting deeper than 64") != NULL && d.line == 10, "%s", d.message);
+    /* 85,000 constants (the quadratic duplicate check took 103 s before the count limit) */
+    n = (size_t)snprintf(t, cap, BASE_HEAD BASE_STATES "constants:\n");
+    for (int i = 0; i < 85000 && n + 32 < cap; ++i) n += (size_t)snprintf(t + n, cap - n, "  c%d: 1\n", i);
+    PP_CHECK_EQ_INT(load_big(t, n, &d), PP_ERR_LIMIT);
+    PP_CHECK_MSG(strstr(d.message, "a mapping with more than 4096 keys") != NULL && d.line == 4107, "%s", d.message);
+    /* within the entry limit: the machine's own count limit, and a duplicate found at the end */
+    n = (size_t)snprintf(t, cap, BASE_HEAD BASE_STATES "constants:\n");
+    for (int i = 0; i < 4000; ++i) n += (size_t)snprintf(t + n, cap - n, "  c%d: 1\n", i);
+    n += (size_t)snprintf(t + n, cap - n, "  c17: 2\n");
+    PP_CHECK_EQ_INT(load_big(t, n, &d), PP_ERR_SCHEMA);
+    PP_CHECK_MSG(strstr(d.message, "duplicate key 'c17' in constants (first at line 28)") != NULL && d.line == 4011,
+                 "%s", d.message);
+    /* numbers beyond float range, at their own line:col */
+    n = (size_t)snprintf(t, cap, BASE_HEAD BASE_STATES
+                         "transitions:\n  - {from: walk, to: jump, when: touch, crossfade: 1e39}\n");
+    PP_CHECK_EQ_INT(load_big(t, n, &d), PP_ERR_SCHEMA);
+    PP_CHECK_MSG(d.line == 11 && d.col == 52 && strstr(d.message, "out of range for a 32-bit float"), "%s", d.message);
+    n = (size_t)snprintf(t, cap, BASE_HEAD BASE_STATES
+                         "transitions:\n  - {from: walk, to: jump, when: \"touch && stick_speed < 1e39\"}\n");
+    PP_CHECK_EQ_INT(load_big(t, n, &d), PP_ERR_PARSE);
+    PP_CHECK_MSG(d.line == 11 && d.col == 58 && strstr(d.message, "number '1e39' is out of range for a 32-bit float"),
+                 "%s", d.message);
+    free(t);
+}
+
 /* The schema test's cases (tools/run.cmake writes them): the loader agrees with the
  * schema on every one. Skips when that fragment was not configured. */
 static void test_schema_cases_agree(void) {
@@ -759,6 +821,7 @@ int main(void) {
     PP_RUN(test_extra_vars);
     PP_RUN(test_hot_reload);
     PP_RUN(test_errors);
+    PP_RUN(test_fuzz_findings);
     PP_RUN(test_schema_cases_agree);
     PP_RUN(test_warnings);
     PP_RUN(test_allocations);

@@ -1,0 +1,116 @@
+# The puppet's state machine: the paper's Fig. 5 (sections 3.2 and 4).
+# Schema: schemas/state-machine.schema.json. Loaded by pp_sm (runtime/pp_sm.h), which
+# reports mistakes as file:line:col errors and hot-reloads this file in the viewer.
+#
+#   locomotion --flick up--> jump --landed--> locomotion
+#        |                    |
+#        | lifted, no jump    | invalid jump (rises twice, turns, stops in the air)
+#        v                    v
+#      ragdoll (default) <----+          any state --yanked too fast--> ragdoll
+#        |  released and settled, face up or down
+#        v
+#      get_up --clip finished--> locomotion
+#
+# Context variables (set by the host every frame; see pp_sm_var in pp_sm.h):
+#   stick_speed, stick_height, vertical_velocity, ground_distance (numbers, m and m/s),
+#   held, touch, clip_finished, jump_valid, jump_landed, ragdoll_settled, facing_up,
+#   facing_down (bools), time_in_state (s, kept by the machine).
+# Quote a condition when it starts with '!' (YAML would read it as a tag).
+version: 1
+name: puppet
+description: Walk/run/crouch through the blend space, jump, ragdoll, get up.
+initial: locomotion
+default: ragdoll
+blend: inertialize       # transitions carry the old motion on (crossfade: freeze and fade)
+
+constants:
+  flick_speed: 1.2        # m/s upward stick speed that makes a grounded puppet jump
+  lift_tolerance: 0.08    # m the feet may leave the ground before the puppet goes limp
+  yank_speed: 6.0         # m/s of ground speed no animation can follow
+
+states:
+  locomotion:
+    description: Speed-true walk, run and crouch through the blend space (paper 3.3).
+    logic: locomotion
+    params:
+      blendspace: locomotion
+      turn_rate: 10           # rad/s towards the direction of motion
+      facing_min_speed: 0.1   # below this the facing is kept
+      stride_match: 1.5       # within a stance, warp the play rate (x 1/1.5 .. 1.5) so the planted foot keeps pace with the root
+      foot_ik: true           # lock planted feet where they landed (two-bone IK), let go at toe-off
+
+  jump:
+    description: Anticipation squat, take-off, mid-jump following the parabola apex, landing crouch.
+    logic: jump
+    params:
+      clip: mid_jump
+      landing_clip: idle_crouched
+      anticipation: 0.1       # s of squat between the flick and the take-off
+      landing_time: 0.15      # s of landing crouch
+      return_time: 0.2        # s to blend back onto the stick after take-off
+      max_turn_deg: 45
+      turn_min_speed: 0.3
+      stop_speed: 0.15
+      stop_time: 0.25
+      hysteresis: 0.03
+
+  ragdoll:
+    description: Physically simulated; hangs from the stick while held (the default state).
+    logic: ragdoll
+    params:
+      settle_speed: 0.1
+      settle_time: 0.5
+      hang_from_grab: true
+
+  get_up:
+    description: Blend from the ragdoll's pose into the get-up clip.
+    logic: get_up
+    params:
+      face_up_clip: get_up
+      face_down_clip: get_up
+      blend_in: 0.3
+
+transitions:
+  # Anything, yanked faster than an animation can follow, goes limp.
+  - from: any
+    to: ragdoll
+    when: held && stick_speed > yank_speed
+    priority: 0
+    crossfade: 0
+
+  - from: locomotion
+    to: jump
+    when: held && vertical_velocity > flick_speed && ground_distance <= lift_tolerance
+    priority: 10
+    crossfade: 0.1
+
+  # Held in the air with no jump momentum: nothing fits but the ragdoll (paper 3.2).
+  - from: [locomotion, get_up]
+    to: ragdoll
+    when: held && ground_distance > lift_tolerance
+    priority: 20
+    crossfade: 0
+
+  - from: jump
+    to: ragdoll
+    when: "!jump_valid"
+    priority: 0
+    crossfade: 0
+
+  - from: jump
+    to: locomotion
+    when: jump_landed
+    priority: 10
+    crossfade: 0.15
+
+  - from: ragdoll
+    to: get_up
+    when: "!held && ragdoll_settled && (facing_up || facing_down)"
+    priority: 10
+    crossfade: 0.3
+
+  - from: get_up
+    to: locomotion
+    when: clip_finished
+    priority: 10
+    crossfade: 0.2
