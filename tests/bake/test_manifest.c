@@ -232,7 +232,7 @@ static void test_errors(void) {
     expect_error(buf, PP_ERR_SCHEMA, 5, 12, "linear axis 'h' needs a 'range: [a, b]'");
     snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: h, kind: linear, range: [1, 1]}]\n"
              "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n", head);
-    expect_error(buf, PP_ERR_SCHEMA, 5, 43, "'range' of axis 'h' is empty");
+    expect_error(buf, PP_ERR_SCHEMA, 5, 43, "'range' of axis 'h' is [1, 1]: empty, its two ends must differ");
     snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measurd}]\n"
              "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n", head);
     expect_error(buf, PP_ERR_SCHEMA, 5, 28, "'kind' is 'measurd'; did you mean 'measured'?");
