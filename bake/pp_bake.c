@@ -138,6 +138,7 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
         pd.border_kind = PP_BORDER_CONVEX_HULL;
     }
     pd.speed_axis = -1;
+    pd.cancel_or_null = d->cancel_or_null;
     progress_ctx pc = {d, ms->name};
     if (d->progress) {
         pd.progress = probe_progress;
@@ -386,6 +387,8 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
         res = pp_analysis_run(&ad, &r->clips[i], &r->analyses[i], diag);
         if (res == PP_OK) pp_analysis_apply(&r->analyses[i], &r->clips[i]);
         if (d->progress) d->progress(d->progress_user, "analysis", i + 1, d->clip_count);
+        if (res == PP_OK && d->cancel_or_null && *d->cancel_or_null)
+            res = pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "interrupted");
     }
     r->timings.analysis = pp_bake_now() - t0;
 
@@ -701,6 +704,11 @@ static pp_result select_meshes(const pp_manifest *m, pp_imported *imp, pp_diag *
 }
 
 pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, pp_diag *diag) {
+    return pp_bake_import_manifest_cancel(m, NULL, out_imp, diag);
+}
+
+pp_result pp_bake_import_manifest_cancel(const pp_manifest *m, const volatile sig_atomic_t *cancel_or_null,
+                                         pp_imported **out_imp, pp_diag *diag) {
     *out_imp = NULL;
     pp_imported *imp = NULL;
     pp_import_desc idesc;
@@ -714,6 +722,10 @@ pp_result pp_bake_import_manifest(const pp_manifest *m, pp_imported **out_imp, p
     if (r != PP_OK) return report_at(m, m->character_pos, r, diag, "character source", id.message);
     for (uint32_t i = 0; r == PP_OK && i < m->clip_count; ++i) {
         const pp_manifest_clip *mc = &m->clips[i];
+        if (cancel_or_null && *cancel_or_null) {
+            r = pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "interrupted");
+            break;
+        }
         pp_import_clip_desc cd;
         memset(&cd, 0, sizeof cd);
         cd.source_path = mc->source ? mc->source : m->character_source;

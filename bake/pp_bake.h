@@ -79,6 +79,8 @@ typedef struct pp_bake_desc {
     uint32_t probe_samples;                     /* per cycle; 0 = pp_probe default */
     void (*progress)(void *user, const char *stage, uint32_t done, uint32_t total);
     void *progress_user;
+    const volatile sig_atomic_t *cancel_or_null;/* stop flag read in the long loops (probes,
+                                                 * clips): nonzero = fail "interrupted" */
 } pp_bake_desc;
 
 typedef struct pp_bake_space {
@@ -133,6 +135,9 @@ typedef struct pp_rig_info pp_rig_info;
  * (the import still owns them all). The feet and the facing are decided next, by
  * pp_rig_prepare (pp_rig.h). */
 pp_result pp_bake_import_manifest(const pp_manifest *manifest, pp_imported **out_imp, pp_diag *diag);
+/* The same with a stop flag read between clips (nonzero: PP_ERR_IO "interrupted"). */
+pp_result pp_bake_import_manifest_cancel(const pp_manifest *manifest, const volatile sig_atomic_t *cancel_or_null,
+                                         pp_imported **out_imp, pp_diag *diag);
 /* The joint called name (what: "foot", "root"...), or a manifest error at pos that lists
  * the joints. name NULL: nothing to do (PP_OK, *out unchanged). */
 pp_result pp_bake_resolve_joint(const pp_manifest *manifest, const pp_skeleton *skeleton, const char *name,

@@ -427,7 +427,9 @@ static void *grid_worker(void *arg) {
         pthread_mutex_unlock(&g->lock);
         if (stop) break;
         for (uint32_t k = first; k < last; ++k) {
-            pp_result r = measure_probe(g, &s, k, &diag);
+            pp_result r = g->d->cancel_or_null && *g->d->cancel_or_null
+                              ? pp_diag_set(&diag, PP_ERR_IO, NULL, 0, 0, "interrupted")
+                              : measure_probe(g, &s, k, &diag);
             if (r != PP_OK) {
                 pthread_mutex_lock(&g->lock);
                 if (g->failed == PP_OK || k < g->failed_probe) {

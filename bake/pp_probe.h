@@ -44,6 +44,8 @@
 #define PP_PROBE_H
 
 #include "pp_base.h"
+
+#include <signal.h>
 #include "pp_skeleton.h"
 #include "pp_clip.h"
 #include "pp_pose.h"
@@ -118,6 +120,9 @@ typedef struct pp_probe_desc {
     /* Optional progress callback, called with a lock held from worker threads. */
     void (*progress)(void *user, uint32_t done, uint32_t total);
     void *progress_user;
+    /* Optional stop flag (a signal handler sets it): read before every probe; once nonzero
+     * the measurement stops within one probe and fails with PP_ERR_IO "interrupted". */
+    const volatile sig_atomic_t *cancel_or_null;
 } pp_probe_desc;
 
 typedef struct pp_probe_stats {

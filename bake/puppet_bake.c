@@ -102,8 +102,11 @@ static int error_out(const char *msg) {
 }
 
 static volatile sig_atomic_t interrupted = 0;
+/* The first SIGINT/SIGTERM sets the flag the long loops read (probes, clips: the bake
+ * stops within one probe, < 0.5 s); a second one ends the process at once. Outputs are
+ * written with both blocked, so either way the previous files stay intact. */
 static void on_signal(int sig) {
-    (void)sig;
+    if (interrupted) _exit(128 + sig);
     interrupted = 1;
 }
 
@@ -209,6 +212,20 @@ int main(int argc, char **argv) {
                 usage_text);
         return EXIT_USAGE;
     }
+    {
+        /* outputs checked before any work: a regular file or a new one, never the manifest */
+        const char *outs[3] = {pack_path, report_path, plot_path};
+        const char *ins[1] = {manifest_path};
+        for (int k = 0; k < 3; ++k) {
+            if (!outs[k] && k > 0) continue;
+            pp_diag odiag = {0};
+            pp_result orr = pp_file_check_output(outs[k], ins, 1, &odiag);
+            if (orr != PP_OK) {
+                fprintf(stderr, "puppet-bake: %s\n", odiag.message);
+                return exit_for(orr);
+            }
+        }
+    }
     if (threads == 0) {
         long n = sysconf(_SC_NPROCESSORS_ONLN);
         threads = n > 0 ? (n > (long)PP_PROBE_MAX_THREADS ? (long)PP_PROBE_MAX_THREADS : n) : 1;
@@ -233,7 +250,7 @@ int main(int argc, char **argv) {
     double t_import = pp_bake_now();
     pp_rig_info rig;
     memset(&rig, 0, sizeof rig);
-    if (r == PP_OK) r = pp_bake_import_manifest(m, &imp, &diag);
+    if (r == PP_OK) r = pp_bake_import_manifest_cancel(m, &interrupted, &imp, &diag);
     if (r == PP_OK) r = pp_rig_prepare(m, imp, &rig, &checks, &diag);
     t_import = pp_bake_now() - t_import;
     if (r == PP_OK && !quiet)
@@ -247,6 +264,7 @@ int main(int argc, char **argv) {
         bd.threads = (uint32_t)threads;
         bd.progress = progress_cb;
         bd.progress_user = &prog;
+        bd.cancel_or_null = &interrupted;
         pp_diag bdiag = {0};
         r = pp_bake_run(&bd, &result, &bdiag);
         if (r == PP_OK) {
@@ -278,7 +296,9 @@ int main(int argc, char **argv) {
                         "puppet-bake: %u check%s refused the bake (first: %s); nothing written", pp_check_errors(&checks),
                         pp_check_errors(&checks) == 1 ? "" : "s", first ? first->cls : "?");
     }
-    if (r == PP_OK && interrupted) r = pp_diag_set(&diag, PP_ERR_IO, NULL, 0, 0, "interrupted: nothing written");
+    if (interrupted)
+        r = pp_diag_set(&diag, PP_ERR_IO, NULL, 0, 0,
+                        "interrupted (SIGINT/SIGTERM): nothing written, the previous '%s' is unchanged", pack_path);
 
     /* outputs: block SIGINT/SIGTERM so a write is either complete or not begun */
     double t_write = pp_bake_now();

@@ -14,8 +14,10 @@
 #include <string.h>
 
 #if !defined(_WIN32)
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #define PP_HAVE_POSIX_FILES 1
 #else
@@ -546,15 +548,79 @@ pp_result pp_pack_writer_write_file(pp_pack_writer *w, const char *path, pp_diag
 }
 
 /* ---- atomic file write ---- */
+#if PP_HAVE_POSIX_FILES
+static const char *file_kind(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISLNK(m)) return "a symbolic link";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+/* Removes the temp files of earlier writes to dir/base that were killed before their rename
+ * (".BASE.tmp-XXXXXX", ours, regular, untouched for PP_FILE_STALE_TEMP_SECONDS: a write in
+ * progress elsewhere keeps its file fresh). */
+static void remove_stale_temps(const char *dir, const char *base) {
+    DIR *d = opendir(dir);
+    if (!d) return;
+    char prefix[512];
+    int pn = snprintf(prefix, sizeof prefix, ".%s.tmp-", base);
+    if (pn < 0 || (size_t)pn >= sizeof prefix) {
+        closedir(d);
+        return;
+    }
+    const time_t now = time(NULL);
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        if (strncmp(e->d_name, prefix, (size_t)pn) != 0 || strlen(e->d_name) != (size_t)pn + 6) continue;
+        char full[4096];
+        int fn = snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
+        if (fn < 0 || (size_t)fn >= sizeof full) continue;
+        struct stat st;
+        if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != geteuid()) continue;
+        if (now - st.st_mtime < PP_FILE_STALE_TEMP_SECONDS) continue;
+        (void)unlink(full);
+    }
+    closedir(d);
+}
+#endif
+
+pp_result pp_file_check_output(const char *path, const char *const *inputs, size_t input_count, pp_diag *diag) {
+    if (!path || !path[0])
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "the output path is empty: give a file name");
+#if PP_HAVE_POSIX_FILES
+    struct stat out;
+    if (lstat(path, &out) != 0) return PP_OK; /* a new file */
+    if (!S_ISREG(out.st_mode))
+        return pp_diag_set(diag, PP_ERR_IO, path, 0, 0,
+                           "the output is %s, not a regular file: refusing to replace it (name a new or regular file)",
+                           file_kind(out.st_mode));
+    for (size_t i = 0; i < input_count; ++i) {
+        struct stat in;
+        if (!inputs[i] || stat(inputs[i], &in) != 0) continue;
+        if (in.st_dev == out.st_dev && in.st_ino == out.st_ino)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, path, 0, 0,
+                               "the output is the input '%s': refusing to overwrite it (name another file)", inputs[i]);
+    }
+#else
+    (void)inputs;
+    (void)input_count;
+#endif
+    return PP_OK;
+}
+
 pp_result pp_file_write_atomic(const char *path, const void *bytes, size_t size, pp_diag *diag) {
-    if (!path || !path[0] || (size && !bytes))
-        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "write: empty path or NULL bytes");
+    if (size && !bytes) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, path, 0, 0, "write: NULL bytes");
+    pp_result cr = pp_file_check_output(path, NULL, 0, diag);
+    if (cr != PP_OK) return cr;
 #if PP_HAVE_POSIX_FILES
     char tmp[4096], dir[4096];
     const char *slash = strrchr(path, '/');
     size_t dir_len = slash ? (size_t)(slash - path) : 0;
     const char *base = slash ? slash + 1 : path;
-    if (!base[0]) return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "path names a directory");
+    if (!base[0] || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
+        return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "the output names a directory, not a file");
     if (slash && dir_len == 0) dir_len = 1; /* "/file" */
     int n = slash ? snprintf(tmp, sizeof tmp, "%.*s/.%s.tmp-XXXXXX", (int)(slash - path), path, base)
                   : snprintf(tmp, sizeof tmp, ".%s.tmp-XXXXXX", base);
@@ -567,6 +633,7 @@ pp_result pp_file_write_atomic(const char *path, const void *bytes, size_t size,
         dir[0] = '.';
         dir[1] = '\0';
     }
+    remove_stale_temps(dir, base);
     int fd = mkstemp(tmp);
     if (fd < 0)
         return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot create a temporary file in '%s': %s", dir,

@@ -93,8 +93,19 @@ pp_result pp_pack_writer_write_file(pp_pack_writer *writer, const char *path, pp
 /* Writes size bytes to path atomically (temp file in the same directory, fsync, rename,
  * directory fsync). On failure returns PP_ERR_IO with a message naming path and the
  * system error; the previous file at path is untouched and no temp file is left behind.
+ * Refuses (pp_file_check_output) an existing path that is not a regular file: a
+ * directory, a symlink, a device, a FIFO or a socket is never replaced. Before writing it
+ * removes the temp files ".BASE.tmp-XXXXXX" of earlier writes to the same path that were
+ * killed before their rename (ours, regular, older than PP_FILE_STALE_TEMP_SECONDS).
  * Usable for any output file of the bake or the tools. */
 pp_result pp_file_write_atomic(const char *path, const void *bytes, size_t size, pp_diag *diag);
+
+#define PP_FILE_STALE_TEMP_SECONDS 60
+
+/* Checks an output path before any work is done: not empty; when it exists, a regular
+ * file (PP_ERR_IO otherwise) and not the same file (device + inode) as any of the inputs
+ * (PP_ERR_INVALID_ARGUMENT: "the output is the input 'x.trace'"). NULL inputs are skipped. */
+pp_result pp_file_check_output(const char *path, const char *const *inputs, size_t input_count, pp_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -160,7 +160,11 @@ if [ -z "$manifest" ]; then
   exit 0
 fi
 out="$work/good"; mkdir -p "$out"
+tb0=$(date +%s%N)
 "$bake" "$manifest" -o "$out/j1.pack" --report "$out/j1.json" --plot "$out/j1.png" -j 1 >"$out/j1.out" 2>"$out/j1.err"; rc1=$?
+tb1=$(date +%s%N)
+# half the time of a -j 1 bake: the SIGINT check below lands in the middle of the work
+half=$(awk -v a="$tb0" -v b="$tb1" 'BEGIN { printf "%.2f", (b - a) / 2e9 }')
 "$bake" "$manifest" -o "$out/j2.pack" --report "$out/j2.json" -j 2 --quiet >"$out/j2.out" 2>"$out/j2.err"; rc2=$?
 if [ $rc1 -ne 0 ] || [ $rc2 -ne 0 ]; then
   fail "bake $manifest: rc $rc1 / $rc2: $(cat "$out/j1.err" "$out/j2.err")"
@@ -197,6 +201,48 @@ else
   else
     cmp -s "$out/int.pack" "$out/j1.pack" && ok "bake finished before the interrupt: complete pack" || fail "partial pack after interrupt"
   fi
+  # issue 17: SIGINT during the probes stops the bake within 0.5 s (flag read per probe;
+  # the test allows 2 s on a loaded machine and prints the figure), previous pack intact
+  printf 'PREVIOUS' >"$out/int.pack"
+  "$bake" "$manifest" -o "$out/int.pack" -q -j 1 2>"$out/int.err" & pid=$!
+  sleep "$half"
+  t0=$(date +%s%N); kill -INT $pid 2>/dev/null; wait $pid; rc=$?; t1=$(date +%s%N)
+  ms=$(( (t1 - t0) / 1000000 ))
+  if [ "$(cat "$out/int.pack")" = "PREVIOUS" ] && [ $rc -ne 0 ]; then
+    [ $ms -le 2000 ] && grep -q "interrupted" "$out/int.err" \
+      && ok "SIGINT ${half} s into the bake: stopped in $ms ms (rc $rc), previous pack intact" \
+      || fail "SIGINT: stopped after $ms ms: $(cat "$out/int.err")"
+  else
+    fail "SIGINT ${half} s into the bake: rc $rc, pack replaced (the bake took less than ${half} x 2 s?)"
+  fi
+  rm -f "$out/int.err"
+  # issue 17: outputs that are not regular files, or are an input, are refused (nothing replaced)
+  mkfifo "$out/fifo.pack"; ln -s j1.pack "$out/link.pack"
+  for o in /dev/null "$out/fifo.pack" "$out/link.pack" "$out"; do
+    "$bake" "$manifest" -o "$o" -q 2>"$work/o.err"; rc=$?
+    { [ $rc -ne 0 ] && grep -q "not a regular file" "$work/o.err"; } && ok "-o $o refused: $(cat "$work/o.err")" \
+      || fail "-o $o: rc $rc: $(cat "$work/o.err")"
+  done
+  [ -c /dev/null ] && [ -p "$out/fifo.pack" ] && [ -L "$out/link.pack" ] && cmp -s "$out/j1.pack" "$out/j2.pack" \
+    && ok "device, FIFO and symlink left as they were" || fail "an output was replaced"
+  rm -f "$out/fifo.pack" "$out/link.pack"
+  cp "$manifest" "$work/self.bake.yaml"; sed -i "s|source: |source: $(dirname "$manifest")/|" "$work/self.bake.yaml"
+  cp "$work/self.bake.yaml" "$work/self.orig"
+  for flag in -o --report; do
+    if [ "$flag" = -o ]; then args=(-o "$work/self.bake.yaml"); else args=(-o "$work/self.pack" --report "$work/self.bake.yaml"); fi
+    "$bake" "$work/self.bake.yaml" "${args[@]}" -q 2>"$work/o.err"; rc=$?
+    { [ $rc -ne 0 ] && grep -q "is the input" "$work/o.err" && cmp -s "$work/self.bake.yaml" "$work/self.orig"; } \
+      && ok "$flag naming the manifest refused, manifest intact" || fail "$flag = manifest: rc $rc: $(cat "$work/o.err")"
+  done
+  "$bake" "$manifest" -o '' -q 2>"$work/o.err"; rc=$?
+  [ $rc -ne 0 ] && grep -q "output path is empty" "$work/o.err" && ok "-o '' -> $(cat "$work/o.err")" || fail "-o '': rc $rc"
+  # a temp file of a killed bake (same pattern, a minute old) is removed by the next write
+  touch -d '-2 minutes' "$out/.int.pack.tmp-AbC123"; touch "$out/.int.pack.tmp-fresh1"
+  "$bake" "$manifest" -o "$out/int.pack" -q -j 2 2>"$work/o.err"; rc=$?
+  { [ $rc -eq 0 ] && [ ! -e "$out/.int.pack.tmp-AbC123" ] && [ -e "$out/.int.pack.tmp-fresh1" ]; } \
+    && ok "stale temp file of a killed bake removed, a fresh one (a write in progress) kept" \
+    || fail "stale temp: rc $rc, $(ls -A "$out" | tr '\n' ' ')"
+  rm -f "$out/.int.pack.tmp-fresh1"
   left=$(ls -A "$out" | grep -v -E '^(j1|j2|keep|int)\.|^j[12]\.(cut|out|err)$')
   [ -z "$left" ] && ok "no temporary files left" || fail "left behind: $left"
 fi

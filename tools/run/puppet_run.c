@@ -358,6 +358,12 @@ int main(int argc, char **argv) {
     pp_trace trace = {0};
     int rc = 1;
     strbuf frames = {0}, js = {0};
+    {
+        /* outputs checked first: regular files or new ones, never one of the inputs */
+        const char *ins[3] = {pack_path, sm_path, trace_path};
+        if (out_path && pp_file_check_output(out_path, ins, 3, &d) != PP_OK) goto done;
+        if (mjson && pp_file_check_output(mjson, ins, 3, &d) != PP_OK) goto done;
+    }
     if (pp_pack_load_file(pack_path, NULL, &pack, &d) != PP_OK) goto done;
     if (pp_sm_def_load_file(sm_path, NULL, &sm, &d) != PP_OK) goto done;
     if (pp_trace_load_file(trace_path, NULL, &trace, &d) != PP_OK) goto done;

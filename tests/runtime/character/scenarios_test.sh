@@ -34,5 +34,23 @@ expect demo             locomotion\>jump\>locomotion\>ragdoll\>get_up\>locomotio
   --out "$work/again.jsonl" >/dev/null 2>&1
 if cmp -s "$work/drop_get_up.jsonl" "$work/again.jsonl"; then echo "ok   drop_get_up rerun is bitwise identical"; pass=$((pass + 1))
 else echo "FAIL drop_get_up rerun differs"; fail=$((fail + 1)); fi
+# issue 17: the unbounded traces of the findings end at once with the limit named; --out
+# naming an input is refused and the input is left intact
+sm="$src/content/puppet/puppet.sm.yaml"
+for f in trace_long_span_hang trace_span_cast_ub; do
+  log=$(timeout 20 "$run" "$pack" --sm "$sm" --trace "$src/tests/fuzz/corpus/trace/$f.trace" --out "$work/x.jsonl" 2>&1); rc=$?
+  if [ $rc -ne 0 ] && [ $rc -ne 124 ] && printf '%s' "$log" | grep -q "beyond the limit" && [ ! -e "$work/x.jsonl" ]; then
+    echo "ok   $f refused: $log"; pass=$((pass + 1))
+  else echo "FAIL $f: rc $rc: $log"; fail=$((fail + 1)); fi
+done
+cp "$src/content/puppet/traces/jump_valid.trace" "$work/in.trace"
+log=$("$run" "$pack" --sm "$sm" --trace "$work/in.trace" --out "$work/in.trace" 2>&1); rc=$?
+if [ $rc -ne 0 ] && printf '%s' "$log" | grep -q "is the input" && cmp -s "$work/in.trace" "$src/content/puppet/traces/jump_valid.trace"; then
+  echo "ok   --out naming the trace refused, trace intact"; pass=$((pass + 1))
+else echo "FAIL --out = trace: rc $rc: $log"; fail=$((fail + 1)); fi
+log=$("$run" "$pack" --sm "$sm" --trace "$work/in.trace" --out /dev/null 2>&1); rc=$?
+if [ $rc -ne 0 ] && printf '%s' "$log" | grep -q "not a regular file"; then
+  echo "ok   --out /dev/null refused"; pass=$((pass + 1))
+else echo "FAIL --out /dev/null: rc $rc: $log"; fail=$((fail + 1)); fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
