@@ -35,6 +35,13 @@ if(PP_WERROR)
 endif()
 add_compile_options("$<$<COMPILE_LANGUAGE:C>:${PP_C_WARNINGS}>")
 add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${PP_CXX_WARNINGS}>")
+# The fuzz build (clang, PP_FUZZ=ON): every TU carries the fuzzer's coverage and
+# ASan+UBSan, so that the harnesses see into the libraries they link (tests/fuzz/fuzz.cmake).
+if(PP_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(PP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -115,10 +122,11 @@ set(PP_FRAGMENTS
   runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
   tools/run.cmake           # puppet-run
   tools/view.cmake          # puppet-view
+  tests/fuzz/fuzz.cmake     # harnesses of every input format + their corpus replays
 )
 foreach(frag ${PP_FRAGMENTS})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${frag})
-    if(PP_RUNTIME_ONLY AND NOT frag MATCHES "^tools/(info|bench)")
+    if(PP_RUNTIME_ONLY AND NOT frag MATCHES "^tools/(info|bench)|^tests/fuzz")
       continue()
     endif()
     include(${CMAKE_SOURCE_DIR}/${frag})
