@@ -50,8 +50,9 @@ test-asan: deps
 
 test-fuzz: deps
 	@# the bake's import and manifest are fuzzed too: PP_RUNTIME_ONLY=OFF, but only the
-	@# harnesses' libraries are built (target pp_fuzz_targets: tinygltf + Draco, no CGAL)
-	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPP_FUZZ=ON -DPP_RUNTIME_ONLY=OFF -DPP_WERROR=$(WERROR); \
+	@# harnesses' libraries are built (target pp_fuzz_targets: tinygltf + Draco, no CGAL).
+	@# No -Werror here: the warnings gate is the gcc builds (clang adds -Wcast-align notes).
+	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPP_FUZZ=ON -DPP_RUNTIME_ONLY=OFF -DPP_WERROR=OFF; \
 	 elif grep -q '^PP_RUNTIME_ONLY:BOOL=ON' $(FUZZ_BUILD)/CMakeCache.txt; then cmake -S . -B $(FUZZ_BUILD) -DPP_RUNTIME_ONLY=OFF; fi
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pp_fuzz_targets
 	bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)

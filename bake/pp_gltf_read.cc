@@ -295,7 +295,8 @@ uint32_t pow2_near(uint32_t v, uint32_t cap) {
 // Limits of what a glTF file may ask for (documented in pp_gltf_read.h).
 constexpr uint64_t kMaxBufferBytes = (uint64_t)1 << 31;   // one buffer, as the file limit
 constexpr uint64_t kMaxAccessorCount = (uint64_t)1 << 26;
-constexpr uint64_t kMaxDracoPoints = (uint64_t)1 << 24;    // decoded points or faces of one Draco mesh
+constexpr uint64_t kMaxAccessorValues = (uint64_t)1 << 25; // count x components (read as doubles: 256 MiB)
+constexpr uint64_t kMaxDracoPoints = (uint64_t)1 << 21;    // decoded points or faces of one Draco mesh
 
 // A non-negative integer member of a JSON object, or def when absent; fails when present
 // and not an integer in [0, max].
@@ -374,6 +375,9 @@ void check_layout(const nlohmann::json &j, bool binary, const unsigned char *bin
         if (!a.contains("count")) fail(PP_ERR_CORRUPT, what + " has no count");
         uint64_t count = json_uint(a, "count", 0, kMaxAccessorCount, what);
         uint64_t elem = (uint64_t)nc * (uint64_t)cs;
+        if (count * (uint64_t)nc > kMaxAccessorValues)
+            fail(PP_ERR_LIMIT, what + ": " + std::to_string(count) + " x " + std::to_string(nc) + " values, more than the limit of " +
+                                   std::to_string(kMaxAccessorValues) + " per accessor");
         if (a.contains("bufferView")) {
             uint64_t bv = json_uint(a, "bufferView", 0, UINT64_MAX, what);
             if (bv >= views.size()) fail(PP_ERR_CORRUPT, what + ": buffer view " + std::to_string(bv) + " does not exist");

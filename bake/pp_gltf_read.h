@@ -21,7 +21,8 @@
  *   limit and the value): a file or a buffer at most 2 GiB; a glb's buffer 0 no longer
  *   than its BIN chunk; every buffer view inside its buffer's declared byteLength, every
  *   accessor (and sparse part) inside its view; componentType one of 5120..5126; accessor
- *   count at most 2^26; a Draco mesh at most 2^24 points and 2^24 faces.
+ *   count at most 2^26 and count x components at most 2^25; a Draco mesh at most 2^21
+ *   points and 2^21 faces (decoded sizes are checked before tinygltf allocates them).
  *
  * Usage
  *   pp_gltf *g; pp_diag d = {0};

@@ -77,6 +77,9 @@ static pp_manifest_pos node_pos(const yaml_node_t *n) {
     return p;
 }
 
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 0)))
+#endif
 static int failv(ctx *c, pp_manifest_pos pos, pp_result code, const char *fmt, va_list ap) {
     char body[600];
     vsnprintf(body, sizeof body, fmt, ap);
