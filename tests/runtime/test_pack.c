@@ -17,9 +17,12 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <sys/time.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -744,15 +747,65 @@ static void test_atomic_write(void) {
     free(now);
     PP_CHECK_EQ_INT(count_dir_entries(dir), 1);
 
-    /* 2. rename fails (the target is a non-empty directory): nothing left behind */
+    /* 2. the target is a directory (issue 17: refused before any temp file, where it was
+     * a failed rename), a FIFO or a symlink: refused, left as it was, nothing behind */
     snprintf(sub, sizeof sub, "%s/taken", dir);
     PP_CHECK(mkdir(sub, 0755) == 0);
     snprintf(missing, sizeof missing, "%s/keep", sub);
     PP_CHECK(pp_file_write_atomic(missing, old, sizeof old, &diag) == PP_OK);
     PP_CHECK(pp_file_write_atomic(sub, g, n, &diag) == PP_ERR_IO);
-    PP_CHECK_MSG(strstr(diag.message, "rename failed") != NULL, "%s", diag.message);
+    PP_CHECK_MSG(strstr(diag.message, "the output is a directory, not a regular file") != NULL, "%s", diag.message);
     PP_CHECK_EQ_INT(count_dir_entries(dir), 2); /* puppet.pack + taken/ */
     PP_CHECK_EQ_INT(count_dir_entries(sub), 1);
+    {
+        char special[1200];
+        snprintf(special, sizeof special, "%s/fifo", sub);
+        PP_CHECK(mkfifo(special, 0644) == 0);
+        PP_CHECK(pp_file_write_atomic(special, g, n, &diag) == PP_ERR_IO);
+        PP_CHECK_MSG(strstr(diag.message, "the output is a FIFO") != NULL, "%s", diag.message);
+        struct stat st;
+        PP_CHECK(lstat(special, &st) == 0 && S_ISFIFO(st.st_mode));
+        unlink(special);
+        snprintf(special, sizeof special, "%s/link", sub);
+        PP_CHECK(symlink("keep", special) == 0);
+        PP_CHECK(pp_file_write_atomic(special, g, n, &diag) == PP_ERR_IO);
+        PP_CHECK_MSG(strstr(diag.message, "the output is a symbolic link") != NULL, "%s", diag.message);
+        PP_CHECK(lstat(special, &st) == 0 && S_ISLNK(st.st_mode));
+        unlink(special);
+        PP_CHECK(pp_file_write_atomic("/dev/null", g, n, &diag) == PP_ERR_IO);
+        PP_CHECK_MSG(strstr(diag.message, "a character device") != NULL, "%s", diag.message);
+        PP_CHECK(pp_file_write_atomic("", g, n, &diag) == PP_ERR_INVALID_ARGUMENT);
+        PP_CHECK_MSG(strstr(diag.message, "the output path is empty") != NULL, "%s", diag.message);
+        /* the same file as an input (another name for it, a hard link) */
+        const char *inputs[2] = {NULL, missing};
+        snprintf(special, sizeof special, "%s/hard", sub);
+        PP_CHECK(link(missing, special) == 0);
+        PP_CHECK(pp_file_check_output(special, inputs, 2, &diag) == PP_ERR_INVALID_ARGUMENT);
+        PP_CHECK_MSG(strstr(diag.message, "the output is the input") != NULL, "%s", diag.message);
+        PP_CHECK(pp_file_check_output(path, inputs, 2, &diag) == PP_OK);
+        unlink(special);
+        /* a temp file left by a killed write (our pattern, a minute old) goes with the next
+         * write; a fresh one (a write in progress) and other names stay */
+        char stale[1200], fresh[1200], other[1200];
+        snprintf(stale, sizeof stale, "%s/.keep.tmp-Ab12Cd", sub);
+        snprintf(fresh, sizeof fresh, "%s/.keep.tmp-Ef34Gh", sub);
+        snprintf(other, sizeof other, "%s/.keep.tmp-toolong", sub);
+        const char *made[3] = {stale, fresh, other};
+        for (int k = 0; k < 3; ++k) {
+            FILE *tf = fopen(made[k], "wb");
+            PP_CHECK(tf != NULL);
+            if (tf) fclose(tf);
+        }
+        struct timespec ts[2];
+        ts[0].tv_sec = ts[1].tv_sec = time(NULL) - 2 * PP_FILE_STALE_TEMP_SECONDS;
+        ts[0].tv_nsec = ts[1].tv_nsec = 0;
+        PP_CHECK(utimensat(AT_FDCWD, stale, ts, 0) == 0 && utimensat(AT_FDCWD, other, ts, 0) == 0);
+        PP_CHECK(pp_file_write_atomic(missing, old, sizeof old, &diag) == PP_OK);
+        PP_CHECK(access(stale, F_OK) != 0);
+        PP_CHECK(access(fresh, F_OK) == 0 && access(other, F_OK) == 0);
+        unlink(fresh);
+        unlink(other);
+    }
 
     /* 3. the directory does not exist */
     snprintf(missing, sizeof missing, "%s/no/such/dir/x.pack", dir);
