@@ -283,7 +283,18 @@ pp_result pp_bvh_parse(const char *text, size_t size, const char *name, pp_bvh *
     }
     size_t nvalues = 0;
     if (!pp_size_mul(frames, b.channels, &nvalues) || nvalues > PP_BVH_MAX_VALUES) {
-        r = err_at(&lx, PP_ERR_LIMIT, t.line, t.col, "motion too large", NULL, diag);
+        r = pp_diag_set(diag, PP_ERR_LIMIT, lx.name, t.line, t.col,
+                        "%u frames x %u channels is more than the limit of %u motion values (PP_BVH_MAX_VALUES)",
+                        frames, (unsigned)b.channels, PP_BVH_MAX_VALUES);
+        goto fail;
+    }
+    /* every value takes at least two bytes ("0 "): a short file cannot hold the frames it
+     * declares; refuse before allocating much for them (small motions report where the
+     * values run out instead) */
+    if (nvalues > 65536 && nvalues > (lx.size - lx.pos) / 2 + 1) {
+        r = pp_diag_set(diag, PP_ERR_TRUNCATED, lx.name, t.line, t.col,
+                        "%u frames x %u channels declared, the %zu bytes left can hold at most %zu values",
+                        frames, (unsigned)b.channels, lx.size - lx.pos, (lx.size - lx.pos) / 2 + 1);
         goto fail;
     }
     motion = (float *)malloc((nvalues ? nvalues : 1) * sizeof(float));

@@ -1205,10 +1205,12 @@ pp_result pp_manifest_load_file(const char *path, const pp_manifest_desc *desc, 
     for (;;) {
         if (cap - len < 4096) {
             size_t ncap = cap ? cap * 2 : 8192;
-            if (ncap > (size_t)64 << 20) {
+            if (ncap > 2 * PP_MANIFEST_MAX_TEXT) {
                 free(buf);
                 fclose(f);
-                return pp_diag_set(diag, PP_ERR_LIMIT, path, 0, 0, "manifest larger than 64 MiB");
+                return pp_diag_set(diag, PP_ERR_LIMIT, path, 0, 0,
+                                   "the manifest is more than %zu bytes, the limit (PP_MANIFEST_MAX_TEXT)",
+                                   PP_MANIFEST_MAX_TEXT);
             }
             char *nb = (char *)realloc(buf, ncap);
             if (!nb) {

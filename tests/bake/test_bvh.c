@@ -171,6 +171,9 @@ static void test_errors(void) {
         {"HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0\n0\n", PP_ERR_PARSE, 8, 13},
         {"HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 1e40\n", PP_ERR_PARSE, 8, 13},
         {"HIERARCHY\nMOTION\n", PP_ERR_PARSE, 2, 1},
+        /* issue 17: a million declared frames in a few bytes: refused before the allocation */
+        {"HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Yrotation\n}\nMOTION\nFrames: 1000000\n"
+         "Frame Time: 0.1\n1 2\n", PP_ERR_TRUNCATED, 9, 13},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         pp_bvh *b = NULL;

@@ -56,16 +56,17 @@ static void test_bind_errors(void) {
                  d.message);
     pp_sm_def_destroy(sm);
 
-    /* stride_match between 0 and 1 is neither off nor a play-rate bound */
+    /* stride_match between 0 and 1 is neither off nor a play-rate bound: the state machine
+     * compiler refuses it at its line:col (issue 17), before any binding */
     const char *bad_stride = "version: 1\ndefault: rag\nstates:\n  loco: {logic: locomotion, params: {stride_match: 0.5}}\n"
                              "  rag: {logic: ragdoll}\n";
-    sm = load_sm(bad_stride, &d);
-    PP_CHECK_MSG(sm != NULL, "%s", d.message);
-    if (sm) {
-        PP_CHECK_EQ_INT(pp_character_def_create(g_pack.pack, sm, NULL, &def, &d), PP_ERR_INVALID_ARGUMENT);
-        PP_CHECK_MSG(strstr(d.message, "state 'loco'") && strstr(d.message, "stride_match 0.5"), "%s", d.message);
-        pp_sm_def_destroy(sm);
-    }
+    sm = NULL;
+    memset(&d, 0, sizeof d);
+    PP_CHECK_EQ_INT(pp_sm_def_load_memory(bad_stride, strlen(bad_stride), "test.sm.yaml", NULL, &sm, &d), PP_ERR_SCHEMA);
+    PP_CHECK(sm == NULL);
+    PP_CHECK_MSG(d.line == 4 && d.col == 52 && strstr(d.message, "stride_match = 0.5: 0 (off) or a play-rate bound >= 1"),
+                 "%s", d.message);
+    if (sm) pp_sm_def_destroy(sm);
     /* a pack without lookup table */
     cf_pack plain;
     PP_CHECK_EQ_INT(cf_pack_create(&plain, 0, &d), PP_OK);
