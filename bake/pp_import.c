@@ -1022,7 +1022,7 @@ static pp_result check_clip_size(pp_imported *imp, const pp_import_clip_desc *d,
     if (!(duration <= PP_IMPORT_MAX_CLIP_SECONDS))
         return pp_diag_set(diag, PP_ERR_LIMIT, src, 0, 0,
                            "clip '%s' lasts %.6g s, more than the limit of %g s per clip "
-                           "(PP_IMPORT_MAX_CLIP_SECONDS): pick a part with start_time/end_time or frames",
+                           "(PP_IMPORT_MAX_CLIP_SECONDS): import a part of it (manifest: range: [a, b] or frames: [i, j])",
                            nm, (double)duration, (double)PP_IMPORT_MAX_CLIP_SECONDS);
     uint32_t n = frame_count_for(duration, rate);
     if (n > PP_IMPORT_MAX_CLIP_FRAMES)

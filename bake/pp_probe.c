@@ -514,7 +514,11 @@ typedef struct resample_arg {
     size_t first, count;
     float *out;
     pp_result r;
+    const volatile sig_atomic_t *cancel;
 } resample_arg;
+
+/* cells per resampling call between two reads of the stop flag */
+#define RESAMPLE_CHUNK 2048u
 
 static void *resample_worker(void *arg) {
     resample_arg *a = arg;
@@ -528,7 +532,16 @@ static void *resample_worker(void *arg) {
         a->r = PP_ERR_OUT_OF_MEMORY;
         return NULL;
     }
-    a->r = pp_lookup_resample_binned(a->t, a->first, a->count, a->out + a->first * a->t->dim, buf, ss);
+    /* in chunks (the result does not depend on the split) so that a stop flag is read often */
+    a->r = PP_OK;
+    for (size_t k = a->first; k < a->first + a->count && a->r == PP_OK; k += RESAMPLE_CHUNK) {
+        if (a->cancel && *a->cancel) {
+            a->r = PP_ERR_IO;
+            break;
+        }
+        size_t n = a->first + a->count - k < RESAMPLE_CHUNK ? a->first + a->count - k : RESAMPLE_CHUNK;
+        a->r = pp_lookup_resample_binned(a->t, k, n, a->out + k * a->t->dim, buf, ss);
+    }
     free(buf);
     return NULL;
 }
@@ -538,6 +551,7 @@ typedef struct check_arg {
     const pp_lookup_border *b;
     uint32_t first, count;
     float *err;              /* [total] max component error per sample, -1 = skipped */
+    const volatile sig_atomic_t *cancel;
 } check_arg;
 
 /* Radical inverse in base b (Halton sequence). */
@@ -588,6 +602,10 @@ static void *check_worker(void *arg) {
     check_arg *a = arg;
     static const uint32_t bases[3] = {2, 3, 5};
     for (uint32_t i = a->first; i < a->first + a->count; ++i) {
+        if ((i & 255u) == 0 && a->cancel && *a->cancel) { /* the figures are dropped anyway */
+            for (uint32_t k = i; k < a->first + a->count; ++k) a->err[k] = -1.0f;
+            break;
+        }
         double p[PP_LOOKUP_MAX_DIM] = {0, 0, 0};
         for (uint32_t j = 0; j < a->t->dim; ++j) p[j] = halton(i + 1, bases[j]);
         float u[PP_LOOKUP_MAX_DIM], pe[PP_LOOKUP_MAX_DIM], pg[PP_LOOKUP_MAX_DIM];
@@ -835,11 +853,14 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
             ra[i].count = cells * (i + 1) / nt - ra[i].first;
             ra[i].out = grid;
             ra[i].r = PP_OK;
+            ra[i].cancel = desc->cancel_or_null;
         }
         run_threads(nt, resample_worker, ra, sizeof ra[0]);
         for (uint32_t i = 0; i < nt; ++i)
             if (ra[i].r != PP_OK) {
                 pp_probe_result_free(&res);
+                if (desc->cancel_or_null && *desc->cancel_or_null)
+                    return pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "interrupted");
                 return pp_diag_set(diag, PP_ERR_INTERNAL, NULL, 0, 0, "probe bake: dense grid resampling failed");
             }
         t->grid_p = grid;
@@ -878,6 +899,7 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
                 ca[i].first = (uint32_t)((uint64_t)total * i / nt);
                 ca[i].count = (uint32_t)((uint64_t)total * (i + 1) / nt) - ca[i].first;
                 ca[i].err = err;
+                ca[i].cancel = desc->cancel_or_null;
             }
             run_threads(nt, check_worker, ca, sizeof ca[0]);
             double mx = 0.0, sum = 0.0;
@@ -895,6 +917,10 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
         }
     }
     res.stats.check_seconds = now_seconds() - t3;
+    if (desc->cancel_or_null && *desc->cancel_or_null) {
+        pp_probe_result_free(&res);
+        return pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "interrupted");
+    }
     *out = res;
     return PP_OK;
 }

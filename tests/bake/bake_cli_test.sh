@@ -201,19 +201,20 @@ else
   else
     cmp -s "$out/int.pack" "$out/j1.pack" && ok "bake finished before the interrupt: complete pack" || fail "partial pack after interrupt"
   fi
-  # issue 17: SIGINT during the probes stops the bake within 0.5 s (flag read per probe;
-  # the test allows 2 s on a loaded machine and prints the figure), previous pack intact
+  # issue 17: SIGTERM in the middle of the bake stops it within 0.5 s (flag read per probe,
+  # per resampling chunk, per clip; the test allows 2 s on a loaded machine and prints the
+  # figure), previous pack intact. SIGTERM: bash starts background jobs with SIGINT ignored.
   printf 'PREVIOUS' >"$out/int.pack"
   "$bake" "$manifest" -o "$out/int.pack" -q -j 1 2>"$out/int.err" & pid=$!
   sleep "$half"
-  t0=$(date +%s%N); kill -INT $pid 2>/dev/null; wait $pid; rc=$?; t1=$(date +%s%N)
+  t0=$(date +%s%N); kill -TERM $pid 2>/dev/null; wait $pid; rc=$?; t1=$(date +%s%N)
   ms=$(( (t1 - t0) / 1000000 ))
   if [ "$(cat "$out/int.pack")" = "PREVIOUS" ] && [ $rc -ne 0 ]; then
     [ $ms -le 2000 ] && grep -q "interrupted" "$out/int.err" \
-      && ok "SIGINT ${half} s into the bake: stopped in $ms ms (rc $rc), previous pack intact" \
-      || fail "SIGINT: stopped after $ms ms: $(cat "$out/int.err")"
+      && ok "SIGTERM ${half} s into the bake: stopped in $ms ms (rc $rc), previous pack intact" \
+      || fail "SIGTERM: stopped after $ms ms: $(cat "$out/int.err")"
   else
-    fail "SIGINT ${half} s into the bake: rc $rc, pack replaced (the bake took less than ${half} x 2 s?)"
+    fail "SIGTERM ${half} s into the bake: rc $rc, pack replaced (the bake took less than ${half} x 2 s?)"
   fi
   rm -f "$out/int.err"
   # issue 17: outputs that are not regular files, or are an input, are refused (nothing replaced)
