@@ -458,12 +458,29 @@ void check_draco(const std::string &json_text, bool binary, const unsigned char 
             const nlohmann::json &v = views[(size_t)bv];
             long b = v.is_object() && v.contains("buffer") ? idx(v["buffer"], buffers.size()) : -1;
             if (b < 0) fail(PP_ERR_CORRUPT, what + ": buffer view has no valid buffer");
-            if (b != 0 || !bin || buffers[(size_t)b].contains("uri")) continue;
+            // The bytes: the glb's BIN chunk, or a data: URI (decoded here as tinygltf will);
+            // external files are left to tinygltf (their sizes are checked above).
+            const unsigned char *src = nullptr;
+            size_t src_size = 0;
+            std::vector<unsigned char> decoded;
+            const nlohmann::json &buf = buffers[(size_t)b];
+            if (b == 0 && bin && !buf.contains("uri")) {
+                src = bin;
+                src_size = bin_size;
+            } else if (buf.contains("uri") && buf["uri"].is_string() && tinygltf::IsDataURI(buf["uri"].get<std::string>())) {
+                std::string mime;
+                uint64_t blen = buf.contains("byteLength") && buf["byteLength"].is_number_unsigned() ? buf["byteLength"].get<uint64_t>() : 0;
+                if (!tinygltf::DecodeDataURI(&decoded, mime, buf["uri"].get<std::string>(), (size_t)blen, true))
+                    fail(PP_ERR_CORRUPT, what + ": buffer " + std::to_string(b) + ": its data URI does not decode to byteLength bytes");
+                src = decoded.data();
+                src_size = decoded.size();
+            }
+            if (!src) continue;
             size_t off = v.contains("byteOffset") && v["byteOffset"].is_number_unsigned() ? v["byteOffset"].get<size_t>() : 0;
             size_t len = v.contains("byteLength") && v["byteLength"].is_number_unsigned() ? v["byteLength"].get<size_t>() : 0;
-            if (off > bin_size || len > bin_size - off) fail(PP_ERR_TRUNCATED, what + ": compressed data past the end of the buffer");
+            if (off > src_size || len > src_size - off) fail(PP_ERR_TRUNCATED, what + ": compressed data past the end of the buffer");
             draco::DecoderBuffer db;
-            db.Init(reinterpret_cast<const char *>(bin + off), len);
+            db.Init(reinterpret_cast<const char *>(src + off), len);
             draco::Decoder dec;
             auto res = dec.DecodeMeshFromBuffer(&db);
             if (!res.ok() || !res.value())

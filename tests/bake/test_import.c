@@ -1028,6 +1028,19 @@ static void test_fuzz_findings(void) {
         PP_CHECK_MSG(strstr(d.message, cases[i].says) != NULL, "%s: %s", cases[i].file, d.message);
         if (r == PP_OK) pp_import_destroy(imp);
     }
+    /* the Draco quad with its buffer as a data: URI (a .gltf): pre-decoded and checked too */
+    {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/tests/fuzz/corpus/gltf/draco_quad_datauri.gltf", PP_SOURCE_DIR);
+        pp_imported *q = NULL;
+        pp_diag qd = {0};
+        pp_result qr = pp_import_character(path, NULL, &q, &qd);
+        PP_CHECK_MSG(qr == PP_OK, "%s", qd.message);
+        if (qr == PP_OK) {
+            PP_CHECK(q->mesh_count == 1 && q->meshes[0].vertex_count == 4);
+            pp_import_destroy(q);
+        }
+    }
     /* one key at t = 1e6 s: a 160 MB pack before; now the clip's length is refused, named */
     pp_imported *imp = NULL;
     pp_diag d = {0};
