@@ -89,7 +89,7 @@ check_clip_bad "{animation: Clsh}" "5:21" "did you mean 'Armature|Clash'? animat
 check_clip_bad "{animation: Unnamed}" "5:21" "animation 'Unnamed' not found"
 check_clip_bad "{animation: [0, 1, 2], range: [0.5, 9]}" "5:39" "time range 0.5..9 s is outside the take: it lasts 2 s"
 check_clip_bad "{animation: [0, 1, 2], frames: [1, 3]}" "5:40" "frames 1..3 are outside the take: it has 3 frames (0..2), 2 s"
-check_clip_bad "{animation: 0, range: [0.5, 1e400]}" "5:37" "'range' value '1e400' is beyond the float range"
+check_clip_bad "{animation: 0, range: [0.5, 1e400]}" "5:37" "'range' value '1e400' is out of range for a 32-bit float"
 check_clip_bad "{animation: 0, range: [.nan, 1]}" "5:32" "'range' is '.nan': must be a finite number"
 check_clip_bad "{animation: 0, range: [1, 0.5]}" "5:35" "the end must come after the start"
 check_clip_bad "{animation: -2}" "5:21" "an index must be >= 0"
@@ -160,7 +160,11 @@ if [ -z "$manifest" ]; then
   exit 0
 fi
 out="$work/good"; mkdir -p "$out"
+tb0=$(date +%s%N)
 "$bake" "$manifest" -o "$out/j1.pack" --report "$out/j1.json" --plot "$out/j1.png" -j 1 >"$out/j1.out" 2>"$out/j1.err"; rc1=$?
+tb1=$(date +%s%N)
+# a third of the time of a -j 1 bake: the SIGTERM check below lands inside the work
+half=$(awk -v a="$tb0" -v b="$tb1" 'BEGIN { printf "%.2f", (b - a) / 3e9 }')
 "$bake" "$manifest" -o "$out/j2.pack" --report "$out/j2.json" -j 2 --quiet >"$out/j2.out" 2>"$out/j2.err"; rc2=$?
 if [ $rc1 -ne 0 ] || [ $rc2 -ne 0 ]; then
   fail "bake $manifest: rc $rc1 / $rc2: $(cat "$out/j1.err" "$out/j2.err")"
@@ -197,6 +201,54 @@ else
   else
     cmp -s "$out/int.pack" "$out/j1.pack" && ok "bake finished before the interrupt: complete pack" || fail "partial pack after interrupt"
   fi
+  # issue 17: SIGTERM in the middle of the bake stops it within 0.5 s (flag read per probe,
+  # per resampling chunk, per clip; the test allows 2 s on a loaded machine and prints the
+  # figure), previous pack intact. SIGTERM: bash starts background jobs with SIGINT ignored.
+  printf 'PREVIOUS' >"$out/int.pack"
+  "$bake" "$manifest" -o "$out/int.pack" -q -j 1 2>"$out/int.err" & pid=$!
+  sleep "$half"
+  t0=$(date +%s%N); kill -TERM $pid 2>/dev/null; wait $pid; rc=$?; t1=$(date +%s%N)
+  ms=$(( (t1 - t0) / 1000000 ))
+  if [ "$(cat "$out/int.pack")" = "PREVIOUS" ] && [ $rc -ne 0 ]; then
+    if grep -q "interrupted" "$out/int.err"; then
+      [ $ms -le 2000 ] && ok "SIGTERM ${half} s into the bake: stopped in $ms ms (rc $rc), previous pack intact" \
+        || fail "SIGTERM: stopped after $ms ms: $(cat "$out/int.err")"
+    else
+      ok "SIGTERM ${half} s in, before the handler was installed: killed (rc $rc), previous pack intact"
+    fi
+  elif [ $rc -eq 0 ] && cmp -s "$out/int.pack" "$out/j1.pack"; then
+    ok "the bake finished before SIGTERM at ${half} s (machine less loaded than for the first bake): complete pack"
+  else
+    fail "SIGTERM ${half} s into the bake: rc $rc and the pack neither previous nor complete"
+  fi
+  rm -f "$out/int.err"
+  # issue 17: outputs that are not regular files, or are an input, are refused (nothing replaced)
+  mkfifo "$out/fifo.pack"; ln -s j1.pack "$out/link.pack"
+  for o in /dev/null "$out/fifo.pack" "$out/link.pack" "$out"; do
+    "$bake" "$manifest" -o "$o" -q 2>"$work/o.err"; rc=$?
+    { [ $rc -ne 0 ] && grep -q "not a regular file" "$work/o.err"; } && ok "-o $o refused: $(cat "$work/o.err")" \
+      || fail "-o $o: rc $rc: $(cat "$work/o.err")"
+  done
+  [ -c /dev/null ] && [ -p "$out/fifo.pack" ] && [ -L "$out/link.pack" ] && cmp -s "$out/j1.pack" "$out/j2.pack" \
+    && ok "device, FIFO and symlink left as they were" || fail "an output was replaced"
+  rm -f "$out/fifo.pack" "$out/link.pack"
+  cp "$manifest" "$work/self.bake.yaml"; sed -i "s|source: |source: $(dirname "$manifest")/|" "$work/self.bake.yaml"
+  cp "$work/self.bake.yaml" "$work/self.orig"
+  for flag in -o --report; do
+    if [ "$flag" = -o ]; then args=(-o "$work/self.bake.yaml"); else args=(-o "$work/self.pack" --report "$work/self.bake.yaml"); fi
+    "$bake" "$work/self.bake.yaml" "${args[@]}" -q 2>"$work/o.err"; rc=$?
+    { [ $rc -ne 0 ] && grep -q "is the input" "$work/o.err" && cmp -s "$work/self.bake.yaml" "$work/self.orig"; } \
+      && ok "$flag naming the manifest refused, manifest intact" || fail "$flag = manifest: rc $rc: $(cat "$work/o.err")"
+  done
+  "$bake" "$manifest" -o '' -q 2>"$work/o.err"; rc=$?
+  [ $rc -ne 0 ] && grep -q "output path is empty" "$work/o.err" && ok "-o '' -> $(cat "$work/o.err")" || fail "-o '': rc $rc"
+  # a temp file of a killed bake (same pattern, a minute old) is removed by the next write
+  touch -d '-2 minutes' "$out/.int.pack.tmp-AbC123"; touch "$out/.int.pack.tmp-fresh1"
+  "$bake" "$manifest" -o "$out/int.pack" -q -j 2 2>"$work/o.err"; rc=$?
+  { [ $rc -eq 0 ] && [ ! -e "$out/.int.pack.tmp-AbC123" ] && [ -e "$out/.int.pack.tmp-fresh1" ]; } \
+    && ok "stale temp file of a killed bake removed, a fresh one (a write in progress) kept" \
+    || fail "stale temp: rc $rc, $(ls -A "$out" | tr '\n' ' ')"
+  rm -f "$out/.int.pack.tmp-fresh1"
   left=$(ls -A "$out" | grep -v -E '^(j1|j2|keep|int)\.|^j[12]\.(cut|out|err)$')
   [ -z "$left" ] && ok "no temporary files left" || fail "left behind: $left"
 fi
