@@ -569,7 +569,7 @@ static pp_result load_big(const char *text, size_t n, pp_diag *diag) {
 
 static void test_fuzz_findings(void) {
     static const struct { const char *file; pp_result code; int line, col; const char *says; } cases[] = {
-        {"sm_stride_match_0.5.sm.yaml", PP_ERR_SCHEMA, 39, 21, "stride_match = 0.5: 0 (off) or a play-rate bound >= 1"},
+        {"sm_stride_match_0.5.sm.yaml", PP_ERR_SCHEMA, 39, 21, "stride_match = 0.5: 0 (off) or a value in [1, 8]"},
         {"sm_deep_flow_40000.sm.yaml", PP_ERR_LIMIT, 4, 77, "nesting deeper than 64 levels"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
