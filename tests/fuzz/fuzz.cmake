@@ -1,6 +1,6 @@
 # tests/fuzz/fuzz.cmake: the harnesses of every input format besides the pack (that one is
 # in tools/info.cmake): expression, trace, state machine (bound to the character fixture),
-# bake manifest, BVH, glTF/GLB import (tinygltf + Draco). Owner: hardening (issue 17).
+# bake manifest, BVH, glTF/GLB import (tinygltf + Draco), the phone bridge's messages. Owner: hardening (issue 17).
 #
 # Every build replays each harness over its seed corpus tests/fuzz/corpus/<name>/ (the
 # project's own files plus the regression inputs of the findings) without libFuzzer, so
@@ -30,6 +30,12 @@ if(TARGET pp_import)
   set(_pp_fuzz_libs_bvh pp_import)
   set(_pp_fuzz_libs_gltf pp_import)
 endif()
+
+# the phone bridge's messages (tools/phone: pure C, compiled into the harness)
+list(APPEND _pp_fuzz_harnesses phone)
+set(_pp_fuzz_libs_phone pp_runtime)
+set(_pp_fuzz_extra_phone ${CMAKE_SOURCE_DIR}/tools/phone/pp_phone_proto.c)
+set(_pp_fuzz_incs_phone ${CMAKE_SOURCE_DIR}/tools/phone)
 
 if(PP_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang" AND NOT TARGET pp_fuzz_targets)
   add_custom_target(pp_fuzz_targets)
