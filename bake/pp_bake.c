@@ -644,7 +644,7 @@ static pp_result select_meshes(const pp_manifest *m, pp_imported *imp, pp_diag *
                 best_node = node;
             }
         }
-        char list[440], hint[300] = "", body[900];
+        char list[440], hint[300] = "", body[1200];
         mesh_list(imp, g, list, sizeof list);
         if (best && best_node && best_d == 0)
             snprintf(hint, sizeof hint, " '%.100s' is a node; its mesh is '%.120s'.", best_node, best);

@@ -786,7 +786,7 @@ static void test_name_helpers(void) {
                  "%s", out);
     /* a long list ends with "and N more; see --inspect", every name written whole */
     const char *many[60];
-    char names[60][32];
+    char names[60][40];
     for (int i = 0; i < 60; ++i) {
         snprintf(names[i], sizeof names[i], "mixamorig:LongJointName%02d", i);
         many[i] = names[i];
