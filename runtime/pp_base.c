@@ -83,3 +83,41 @@ void pp_free(const pp_allocator *a, void *ptr) {
     pp_allocator r = pp_allocator_resolve(a);
     r.free(ptr, r.user);
 }
+
+pp_result pp_file_read_text(const char *path, size_t max_size, const pp_allocator *allocator_or_null,
+                            const char *what, char **out_text, size_t *out_size, pp_diag *diag) {
+    *out_text = NULL;
+    *out_size = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f) return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot open the %s file", what);
+    const pp_allocator a = pp_allocator_resolve(allocator_or_null);
+    size_t cap = max_size + 1;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long end = ftell(f);
+        if (end >= 0 && (unsigned long)end < max_size) cap = (size_t)end + 1;
+        if (fseek(f, 0, SEEK_SET) != 0) cap = 0;
+    }
+    if (cap == 0) {
+        fclose(f);
+        return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot rewind the %s file", what);
+    }
+    char *buf = (char *)a.alloc(cap, 16, a.user);
+    if (!buf) {
+        fclose(f);
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, path, 0, 0, "out of memory (file buffer)");
+    }
+    size_t n = fread(buf, 1, cap, f);
+    bool bad = ferror(f) != 0;
+    if (!bad && n == cap && cap <= max_size && fgetc(f) != EOF) bad = true; /* grew while reading */
+    fclose(f);
+    pp_result r = PP_OK;
+    if (bad) r = pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "read error");
+    else if (n > max_size) r = pp_diag_set(diag, PP_ERR_LIMIT, path, 0, 0, "file larger than %zu bytes", max_size);
+    if (r != PP_OK) {
+        a.free(buf, a.user);
+        return r;
+    }
+    *out_text = buf;
+    *out_size = n;
+    return PP_OK;
+}

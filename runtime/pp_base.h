@@ -90,6 +90,14 @@ pp_allocator pp_allocator_resolve(const pp_allocator *a_or_null);
 void *pp_alloc(const pp_allocator *a, size_t size, size_t align);
 void pp_free(const pp_allocator *a, void *ptr);
 
+/* Reads a text file of at most max_size bytes into a buffer from allocator_or_null
+ * (freed by the caller with the same allocator), the way every text loader does:
+ * sized from the file where it can seek (pipes read up to the limit), a file that grows
+ * while read is a read error. Errors name the path and `what` ("cannot open the scene
+ * file"): PP_ERR_IO, PP_ERR_OUT_OF_MEMORY, PP_ERR_LIMIT ("file larger than N bytes"). */
+pp_result pp_file_read_text(const char *path, size_t max_size, const pp_allocator *allocator_or_null,
+                            const char *what, char **out_text, size_t *out_size, pp_diag *diag);
+
 /* Overflow-checked size arithmetic: returns false on overflow. */
 static inline bool pp_size_mul(size_t a, size_t b, size_t *out) {
     if (a != 0 && b > SIZE_MAX / a) return false;

@@ -904,33 +904,12 @@ pp_result pp_sm_def_load_memory(const char *text, size_t size, const char *file,
 pp_result pp_sm_def_load_file(const char *path, const pp_sm_desc *desc_or_null, pp_sm_def **out_def, pp_diag *diag) {
     assert(path && out_def);
     *out_def = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot open the state machine file");
     const pp_allocator a = pp_allocator_resolve(desc_or_null ? &desc_or_null->allocator : NULL);
-    /* Size the buffer from the file when it can seek (pipes read up to the limit). */
-    size_t cap = PP_SM_MAX_TEXT + 1;
-    if (fseek(f, 0, SEEK_END) == 0) {
-        long end = ftell(f);
-        if (end >= 0 && (unsigned long)end < PP_SM_MAX_TEXT) cap = (size_t)end + 1;
-        if (fseek(f, 0, SEEK_SET) != 0) cap = 0;
-    }
-    if (cap == 0) {
-        fclose(f);
-        return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot rewind the state machine file");
-    }
-    char *buf = (char *)a.alloc(cap, 16, a.user);
-    if (!buf) {
-        fclose(f);
-        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, path, 0, 0, "out of memory (file buffer)");
-    }
-    size_t n = fread(buf, 1, cap, f);
-    bool bad = ferror(f) != 0;
-    if (!bad && n == cap && cap <= PP_SM_MAX_TEXT && fgetc(f) != EOF) bad = true; /* grew while reading */
-    fclose(f);
-    pp_result r;
-    if (bad) r = pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "read error");
-    else if (n > PP_SM_MAX_TEXT) r = pp_diag_set(diag, PP_ERR_LIMIT, path, 0, 0, "file larger than %u bytes", PP_SM_MAX_TEXT);
-    else r = pp_sm_def_load_memory(buf, n, path, desc_or_null, out_def, diag);
+    char *buf = NULL;
+    size_t n = 0;
+    pp_result r = pp_file_read_text(path, PP_SM_MAX_TEXT, &a, "state machine", &buf, &n, diag);
+    if (r != PP_OK) return r;
+    r = pp_sm_def_load_memory(buf, n, path, desc_or_null, out_def, diag);
     a.free(buf, a.user);
     return r;
 }

@@ -468,21 +468,12 @@ pp_result pp_scene_load_file(const char *path, const pp_scene_desc *desc_or_null
                              pp_diag *diag) {
     assert(path && out_scene);
     *out_scene = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) return pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "cannot open the scene file");
     const pp_allocator a = pp_allocator_resolve(desc_or_null ? &desc_or_null->allocator : NULL);
-    char *buf = (char *)a.alloc((size_t)PP_SCENE_MAX_TEXT + 1, 16, a.user);
-    if (!buf) {
-        fclose(f);
-        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, path, 0, 0, "out of memory (file buffer)");
-    }
-    size_t n = fread(buf, 1, (size_t)PP_SCENE_MAX_TEXT + 1, f);
-    bool bad = ferror(f) != 0;
-    fclose(f);
-    pp_result r;
-    if (bad) r = pp_diag_set(diag, PP_ERR_IO, path, 0, 0, "read error");
-    else if (n > PP_SCENE_MAX_TEXT) r = pp_diag_set(diag, PP_ERR_LIMIT, path, 0, 0, "file larger than %u bytes", PP_SCENE_MAX_TEXT);
-    else r = pp_scene_load_memory(buf, n, path, desc_or_null, out_scene, diag);
+    char *buf = NULL;
+    size_t n = 0;
+    pp_result r = pp_file_read_text(path, PP_SCENE_MAX_TEXT, &a, "scene", &buf, &n, diag);
+    if (r != PP_OK) return r;
+    r = pp_scene_load_memory(buf, n, path, desc_or_null, out_scene, diag);
     a.free(buf, a.user);
     return r;
 }
