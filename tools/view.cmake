@@ -29,10 +29,19 @@ if(NOT EPOXY_FOUND)
   return()
 endif()
 
+# The shaders: tools/view/shaders/*.glsl (shared with the web page, runtime/web) as C
+# strings with "#version 330 core" first, regenerated when a shader changes.
+file(GLOB _view_shaders CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/view/shaders/*.glsl)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/view/pp_view_shaders.h
+  COMMAND ${CMAKE_COMMAND} -DMODE=c -DSHADER_DIR=${CMAKE_SOURCE_DIR}/tools/view/shaders
+          -DOUT=${CMAKE_BINARY_DIR}/generated/view/pp_view_shaders.h -P ${CMAKE_SOURCE_DIR}/tools/view/shaders/embed.cmake
+  DEPENDS ${_view_shaders} ${CMAKE_SOURCE_DIR}/tools/view/shaders/embed.cmake VERBATIM)
 add_library(pp_view_core STATIC
   ${CMAKE_SOURCE_DIR}/tools/view/pp_view_scene.c
-  ${CMAKE_SOURCE_DIR}/tools/view/pp_view_render.c)
+  ${CMAKE_SOURCE_DIR}/tools/view/pp_view_render.c
+  ${CMAKE_BINARY_DIR}/generated/view/pp_view_shaders.h)
 target_include_directories(pp_view_core PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
+target_include_directories(pp_view_core PRIVATE ${CMAKE_BINARY_DIR}/generated/view)
 target_link_libraries(pp_view_core PUBLIC pp_runtime PkgConfig::EPOXY)
 if(TARGET pp_runtime_draco)
   target_link_libraries(pp_view_core PUBLIC pp_runtime_draco)
