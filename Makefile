@@ -59,21 +59,26 @@ test-fuzz: deps
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pp_fuzz_targets
 	bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
-# The WebAssembly runtime (runtime/web/CMakeLists.txt): libyaml from Debian's source package
-# (scripts/web-deps.sh), the default puppet baked by the native puppet-bake into the site.
-# The plain ctest's web/replay compares it with the native build on every scenario trace.
+# The WebAssembly runtime (runtime/web/CMakeLists.txt): libyaml and Draco's decoder from
+# Debian's source packages (scripts/web-deps.sh), the default puppet baked by the native
+# puppet-bake into the site. The plain ctest's web/replay compares it with the native build
+# on every scenario trace; web/browser drives the page in chromium.
 web: build
 	@bash scripts/web-deps.sh $(WEB_BUILD)/deps >/dev/null
 	@mkdir -p $(BUILD)/web
 	@test $(BUILD)/web/puppet.pack -nt content/puppet/puppet.bake.yaml -a $(BUILD)/web/puppet.pack -nt $(BUILD)/bin/puppet-bake || \
 	  $(BUILD)/bin/puppet-bake content/puppet/puppet.bake.yaml -o $(BUILD)/web/puppet.pack -j $(JOBS) -q
-	@test -f $(WEB_BUILD)/build.ninja || NODE_PATH=/usr/share/nodejs emcmake cmake -S runtime/web -B $(WEB_BUILD) -G Ninja \
+	@if [ ! -f $(WEB_BUILD)/build.ninja ] || ! grep -q '^PP_DRACO_SOURCE_DIR:PATH=/' $(WEB_BUILD)/CMakeCache.txt; then \
+	  NODE_PATH=/usr/share/nodejs emcmake cmake -S runtime/web -B $(WEB_BUILD) -G Ninja \
 	  -DCMAKE_BUILD_TYPE=Release -DPP_WERROR=$(WERROR) -DPP_YAML_SOURCE_DIR=$(abspath $(WEB_BUILD))/deps/libyaml-0.2.5 \
-	  -DPP_WEB_PACK=$(abspath $(BUILD))/web/puppet.pack
+	  -DPP_DRACO_SOURCE_DIR=$(abspath $(WEB_BUILD))/deps/draco-1.5.5 -DPP_WEB_PACK=$(abspath $(BUILD))/web/puppet.pack; fi
 	NODE_PATH=/usr/share/nodejs cmake --build $(WEB_BUILD) -j $(JOBS)
-	@echo "make web: $(WEB_BUILD)/site/ holds the page, the module and the default puppet. Serve it over HTTPS"
-	@echo "  (a phone needs a secure context), e.g. from here: python3 -m http.server -d $(WEB_BUILD)/site 8000"
-	@echo "  then open http://localhost:8000/ (localhost counts as secure)"
+	@echo "make web: $(WEB_BUILD)/site/ holds the page, the module, the shaders and the default puppet."
+	@echo "  On a phone (a secure context is needed for WebXR and the motion sensors), from this machine:"
+	@echo "    $(BUILD)/bin/puppet-view $(BUILD)/web/puppet.pack --sm content/puppet/puppet.sm.yaml --phone --listen 0.0.0.0 --site $(WEB_BUILD)/site"
+	@echo "  then scan the QR code and open /ar/ on the same host (https://HOST:8443/ar/; accept the certificate once)."
+	@echo "  Any static HTTPS server works too; on this machine http://localhost counts as secure:"
+	@echo "    python3 -m http.server -d $(WEB_BUILD)/site 8000   ->   http://localhost:8000/ (?pack=URL&sm=URL&trace=URL)"
 
 # Cost per character update, WASM in node vs native puppet-run, same machine, same run.
 bench-web: web

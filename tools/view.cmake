@@ -62,7 +62,7 @@ install(TARGETS puppet-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET pp_phone_server)
   target_link_libraries(puppet-view PRIVATE pp_phone_server)
   target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_PHONE=1
-    PP_PHONE_WEB_DIR="${CMAKE_SOURCE_DIR}/web/phone")
+    PP_PHONE_WEB_DIR="${CMAKE_SOURCE_DIR}/web/phone" PP_PHONE_SITE_DIR="${CMAKE_SOURCE_DIR}/build-web/site")
 endif()
 
 # A pack from the test fixtures for the render tests (no bake needed).

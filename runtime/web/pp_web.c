@@ -2,7 +2,9 @@
 #include "pp_web.h"
 
 #include "pp_character.h"
+#include "pp_mesh.h"
 #include "pp_pack.h"
+#include "pp_pose.h"
 #include "pp_sm.h"
 #include "pp_trace.h"
 
@@ -10,6 +12,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if defined(PP_WEB_HAVE_DRACO)
+#include "pp_draco.h"
+#endif
+
+#define SHADOW_MAX 8
 
 struct pp_web {
     pp_allocator alloc;
@@ -28,6 +36,19 @@ struct pp_web {
     pp_character_frame frame;
     bool has_frame;
     float root[7];
+    /* decoded meshes (pp_web_load_meshes), owned */
+#if defined(PP_WEB_HAVE_DRACO)
+    pp_draco_mesh *meshes;
+#endif
+    uint32_t mesh_count;
+    float size_scale;            /* character height / 1.015 m (the viewer's framing scale) */
+    /* blob shadows and the stick (the viewer's choice of joints, pp_view_scene.c) */
+    int32_t shadow_joint[SHADOW_MAX];
+    float shadow_base[SHADOW_MAX];
+    uint32_t shadow_count;
+    float shadows[4 * SHADOW_MAX];
+    float stick[6];              /* phone position, grab point */
+    bool pointing;
     char warning[512];
     pp_diag diag;
 };
@@ -55,6 +76,15 @@ static void drop_character(pp_web *w) {
     memset(&w->frame, 0, sizeof w->frame);
 }
 
+static void drop_meshes(pp_web *w) {
+#if defined(PP_WEB_HAVE_DRACO)
+    for (uint32_t i = 0; i < w->mesh_count; ++i) pp_draco_mesh_free(&w->meshes[i]);
+    free(w->meshes);
+    w->meshes = NULL;
+#endif
+    w->mesh_count = 0;
+}
+
 static void drop_def(pp_web *w) {
     drop_character(w);
     pp_character_def_destroy(w->def);
@@ -70,6 +100,7 @@ pp_web *pp_web_create(void) {
 void pp_web_destroy(pp_web *w) {
     if (!w) return;
     drop_def(w);
+    drop_meshes(w);
     pp_sm_def_destroy(w->sm);
     pp_pack_destroy(w->pack);
     if (w->pack_bytes) w->alloc.free(w->pack_bytes, w->alloc.user);
@@ -98,6 +129,7 @@ const char *pp_web_version(void) { return PP_VERSION_STRING; }
 int pp_web_load_pack(pp_web *w, const void *bytes, size_t size) {
     if (!w) return PP_ERR_INVALID_ARGUMENT;
     drop_def(w);
+    drop_meshes(w);
     pp_pack_destroy(w->pack);
     w->pack = NULL;
     if (w->pack_bytes) w->alloc.free(w->pack_bytes, w->alloc.user);
@@ -131,6 +163,32 @@ int pp_web_load_sm(pp_web *w, const char *text, size_t size, const char *name) {
     return ok(w);
 }
 
+/* The blob shadows' joints, as puppet-view picks them (pp_view_scene.c): pelvis (0.32 m
+ * for the 1 m puppet), the feet the character def found (0.12 m), the head (0.2 m), radii
+ * scaled with the character's size. */
+static void choose_shadow_joints(pp_web *w) {
+    const pp_skeleton *sk = pp_character_def_skeleton(w->def);
+    const float k = w->size_scale > 0.0f ? w->size_scale : 1.0f;
+    w->shadow_count = 0;
+    int32_t pelvis = pp_skeleton_find_joint(sk, "pelvis");
+    if (pelvis < 0) pelvis = pp_skeleton_find_joint(sk, "hips");
+    if (pelvis < 0 && sk->joint_count > 1) pelvis = 1;
+    if (pelvis >= 0) {
+        w->shadow_joint[w->shadow_count] = pelvis;
+        w->shadow_base[w->shadow_count++] = 0.32f * k;
+    }
+    for (uint32_t i = 0; i < pp_character_def_foot_count(w->def) && w->shadow_count < SHADOW_MAX - 1; ++i) {
+        w->shadow_joint[w->shadow_count] = (int32_t)pp_character_def_foot_joint(w->def, i);
+        w->shadow_base[w->shadow_count++] = 0.12f * k;
+    }
+    int32_t head = pp_skeleton_find_joint(sk, "head");
+    if (head < 0) head = pp_skeleton_find_joint(sk, "Head");
+    if (head >= 0) {
+        w->shadow_joint[w->shadow_count] = head;
+        w->shadow_base[w->shadow_count++] = 0.2f * k;
+    }
+}
+
 int pp_web_create_character(pp_web *w, float x, float z, float yaw) {
     if (!w) return PP_ERR_INVALID_ARGUMENT;
     memset(&w->diag, 0, sizeof w->diag);
@@ -159,6 +217,7 @@ int pp_web_create_character(pp_web *w, float x, float z, float yaw) {
         return fail(w, pp_diag_set(&w->diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "character: out of memory"));
     }
     w->joint_count = n;
+    choose_shadow_joints(w);
     return ok(w);
 }
 
@@ -183,6 +242,18 @@ static void flatten(pp_web *w) {
     w->root[0] = f->root_position.x; w->root[1] = f->root_position.y; w->root[2] = f->root_position.z;
     w->root[3] = f->root_rotation.x; w->root[4] = f->root_rotation.y; w->root[5] = f->root_rotation.z;
     w->root[6] = f->root_rotation.w;
+    for (uint32_t i = 0; i < w->shadow_count; ++i) {
+        const uint32_t j = (uint32_t)w->shadow_joint[i];
+        const bool in = j < n;
+        w->shadows[4u * i + 0] = in ? f->world[j].m[12] : 0.0f;
+        w->shadows[4u * i + 1] = in ? f->world[j].m[13] : 0.0f;
+        w->shadows[4u * i + 2] = in ? f->world[j].m[14] : 0.0f;
+        w->shadows[4u * i + 3] = w->shadow_base[i];
+    }
+    const pp_stick_output *so = pp_character_stick(w->ch);
+    w->pointing = so->pointing;
+    w->stick[0] = so->phone_position.x; w->stick[1] = so->phone_position.y; w->stick[2] = so->phone_position.z;
+    w->stick[3] = so->grab_point.x; w->stick[4] = so->grab_point.y; w->stick[5] = so->grab_point.z;
 }
 
 static int step_sample(pp_web *w, const pp_phone_sample *s, float dt) {
@@ -271,3 +342,126 @@ float pp_web_delivered_speed(const pp_web *w) {
 }
 float pp_web_speed_factor(const pp_web *w) { return w && w->has_frame ? w->frame.speed_factor : 0.0f; }
 const float *pp_web_root(const pp_web *w) { return w ? w->root : NULL; }
+
+uint32_t pp_web_shadow_count(const pp_web *w) { return w && w->has_frame ? w->shadow_count : 0; }
+const float *pp_web_shadows(const pp_web *w) { return w ? w->shadows : NULL; }
+int pp_web_pointing(const pp_web *w) { return w && w->has_frame && w->pointing; }
+const float *pp_web_stick(const pp_web *w) { return w ? w->stick : NULL; }
+float pp_web_size_scale(const pp_web *w) { return w && w->size_scale > 0.0f ? w->size_scale : 1.0f; }
+
+/* ---- meshes ------------------------------------------------------------------------ */
+
+#if defined(PP_WEB_HAVE_DRACO)
+/* The viewer's framing height: the meshes skinned to the rest pose (linear blend, as the
+ * shader does), max y - min(min y, 0), over the 1.015 m of the puppet's bind pose. */
+static float rest_size_scale(const pp_web *w) {
+    const pp_skeleton *sk = pp_pack_skeleton(w->pack);
+    const uint32_t n = sk->joint_count;
+    pp_mat4 *world = (pp_mat4 *)malloc(sizeof(pp_mat4) * (n ? n : 1u) * 2u);
+    if (!world) return 1.0f;
+    pp_mat4 *skin = world + n;
+    pp_local_to_model_job job = {sk, sk->rest, world, n, NULL};
+    pp_local_to_model_run(&job);
+    for (uint32_t j = 0; j < n; ++j) {
+        if (sk->inverse_bind) pp_mat4_mul(&skin[j], &world[j], &sk->inverse_bind[j]);
+        else skin[j] = world[j];
+    }
+    float lo = 0.0f, hi = -INFINITY;
+    for (uint32_t i = 0; i < w->mesh_count; ++i) {
+        const pp_mesh *m = &w->meshes[i].mesh;
+        for (uint32_t v = 0; v < m->vertex_count; ++v) {
+            const float *p = m->positions + 3u * v;
+            float y = 0.0f;
+            if (m->joints && m->weights) {
+                for (int k = 0; k < 4; ++k) {
+                    const uint32_t j = m->joints[4u * v + (uint32_t)k];
+                    const float *s = skin[j < n ? j : 0].m;
+                    y += m->weights[4u * v + (uint32_t)k] * (s[1] * p[0] + s[5] * p[1] + s[9] * p[2] + s[13]);
+                }
+            } else {
+                const uint32_t j = m->rigid_joint >= 0 && (uint32_t)m->rigid_joint < n ? (uint32_t)m->rigid_joint : 0u;
+                const float *s = skin[j].m;
+                y = s[1] * p[0] + s[5] * p[1] + s[9] * p[2] + s[13];
+            }
+            if (y < lo) lo = y;
+            if (y > hi) hi = y;
+        }
+    }
+    free(world);
+    float h = hi - lo;
+    if (!isfinite(h)) h = 1.015f;
+    h = h < 0.1f ? 0.1f : h > 50.0f ? 50.0f : h;
+    return h / 1.015f;
+}
+#endif
+
+int pp_web_load_meshes(pp_web *w) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    drop_meshes(w);
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!w->pack) return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "load a pack first"));
+#if defined(PP_WEB_HAVE_DRACO)
+    uint64_t size = 0;
+    const void *bytes = pp_pack_section(w->pack, PP_SECTION_MESH, &size);
+    if (!bytes) return ok(w); /* a pack without meshes: the page draws bones */
+    pp_mesh_section sec;
+    pp_result r = pp_mesh_section_parse(bytes, size, &sec, &w->diag);
+    if (r != PP_OK) return fail(w, r);
+    w->meshes = (pp_draco_mesh *)calloc(sec.mesh_count ? sec.mesh_count : 1u, sizeof *w->meshes);
+    if (!w->meshes) return fail(w, pp_diag_set(&w->diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "meshes: out of memory"));
+    const pp_skeleton *sk = pp_pack_skeleton(w->pack);
+    for (uint32_t i = 0; i < sec.mesh_count; ++i) {
+        pp_mesh_record rec;
+        pp_mesh_section_record(&sec, i, &rec);
+        /* the viewer's selection: LOD 0 of the character (props are unskinned and free) */
+        if (rec.lod_level != 0) continue;
+        if (rec.joint_count == 0 && rec.rigid_joint < 0) continue;
+        if (rec.joint_count != 0 && rec.joint_count != sk->joint_count) {
+            pp_diag_set(&w->diag, PP_ERR_CORRUPT, NULL, 0, 0, "mesh '%s' refers to %u joints, the skeleton has %u: re-bake",
+                        rec.name, rec.joint_count, sk->joint_count);
+            drop_meshes(w);
+            return fail(w, PP_ERR_CORRUPT);
+        }
+        pp_draco_decode_desc dd;
+        memset(&dd, 0, sizeof dd);
+        dd.joint_count = sk->joint_count;
+        r = pp_draco_decode_record(&rec, &dd, &w->meshes[w->mesh_count], &w->diag);
+        if (r != PP_OK) {
+            drop_meshes(w);
+            return fail(w, r);
+        }
+        w->mesh_count++;
+    }
+    w->size_scale = rest_size_scale(w);
+    if (w->def && w->ch) choose_shadow_joints(w);
+    return ok(w);
+#else
+    return fail(w, pp_diag_set(&w->diag, PP_ERR_UNSUPPORTED, NULL, 0, 0,
+                               "this build of pp_web has no Draco decoder: the meshes cannot be read"));
+#endif
+}
+
+uint32_t pp_web_mesh_count(const pp_web *w) { return w ? w->mesh_count : 0; }
+
+#if defined(PP_WEB_HAVE_DRACO)
+static const pp_mesh *mesh_at(const pp_web *w, uint32_t i) {
+    return w && i < w->mesh_count ? &w->meshes[i].mesh : NULL;
+}
+#define MESH_FIELD(name, type, expr, none) \
+    type pp_web_mesh_##name(const pp_web *w, uint32_t i) { const pp_mesh *m = mesh_at(w, i); return m ? (expr) : (none); }
+#else
+#define MESH_FIELD(name, type, expr, none) \
+    type pp_web_mesh_##name(const pp_web *w, uint32_t i) { (void)w; (void)i; return none; }
+#endif
+MESH_FIELD(vertex_count, uint32_t, m->vertex_count, 0u)
+MESH_FIELD(index_count, uint32_t, m->index_count, 0u)
+MESH_FIELD(positions, const float *, m->positions, NULL)
+MESH_FIELD(normals, const float *, m->normals, NULL)
+MESH_FIELD(uvs, const float *, m->uvs, NULL)
+MESH_FIELD(joints, const uint16_t *, m->joints, NULL)
+MESH_FIELD(weights, const float *, m->weights, NULL)
+MESH_FIELD(colors, const uint8_t *, m->colors, NULL)
+MESH_FIELD(indices, const uint32_t *, m->indices, NULL)
+MESH_FIELD(rigid_joint, int32_t, m->rigid_joint, -1)
+MESH_FIELD(texture, int32_t, m->texture, -1)
+#undef MESH_FIELD

@@ -27,13 +27,19 @@
  *   has a ragdoll state (or gives the def's own warning).
  *
  * Meshes
- *   Not read yet: the web build carries no Draco decoder; the frames are joints only.
+ *   pp_web_load_meshes decodes the pack's LOD-0 character meshes (Draco, through the
+ *   runtime's own pp_draco.h: the web build compiles Debian's Draco source with emcc) with
+ *   the native decoder's checks (counts, joints below the skeleton's, finite values); a
+ *   corrupt stream gives a code and its message, and no meshes. The arrays stay valid
+ *   until the next pack load or destroy; the page uploads them once and skins on the GPU
+ *   with pp_web_skinning_matrices. Built without PP_WEB_HAVE_DRACO it returns
+ *   PP_ERR_UNSUPPORTED.
  *
  * Threading: one context, one thread. No global state: several contexts may coexist.
  *
  * Usage (C; the page does the same through Module._pp_web_*)
  *   pp_web *w = pp_web_create();
- *   pp_web_load_pack(w, bytes, size); pp_web_load_sm(w, text, len, "puppet.sm.yaml");
+ *   pp_web_load_pack(w, bytes, size); pp_web_load_meshes(w); pp_web_load_sm(w, text, len, "puppet.sm.yaml");
  *   pp_web_create_character(w, 0, 0, 0);
  *   each frame: pp_web_step(w, t, px, py, pz, qx, qy, qz, qw, touch, 1.0f / 60.0f);
  *               pp_web_state_name(w), pp_web_joint_positions(w), pp_web_skinning_matrices(w)
@@ -94,6 +100,32 @@ float pp_web_requested_speed(const pp_web *w);           /* m/s */
 float pp_web_delivered_speed(const pp_web *w);           /* m/s, NaN when no stance foot */
 float pp_web_speed_factor(const pp_web *w);
 const float *pp_web_root(const pp_web *w);               /* [7]: position xyz, rotation xyzw */
+/* What the viewer draws around the character (pp_view_render.c): blob shadows under the
+ * pelvis, the feet and the head ([count * 4]: joint xyz, radius m), the stick (phone
+ * position xyz, grab point xyz) and whether the stick's ray points at the character
+ * (the grab outline, paper Fig. 6). */
+uint32_t pp_web_shadow_count(const pp_web *w);
+const float *pp_web_shadows(const pp_web *w);
+const float *pp_web_stick(const pp_web *w);              /* [6] */
+int pp_web_pointing(const pp_web *w);
+/* Character height (the meshes skinned to the rest pose) over the puppet's 1.015 m; 1
+ * before pp_web_load_meshes (the viewer's framing scale: outline width, shadow sizes). */
+float pp_web_size_scale(const pp_web *w);
+
+/* Meshes (see above). index < pp_web_mesh_count, else 0 / NULL / -1. */
+int pp_web_load_meshes(pp_web *w);
+uint32_t pp_web_mesh_count(const pp_web *w);
+uint32_t pp_web_mesh_vertex_count(const pp_web *w, uint32_t mesh);
+uint32_t pp_web_mesh_index_count(const pp_web *w, uint32_t mesh);
+const float *pp_web_mesh_positions(const pp_web *w, uint32_t mesh);   /* [vertices * 3] bind pose */
+const float *pp_web_mesh_normals(const pp_web *w, uint32_t mesh);     /* [vertices * 3] or NULL */
+const float *pp_web_mesh_uvs(const pp_web *w, uint32_t mesh);         /* [vertices * 2] or NULL */
+const uint16_t *pp_web_mesh_joints(const pp_web *w, uint32_t mesh);   /* [vertices * 4] or NULL */
+const float *pp_web_mesh_weights(const pp_web *w, uint32_t mesh);     /* [vertices * 4] or NULL */
+const uint8_t *pp_web_mesh_colors(const pp_web *w, uint32_t mesh);    /* [vertices * 4] RGBA or NULL */
+const uint32_t *pp_web_mesh_indices(const pp_web *w, uint32_t mesh);  /* [indices] */
+int32_t pp_web_mesh_rigid_joint(const pp_web *w, uint32_t mesh);      /* -1: skinned */
+int32_t pp_web_mesh_texture(const pp_web *w, uint32_t mesh);          /* -1: none */
 
 #ifdef __cplusplus
 }

@@ -58,8 +58,9 @@ struct pp_phone_server {
     pp_phone_server_desc desc;
     struct lws_context *ctx;
     struct lws_protocols protocols[3];
-    struct lws_http_mount mount;
-    char web_dir[4096], cert[4096], key[4096], iface[64];
+    struct lws_http_mount mount, site_mount;
+    struct lws_protocol_vhost_options mime[5];
+    char web_dir[4096], site_dir[4096], cert[4096], key[4096], iface[64];
     char url_host[128];
     int port;
     char token[TOKEN_HEX + 1];
@@ -133,6 +134,8 @@ static bool new_token(pp_phone_server *s) {
     }
     if (!s->desc.quiet) {
         printf("phone: open %s\n", s->url);
+        if (s->desc.site_dir_or_null)
+            printf("phone: the AR page (WebAssembly, no desktop needed): https://%s:%d/ar/\n", s->url_host, s->port);
         if (!s->desc.no_qr) print_qr(s);
         fflush(stdout);
     }
@@ -495,6 +498,9 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
     if (r == PP_OK && (!desc->web_dir || access(desc->web_dir, R_OK) != 0))
         r = pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "the phone page folder %s is missing (web/phone in the source tree)",
                         desc->web_dir ? desc->web_dir : "(none)");
+    if (r == PP_OK && desc->site_dir_or_null && access(desc->site_dir_or_null, R_OK) != 0)
+        r = pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "the web site folder %s is missing (make web builds build-web/site)",
+                        desc->site_dir_or_null);
     if (r == PP_OK) {
         pick_url_host(s);
         r = ensure_cert(s, diag);
@@ -513,6 +519,29 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
     s->mount.origin = s->web_dir;
     s->mount.def = "index.html";
     s->mount.origin_protocol = LWSMPRO_FILE;
+    /* the WebAssembly page (issue 13) at /ar/, with the types libwebsockets does not know
+     * (it refuses to serve a file of an unknown type) */
+    static const char *const types[][2] = {{".wasm", "application/wasm"}, {".pack", "application/octet-stream"},
+                                           {".yaml", "text/yaml; charset=utf-8"}, {".trace", "text/plain; charset=utf-8"},
+                                           {".glsl", "text/plain; charset=utf-8"}};
+    memset(s->mime, 0, sizeof s->mime);
+    for (size_t i = 0; i < sizeof s->mime / sizeof s->mime[0]; ++i) {
+        s->mime[i].next = i + 1 < sizeof s->mime / sizeof s->mime[0] ? &s->mime[i + 1] : NULL;
+        s->mime[i].name = types[i][0];
+        s->mime[i].value = types[i][1];
+    }
+    s->mount.extra_mimetypes = s->mime;
+    if (desc->site_dir_or_null) {
+        snprintf(s->site_dir, sizeof s->site_dir, "%s", desc->site_dir_or_null);
+        memset(&s->site_mount, 0, sizeof s->site_mount);
+        s->site_mount.mountpoint = "/ar";
+        s->site_mount.mountpoint_len = 3;
+        s->site_mount.origin = s->site_dir;
+        s->site_mount.def = "index.html";
+        s->site_mount.origin_protocol = LWSMPRO_FILE;
+        s->site_mount.extra_mimetypes = s->mime;
+        s->mount.mount_next = &s->site_mount;
+    }
     struct lws_context_creation_info info;
     memset(&info, 0, sizeof info);
     info.port = s->port;

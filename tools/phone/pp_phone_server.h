@@ -45,6 +45,7 @@ typedef struct pp_phone_server_desc {
     const char *listen_or_null;   /* "ADDR[:PORT]"; NULL: 127.0.0.1:8443. PORT 0: any free port */
     const char *cert_path, *key_path; /* both or neither; NULL: generated (see top) */
     const char *web_dir;          /* the page's folder (index.html, phone.js) */
+    const char *site_dir_or_null; /* served at /ar/: the WebAssembly page (make web -> build-web/site) */
     uint32_t controllers;         /* 1..PP_PHONE_MAX_CONTROLLERS; 0: 1 */
     bool quiet;                   /* no URL / QR on stdout */
     bool no_qr;                   /* URL only */

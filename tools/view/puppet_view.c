@@ -62,7 +62,7 @@ typedef struct options {
     bool follow, bone_meshes, no_textures, no_hud, bench, quiet, headless, window, print_hud;
     /* the phone bridge (issue 12) */
     bool phone, no_qr;
-    const char *listen, *cert, *key, *web, *phone_frames, *phone_stats;
+    const char *listen, *cert, *key, *web, *site, *phone_frames, *phone_stats;
     uint32_t controllers;
     double phone_seconds;
 } options;
@@ -83,7 +83,7 @@ static void usage(FILE *f) {
             "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
             "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet]\n"
             "       puppet-view PACK --sm SM.yaml --phone [--listen ADDR[:PORT]] [--cert PEM --key PEM]\n"
-            "                   [--controllers N] [--web DIR] [--phone-seconds S] [--phone-frames F]\n"
+            "                   [--controllers N] [--web DIR] [--site DIR] [--phone-seconds S] [--phone-frames F]\n"
             "                   [--phone-stats F] [--no-qr] [--record PATH]\n"
             "       puppet-view --help | --version\n"
             "Shows the puppet of PACK through the phone: on a desktop in a window (you are the phone),\n"
@@ -116,6 +116,8 @@ static void usage(FILE *f) {
             "  --cert PEM --key PEM  a real certificate (default: self-signed, generated once)\n"
             "  --controllers N    phones that may connect at once (default 1)\n"
             "  --web DIR          the page's folder (default: web/phone of the source tree)\n"
+            "  --site DIR         also serve DIR at /ar/: the AR page in WebAssembly (default: build-web/site\n"
+            "                     of the source tree when `make web` built it)\n"
             "  --phone-seconds S  no window: serve for S seconds (0: until Ctrl-C), then exit\n"
             "  --phone-frames F   no window: the character's frames as JSON lines (puppet-run's frame keys)\n"
             "  --phone-stats F    the protocol counters as JSON at exit (also printed)\n"
@@ -229,6 +231,7 @@ static int parse_args(int argc, char **argv, options *o) {
         else if (!strcmp(a, "--cert")) { NEED_VALUE(); o->cert = v; }
         else if (!strcmp(a, "--key")) { NEED_VALUE(); o->key = v; }
         else if (!strcmp(a, "--web")) { NEED_VALUE(); o->web = v; }
+        else if (!strcmp(a, "--site")) { NEED_VALUE(); o->site = v; }
         else if (!strcmp(a, "--phone-frames")) { NEED_VALUE(); o->phone_frames = v; }
         else if (!strcmp(a, "--phone-stats")) { NEED_VALUE(); o->phone_stats = v; }
         else if (!strcmp(a, "--controllers")) {
@@ -261,9 +264,9 @@ static int parse_args(int argc, char **argv, options *o) {
         fprintf(stderr, "puppet-view: --clip/--blend play without a character; drop --sm or them\n");
         return 2;
     }
-    if (!o->phone && (o->listen || o->cert || o->key || o->web || o->controllers || o->phone_frames ||
+    if (!o->phone && (o->listen || o->cert || o->key || o->web || o->site || o->controllers || o->phone_frames ||
                       o->phone_stats || o->phone_seconds > 0.0)) {
-        fprintf(stderr, "puppet-view: --listen/--cert/--key/--controllers/--web/--phone-* need --phone\n");
+        fprintf(stderr, "puppet-view: --listen/--cert/--key/--controllers/--web/--site/--phone-* need --phone\n");
         return 2;
     }
     if (o->phone && (!o->sm || o->trace || o->frames || o->video || o->strip || o->bench || o->print_hud)) {
@@ -604,6 +607,10 @@ static pp_result phone_bridge_open(phone_bridge *b, const options *o, pp_diag *d
     sd.cert_path = o->cert;
     sd.key_path = o->key;
     sd.web_dir = o->web ? o->web : PP_PHONE_WEB_DIR;
+    sd.site_dir_or_null = o->site;
+#if defined(PP_PHONE_SITE_DIR)
+    if (!o->site && access(PP_PHONE_SITE_DIR "/index.html", R_OK) == 0) sd.site_dir_or_null = PP_PHONE_SITE_DIR;
+#endif
     sd.controllers = o->controllers;
     sd.quiet = o->quiet;
     sd.no_qr = o->no_qr;
