@@ -49,6 +49,11 @@ struct pp_web {
     float shadows[4 * SHADOW_MAX];
     float stick[6];              /* phone position, grab point */
     bool pointing;
+    /* metrics (pp_web_metrics_enable): puppet-run's accumulator over this character's steps */
+    bool metrics_on;
+    pp_metrics metrics;
+    uint64_t steps;              /* since the character was created */
+    double metrics_out[PP_WEB_METRICS_COUNT];
     char warning[512];
     pp_diag diag;
 };
@@ -65,6 +70,11 @@ static int fail(pp_web *w, pp_result r) {
 }
 
 static void drop_character(pp_web *w) {
+    if (w->metrics_on) {
+        pp_metrics_free(&w->metrics);
+        pp_metrics_init(&w->metrics, NULL);
+    }
+    w->steps = 0;
     pp_character_destroy(w->ch);
     w->ch = NULL;
     free(w->positions);
@@ -100,6 +110,7 @@ pp_web *pp_web_create(void) {
 void pp_web_destroy(pp_web *w) {
     if (!w) return;
     drop_def(w);
+    if (w->metrics_on) pp_metrics_free(&w->metrics);
     drop_meshes(w);
     pp_sm_def_destroy(w->sm);
     pp_pack_destroy(w->pack);
@@ -268,6 +279,11 @@ static int step_sample(pp_web *w, const pp_phone_sample *s, float dt) {
     w->frame = f;
     w->has_frame = true;
     flatten(w);
+    /* as puppet-run: every frame but a character's first */
+    if (w->metrics_on && w->steps++ > 0) {
+        r = pp_metrics_add(&w->metrics, &f, dt);
+        if (r != PP_OK) return fail(w, pp_diag_set(&w->diag, r, NULL, 0, 0, "metrics: out of memory"));
+    }
     return ok(w);
 }
 
@@ -465,3 +481,26 @@ MESH_FIELD(indices, const uint32_t *, m->indices, NULL)
 MESH_FIELD(rigid_joint, int32_t, m->rigid_joint, -1)
 MESH_FIELD(texture, int32_t, m->texture, -1)
 #undef MESH_FIELD
+
+/* ---- metrics ------------------------------------------------------------------------- */
+
+void pp_web_metrics_enable(pp_web *w, int on) {
+    if (!w || (on != 0) == w->metrics_on) return;
+    if (on) pp_metrics_init(&w->metrics, NULL);
+    else pp_metrics_free(&w->metrics);
+    w->metrics_on = on != 0;
+}
+
+const double *pp_web_metrics(pp_web *w) {
+    if (!w) return NULL;
+    memset(w->metrics_out, 0, sizeof w->metrics_out);
+    pp_metrics_summary m;
+    if (!w->metrics_on || pp_metrics_finish(&w->metrics, &m) != PP_OK) return w->metrics_out;
+    const double v[PP_WEB_METRICS_COUNT] = {
+        m.foot_skate_mean_cm_s, m.foot_skate_p95_cm_s, m.skating_ratio,
+        m.stance_skate_mean_cm_s, m.stance_skate_p95_cm_s, m.stance_skating_ratio,
+        m.speed_error_mean_pct, m.speed_error_p95_pct, m.speed_error_inside_pct, m.speed_error_outside_pct,
+        m.final_skate_mean_cm_s, m.final_skate_p95_cm_s, (double)m.skate_samples, (double)m.speed_samples};
+    memcpy(w->metrics_out, v, sizeof v);
+    return w->metrics_out;
+}

@@ -112,6 +112,18 @@ int pp_web_pointing(const pp_web *w);
  * before pp_web_load_meshes (the viewer's framing scale: outline width, shadow sizes). */
 float pp_web_size_scale(const pp_web *w);
 
+/* Metrics (off by default: the accumulator grows with every step, a test's tool, not the
+ * page's). On: every step of a character but its first is added to puppet-run's
+ * accumulator (pp_metrics, pp_character.h); a new character starts it again.
+ * pp_web_metrics gives [PP_WEB_METRICS_COUNT], in this order (puppet-run --metrics-json):
+ * foot_skate_mean_cm_s, foot_skate_p95_cm_s, skating_ratio, stance_skate_mean_cm_s,
+ * stance_skate_p95_cm_s, stance_skating_ratio, speed_error_mean_pct, speed_error_p95_pct,
+ * speed_error_inside_pct, speed_error_outside_pct, final_skate_mean_cm_s,
+ * final_skate_p95_cm_s, skate_samples, speed_samples; zeros when off or unmeasured. */
+#define PP_WEB_METRICS_COUNT 14
+void pp_web_metrics_enable(pp_web *w, int on);
+const double *pp_web_metrics(pp_web *w);
+
 /* Meshes (see above). index < pp_web_mesh_count, else 0 / NULL / -1. */
 int pp_web_load_meshes(pp_web *w);
 uint32_t pp_web_mesh_count(const pp_web *w);

@@ -80,6 +80,42 @@ let parentsOk = true;
 for (let j = 0; j < n; ++j) if (M._pp_web_joint_parent(w.w, j) >= j) parentsOk = false;
 check(parentsOk && M.UTF8ToString(M._pp_web_joint_name(w.w, 0)).length > 0 && M._pp_web_joint_name(w.w, n) === 0,
       'joint names and parents (parents before children, NULL past the end)');
+// meshes: decoded by the runtime's Draco shim inside the module, with its checks
+{
+  const m2 = new PpWeb(M);
+  check(M._pp_web_load_meshes(m2.w) === PP.INVALID_ARGUMENT && /load a pack/.test(m2.error()), 'meshes before a pack: refused', m2.error());
+  m2.loadPack(pack);
+  const mr = M._pp_web_load_meshes(m2.w);
+  const nm = M._pp_web_mesh_count(m2.w);
+  check(mr === 0 && nm > 0, `the pack's meshes decode (${nm})`, m2.error());
+  let joints = 0;
+  while (M._pp_web_joint_name(m2.w, joints)) ++joints; // the skeleton's (no character yet)
+  let ok = nm > 0, verts = 0, tris = 0;
+  for (let i = 0; i < nm && ok; ++i) {
+    const nv = M._pp_web_mesh_vertex_count(m2.w, i), ni = M._pp_web_mesh_index_count(m2.w, i);
+    verts += nv; tris += ni / 3;
+    const idx = new Uint32Array(M.HEAPU32.buffer, M._pp_web_mesh_indices(m2.w, i), ni);
+    const pos = new Float32Array(M.HEAPF32.buffer, M._pp_web_mesh_positions(m2.w, i), 3 * nv);
+    if (ni % 3 || idx.some((k) => k >= nv) || pos.some((v) => !Number.isFinite(v))) ok = false;
+    const jp = M._pp_web_mesh_joints(m2.w, i), wp = M._pp_web_mesh_weights(m2.w, i);
+    if (jp && wp) {
+      const jj = new Uint16Array(M.HEAPU16.buffer, jp, 4 * nv), ww = new Float32Array(M.HEAPF32.buffer, wp, 4 * nv);
+      const nj = joints;
+      for (let v = 0; v < nv && ok; ++v) {
+        const sum = ww[4 * v] + ww[4 * v + 1] + ww[4 * v + 2] + ww[4 * v + 3];
+        if (Math.abs(sum - 1) > 1e-5 || jj.subarray(4 * v, 4 * v + 4).some((k) => k >= nj)) ok = false;
+      }
+    } else if (M._pp_web_mesh_rigid_joint(m2.w, i) < 0) ok = false;
+  }
+  check(ok, `mesh arrays as promised: ${verts} vertices, ${tris} triangles, indices in range, weights sum to 1, joints below ${joints}`);
+  check(M._pp_web_mesh_vertex_count(m2.w, nm) === 0 && M._pp_web_mesh_positions(m2.w, nm) === 0 &&
+        M._pp_web_mesh_rigid_joint(m2.w, nm) === -1, 'mesh readers past the end: 0 / NULL / -1');
+  const scale = M._pp_web_size_scale(m2.w);
+  check(Math.abs(scale - 1) < 0.05, `the puppet's size scale is 1 (its 1.015 m bind pose): ${scale.toFixed(3)}`);
+  m2.loadPack(pack);
+  check(M._pp_web_mesh_count(m2.w) === 0, 'loading a pack again drops the decoded meshes');
+  m2.destroy();
+}
 w.destroy();
 console.log(`${pass} passed, ${fail} failed`);
 process.exit(fail ? 1 : 0);

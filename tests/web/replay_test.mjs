@@ -14,6 +14,9 @@
 //   - puppet-run (with the ODE ragdoll): every frame before the first ragdoll frame must
 //     agree the same way; from there on the two builds run different ragdolls, and the
 //     test reports the state sequences side by side (not a failure).
+// Metrics: the module accumulates puppet-run's metrics (pp_web_metrics_enable) over the
+// same frames; every figure of puppet-run-nophysics --metrics-json (its "lookup" mapping)
+// must agree within 0.01 (cm/s, %, ratio).
 // Prints the worst joint difference per trace. Exit 0 all agree, 1 a difference, 77 when
 // the module, a native tool or the pack is absent (make web; the character_puppet fixture).
 import fs from 'node:fs';
@@ -39,14 +42,24 @@ const web = new PpWeb(M);
 web.loadPack(fs.readFileSync(args.pack));
 web.loadSm(fs.readFileSync(args.sm), args.sm);
 
+const nativeMetrics = {};
 function nativeFrames(tool, trace, name) {
-  const out = path.join(args.tmp, `${name}.jsonl`);
-  execFileSync(tool, [args.pack, '--sm', args.sm, '--trace', trace, '--out', out, '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  const out = path.join(args.tmp, `${name}.jsonl`), mj = path.join(args.tmp, `${name}.metrics.json`);
+  execFileSync(tool, [args.pack, '--sm', args.sm, '--trace', trace, '--out', out, '--metrics-json', mj, '--quiet'],
+               { stdio: ['ignore', 'ignore', 'pipe'] });
+  nativeMetrics[name] = JSON.parse(fs.readFileSync(mj, 'utf8')).lookup;
   return fs.readFileSync(out, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
 }
+// pp_web_metrics' order (runtime/web/pp_web.h)
+const METRIC_KEYS = ['foot_skate_mean_cm_s', 'foot_skate_p95_cm_s', 'skating_ratio', 'stance_skate_mean_cm_s',
+  'stance_skate_p95_cm_s', 'stance_skating_ratio', 'speed_error_mean_pct', 'speed_error_p95_pct',
+  'speed_error_inside_pct', 'speed_error_outside_pct', 'final_skate_mean_cm_s', 'final_skate_p95_cm_s',
+  'skate_samples', 'speed_samples'];
+let wasmMetrics = null;
 
 function wasmFrames(trace) {
   web.loadTrace(fs.readFileSync(trace), trace);
+  M._pp_web_metrics_enable(web.w, 1);
   web.createCharacter(0, 0, 0);
   const t0 = web.traceStart(), t1 = web.traceEnd();
   const steps = Math.floor((t1 - t0) / DT) + 1;   // puppet-run's step count
@@ -55,6 +68,8 @@ function wasmFrames(trace) {
     web.check(web.stepTrace(t0 + k * DT, DT), `step ${k}`);
     frames.push({ state: web.stateName(), logic: web.stateLogic(), joints: Float32Array.from(web.positions()) });
   }
+  const mv = new Float64Array(M.HEAPF64.buffer, M._pp_web_metrics(web.w), METRIC_KEYS.length);
+  wasmMetrics = Object.fromEntries(METRIC_KEYS.map((k, i) => [k, mv[i]]));
   return frames;
 }
 
@@ -107,6 +122,24 @@ for (const f of traces) {
                 (k >= 0 && k < np.length && k < wasm.length ? ` (native ${np[k].state}, wasm ${wasm[k].state})` : '') +
                 `, worst ${a.worst} m; states native ${seqN}, wasm ${seqW}`);
     fail++;
+  }
+  // 1b. the metrics of those frames (rounded to puppet-run's 4 decimals)
+  {
+    const nm = nativeMetrics[`${name}.nophysics`];
+    let worstKey = '', worstD = 0;
+    for (const k of METRIC_KEYS) {
+      const d = Math.abs(Number(wasmMetrics[k].toFixed(4)) - nm[k]);
+      if (!(d <= worstD)) { worstD = d; worstKey = k; }
+    }
+    if (worstD <= 0.01) {
+      console.log(`ok   ${name} metrics: ${METRIC_KEYS.length} figures agree within 0.01 (worst ${worstD.toFixed(4)}` +
+                  `${worstKey ? ' ' + worstKey : ''}; foot skate ${wasmMetrics.foot_skate_mean_cm_s.toFixed(2)} cm/s, ` +
+                  `speed error ${wasmMetrics.speed_error_mean_pct.toFixed(2)}%)`);
+      pass++;
+    } else {
+      console.log(`FAIL ${name} metrics: ${worstKey} wasm ${wasmMetrics[worstKey]} native ${nm[worstKey]}`);
+      fail++;
+    }
   }
   // 2. the native build with the ODE ragdoll: identical until the first ragdoll frame
   const ode = nativeFrames(args.run, trace, name);

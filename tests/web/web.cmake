@@ -40,6 +40,20 @@ if(TARGET puppet-run)
             --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml
             --trace ${CMAKE_SOURCE_DIR}/content/puppet/traces/speed_sweep.trace)
   set_tests_properties(web/replay web/api PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # the AR page in Debian's chromium (playwright-core + iwer from tools/node), served by
+  # puppet-view --phone --site over HTTPS: WebXR immersive-ar with a hit test and the replay
+  # of a scenario trace against puppet-run-nophysics, the magic window through emulated
+  # device orientation, bad packs on screen. A browser and a software GPU take both cores:
+  # RUN_SERIAL, label "browser" (ctest -LE browser leaves it out). Skips (77) without
+  # chromium, the node packages or the web build.
+  # puppet-view is defined after this file: its path (the test skips when it is absent)
+  add_test(NAME web/browser
+    COMMAND ${PP_NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/web/browser_test.mjs
+            --view ${CMAKE_BINARY_DIR}/bin/puppet-view --pack ${PP_WEB_BUILD_DIR}/site/puppet.pack
+            --sm ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml --site ${PP_WEB_BUILD_DIR}/site
+            --run $<TARGET_FILE:puppet-run-nophysics> --trace ${CMAKE_SOURCE_DIR}/content/puppet/traces/jump_valid.trace
+            --work ${CMAKE_BINARY_DIR}/test-tmp/web-browser)
+  set_tests_properties(web/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE LABELS "browser;serial")
   if(TEST runtime/character/bake_puppet)
     set_tests_properties(web/replay web/api PROPERTIES FIXTURES_REQUIRED character_puppet)
   endif()

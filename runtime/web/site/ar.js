@@ -38,7 +38,8 @@
                     requested: W ? M._pp_web_requested_speed(W) : 0, delivered: W ? M._pp_web_delivered_speed(W) : NaN,
                     time: W ? M._pp_web_time(W) : 0, states: page.states.slice(), placed: page.placed,
                     place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length,
-                    frameMs: page.frameMs.slice(-240), box: page.box }),
+                    frameMs: page.frameMs.slice(-240), box: page.box,
+                    root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
     log: () => page.log,
     // tests: a fresh character at the puppet's origin, an empty log (the placement stays)
     reset: () => {
@@ -360,7 +361,8 @@
     ui.hud.textContent = `state ${str(M._pp_web_state_name(W))}${M._pp_web_held(W) ? ' (held)' : ''}   t ${M._pp_web_time(W).toFixed(2)} s\n` +
       `p [${p.map((x) => x.toFixed(2)).join(', ')}]  requested ${M._pp_web_requested_speed(W).toFixed(2)} m/s  ` +
       `delivered ${Number.isNaN(d) ? 'n/a' : d.toFixed(2) + ' m/s'}` +
-      (meshes.length ? '' : '\nthis pack has no meshes: its bones are drawn') + (warn ? `\n${warn}` : '');
+      (meshes.length ? '' : '\nthis pack has no meshes: its bones are drawn') +
+      (warn ? `\n${/no physics ragdoll/.test(warn) ? 'web build: no physics ragdoll (the fallback: README)' : warn}` : '');
   }
   // The screen loop of the desktop, magic-window and replay modes: fixed 1/60 s steps.
   const DT = 1 / 60;
