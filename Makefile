@@ -80,10 +80,13 @@ web: build
 	@echo "  Any static HTTPS server works too; on this machine http://localhost counts as secure:"
 	@echo "    python3 -m http.server -d $(WEB_BUILD)/site 8000   ->   http://localhost:8000/ (?pack=URL&sm=URL&trace=URL)"
 
-# Cost per character update, WASM in node vs native puppet-run, same machine, same run.
+# Cost per character update, WASM in node vs native puppet-run, same machine, same run;
+# then the browser figures (download, first frame, frame time against puppet-view).
 bench-web: web
 	node tests/web/bench_web.mjs --module $(WEB_BUILD)/site/pp_web.js --run $(BUILD)/bin/puppet-run-nophysics \
 	  --pack $(BUILD)/web/puppet.pack --sm content/puppet/puppet.sm.yaml --traces content/puppet/traces
+	node tests/web/web_figures.mjs --view $(BUILD)/bin/puppet-view --site $(WEB_BUILD)/site \
+	  --run $(BUILD)/bin/puppet-run-nophysics --sm content/puppet/puppet.sm.yaml --work $(BUILD)/web-figures
 
 bench: build
 	$(BUILD)/bin/puppet-bench
