@@ -331,6 +331,7 @@ try {
     await page.goto(`${base}index.html`);
     await page.waitForFunction(() => window.ppPage && window.ppPage.state().frames > 0, null, { timeout: 30000 });
     figures.first_frame_ms = await page.evaluate(() => window.ppPage.state().firstFrameMs);
+    figures.first_frame_timing = await page.evaluate(() => window.ppPage.state().timing);
     console.log(`first frame ${figures.first_frame_ms.toFixed(0)} ms after navigation start (magic-window page)`);
     // browsers that ask permission for the sensors (iOS, recent Chrome) show a button first
     await page.waitForFunction(() => window.ppPage && window.ppPage.state().frames > 0, null, { timeout: 30000 });
@@ -340,7 +341,6 @@ try {
     check(/no WebXR AR.*3DoF/.test(st.why), `magic window says why: "${st.why}"`);
     const before = await page.evaluate(() => window.ppPage.state().pointing);
     check(before, 'the stick points at the puppet (grab outline)');
-    if (args.docs) await page.screenshot({ path: path.join(args.docs, 'web-magic-outline.png') });
     await page.evaluate(() => window.ppPage.reset());
     await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 180, y: 420 }] });
     for (let i = 0; i <= 60; ++i) { await orient((360 - i * 0.75) % 360); await sleep(25); } // 45 degrees to the right

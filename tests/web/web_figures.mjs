@@ -36,11 +36,16 @@ const row = (a, b) => console.log(`| ${a} | ${b} |`);
 console.log('| what | figure |\n| --- | --- |');
 row('download (index.html, ar.js, pp_shaders.js, pp_web.js, pp_web.wasm, puppet.pack, puppet.sm.yaml)',
     `${(f.download_bytes / 1024).toFixed(0)} kB, ${(f.download_gzip_bytes / 1024).toFixed(0)} kB gzipped (target < 1536 kB)`);
-row('first frame after navigation start, headless chromium', `${f.first_frame_ms.toFixed(0)} ms (target < 1000 ms)`);
+const ft = f.first_frame_timing || {};
+row('first frame after navigation start, headless chromium', `${f.first_frame_ms.toFixed(0)} ms (target < 1000 ms): ` +
+    `module compiled + content fetched at ${(ft.fetched || 0).toFixed(0)} ms, pack + meshes decoded at ` +
+    `${(ft.meshes || 0).toFixed(0)} ms, shaders + buffers at ${(ft.renderer || 0).toFixed(0)} ms`);
 row('frame at 800x450, headless chromium (SwiftShader) / puppet-view (llvmpipe)',
     `${f.frame_ms_median_800x450.toFixed(1)} ms / ${viewMs.toFixed(1)} ms = ${(f.frame_ms_median_800x450 / viewMs).toFixed(2)}x`);
 if (f.ar_delivered)
   row('AR replay of jump_valid vs puppet-run (0.5 s bins of delivered speed)',
       `mean ${f.ar_delivered.web.toFixed(3)} vs ${f.ar_delivered.native.toFixed(3)} m/s, worst bin ${f.ar_delivered.worst_bin.toFixed(3)} m/s`);
+const load = fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
+console.log(`load average at the end: ${load} (on ${(await import('node:os')).cpus().length} cores)`);
 console.log(bt.status === 0 ? 'browser test: all passed' : `browser test: exit ${bt.status}`);
 process.exit(fps && bt.status === 0 ? 0 : 1);

@@ -30,7 +30,7 @@
   const REST = [0, 1.2, -1];          // the 3DoF phone (schemas/phone.md, web/phone/phone.js)
   const SKY = [0.70, 0.80, 0.90];
   const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false,
-                 place: null, states: [], frameMs: [], log: [] };
+                 place: null, states: [], frameMs: [], log: [], timing: {} };
   window.ppPage = {
     state: () => ({ mode: page.mode, why: page.why, frames: page.frames, steps: page.steps, error: page.error,
                     state: W ? str(M._pp_web_state_name(W)) : '', held: W ? !!M._pp_web_held(W) : false,
@@ -38,7 +38,7 @@
                     requested: W ? M._pp_web_requested_speed(W) : 0, delivered: W ? M._pp_web_delivered_speed(W) : NaN,
                     time: W ? M._pp_web_time(W) : 0, states: page.states.slice(), placed: page.placed,
                     place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length,
-                    frameMs: page.frameMs.slice(-240), box: page.box,
+                    frameMs: page.frameMs.slice(-240), box: page.box, timing: page.timing,
                     root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
     log: () => page.log,
     // tests: a fresh character at the puppet's origin, an empty log (the placement stays)
@@ -599,14 +599,17 @@
     const [mod, pack, sm, trace] = await Promise.all([
       createPpWeb(), bytes(packUrl), bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null)]);
     M = mod;
+    page.timing.fetched = performance.now(); // module compiled, content fetched
     W = M._pp_web_create();
     if (!W) throw new Error('out of memory');
     load('pack', pack, packUrl);
     if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
+    page.timing.meshes = performance.now();
     load('sm', sm, smUrl);
     if (trace) load('trace', trace, traceUrl);
     if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
     createRenderer();
+    page.timing.renderer = performance.now();
     await chooseMode();
     requestAnimationFrame(screenFrame);
   }
