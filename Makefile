@@ -76,7 +76,8 @@ web: build
 	@echo "make web: $(WEB_BUILD)/site/ holds the page, the module, the shaders and the default puppet."
 	@echo "  On a phone (a secure context is needed for WebXR and the motion sensors), from this machine:"
 	@echo "    $(BUILD)/bin/puppet-view $(BUILD)/web/puppet.pack --sm content/puppet/puppet.sm.yaml --phone --listen 0.0.0.0 --site $(WEB_BUILD)/site"
-	@echo "  then scan the QR code and open /ar/ on the same host (https://HOST:8443/ar/; accept the certificate once)."
+	@echo "  it prints the page's address, https://HOST:8443/ar/: open it on a phone on the same network (the browser"
+	@echo "  warns once about the self-signed certificate; the README says how to accept it)."
 	@echo "  Any static HTTPS server works too; on this machine http://localhost counts as secure:"
 	@echo "    python3 -m http.server -d $(WEB_BUILD)/site 8000   ->   http://localhost:8000/ (?pack=URL&sm=URL&trace=URL)"
 
