@@ -561,6 +561,8 @@
     } catch (e) { showError(e.message); s.end().catch(() => {}); }
   }
   ui.start.onclick = () => startXR();
+  // a tap on a button of the DOM overlay is not an XR select (not a touch of the stick)
+  for (const b of [ui.start, ui.sensors, ui.recentre]) b.addEventListener('beforexrselect', (e) => e.preventDefault());
   ui.recentre.onclick = () => {
     if (xr) xr.replace = true;                 // placed again at the next hit
     else if (orient) yawOffset = heading(orient);
