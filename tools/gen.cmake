@@ -92,7 +92,8 @@ if(TARGET puppet-sheet)
     COMMAND sh -c "set -e; d=\"$1/sheets_test\"; rm -rf \"$d\"; \"$0\" \"$2\" -o \"$d\" --frames 4 --height 128 >/dev/null; \
 for c in idle walk run idle_crouched walk_crouched get_up mid_jump; do test -s \"$d/$c.png\"; done; \
 \"$0\" \"$2\" -o \"$d/front\" --front --clip walk --frames 2 --height 96 >/dev/null; test -s \"$d/front/walk.png\"; \
-\"$0\" \"$3\" -o \"$d/snowman\" --height 96 >/dev/null; test -s \"$d/snowman/rest.png\"; test -s \"$d/snowman/rest_front.png\"; \
+\"$0\" \"$3\" -o \"$d/snowman\" --frames 2 --height 96 >/dev/null; \
+for c in idle walk run idle_crouched walk_crouched get_up mid_jump; do test -s \"$d/snowman/$c.png\"; done; \
 if \"$0\" \"$2\" -o \"$d\" --clip nope 2>/dev/null; then exit 1; fi"
             $<TARGET_FILE:puppet-sheet> ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/content/puppet/puppet.glb
             ${CMAKE_SOURCE_DIR}/content/snowman/snowman_rig.glb)

@@ -152,16 +152,50 @@ static void test_snowman_parameters_and_errors(void) {
     pp_gen_character *s = NULL;
     pp_gen_snowman_desc big = {0.5f, 0.3f, 0.2f};
     PP_CHECK_EQ_INT(pp_gen_snowman_rig_create(&big, &s, &d), PP_OK);
-    if (s) {
-        int32_t head = pp_gen_find_joint(s, "head"), chest = pp_gen_find_joint(s, "chest");
-        PP_CHECK(head >= 0 && chest >= 0);
-        /* bone lengths follow the radii: chest at 2*rb + rm - sink, head further up */
-        pp_vec3 ch = pp_gen_joint_bind_position(s, chest), hd = pp_gen_joint_bind_position(s, head);
-        PP_CHECK_NEAR(ch.y, 0.5f + 0.5f + 0.3f - 2.0f * 0.15f * 0.3f, 1e-5);
-        PP_CHECK_NEAR(hd.y - ch.y, 0.3f + 0.2f - 2.0f * 0.15f * 0.2f, 1e-5);
-        pp_gen_destroy(s);
-        s = NULL;
+    pp_gen_character *pup = NULL;
+    PP_CHECK_EQ_INT(pp_gen_puppet_create(&pup, &d), PP_OK);
+    if (s && pup) {
+        /* the puppet's joints: same names, order and parents; its seven clips */
+        PP_CHECK_EQ_INT(s->joint_count, pup->joint_count);
+        for (uint32_t j = 0; j < s->joint_count && j < pup->joint_count; ++j) {
+            PP_CHECK_MSG(!strcmp(s->joint_names[j], pup->joint_names[j]), "joint %u: %s vs %s", j, s->joint_names[j],
+                         pup->joint_names[j]);
+            PP_CHECK_EQ_INT(s->parents[j], pup->parents[j]);
+        }
+        PP_CHECK_EQ_INT(s->clip_count, pup->clip_count);
+        int32_t head = pp_gen_find_joint(s, "head"), chest = pp_gen_find_joint(s, "chest"),
+                pelvis = pp_gen_find_joint(s, "pelvis"), foot = pp_gen_find_joint(s, "foot_l");
+        PP_CHECK(head >= 0 && chest >= 0 && pelvis >= 0 && foot >= 0);
+        /* legs 4 * 0.5 = 2x the puppet's: pelvis at 2 * 0.46 = 0.92 m (the bottom ball's
+         * centre); the spine extended to the body: chest at 0.92 + 0.5 + 0.3 - 2 * 0.15 * 0.3
+         * = 1.63; the neck to the head: head centre 0.3 + 0.2 - 2 * 0.15 * 0.2 = 0.44 above */
+        pp_vec3 pv = pp_gen_joint_bind_position(s, pelvis), ch = pp_gen_joint_bind_position(s, chest),
+                hd = pp_gen_joint_bind_position(s, head);
+        PP_CHECK_NEAR(pv.y, 0.92f, 1e-5);
+        PP_CHECK_NEAR(ch.y, 1.63f, 1e-5);
+        PP_CHECK_NEAR(hd.y - ch.y, 0.44f, 1e-5);
+        /* the feet move exactly twice the puppet's in every locomotion clip (so the design
+         * speeds double), and the body never goes into the floor */
+        for (uint32_t i = 0; i < s->clip_count && i < pup->clip_count; ++i) {
+            const pp_gen_clip *a = &pup->clips[i], *b = &s->clips[i];
+            PP_CHECK(!strcmp(a->name, b->name) && a->key_count == b->key_count);
+            PP_CHECK_NEAR(b->design_speed, 2.0f * a->design_speed, 1e-5);
+            float worst = 0.0f, lowest = 1e9f;
+            for (uint32_t k = 0; b->locomotion && k < b->key_count && k < a->key_count; ++k) {
+                pp_mat4 ma[PP_GEN_MAX_JOINTS], mb[PP_GEN_MAX_JOINTS];
+                pp_gen_fk(pup, a->frames + (size_t)k * pup->joint_count, ma);
+                pp_gen_fk(s, b->frames + (size_t)k * s->joint_count, mb);
+                pp_vec3 fa = pp_mat4_translation(&ma[foot]), fb = pp_mat4_translation(&mb[foot]);
+                worst = fmaxf(worst, pp_v3_len(pp_v3_sub(fb, pp_v3_scale(fa, 2.0f))));
+                lowest = fminf(lowest, pp_gen_mesh_min_y(s, mb));
+            }
+            PP_CHECK_MSG(worst < 1e-5f, "%s: foot off the scaled puppet's by %g m", b->name, (double)worst);
+            if (b->locomotion) PP_CHECK_MSG(lowest > -0.004f, "%s: body %g m in the floor", b->name, (double)lowest);
+        }
     }
+    pp_gen_destroy(pup);
+    pp_gen_destroy(s);
+    s = NULL;
     /* the cage: 8 shared corners, 6 quads recorded in extras, quad q = triangles 2q, 2q+1 */
     pp_gen_character *cg = NULL;
     PP_CHECK_EQ_INT(pp_gen_snowball_cage_create(&cg, &d), PP_OK);

@@ -36,11 +36,12 @@ static void usage(FILE *f) {
             "  --quadruped      the fox-like quadruped: 25 joints, four paws, a tail; idle, walk,\n"
             "                   trot, gallop\n"
             "  --snowman-cage   the snowball's quad cage for Catmull-Clark refinement\n"
-            "  --snowman-rig    the snowman rig template; ball radii in metres\n"
-            "                   (defaults: --bottom 0.25 --middle 0.18 --head 0.13)\n"
+            "  --snowman-rig    the snowman: the puppet's 22 joints and 7 clips fitted to ball\n"
+            "                   radii in metres, legs scaled with the bottom ball (4 x radius)\n"
+            "                   (defaults: --bottom 0.35 --middle 0.25 --head 0.175)\n"
             "  --all DIR        writes DIR/puppet/puppet.glb, DIR/snowman/snowball_cage.glb,\n"
             "                   DIR/snowman/snowman_rig.glb, DIR/quadruped/quadruped.glb and\n"
-            "                   DIR/puppet_negz/puppet_negz.glb (with their design.json)\n"
+            "                   DIR/puppet_negz/puppet_negz.glb (the last three with a design.json)\n"
             "  -o PATH          output file (written atomically)\n"
             "  --design PATH    also write the clips' design figures (speeds, duty factors, contacts)\n"
             "  -q               quiet: no summary on stdout\n"
@@ -228,11 +229,12 @@ int main(int argc, char **argv) {
         snprintf(p[2], sizeof p[2], "%s/snowman/snowman_rig.glb", all);
         snprintf(p[3], sizeof p[3], "%s/quadruped/quadruped.glb", all);
         snprintf(p[4], sizeof p[4], "%s/puppet_negz/puppet_negz.glb", all);
+        snprintf(dj[2], sizeof dj[2], "%s/snowman/design.json", all);
         snprintf(dj[3], sizeof dj[3], "%s/quadruped/design.json", all);
         snprintf(dj[4], sizeof dj[4], "%s/puppet_negz/design.json", all);
         int rc = generate(GEN_PUPPET, &sd, p[0], NULL, quiet);
         if (!rc) rc = generate(GEN_CAGE, &sd, p[1], NULL, quiet);
-        if (!rc) rc = generate(GEN_RIG, &sd, p[2], NULL, quiet);
+        if (!rc) rc = generate(GEN_RIG, &sd, p[2], dj[2], quiet);
         if (!rc) rc = generate(GEN_QUADRUPED, &sd, p[3], dj[3], quiet);
         if (!rc) rc = generate(GEN_PUPPET_NEGZ, &sd, p[4], dj[4], quiet);
         return rc;
