@@ -125,6 +125,7 @@ set(PP_FRAGMENTS
   runtime/character.cmake   # the character: stick + state machine + lookup + blend + jump + ragdoll
   runtime/world.cmake       # scene schema test, scene fuzz harness (the world's sources are in pp_runtime)
   tools/run.cmake           # puppet-run
+  runtime/snowman.cmake     # the snowman's speed sweeps at three sizes (pp_snowman)
   tests/web/web.cmake       # the WebAssembly runtime against the native one (make web)
   tools/view.cmake          # puppet-view
   tests/fuzz/fuzz.cmake     # harnesses of every input format + their corpus replays

@@ -500,13 +500,16 @@ struct pp_character {
     pp_character_frame frame;
     const pp_world *world_ref;   /* borrowed, may be NULL (pp_character_desc.world) */
     uint32_t world_slot;
+    float scale;                 /* pp_character_desc.scale (1 = the pack's size) */
+    float standing_height;       /* the def's, times scale */
 };
 
 #ifdef PP_HAVE_PHYSICS
 /* The character's ODE world for def's ragdoll (none when def has none). */
 static pp_result create_ragdoll(pp_character *ch, const pp_character_def *def, pp_diag *diag) {
     ch->ragdoll = NULL;
-    if (!def->ragdoll) return PP_OK;
+    if (!def->ragdoll || ch->scale != 1.0f) return PP_OK;   /* built for the pack's size: a scaled
+                                                                character uses the fallback */
     const pp_sm_ragdoll_params *rp = &pp_sm_def_state(def->sm, (uint32_t)def->ragdoll_state)->params.ragdoll;
     pp_ragdoll_desc rd;
     memset(&rd, 0, sizeof rd);
@@ -530,6 +533,9 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     if ((unsigned)desc.mapping >= PP_MAPPING_COUNT_ || !(desc.p_smoothing >= 0.0f) || desc.p_smoothing > 10.0f || !pp_isfinitef(desc.yaw) || !pp_isfinitef(desc.position.x) ||
         !pp_isfinitef(desc.position.z))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc (mapping, position, yaw)");
+    if (!(desc.scale == 0.0f || (desc.scale >= PP_CHARACTER_MIN_SCALE && desc.scale <= PP_CHARACTER_MAX_SCALE)))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc: scale %g outside [%g, %g]",
+                           (double)desc.scale, (double)PP_CHARACTER_MIN_SCALE, (double)PP_CHARACTER_MAX_SCALE);
     if (desc.world && desc.world_slot >= PP_WORLD_MAX_CHARACTERS)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bad character desc: world_slot %u, at most %d",
                            desc.world_slot, PP_WORLD_MAX_CHARACTERS - 1);
@@ -565,6 +571,8 @@ pp_result pp_character_create(const pp_character_def *def, const pp_character_de
     ch->yaw = desc.yaw;
     ch->world_ref = desc.world;
     ch->world_slot = desc.world_slot;
+    ch->scale = desc.scale == 0.0f ? 1.0f : desc.scale;
+    ch->standing_height = def->standing_height * ch->scale;
     memcpy(ch->pose, def->skeleton->rest, sizeof(pp_transform) * n);
     memcpy(ch->local, def->skeleton->rest, sizeof(pp_transform) * n);
     pp_sm_instance_init(&ch->sm, def->sm);
@@ -599,7 +607,8 @@ pp_result pp_character_set_world(pp_character *ch, const pp_world *world, uint32
 }
 
 pp_aabb pp_character_bounds(const pp_character *ch) {
-    pp_aabb b = {pp_v3_add(ch->def->local_bounds.min, ch->root), pp_v3_add(ch->def->local_bounds.max, ch->root)};
+    pp_aabb b = {pp_v3_add(pp_v3_scale(ch->def->local_bounds.min, ch->scale), ch->root),
+                 pp_v3_add(pp_v3_scale(ch->def->local_bounds.max, ch->scale), ch->root)};
     return b;
 }
 
@@ -629,6 +638,7 @@ static pp_transform root_transform(const pp_character *ch) {
     pp_transform t = pp_transform_identity();
     t.rotation = pp_quat_axis_angle(pp_v3(0, 1, 0), ch->yaw);
     t.translation = ch->root;
+    t.scale = pp_v3(ch->scale, ch->scale, ch->scale);
     return t;
 }
 
@@ -822,8 +832,9 @@ static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_c
     if (!(A > 1e-14f)) return next;
     float wx = 0.0f, wz = 0.0f;
     if (ch->has_prev_feet && ch->prev_foot_contact[best] && !ch->fading) {
-        wx = a.x - ch->prev_foot_model[best].x;
-        wz = a.z - ch->prev_foot_model[best].z;
+        /* prev_foot_model is in world units (root frame): back to the pack's */
+        wx = a.x - ch->prev_foot_model[best].x / ch->scale;
+        wz = a.z - ch->prev_foot_model[best].z / ch->scale;
     }
     const float B = 2.0f * (wx * sx + wz * sz), C = wx * wx + wz * wz - travel * travel;
     const float disc = B * B - 4.0f * A * C;
@@ -839,13 +850,16 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
                            pp_sync_clip *layers, uint32_t *layer_count, pp_character_profile *prof) {
     const bool held = ch->so.held;
     const float speed = held ? ch->so.ground_speed : 0.0f;
-    const float height = held ? ch->so.height : ch->def->standing_height;
+    const float height = held ? ch->so.height : ch->standing_height;
     const pp_lookup_table *t = lb->table;
     const uint32_t dim = lb->bs->dim;
     double t0 = now(prof);
     float u[PP_LOOKUP_MAX_DIM] = {0}, p[PP_BLENDSPACE_MAX_DIM] = {0};
+    /* the lookup, the baselines and stride matching work in the pack's units: a character
+     * scaled by s moves s times as far for the same pose (pp_character_desc.scale) */
+    const float inv_scale = 1.0f / ch->scale, speed_u = speed * inv_scale, height_u = height * inv_scale;
     for (uint32_t j = 0; j < dim; ++j)
-        u[j] = (int32_t)j == lb->speed_axis ? speed : ((int32_t)j == lb->height_axis ? height : 0.0f);
+        u[j] = (int32_t)j == lb->speed_axis ? speed_u : ((int32_t)j == lb->height_axis ? height_u : 0.0f);
     float factor = 1.0f;
     bool inside = true;
     float up[PP_LOOKUP_MAX_DIM];
@@ -866,12 +880,12 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
         pp_blendspace_weights(lb->bs, p, weights, NULL);
     } else {
         for (uint32_t j = 0; j < dim; ++j) {
-            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height);
+            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height_u);
             else if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
         }
         if (ch->mapping == PP_MAPPING_LINEAR) {
             if (lb->speed_axis >= 0 && lb->linear_u_max > 0.0f) {
-                float ps = speed / lb->linear_u_max;
+                float ps = speed_u / lb->linear_u_max;
                 if (ps > 1.0f) { factor = ps; inside = false; up[lb->speed_axis] = lb->linear_u_max; ps = 1.0f; }
                 p[lb->speed_axis] = ps;
             }
@@ -879,12 +893,12 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
         } else {
             float q[PP_BLENDSPACE_MAX_DIM], qp[PP_BLENDSPACE_MAX_DIM];
             memcpy(q, p, sizeof q);
-            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) q[lb->speed_axis] = speed / lb->clip_speed_max;
+            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) q[lb->speed_axis] = speed_u / lb->clip_speed_max;
             pp_blendspace_weights(&lb->thresholds, q, weights, qp);
             if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) {
                 float ps = qp[lb->speed_axis] * lb->clip_speed_max;
-                if (speed > ps * 1.0001f && ps > 1e-4f) {
-                    factor = pp_clampf(speed / ps, 1.0f, PP_LOOKUP_MAX_SPEED_FACTOR);
+                if (speed_u > ps * 1.0001f && ps > 1e-4f) {
+                    factor = pp_clampf(speed_u / ps, 1.0f, PP_LOOKUP_MAX_SPEED_FACTOR);
                     inside = false;
                     up[lb->speed_axis] = ps;
                 }
@@ -919,7 +933,7 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     double t1 = now(prof);
     if (prof) prof->seconds[PP_STAGE_LOOKUP] += t1 - t0;
     float next = pp_sync_advance(layers, nl, ch->phase, dt, factor);
-    if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed * dt);
+    if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed_u * dt);
     ch->phase = next;
     pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, ch->ratios, NULL);
     pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count, ch->layers_sync,
@@ -941,8 +955,8 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     ch->root.y = ch->stick.desc.floor_y;
     f->u[0] = speed;
     f->u[1] = height;
-    f->u_projected[0] = lb->speed_axis >= 0 ? up[lb->speed_axis] : speed;
-    f->u_projected[1] = lb->height_axis >= 0 ? up[lb->height_axis] : height;
+    f->u_projected[0] = lb->speed_axis >= 0 ? up[lb->speed_axis] * ch->scale : speed;
+    f->u_projected[1] = lb->height_axis >= 0 ? up[lb->height_axis] * ch->scale : height;
     memcpy(f->p, p, sizeof f->p);
     f->p_dim = dim;
     f->speed_factor = factor;
@@ -953,8 +967,8 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
 static void run_jump(pp_character *ch, uint32_t state, float dt) {
     const state_bind *b = &ch->def->states[state];
     const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
-    const float ground_y = ch->stick.desc.floor_y + ch->def->standing_height;
-    const pp_vec3 tgt = ch->so.held ? ch->so.target : pp_v3_add(ch->root, pp_v3(0, ch->def->standing_height, 0));
+    const float ground_y = ch->stick.desc.floor_y + ch->standing_height;
+    const pp_vec3 tgt = ch->so.held ? ch->so.target : pp_v3_add(ch->root, pp_v3(0, ch->standing_height, 0));
     const pp_vec3 vel = ch->so.held ? ch->so.velocity : pp_v3(0, 0, 0);
     ch->clip_time += dt;
     if (ch->stage_blend_pending > 0.0f) {
@@ -1132,7 +1146,7 @@ static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform 
          * was locked) is let go before the label ends */
         if (!f->foot_contact[k]) ch->foot_released_early[k] = false;   /* a new contact may lock again */
         const bool planted = f->foot_contact[k] && !ch->foot_released_early[k] &&
-                             !(ch->foot_locked[k] && anim.y - ch->foot_lock[k].y > 0.03f * def->leg_length[k]);
+                             !(ch->foot_locked[k] && anim.y - ch->foot_lock[k].y > 0.03f * ch->scale * def->leg_length[k]);
         if (planted) {
             if (!ch->foot_locked[k]) {
                 ch->foot_locked[k] = true;
@@ -1234,9 +1248,8 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     double t0 = now(prof);
     /* 1. stick */
     pp_stick_character sc;
-    const pp_vec3 anchor = pp_v3_add(ch->root, pp_v3(0.0f, def->standing_height, 0.0f));
-    sc.bounds.min = pp_v3_add(def->local_bounds.min, ch->root);
-    sc.bounds.max = pp_v3_add(def->local_bounds.max, ch->root);
+    const pp_vec3 anchor = pp_v3_add(ch->root, pp_v3(0.0f, ch->standing_height, 0.0f));
+    sc.bounds = pp_character_bounds(ch);
     sc.anchor = anchor;
     sc.orientation = pp_quat_axis_angle(pp_v3(0, 1, 0), ch->yaw);
     pp_stick_output so;
@@ -1247,11 +1260,11 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     float *v = ch->sm.vars;
     const bool held = so.held;
     v[PP_SM_VAR_STICK_SPEED] = held ? so.ground_speed : 0.0f;
-    v[PP_SM_VAR_STICK_HEIGHT] = held ? so.height : def->standing_height;
+    v[PP_SM_VAR_STICK_HEIGHT] = held ? so.height : ch->standing_height;
     v[PP_SM_VAR_VERTICAL_VELOCITY] = held ? so.velocity.y : 0.0f;
     v[PP_SM_VAR_HELD] = held ? 1.0f : 0.0f;
     v[PP_SM_VAR_TOUCH] = sample->touch ? 1.0f : 0.0f;
-    v[PP_SM_VAR_GROUND_DISTANCE] = held ? fmaxf(0.0f, so.height - def->standing_height) : 0.0f;
+    v[PP_SM_VAR_GROUND_DISTANCE] = held ? fmaxf(0.0f, so.height - ch->standing_height) : 0.0f;
     v[PP_SM_VAR_CLIP_FINISHED] = ch->clip_finished ? 1.0f : 0.0f;
     v[PP_SM_VAR_JUMP_VALID] = ch->fault == PP_JUMP_OK ? 1.0f : 0.0f;
     v[PP_SM_VAR_JUMP_LANDED] = ch->jump_landed ? 1.0f : 0.0f;

@@ -164,7 +164,19 @@ typedef struct pp_character_desc {
      * and boxes stay desc.stick's: pp_world_fill_stick_desc copies the world's. */
     const pp_world *world;
     uint32_t world_slot;       /* < PP_WORLD_MAX_CHARACTERS */
+    /* Uniform scale of the character against its pack (0 = 1; else in [PP_CHARACTER_MIN_SCALE,
+     * PP_CHARACTER_MAX_SCALE]): a snowman of any size plays the reference snowman's pack
+     * (runtime/world/pp_snowman.h). The root transform carries it, so the pose, the feet and
+     * the delivered speed are in world metres; the standing height and the bounds scale
+     * with it; the lookup, the baselines and stride matching read speeds and heights
+     * divided by it (its speeds come from its leg length: measured against packs baked at
+     * each size in tests/runtime/world/snowman_sweep_test.sh). The physics ragdoll is
+     * built for the pack's size: at another scale the ragdoll state uses the fallback
+     * (hold the pose, settle after settle_time). */
+    float scale;
 } pp_character_desc;
+#define PP_CHARACTER_MIN_SCALE 0.05f
+#define PP_CHARACTER_MAX_SCALE 20.0f
 
 pp_result pp_character_create(const pp_character_def *def, const pp_character_desc *desc_or_null,
                               pp_character **out_character, pp_diag *diag);

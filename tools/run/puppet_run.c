@@ -2,7 +2,7 @@
  *
  *   puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]
  *              [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet] [--motion]
- *              [--scene SCENE.yaml [--character NAME]]
+ *              [--scene SCENE.yaml [--character NAME]] [--scale S]
  *   puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]
  *
  * --check validates a machine against a pack without a trace: every loader warning
@@ -86,7 +86,7 @@ static void usage(FILE *f) {
             "usage: puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]\n"
             "                  [--metrics-json PATH] [--mapping NAME] [--dt SECONDS] [--bench N] [--quiet]\n"
             "                  [--motion] [--motion-limit accel=R,turn=R,speed=R] [--p-smoothing SECONDS]\n"
-            "                  [--scene SCENE.yaml [--character NAME]]\n"
+            "                  [--scene SCENE.yaml [--character NAME]] [--scale S]\n"
             "       puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]\n"
             "       puppet-run --help | --version\n"
             "Replays a phone trace (schemas/trace.md) through a character of PACK driven by the\n"
@@ -112,6 +112,8 @@ static void usage(FILE *f) {
             "  --scene PATH         a scene (floor, boxes, objects): placement, stick contacts, world\n"
             "                       variables in the frames\n"
             "  --character NAME     which of the scene's characters (default: its first)\n"
+            "  --scale S            the character scaled by S against its pack (pp_character_desc.scale,\n"
+            "                       0.05..20; e.g. a snowman of bottom radius r on the 0.35 m pack: r / 0.35)\n"
             "  --help, --version    this text; the version\n"
             "Delivered speed is signed along the requested direction (a backwards walk is a\n"
             "negative speed). A figure with no samples reads n/a with the reason.\n"
@@ -198,6 +200,7 @@ static const char *speed_na(const run_result *r) {
 }
 
 static float g_p_smoothing = 0.0f;
+static float g_scale = 0.0f;   /* --scale (0 = 1) */
 
 static pp_result replay(const pp_character_def *def, const pp_trace *trace, double dt, pp_mapping mapping,
                         strbuf *frames_or_null, pp_motion_check *motion_or_null, run_result *out, pp_diag *diag) {
@@ -206,6 +209,7 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     memset(&cd, 0, sizeof cd);
     cd.mapping = mapping;
     cd.p_smoothing = g_p_smoothing;
+    cd.scale = g_scale;
     static pp_world world;
     const uint32_t slot = g_scene_character >= 0 ? (uint32_t)g_scene_character : 0;
     if (g_scene) {
@@ -588,13 +592,21 @@ int main(int argc, char **argv) {
             double v = strtod(argv[++i], &e);
             if (*e || !(v >= 0.0 && v <= 10.0)) { fprintf(stderr, "puppet-run: --p-smoothing takes 0..10 s\n"); return 2; }
             g_p_smoothing = (float)v;
+        } else if (!strcmp(a, "--scale") && has_next) {
+            char *e;
+            double v = strtod(argv[++i], &e);
+            if (*e || !(v >= PP_CHARACTER_MIN_SCALE && v <= PP_CHARACTER_MAX_SCALE)) {
+                fprintf(stderr, "puppet-run: --scale takes %g..%g\n", (double)PP_CHARACTER_MIN_SCALE, (double)PP_CHARACTER_MAX_SCALE);
+                return 2;
+            }
+            g_scale = (float)v;
         } else if (!strcmp(a, "--bench") && has_next) {
             char *e;
             bench_n = strtol(argv[++i], &e, 10);
             if (*e || bench_n < 1 || bench_n > 1000000) { fprintf(stderr, "puppet-run: --bench takes 1..1000000\n"); return 2; }
         } else if (a[0] == '-') {
             static const char *const valued[] = {"--sm", "--trace", "--out", "--metrics-json", "--mapping", "--dt",
-                                                 "--p-smoothing", "--bench", "--motion-limit", "--dot"};
+                                                 "--p-smoothing", "--bench", "--motion-limit", "--dot", "--scale"};
             bool needs = false;
             for (size_t k = 0; k < sizeof valued / sizeof valued[0]; ++k) needs = needs || !strcmp(a, valued[k]);
             if (needs) fprintf(stderr, "puppet-run: option '%s' needs a value (see puppet-run --help)\n", a);
