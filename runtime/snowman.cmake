@@ -10,3 +10,19 @@ if(TARGET puppet-gen AND TARGET puppet-bake AND TARGET puppet-run)
             ${CMAKE_BINARY_DIR}/test-tmp/world/snowman_sweep)
   set_tests_properties(runtime/world/snowman_sweep PROPERTIES TIMEOUT 600)
 endif()
+
+# The snowman pack (a ctest fixture) and snowmen made from stacks of balls coming alive on
+# it at their own scale (tests/runtime/world/snowman_living_test.c).
+if(TARGET puppet-bake AND TARGET pp_character)
+  add_test(NAME runtime/world/bake_snowman
+    COMMAND puppet-bake ${CMAKE_SOURCE_DIR}/content/snowman/snowman.bake.yaml
+            -o ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack -j 2 -q)
+  set_tests_properties(runtime/world/bake_snowman PROPERTIES FIXTURES_SETUP snowman_pack TIMEOUT 300)
+  add_executable(snowman_living_test ${CMAKE_SOURCE_DIR}/tests/runtime/world/snowman_living_test.c)
+  target_link_libraries(snowman_living_test PRIVATE pp_character pp_testsupport)
+  add_test(NAME runtime/world/snowman_living
+    COMMAND snowman_living_test ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack
+            ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml)
+  set_tests_properties(runtime/world/snowman_living PROPERTIES FIXTURES_REQUIRED snowman_pack
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -39,6 +39,29 @@ if [ -x "$bin/puppet-run" ] && [ -f "$out/puppet.pack" ]; then
   done
 fi
 
+if [ -x "$bin/puppet-bake" ] && [ -f content/snowman/snowman.bake.yaml ] && [ -f content/snowman/snowman_rig.glb ]; then
+  step "bake the snowman (the puppet's joints and clips on 0.35 / 0.25 / 0.175 m balls): content/snowman/snowman.bake.yaml -> $out/snowman.pack"
+  "$bin/puppet-bake" content/snowman/snowman.bake.yaml -o "$out/snowman.pack" \
+      --report "$out/snowman.report.json" --plot "$out/snowman.lookup.png"
+  if [ -x "$bin/puppet-sheet" ]; then
+    step "contact sheets of the snowman's clips -> $out/sheets/snowman/"
+    mkdir -p "$out/sheets/snowman"
+    "$bin/puppet-sheet" content/snowman/snowman_rig.glb -o "$out/sheets/snowman"
+  fi
+  if [ -x "$bin/puppet-run" ] && command -v python3 >/dev/null 2>&1; then
+    # a small (0.2 m) and a big (0.5 m) snowman on the one pack, scaled by bottom radius / 0.35
+    for r in 0.2 0.5; do
+      s=$(python3 -c "print(repr($r / 0.35))")
+      levels=$(python3 -c "print(','.join('%.4g' % (v * $s) for v in (0.4, 1.0, 1.6, 2.1)))")
+      python3 content/puppet/traces/make_traces.py --sweep "$out/snowman_$r.trace" "$levels" \
+          --height "$(python3 -c "print(1.5415 * $s)")"
+      step "puppet-run: a snowman of bottom radius $r m (--scale $s) on a sweep of $levels m/s"
+      "$bin/puppet-run" "$out/snowman.pack" --sm content/puppet/traces/locomotion_only.sm.yaml \
+          --trace "$out/snowman_$r.trace" --scale "$s" --metrics --metrics-json "$out/snowman_$r.metrics.json"
+    done
+  fi
+fi
+
 view_desktop=no
 if [ -x "$bin/puppet-view" ] && [ -f "$out/puppet.pack" ]; then
   demo=content/puppet/traces/demo.trace

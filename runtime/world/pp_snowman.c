@@ -158,3 +158,38 @@ pp_result pp_snowman_place_balls(const pp_snowman_binding *b, const pp_mat4 *wor
     if (f->has_head) out_centres[f->body_count] = pp_mat4_translation(&world[b->joint[PP_SNOWMAN_HEAD]]);
     return PP_OK;
 }
+
+pp_result pp_snowman_from_stack(const pp_vec3 *centres, const float *radii, uint32_t count, float floor_y,
+                                pp_snowman_fit *out_fit, pp_snowman_placement *out_placement, pp_diag *diag) {
+    if (!centres || !radii || !out_fit || !out_placement)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "snowman stack: no balls or outputs");
+    if (!pp_isfinitef(floor_y))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "snowman stack: floor height not finite");
+    pp_snowman_desc d;
+    pp_snowman_desc_init(&d);
+    d.radii = radii;
+    d.ball_count = count;
+    d.has_head = count >= 3;
+    pp_snowman_fit fit;
+    pp_result r = pp_snowman_fit_compute(&d, &fit, diag);   /* radii and count first */
+    if (r != PP_OK) return r;
+    for (uint32_t i = 0; i < count; ++i)
+        if (!pp_isfinitef(centres[i].x) || !pp_isfinitef(centres[i].y) || !pp_isfinitef(centres[i].z))
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "snowman stack: ball %u's centre is not finite", i);
+    for (uint32_t i = 1; i < count; ++i) {
+        const pp_vec3 a = centres[i - 1], b = centres[i];
+        const float lo = fminf(radii[i - 1], radii[i]), sum = radii[i - 1] + radii[i];
+        const float dx = b.x - a.x, dz = b.z - a.z, side = sqrtf(dx * dx + dz * dz);
+        const float dist = pp_v3_len(pp_v3_sub(b, a));
+        if (!(b.y > a.y) || side > 0.5f * lo || dist > sum + PP_SNOWMAN_STACK_GAP * lo || dist < 0.5f * sum)
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
+                               "snowman stack: ball %u does not rest on ball %u (centres %.3g m apart, %.3g m to the side, "
+                               "%.3g m higher; radii %g and %g)",
+                               i, i - 1, (double)dist, (double)side, (double)(b.y - a.y), (double)radii[i],
+                               (double)radii[i - 1]);
+    }
+    *out_fit = fit;
+    out_placement->position = pp_v3(centres[0].x, floor_y, centres[0].z);
+    out_placement->scale = fit.scale;
+    return PP_OK;
+}

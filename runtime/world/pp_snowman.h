@@ -40,6 +40,7 @@
  *   if (pp_snowman_fit_compute(&d, &fit, &diag) != PP_OK ||
  *       pp_snowman_bind(&fit, pp_pack_skeleton(pack), &bind, &diag) != PP_OK) ...
  *   character desc: .scale = fit.scale
+ *   (or from the world's stacked balls: pp_snowman_from_stack -> fit + where it stands)
  *   per frame: pp_snowman_pose_job j = {&bind, frame.local, fitted_local, n}; pp_snowman_pose_run(&j);
  *              pp_local_to_model(fitted_local, root T*R*S) -> world;
  *              pp_snowman_place_balls(&bind, world, n, centres, PP_SNOWMAN_MAX_BALLS);
@@ -143,6 +144,26 @@ pp_result pp_snowman_pose_run(const pp_snowman_pose_job *job);
  * PP_ERR_INVALID_ARGUMENT (nothing written) for a short world[] or out_centres. */
 pp_result pp_snowman_place_balls(const pp_snowman_binding *binding, const pp_mat4 *world, uint32_t joint_count,
                                  pp_vec3 *out_centres, uint32_t out_capacity);
+
+/* ---- a living snowman from a stack of snowballs ------------------------------------
+ * The world's balls, bottom first (world centres and radii), become a snowman: each ball
+ * must rest on the one below (centre higher, horizontal offset at most half the smaller
+ * radius, centres no farther apart than the two radii + PP_SNOWMAN_STACK_GAP of the
+ * smaller, no closer than half their sum); two balls are a body without a head, three
+ * or four end with the head (so 2 or 3 body balls: more is "too many balls"). It stands
+ * where its bottom ball was, on the floor, at its own scale: for pp_character_create on
+ * the snowman pack, desc.position = out_placement->position, desc.scale =
+ * out_placement->scale (desc.yaw the host's choice, e.g. facing the player). The balls
+ * rise by the legs as it comes alive (the bottom ball's centre at the pelvis: 0.78 x its
+ * radius higher at rest). Errors: PP_ERR_INVALID_ARGUMENT naming the ball, outputs
+ * untouched. */
+#define PP_SNOWMAN_STACK_GAP 0.1f
+typedef struct pp_snowman_placement {
+    pp_vec3 position;          /* the root: under the bottom ball's centre, on the floor */
+    float scale;               /* = fit.scale */
+} pp_snowman_placement;
+pp_result pp_snowman_from_stack(const pp_vec3 *centres, const float *radii, uint32_t count, float floor_y,
+                                pp_snowman_fit *out_fit, pp_snowman_placement *out_placement, pp_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -224,11 +224,49 @@ static void test_bad_radii(void) {
     PP_CHECK_EQ_INT(f.body_count, 3);
 }
 
+/* The world's stack: bottom 0.5 at (1, 0.5, 2); middle 0.35 settled into it, 0.745 higher
+ * (0.5 + 0.35 - 2 * 0.0525) and 0.02 to the side; head 0.25 another 0.525 higher, 0.01 to
+ * the side: three balls = two body balls and a head; it stands at (1, 0, 2) at scale
+ * 0.5 / 0.35 = 1.428571. */
+static void test_from_stack(void) {
+    const float r[3] = {0.5f, 0.35f, 0.25f};
+    pp_vec3 c[3] = {pp_v3(1, 0.5f, 2), pp_v3(1.02f, 1.245f, 2), pp_v3(1.02f, 1.77f, 2.01f)};
+    pp_snowman_fit f;
+    pp_snowman_placement pl;
+    pp_diag d = {0};
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(c, r, 3, 0.0f, &f, &pl, &d), PP_OK);
+    PP_CHECK(f.has_head && f.body_count == 2);
+    CHECK_V3(pl.position, 1, 0, 2, 0);
+    PP_CHECK_NEAR(pl.scale, 1.4285714, 1e-6);
+    PP_CHECK_NEAR(f.spine_length, 0.745, 1e-6);
+    /* two balls: a body without a head */
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(c, r, 2, 0.0f, &f, &pl, &d), PP_OK);
+    PP_CHECK(!f.has_head && f.body_count == 2);
+    /* beside the bottom ball (0.3 m to the side > half of 0.35), floating, under it */
+    pp_vec3 beside[2] = {c[0], pp_v3(1.3f, 1.2f, 2)}, floating[2] = {c[0], pp_v3(1, 1.5f, 2)},
+            under[2] = {c[0], pp_v3(1, 0.4f, 2)};
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(beside, r, 2, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK(strstr(d.message, "ball 1 does not rest on ball 0") != NULL);
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(floating, r, 2, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(under, r, 2, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+    /* one ball, five balls, a NaN centre */
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(c, r, 1, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK(strstr(d.message, "too few balls") != NULL);
+    const float r5[5] = {0.5f, 0.4f, 0.3f, 0.2f, 0.1f};
+    pp_vec3 c5[5];
+    for (int i = 0; i < 5; ++i) c5[i] = pp_v3(0, (float)i, 0);
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(c5, r5, 5, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+    PP_CHECK(strstr(d.message, "too many balls") != NULL);
+    pp_vec3 cn[3] = {c[0], pp_v3(NAN, 1.245f, 2), c[2]};
+    PP_CHECK_EQ_INT(pp_snowman_from_stack(cn, r, 3, 0.0f, &f, &pl, &d), PP_ERR_INVALID_ARGUMENT);
+}
+
 int main(void) {
     PP_RUN(test_eq4_by_hand);
     PP_RUN(test_fit_by_hand);
     PP_RUN(test_place_balls_by_hand);
     PP_RUN(test_pose_job);
     PP_RUN(test_bad_radii);
+    PP_RUN(test_from_stack);
     return pp_test_finish();
 }
