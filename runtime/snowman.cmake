@@ -26,3 +26,14 @@ if(TARGET puppet-bake AND TARGET pp_character)
   set_tests_properties(runtime/world/snowman_living PROPERTIES FIXTURES_REQUIRED snowman_pack
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# The puppet's scenarios (walk, crouch, jump, ragdoll, get up) on snowmen of three sizes
+# (tests/runtime/world/snowman_scenarios_test.sh).
+if(TARGET puppet-bake AND TARGET puppet-run)
+  add_test(NAME runtime/world/snowman_scenarios
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/world/snowman_scenarios_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/world/snowman_scenarios)
+  set_tests_properties(runtime/world/snowman_scenarios PROPERTIES FIXTURES_REQUIRED snowman_pack
+                       SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -684,6 +684,10 @@ int main(int argc, char **argv) {
     pp_motion_reference mref;
     if (want_motion) {
         if (pp_motion_reference_of_pack(pack, (float)dt, NULL, &mref, &d) != PP_OK) goto done;
+        if (g_scale > 0.0f) {   /* the clips' own at the character's size (--scale): lengths scale, turns do not */
+            mref.joint_speed *= g_scale;
+            mref.joint_accel *= g_scale;
+        }
         if (pp_motion_check_init(&motion, def, NULL) != PP_OK) {
             pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
             goto done;
