@@ -50,11 +50,12 @@ if [ -x "$bin/puppet-bake" ] && [ -f content/snowman/snowman.bake.yaml ] && [ -f
   fi
   if [ -x "$bin/puppet-run" ] && command -v python3 >/dev/null 2>&1; then
     # a small (0.2 m) and a big (0.5 m) snowman on the one pack, scaled by bottom radius / 0.35
+    h=$(python3 -c "import json; print(json.load(open('$out/snowman.report.json'))['skeleton']['height'])")
     for r in 0.2 0.5; do
       s=$(python3 -c "print(repr($r / 0.35))")
       levels=$(python3 -c "print(','.join('%.4g' % (v * $s) for v in (0.4, 1.0, 1.6, 2.1)))")
       python3 content/puppet/traces/make_traces.py --sweep "$out/snowman_$r.trace" "$levels" \
-          --height "$(python3 -c "print(1.5415 * $s)")"
+          --height "$(python3 -c "print($h * $s)")"
       step "puppet-run: a snowman of bottom radius $r m (--scale $s) on a sweep of $levels m/s"
       "$bin/puppet-run" "$out/snowman.pack" --sm content/puppet/traces/locomotion_only.sm.yaml \
           --trace "$out/snowman_$r.trace" --scale "$s" --metrics --metrics-json "$out/snowman_$r.metrics.json"
