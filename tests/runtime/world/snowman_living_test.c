@@ -47,6 +47,10 @@ static void living(float r0) {
     pp_transform local[64];
     pp_mat4 world[64];
     PP_CHECK(n <= 64);
+    if (n > 64) {
+        pp_character_destroy(ch);
+        return;
+    }
     pp_snowman_pose_job job = {&bind, f.local, local, n};
     PP_CHECK_EQ_INT(pp_snowman_pose_run(&job), PP_OK);
     pp_transform rt = pp_transform_identity();
