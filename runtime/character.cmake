@@ -16,7 +16,7 @@ set_target_properties(pp_character PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Public headers compile as C and as C++.
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/pp_character_headers_check.cc
-     CONTENT "#include \"pp_character.h\"\n#include \"pp_trace.h\"\n#include \"pp_logic.h\"\n#include \"logic_pick_up.h\"\n#include \"logic_carry.h\"\nint pp_character_headers_check_cc() { return 0; }\n")
+     CONTENT "#include \"pp_character.h\"\n#include \"pp_trace.h\"\n#include \"pp_logic.h\"\n#include \"logic_pick_up.h\"\n#include \"logic_carry.h\"\n#include \"logic_locomotion.h\"\n#include \"logic_clip.h\"\n#include \"logic_jump.h\"\n#include \"logic_ragdoll.h\"\n#include \"logic_get_up.h\"\nint pp_character_headers_check_cc() { return 0; }\n")
 add_library(pp_character_headers_check OBJECT ${CMAKE_BINARY_DIR}/pp_character_headers_check.cc)
 target_include_directories(pp_character_headers_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime ${CMAKE_SOURCE_DIR}/runtime/world
                            ${CMAKE_SOURCE_DIR}/runtime/character)

@@ -1,11 +1,14 @@
 /* pp_character.c: binding a pack to a state machine, and the per-frame character update
- * (see pp_character.h). */
-#include "pp_character.h"
+ * (see pp_character.h): stick, context, state machine, the active state's logic
+ * (logic_*.c behind pp_logic.h), transition blend, local-to-model, foot IK. */
+#include "pp_character_internal.h"
 #include "pp_ik.h"
 
-#ifdef PP_HAVE_PHYSICS
-#include "pp_ragdoll.h"
-#endif
+#include "logic_clip.h"
+#include "logic_get_up.h"
+#include "logic_jump.h"
+#include "logic_locomotion.h"
+#include "logic_ragdoll.h"
 
 #include <assert.h>
 #include <math.h>
@@ -14,63 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FOOT_CHAIN_MAX 32u   /* joints from a foot up to its root */
-#define JUMP_MIN_ARC_TIME 0.3f  /* s: mid_jump's ratio runs 0 -> 1 no faster than this */
 #define PP_CHARACTER_IK_MAX_JOINTS 1024u  /* skeleton limit (pack SKEL) */
-#define MAX_BS_POINTS PP_BLENDSPACE_MAX_POINTS
 
-typedef struct loco_bind {
-    uint32_t bs_index;
-    const pp_blendspace *bs;
-    const pp_lookup_table *table;
-    const pp_lookup_border *border;      /* NULL: everything counts as inside */
-    int32_t speed_axis, height_axis;     /* table axes, -1 = none */
-    float linear_u_max;                  /* baseline: fastest probe speed */
-    float clip_speed_max;                /* thresholds: fastest clip's own speed */
-    pp_blendspace thresholds;            /* clips at their own measured speed */
-    float thr_points[MAX_BS_POINTS * PP_BLENDSPACE_MAX_DIM];
-    const pp_clip *clips[MAX_BS_POINTS];
-    pp_sync_markers markers[MAX_BS_POINTS]; /* each clip's, for PP_SYNC_CONTACTS */
-    float turn_rate, facing_min_speed;
-    float stride_match;                  /* 0 off, else the play-rate bound r >= 1 */
-    bool foot_ik;                        /* lock planted feet with two-bone IK */
-} loco_bind;
-
-typedef struct state_bind {
-    pp_sm_logic logic;
-    int32_t loco;                        /* index into def->locos */
-    const pp_clip *clip, *clip2;         /* clip / jump (mid, landing) / get_up (up, down) */
-} state_bind;
-
-struct pp_character_def {
-    pp_allocator allocator;
-    const pp_pack *pack;
-    const pp_sm_def *sm;
-    const pp_skeleton *skeleton;
-    uint32_t state_count;
-    state_bind states[PP_SM_MAX_STATES];
-    uint32_t loco_count;
-    loco_bind locos[PP_SM_MAX_STATES];
-    uint32_t table_count, border_count;
-    pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
-    pp_lookup_border borders[PP_LOOKUP_MAX_TABLES];
-    float standing_height;
-    uint32_t foot_count;
-    uint32_t feet[PP_CHARACTER_MAX_FEET];
-    /* each foot's chain, root first (stride matching blends only these joints) */
-    uint16_t foot_chain[PP_CHARACTER_MAX_FEET][FOOT_CHAIN_MAX];
-    uint32_t foot_chain_len[PP_CHARACTER_MAX_FEET];
-    /* foot IK: the foot's parent (knee) and grandparent (hip) form a leg with bones of
-     * non-zero length; false for rigs whose feet are IK targets parented elsewhere */
-    bool leg_ok[PP_CHARACTER_MAX_FEET];
-    float leg_length[PP_CHARACTER_MAX_FEET];
-    pp_aabb local_bounds;                /* around the root, rest pose, symmetric in x/z */
-    int32_t ragdoll_state;               /* first ragdoll state (its params configure the physics), -1 */
-    char warning[512];
-#ifdef PP_HAVE_PHYSICS
-    pp_ragdoll_def *ragdoll;             /* owned; NULL when the machine has no ragdoll state */
-#endif
-};
 
 const char *pp_mapping_name(pp_mapping m) {
     switch (m) {
@@ -432,75 +380,8 @@ uint32_t pp_character_def_foot_joint(const pp_character_def *def, uint32_t foot)
 
 /* ---- instance ------------------------------------------------------------------------ */
 
-enum { JUMP_ANTICIPATION = 0, JUMP_AIR = 1, JUMP_LANDING = 2, JUMP_DONE = 3 };
+/* ---- instance ------------------------------------------------------------------------ */
 
-struct pp_character {
-    const pp_character_def *def;
-    pp_allocator allocator;
-    pp_mapping mapping;
-    pp_stick stick;
-    pp_stick_output so;
-    pp_sm_instance sm;
-    pp_vec3 root;
-    float yaw;
-    float phase;                 /* locomotion */
-    pp_sync_mode layers_sync;    /* how this frame's layers are put in step (their table's) */
-    float ratios[PP_SYNC_MAX_LAYERS]; /* this frame's layers' clip ratios at phase */
-    pp_sync_markers markers[PP_SYNC_MAX_LAYERS]; /* this frame's layers' markers */
-    float p_smoothing;
-    float p_smoothed[PP_BLENDSPACE_MAX_DIM];
-    bool has_p;
-    float clip_time;             /* clip, get_up, jump stages */
-    /* jump */
-    int jump_stage;
-    pp_jump jump;
-    pp_jump_desc jump_desc;
-    pp_vec3 takeoff_root;
-    float air_time, takeoff_y;
-    float jump_ratio;            /* mid_jump's ratio: monotonic, rate-limited */
-    pp_jump_fault fault;
-    bool jump_landed;
-    /* ragdoll */
-    float released_time;
-    bool settled, face_up, face_down;
-    bool ragdoll_grabbed, ragdoll_failed;
-#ifdef PP_HAVE_PHYSICS
-    pp_ragdoll *ragdoll;
-#endif
-    /* entry velocities (ragdoll, inertialization): at the start of an update `local` and
-     * last_root are the previous frame's output, prev_local and prev_root the one before */
-    pp_transform prev_root, last_root;
-    bool has_prev_pose, has_last;
-    pp_transform *prev_local;
-    /* inertialization (pp_sm_blend): per joint, fade_from holds the rotation offset
-     * (quaternion), translation and scale offsets once inert_ready; fade_prev the source
-     * pose of the frame before the switch; fade_v the offsets' initial speeds (rotation,
-     * translation) */
-    pp_transform *fade_prev;
-    float *fade_v;
-    bool inert_ready;
-    float fade_dt;
-    float blend_t, blend_T;      /* elapsed / length of the running transition blend */
-    float stage_blend_pending;   /* > 0: a logic switched clips; blend from the next frame */
-    bool clip_finished;
-    bool fading;
-    uint32_t joint_count;
-    pp_transform *pose, *local, *fade_from, *aux;
-    pp_mat4 *world;
-    /* foot IK: lock position while planted, offset decaying after release */
-    bool foot_locked[PP_CHARACTER_MAX_FEET];
-    pp_vec3 foot_lock[PP_CHARACTER_MAX_FEET], foot_release_offset[PP_CHARACTER_MAX_FEET];
-    float foot_release_t[PP_CHARACTER_MAX_FEET], foot_release_v[PP_CHARACTER_MAX_FEET];
-    bool foot_released_early[PP_CHARACTER_MAX_FEET];     /* let go at toe-off, label still on */
-    bool foot_had_prev;                                  /* prev_foot_* hold last frame's feet */
-    pp_vec3 prev_foot_final[PP_CHARACTER_MAX_FEET], prev_foot_anim[PP_CHARACTER_MAX_FEET];
-    pp_vec3 prev_foot_model[PP_CHARACTER_MAX_FEET];
-    bool prev_foot_contact[PP_CHARACTER_MAX_FEET];
-    bool has_prev_feet;
-    pp_character_frame frame;
-    const pp_world *world_ref;   /* borrowed, may be NULL (pp_character_desc.world) */
-    uint32_t world_slot;
-};
 
 #ifdef PP_HAVE_PHYSICS
 /* The character's ODE world for def's ragdoll (none when def has none). */
@@ -603,29 +484,29 @@ pp_aabb pp_character_bounds(const pp_character *ch) {
     return b;
 }
 
-static float wrap_angle(float a) {
+float pp_character_wrap_angle(float a) {
     while (a > PP_PI) a -= 2.0f * PP_PI;
     while (a < -PP_PI) a += 2.0f * PP_PI;
     return a;
 }
 
-static float smoothstep01(float x) {
+float pp_character_smoothstep01(float x) {
     x = pp_clampf(x, 0.0f, 1.0f);
     return x * x * (3.0f - 2.0f * x);
 }
 
-static void sample_clip(const pp_clip *clip, float ratio, pp_transform *out, uint32_t n) {
+void pp_character_sample_clip(const pp_clip *clip, float ratio, pp_transform *out, uint32_t n) {
     pp_sample_job job = {clip, ratio, out, n};
     pp_sample_run(&job);
 }
 
-static void blend2(pp_character *ch, const pp_transform *a, const pp_transform *b, float wb, pp_transform *out) {
+void pp_character_blend2(const pp_character *ch, const pp_transform *a, const pp_transform *b, float wb, pp_transform *out) {
     pp_blend_layer layers[2] = {{a, 1.0f - wb}, {b, wb}};
     pp_blend_job job = {layers, 2, ch->def->skeleton->rest, ch->joint_count, out};
     pp_blend_run(&job);
 }
 
-static pp_transform root_transform(const pp_character *ch) {
+pp_transform pp_character_root_transform(const pp_character *ch) {
     pp_transform t = pp_transform_identity();
     t.rotation = pp_quat_axis_angle(pp_v3(0, 1, 0), ch->yaw);
     t.translation = ch->root;
@@ -645,385 +526,81 @@ static void start_blend(pp_character *ch, float T, float dt) {
     ch->blend_T = T;
 }
 
-#ifdef PP_HAVE_PHYSICS
-/* World (or model, root_or_null NULL) position of joint j of local pose `local`, through
- * ch->world as scratch. */
-static pp_vec3 joint_position(pp_character *ch, const pp_transform *local, uint32_t j) {
-    pp_local_to_model_job job = {ch->def->skeleton, local, ch->world, ch->joint_count, NULL};
-    if (pp_local_to_model_run(&job) != PP_OK) return pp_v3(0, 0, 0);
-    return pp_mat4_translation(&ch->world[j]);
+/* ---- the logics ---------------------------------------------------------------------- */
+
+static const pp_logic *logic_of(pp_sm_logic logic) {
+    switch (logic) {
+    case PP_SM_LOGIC_LOCOMOTION: return &pp_logic_locomotion;
+    case PP_SM_LOGIC_CLIP: return &pp_logic_clip;
+    case PP_SM_LOGIC_JUMP: return &pp_logic_jump;
+    case PP_SM_LOGIC_RAGDOLL: return &pp_logic_ragdoll;
+    case PP_SM_LOGIC_GET_UP: return &pp_logic_get_up;
+    default: return NULL;
+    }
 }
 
-/* Where to stand the character to get up (false: nowhere, the ragdoll's placement is not
- * finite): the ragdoll's pelvis dropped to the floor, turned so that the get-up clip's
- * first frame lies along the body: its pelvis -> chest line (horizontal) onto the
- * ragdoll's, its pelvis onto the ragdoll's. A clip that starts upright, or a body that
- * lies along neither, keeps the ragdoll's ground frame (facing pelvis -> chest). Without
- * this a clip that lies head at -Z would sweep the body round on the floor while it
- * blends in. ch->pose and ch->world are scratch here (the frame overwrites both). */
-static bool getup_placement(pp_character *ch, const pp_clip *gc, pp_transform *out) {
-    pp_ragdoll_ground_frame(ch->ragdoll, out);
-    if (!pp_isfinitef(out->translation.x) || !pp_isfinitef(out->translation.z)) return false;
-    const pp_ragdoll_def *rd = ch->def->ragdoll;
-    pp_ragdoll_body_info pelvis, chest;
-    if (!gc || !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_root_body(rd), &pelvis) ||
-        !pp_ragdoll_def_body(rd, (uint32_t)pp_ragdoll_def_chest_body(rd), &chest) || pelvis.joint == chest.joint ||
-        pelvis.joint < 0 || chest.joint < 0)
-        return true;
-    const pp_transform id = pp_transform_identity();
-    if (pp_ragdoll_read_pose(ch->ragdoll, &id, ch->pose, ch->joint_count, NULL) != PP_OK) return true;
-    const pp_vec3 rp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
-    const pp_vec3 rc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
-    sample_clip(gc, 0.0f, ch->pose, ch->joint_count);
-    const pp_vec3 cp = joint_position(ch, ch->pose, (uint32_t)pelvis.joint);
-    const pp_vec3 cc = joint_position(ch, ch->pose, (uint32_t)chest.joint);
-    const pp_vec3 dr = pp_v3_sub(rc, rp), dc = pp_v3_sub(cc, cp);
-    const float hr = hypotf(dr.x, dr.z), hc = hypotf(dc.x, dc.z);
-    /* lying: the torso line is mostly horizontal, in the body and in the clip */
-    if (!(hr > 0.5f * fabsf(dr.y)) || !(hc > 0.5f * fabsf(dc.y)) || hr < 1e-4f || hc < 1e-4f) return true;
-    const float yaw = atan2f(dr.x, dr.z) - atan2f(dc.x, dc.z);
-    const pp_quat q = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
-    const pp_vec3 off = pp_quat_rotate(q, pp_v3(cp.x, 0.0f, cp.z));
-    if (!pp_isfinitef(yaw) || !pp_isfinitef(off.x) || !pp_isfinitef(off.z)) return true;
-    out->rotation = q;
-    out->translation = pp_v3(rp.x - off.x, out->translation.y, rp.z - off.z);
-    return true;
+/* The logic's block in the character (its lifetime: the character's). */
+static void *logic_state(pp_character *ch, pp_sm_logic logic) {
+    switch (logic) {
+    case PP_SM_LOGIC_LOCOMOTION: return &ch->logic_locomotion;
+    case PP_SM_LOGIC_CLIP: return &ch->logic_clip;
+    case PP_SM_LOGIC_JUMP: return &ch->logic_jump;
+    case PP_SM_LOGIC_RAGDOLL: return &ch->logic_ragdoll;
+    case PP_SM_LOGIC_GET_UP: return &ch->logic_get_up;
+    default: return NULL;
+    }
 }
-#endif
 
-static void enter_state(pp_character *ch, uint32_t state, bool from_ragdoll, float dt) {
-    (void)from_ragdoll;
-    (void)dt;
-    const state_bind *b = &ch->def->states[state];
-    ch->clip_time = 0.0f;
+/* The frame a logic of `state` sees: the character's placement (written back after the
+ * call), its pose buffer, world and dt. */
+static void logic_frame(pp_character *ch, uint32_t state, float dt, pp_logic_frame *lf) {
+    memset(lf, 0, sizeof *lf);
+    lf->character = ch;
+    lf->state = state;
+    lf->from_state = UINT32_MAX;
+    lf->skeleton = ch->def->skeleton;
+    lf->local = ch->pose;
+    lf->model = ch->world;
+    lf->root = ch->root;
+    lf->yaw = ch->yaw;
+    lf->world = NULL;
+    lf->world_slot = ch->world_slot;
+    lf->dt = dt;
+}
+
+static void enter_state(pp_character *ch, uint32_t state, uint32_t from, float dt) {
     ch->clip_finished = false;
     ch->has_prev_feet = false;
-    ch->has_p = false;
-    switch (b->logic) {
-    case PP_SM_LOGIC_JUMP: {
-        const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
-        ch->jump_stage = JUMP_ANTICIPATION;
-        ch->stage_blend_pending = 0.0f;
-        ch->fault = PP_JUMP_OK;
-        ch->jump_landed = false;
-        memset(&ch->jump_desc, 0, sizeof ch->jump_desc);
-        ch->jump_desc.max_turn_deg = jp->max_turn_deg;
-        ch->jump_desc.turn_min_speed = jp->turn_min_speed;
-        ch->jump_desc.stop_speed = jp->stop_speed;
-        ch->jump_desc.stop_time = jp->stop_time;
-        ch->jump_desc.hysteresis = jp->hysteresis;
-        break;
-    }
-    case PP_SM_LOGIC_RAGDOLL:
-        ch->released_time = 0.0f;
-        ch->settled = ch->face_up = ch->face_down = false;
-        ch->ragdoll_grabbed = false;
-        memcpy(ch->pose, ch->local, sizeof(pp_transform) * ch->joint_count);
-#ifdef PP_HAVE_PHYSICS
-        if (ch->ragdoll) {
-            /* from this pose with its velocities: the finite difference to the last frame */
-            pp_transform now_root = root_transform(ch);
-            pp_ragdoll_enter_desc e;
-            memset(&e, 0, sizeof e);
-            e.joint_count = ch->joint_count;
-            e.local = ch->local;
-            e.local_prev_or_null = ch->has_prev_pose ? ch->prev_local : NULL;
-            e.world_or_null = &now_root;
-            e.world_prev_or_null = ch->has_prev_pose ? &ch->prev_root : NULL;
-            e.dt = dt;
-            if (pp_ragdoll_enter(ch->ragdoll, &e, NULL) != PP_OK) ch->ragdoll_failed = true;
-            else ch->ragdoll_failed = false;
-        }
-#endif
-        break;
-    case PP_SM_LOGIC_GET_UP:
-        memcpy(ch->aux, ch->local, sizeof(pp_transform) * ch->joint_count);
-#ifdef PP_HAVE_PHYSICS
-        if (ch->ragdoll && from_ragdoll && !ch->ragdoll_failed) {
-            /* stand the character where the ragdoll lies, turned so the get-up clip's first
-             * frame lies along the body, and re-express the ragdoll's pose in that placement
-             * so the blend does not pop */
-            pp_transform g;
-            if (getup_placement(ch, ch->face_down ? b->clip2 : b->clip, &g) &&
-                pp_ragdoll_read_pose(ch->ragdoll, &g, ch->aux, ch->joint_count, NULL) == PP_OK) {
-                ch->root = pp_v3(g.translation.x, ch->stick.desc.floor_y, g.translation.z);
-                ch->yaw = 2.0f * atan2f(g.rotation.y, g.rotation.w);
-                memcpy(ch->fade_from, ch->aux, sizeof(pp_transform) * ch->joint_count);
-                memcpy(ch->fade_prev, ch->aux, sizeof(pp_transform) * ch->joint_count);
-            }
-        }
-#endif
-        break;
-    default: break;
-    }
+    const pp_sm_logic logic = ch->def->states[state].logic;
+    const pp_logic *l = logic_of(logic);
+    if (!l) return;
+    pp_logic_frame lf;
+    logic_frame(ch, state, dt, &lf);
+    lf.from_state = from;
+    (void)l->enter(logic_state(ch, logic), &pp_sm_def_state(ch->def->sm, state)->params, &lf);
+    ch->root = lf.root;
+    ch->yaw = lf.yaw;
 }
 
-static double now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
+static void exit_state(pp_character *ch, uint32_t state, float dt) {
+    if (state >= ch->def->state_count) return;
+    const pp_sm_logic logic = ch->def->states[state].logic;
+    const pp_logic *l = logic_of(logic);
+    if (!l) return;
+    pp_logic_frame lf;
+    logic_frame(ch, state, dt, &lf);
+    l->exit(logic_state(ch, logic), &pp_sm_def_state(ch->def->sm, state)->params, &lf);
+    ch->root = lf.root;
+    ch->yaw = lf.yaw;
+}
 
-/* Weighted contact vote of foot joint j at the layers' ratios, 0 without labels; in
- * contact above pp_sync_contact_threshold (the frame's contacts and stride matching). */
-static float contact_vote(const pp_sync_clip *layers, uint32_t nl, const float *ratios, uint32_t j) {
+double pp_character_now(const pp_character_profile *p) { return p ? p->now(p->user) : 0.0; }
+
+float pp_character_contact_vote(const pp_sync_clip *layers, uint32_t nl, const float *ratios, uint32_t j) {
     float share = pp_sync_contact_share_ratios(layers, nl, ratios, j);
     return share > 0.0f ? share : 0.0f;
 }
 
-/* Model-space position of foot k in the blend at phase (ch->aux as scratch): only the
- * foot's chain is blended, and the foot's origin is carried up it (scale, rotate,
- * translate). */
-static pp_vec3 blend_joint_model(pp_character *ch, const pp_sync_clip *layers, uint32_t nl, float phase,
-                                 const float *ratios, uint32_t k) {
-    const pp_skeleton *sk = ch->def->skeleton;
-    const uint32_t j = ch->def->feet[k];
-    pp_sync_blend_job job = {sk, layers, nl, phase, ch->aux, ch->joint_count, ch->layers_sync, ratios};
-    if (pp_sync_blend_joints_run(&job, ch->def->foot_chain[k], ch->def->foot_chain_len[k]) != PP_OK)
-        return pp_v3(0, 0, 0);
-    pp_vec3 p = ch->aux[j].translation;
-    for (int32_t a = sk->parents[j]; a >= 0; a = sk->parents[a]) {
-        const pp_transform *t = &ch->aux[a];
-        p = pp_v3_add(pp_quat_rotate(t->rotation, pp_v3(p.x * t->scale.x, p.y * t->scale.y, p.z * t->scale.z)),
-                      t->translation);
-    }
-    return p;
-}
-
-/* Stride matching (distance matching within the stance): in-place clips seldom move
- * the planted foot at a constant speed (real clips roll heel to toe; the root moves at
- * the stick's constant speed), so the phase step is warped to make the planted foot
- * travel, in model space, exactly the root's distance this frame. The foot moves for two
- * reasons: the phase step (scaled by the rate) and the change of the blend weights since
- * the last frame (while the speed changes, the same phase of another blend puts the foot
- * elsewhere); the rate solves |weight drift + rate * step| = travel. It stays within
- * [1/r, r] x the nominal step (r = lb->stride_match); without a planted foot (flight,
- * swing of both) the nominal step is kept. Averaged over a cycle the rate is the nominal
- * one when the mapping is speed-true. Two extra blends of the foot's chain per frame. */
-static float stride_match(pp_character *ch, const loco_bind *lb, const pp_sync_clip *layers, uint32_t nl,
-                          float next, float travel) {
-    float step = next - ch->phase;
-    if (step < 0.0f) step += 1.0f;
-    if (!(step > 0.0f) || !(travel > 1e-6f)) return next;
-    int best = -1;
-    float best_vote = pp_sync_contact_threshold(ch->layers_sync);
-    float rc[PP_SYNC_MAX_LAYERS], rn[PP_SYNC_MAX_LAYERS];
-    pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, rc, NULL);
-    for (uint32_t k = 0; k < ch->def->foot_count; ++k) {
-        float v = contact_vote(layers, nl, rc, ch->def->feet[k]);
-        if (v > best_vote) { best_vote = v; best = (int)k; }
-    }
-    if (best < 0) return next;
-    if (ch->def->foot_chain_len[best] >= FOOT_CHAIN_MAX) return next;   /* chain too deep: no matching */
-    pp_sync_ratios_markers(layers, ch->markers, nl, next, ch->layers_sync, rn, NULL);
-    pp_vec3 a = blend_joint_model(ch, layers, nl, ch->phase, rc, (uint32_t)best);
-    pp_vec3 b = blend_joint_model(ch, layers, nl, next, rn, (uint32_t)best);
-    /* the foot moves by the phase step (b - a, scaled by the rate) and by the change of
-     * the blend weights since the last frame (a - where it was): solve
-     * |w + rate * s| = travel for the rate, w the weight term, s the step term */
-    const float sx = b.x - a.x, sz = b.z - a.z;
-    const float A = sx * sx + sz * sz;
-    if (!(A > 1e-14f)) return next;
-    float wx = 0.0f, wz = 0.0f;
-    if (ch->has_prev_feet && ch->prev_foot_contact[best] && !ch->fading) {
-        wx = a.x - ch->prev_foot_model[best].x;
-        wz = a.z - ch->prev_foot_model[best].z;
-    }
-    const float B = 2.0f * (wx * sx + wz * sz), C = wx * wx + wz * wz - travel * travel;
-    const float disc = B * B - 4.0f * A * C;
-    float rate = disc >= 0.0f ? (-B + sqrtf(disc)) / (2.0f * A) : -B / (2.0f * A);
-    const float r = lb->stride_match;
-    rate = pp_clampf(rate, 1.0f / r, r);
-    float ph = ch->phase + step * rate;
-    return ph - floorf(ph);
-}
-
-/* Locomotion: u -> p -> weights -> synchronised blend. Fills frame fields and the layers. */
-static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_character_frame *f,
-                           pp_sync_clip *layers, uint32_t *layer_count, pp_character_profile *prof) {
-    const bool held = ch->so.held;
-    const float speed = held ? ch->so.ground_speed : 0.0f;
-    const float height = held ? ch->so.height : ch->def->standing_height;
-    const pp_lookup_table *t = lb->table;
-    const uint32_t dim = lb->bs->dim;
-    double t0 = now(prof);
-    float u[PP_LOOKUP_MAX_DIM] = {0}, p[PP_BLENDSPACE_MAX_DIM] = {0};
-    for (uint32_t j = 0; j < dim; ++j)
-        u[j] = (int32_t)j == lb->speed_axis ? speed : ((int32_t)j == lb->height_axis ? height : 0.0f);
-    float factor = 1.0f;
-    bool inside = true;
-    float up[PP_LOOKUP_MAX_DIM];
-    memcpy(up, u, sizeof up);
-    float weights[MAX_BS_POINTS];
-    if (ch->mapping == PP_MAPPING_LOOKUP) {
-        if (lb->border) {
-            pp_border_projection proj;
-            /* on the border within 1e-4 (normalised; e.g. standing still at a corner of
-             * the region) counts as inside: no projection, no speed-up */
-            if (pp_lookup_border_project(lb->border, u, &proj) == PP_OK && !proj.inside && proj.distance > 1e-4f) {
-                memcpy(up, proj.u, sizeof up);
-                factor = proj.speed_factor;
-                inside = false;
-            }
-        }
-        if (pp_lookup_query(t, up, p) != PP_OK) memset(p, 0, sizeof p);
-        pp_blendspace_weights(lb->bs, p, weights, NULL);
-    } else {
-        for (uint32_t j = 0; j < dim; ++j) {
-            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height);
-            else if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
-        }
-        if (ch->mapping == PP_MAPPING_LINEAR) {
-            if (lb->speed_axis >= 0 && lb->linear_u_max > 0.0f) {
-                float ps = speed / lb->linear_u_max;
-                if (ps > 1.0f) { factor = ps; inside = false; up[lb->speed_axis] = lb->linear_u_max; ps = 1.0f; }
-                p[lb->speed_axis] = ps;
-            }
-            pp_blendspace_weights(lb->bs, p, weights, NULL);
-        } else {
-            float q[PP_BLENDSPACE_MAX_DIM], qp[PP_BLENDSPACE_MAX_DIM];
-            memcpy(q, p, sizeof q);
-            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) q[lb->speed_axis] = speed / lb->clip_speed_max;
-            pp_blendspace_weights(&lb->thresholds, q, weights, qp);
-            if (lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f) {
-                float ps = qp[lb->speed_axis] * lb->clip_speed_max;
-                if (speed > ps * 1.0001f && ps > 1e-4f) {
-                    factor = pp_clampf(speed / ps, 1.0f, PP_LOOKUP_MAX_SPEED_FACTOR);
-                    inside = false;
-                    up[lb->speed_axis] = ps;
-                }
-            }
-            memcpy(p, qp, sizeof p);
-        }
-    }
-    if (ch->p_smoothing > 0.0f) {
-        /* first-order low-pass on p (all mappings alike): the IDW with q = 7 is close to
-         * piecewise constant, and a step in p is a step in the pose */
-        if (!ch->has_p) memcpy(ch->p_smoothed, p, sizeof ch->p_smoothed);
-        const float a = 1.0f - expf(-dt / ch->p_smoothing);
-        for (uint32_t j = 0; j < dim; ++j) ch->p_smoothed[j] += (p[j] - ch->p_smoothed[j]) * a;
-        memcpy(p, ch->p_smoothed, sizeof p);
-        const pp_blendspace *wbs = lb->bs;
-        float wp[PP_BLENDSPACE_MAX_DIM];
-        memcpy(wp, p, sizeof wp);
-        if (ch->mapping == PP_MAPPING_THRESHOLDS) wbs = &lb->thresholds;
-        if (ch->mapping == PP_MAPPING_THRESHOLDS && lb->speed_axis >= 0 && lb->clip_speed_max > 0.0f)
-            wp[lb->speed_axis] = p[lb->speed_axis];
-        pp_blendspace_weights(wbs, wp, weights, NULL);
-    }
-    ch->has_p = true;
-    uint32_t nl = 0;
-    for (uint32_t i = 0; i < lb->bs->point_count && nl < PP_SYNC_MAX_LAYERS; ++i)
-        if (weights[i] > 1e-6f) {
-            ch->markers[nl] = lb->markers[i];
-            layers[nl++] = (pp_sync_clip){lb->clips[i], weights[i]};
-        }
-    *layer_count = nl;
-    ch->layers_sync = (pp_sync_mode)t->sync;
-    double t1 = now(prof);
-    if (prof) prof->seconds[PP_STAGE_LOOKUP] += t1 - t0;
-    float next = pp_sync_advance(layers, nl, ch->phase, dt, factor);
-    if (lb->stride_match >= 1.0f && held && nl > 0) next = stride_match(ch, lb, layers, nl, next, speed * dt);
-    ch->phase = next;
-    pp_sync_ratios_markers(layers, ch->markers, nl, ch->phase, ch->layers_sync, ch->ratios, NULL);
-    pp_sync_blend_job job = {ch->def->skeleton, layers, nl, ch->phase, ch->pose, ch->joint_count, ch->layers_sync,
-                             ch->ratios};
-    if (nl == 0 || pp_sync_blend_run(&job) != PP_OK)
-        memcpy(ch->pose, ch->def->skeleton->rest, sizeof(pp_transform) * ch->joint_count);
-    if (prof) prof->seconds[PP_STAGE_BLEND] += now(prof) - t1;
-    /* root and facing */
-    if (held) {
-        ch->root.x = ch->so.target.x;
-        ch->root.z = ch->so.target.z;
-        if (speed > lb->facing_min_speed) {
-            float want = atan2f(ch->so.velocity.x, ch->so.velocity.z);
-            float d = wrap_angle(want - ch->yaw);
-            float step = lb->turn_rate * dt;
-            ch->yaw = wrap_angle(ch->yaw + pp_clampf(d, -step, step));
-        }
-    }
-    ch->root.y = ch->stick.desc.floor_y;
-    f->u[0] = speed;
-    f->u[1] = height;
-    f->u_projected[0] = lb->speed_axis >= 0 ? up[lb->speed_axis] : speed;
-    f->u_projected[1] = lb->height_axis >= 0 ? up[lb->height_axis] : height;
-    memcpy(f->p, p, sizeof f->p);
-    f->p_dim = dim;
-    f->speed_factor = factor;
-    f->inside = inside;
-    f->requested_speed = speed;
-}
-
-static void run_jump(pp_character *ch, uint32_t state, float dt) {
-    const state_bind *b = &ch->def->states[state];
-    const pp_sm_jump_params *jp = &pp_sm_def_state(ch->def->sm, state)->params.jump;
-    const float ground_y = ch->stick.desc.floor_y + ch->def->standing_height;
-    const pp_vec3 tgt = ch->so.held ? ch->so.target : pp_v3_add(ch->root, pp_v3(0, ch->def->standing_height, 0));
-    const pp_vec3 vel = ch->so.held ? ch->so.velocity : pp_v3(0, 0, 0);
-    ch->clip_time += dt;
-    if (ch->stage_blend_pending > 0.0f) {
-        start_blend(ch, ch->stage_blend_pending, dt);
-        ch->stage_blend_pending = 0.0f;
-    }
-    switch (ch->jump_stage) {
-    case JUMP_ANTICIPATION:
-        sample_clip(b->clip2, b->clip2->duration > 0 ? ch->clip_time / b->clip2->duration : 0.0f, ch->pose,
-                    ch->joint_count);
-        if (ch->clip_time >= jp->anticipation) {
-            pp_jump_begin(&ch->jump, &ch->jump_desc, tgt, vel);
-            ch->takeoff_root = ch->root;
-            ch->takeoff_y = tgt.y;
-            ch->air_time = 0.0f;
-            ch->jump_stage = JUMP_AIR;
-            /* the next frame samples mid_jump: its pose blends in while the root rises
-             * onto the stick (return_time), not faster: the squat's arms and legs swing
-             * into the air pose, and in stage_blend alone that is a pop */
-            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->return_time);
-        }
-        break;
-    case JUMP_AIR: {
-        pp_jump_frame jf;
-        ch->air_time += dt;
-        if (pp_jump_update(&ch->jump, tgt, vel, ground_y, dt, &jf) != PP_OK) break;
-        ch->fault = jf.fault;
-        float apex = jf.apex.y > ch->takeoff_y + 1e-3f ? jf.apex.y : ch->takeoff_y + 1e-3f;
-        float ratio;
-        if (!jf.descending) ratio = 0.5f * pp_clampf((tgt.y - ch->takeoff_y) / (apex - ch->takeoff_y), 0.0f, 1.0f);
-        else ratio = 0.5f + 0.5f * pp_clampf(1.0f - (tgt.y - ground_y) / fmaxf(ch->jump.max_y - ground_y, 1e-3f), 0.0f, 1.0f);
-        /* the arc only moves forward, and at most through the whole clip in JUMP_MIN_ARC_TIME:
-         * the apex fitted from the first few air frames is noisy and would flick the pose */
-        if (ch->air_time <= dt) ch->jump_ratio = 0.0f;
-        float step = dt / JUMP_MIN_ARC_TIME;
-        ch->jump_ratio = pp_clampf(ratio, ch->jump_ratio, ch->jump_ratio + step);
-        sample_clip(b->clip, ch->jump_ratio, ch->pose, ch->joint_count);
-        /* from where the squat left the root onto the stick in return_time, height too:
-         * at take-off the stick is already well above the ground (it rose through the
-         * anticipation), and following it at once would lift the body in one frame */
-        float s = jp->return_time > 0.0f ? smoothstep01(ch->air_time / jp->return_time) : 1.0f;
-        ch->root.x = ch->takeoff_root.x + (tgt.x - ch->takeoff_root.x) * s;
-        ch->root.z = ch->takeoff_root.z + (tgt.z - ch->takeoff_root.z) * s;
-        const float air_y = ch->stick.desc.floor_y + fmaxf(0.0f, tgt.y - ground_y);
-        ch->root.y = ch->takeoff_root.y + (air_y - ch->takeoff_root.y) * s;
-        if (jf.landed && ch->fault == PP_JUMP_OK) {
-            ch->jump_stage = JUMP_LANDING;
-            /* the air pose (arms up) blends into the landing crouch over the landing, not
-             * in stage_blend: that swings the arms down in a few frames */
-            ch->stage_blend_pending = fmaxf(jp->stage_blend, jp->landing_time);
-            ch->clip_time = 0.0f;
-        }
-        break;
-    }
-    case JUMP_LANDING:
-    case JUMP_DONE:
-        sample_clip(b->clip2, b->clip2->duration > 0 ? ch->clip_time / b->clip2->duration : 0.0f, ch->pose,
-                    ch->joint_count);
-        ch->root.x = tgt.x;
-        ch->root.z = tgt.z;
-        ch->root.y = ch->stick.desc.floor_y;
-        if (ch->clip_time >= jp->landing_time) {
-            ch->jump_stage = JUMP_DONE;
-            ch->jump_landed = true;
-        }
-        break;
-    default: break;
-    }
-}
 
 /* Inertialization (Bollo, "Inertialization: High-Performance Animation Transitions in
  * Gears of War", GDC 2018). x(t) is a quintic that starts at x0 with speed v0 (clamped to
@@ -1094,7 +671,7 @@ static void inert_start(pp_character *ch) {
 /* local = the decayed offsets applied to the new state's pose, t seconds into the blend. */
 static void inert_apply(pp_character *ch, float t) {
     const float T = ch->blend_T;
-    const float s = 1.0f - smoothstep01(T > 0.0f ? t / T : 1.0f);
+    const float s = 1.0f - pp_character_smoothstep01(T > 0.0f ? t / T : 1.0f);
     for (uint32_t j = 0; j < ch->joint_count; ++j) {
         const pp_transform off = ch->fade_from[j], dst = ch->pose[j];
         pp_transform out = dst;
@@ -1231,7 +808,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "dt must be > 0 and finite");
     if (prof && !prof->now) prof = NULL;
     const pp_character_def *def = ch->def;
-    double t0 = now(prof);
+    double t0 = pp_character_now(prof);
     /* 1. stick */
     pp_stick_character sc;
     const pp_vec3 anchor = pp_v3_add(ch->root, pp_v3(0.0f, def->standing_height, 0.0f));
@@ -1261,7 +838,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     pp_world_context wc;         /* no world: nothing near (see pp_world.h) */
     pp_world_character_context(ch->world_ref, ch->world_ref ? (int32_t)ch->world_slot : -1, ch->root, ch->yaw, &sc.bounds, &wc);
     pp_world_context_write(&wc, v);
-    double t1 = now(prof);
+    double t1 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_STICK] += t1 - t0;
     /* 3. state machine */
     pp_sm_step step;
@@ -1273,14 +850,10 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         } else {
             ch->fading = false;
         }
-        if (def->states[step.from < def->state_count ? step.from : 0].logic == PP_SM_LOGIC_JUMP) {
-            ch->fault = PP_JUMP_OK;
-            ch->jump_landed = false;
-        }
-        const bool from_ragdoll = step.from < def->state_count && def->states[step.from].logic == PP_SM_LOGIC_RAGDOLL;
-        enter_state(ch, step.to, from_ragdoll, dt);
+        exit_state(ch, step.from, dt);
+        enter_state(ch, step.to, step.from, dt);
     }
-    double t2 = now(prof);
+    double t2 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_SM] += t2 - t1;
     /* 4. logic */
     pp_character_frame *f = &ch->frame;
@@ -1290,79 +863,21 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     f->has_delivered_speed = false;
     const uint32_t state = ch->sm.state;
     const state_bind *b = &def->states[state];
-    pp_sync_clip layers[PP_SYNC_MAX_LAYERS];
-    uint32_t layer_count = 0;
+    ch->layer_count = 0;
     ch->layers_sync = PP_SYNC_PHASE;
-    switch (b->logic) {
-    case PP_SM_LOGIC_LOCOMOTION:
-        run_locomotion(ch, &def->locos[b->loco], dt, f, layers, &layer_count, prof);
-        break;
-    case PP_SM_LOGIC_CLIP: {
-        const pp_sm_clip_params *cp = &pp_sm_def_state(def->sm, state)->params.clip;
-        ch->clip_time += dt * cp->speed;
-        float ratio = b->clip->duration > 0.0f ? ch->clip_time / b->clip->duration : 1.0f;
-        if (!cp->loop && ratio >= 1.0f) { ratio = 1.0f; ch->clip_finished = true; }
-        sample_clip(b->clip, ratio, ch->pose, ch->joint_count);
-        break;
+    ch->profile = prof;
+    {
+        const pp_logic *l = logic_of(b->logic);
+        pp_logic_frame lf;
+        logic_frame(ch, state, dt, &lf);
+        if (l) (void)l->update(logic_state(ch, b->logic), &pp_sm_def_state(def->sm, state)->params, &lf);
+        ch->root = lf.root;
+        ch->yaw = lf.yaw;
+        /* a logic that switched clips: blend from the last output pose */
+        if (lf.start_blend > 0.0f) start_blend(ch, lf.start_blend, dt);
     }
-    case PP_SM_LOGIC_JUMP:
-        run_jump(ch, state, dt);
-        break;
-    case PP_SM_LOGIC_RAGDOLL: {
-        const pp_sm_ragdoll_params *rp = &pp_sm_def_state(def->sm, state)->params.ragdoll;
-#ifdef PP_HAVE_PHYSICS
-        if (ch->ragdoll && !ch->ragdoll_failed) {
-            pp_result pr = PP_OK;
-            if (held && rp->hang_from_grab) {
-                if (!ch->ragdoll_grabbed) {
-                    pr = pp_ragdoll_grab(ch->ragdoll, so.grab_point, -1, NULL);
-                    ch->ragdoll_grabbed = pr == PP_OK;
-                }
-                if (ch->ragdoll_grabbed) pr = pp_ragdoll_set_target(ch->ragdoll, so.grab_point, NULL);
-            } else if (ch->ragdoll_grabbed) {
-                pp_ragdoll_release(ch->ragdoll);
-                ch->ragdoll_grabbed = false;
-            }
-            if (pr == PP_OK) pr = pp_ragdoll_advance(ch->ragdoll, dt, NULL, NULL);
-            if (pr == PP_OK) pr = pp_ragdoll_read_pose(ch->ragdoll, NULL, ch->pose, ch->joint_count, NULL);
-            pp_ragdoll_state rs;
-            pp_ragdoll_get_state(ch->ragdoll, &rs);
-            ch->settled = pr == PP_OK && rs.settled;
-            ch->face_up = rs.facing == PP_RAGDOLL_FACING_UP;
-            ch->face_down = rs.facing == PP_RAGDOLL_FACING_DOWN;
-            if (pr != PP_OK) ch->ragdoll_failed = true;   /* diverged: hold the last pose */
-            break;
-        }
-#endif
-        /* no physics in this build (or it failed): hold the last pose, hang from the stick,
-         * settle after settle_time released, lying face up */
-        if (held && rp->hang_from_grab) {
-            ch->root.x = so.target.x;
-            ch->root.z = so.target.z;
-            ch->root.y = ch->stick.desc.floor_y;
-            ch->released_time = 0.0f;
-        } else {
-            ch->released_time += dt;
-        }
-        ch->settled = ch->released_time >= rp->settle_time;
-        ch->face_up = ch->settled;
-        ch->face_down = false;
-        break;
-    }
-    case PP_SM_LOGIC_GET_UP: {
-        const pp_sm_get_up_params *gp = &pp_sm_def_state(def->sm, state)->params.get_up;
-        const pp_clip *gc = ch->face_down ? b->clip2 : b->clip;
-        ch->clip_time += dt;
-        float ratio = gc->duration > 0.0f ? ch->clip_time / gc->duration : 1.0f;
-        if (ratio >= 1.0f) { ratio = 1.0f; ch->clip_finished = true; }
-        sample_clip(gc, ratio, ch->pose, ch->joint_count);
-        if (gp->blend_in > 0.0f && ch->clip_time < gp->blend_in)
-            blend2(ch, ch->aux, ch->pose, smoothstep01(ch->clip_time / gp->blend_in), ch->pose);
-        break;
-    }
-    default: break;
-    }
-    double t3 = now(prof);
+    ch->profile = NULL;
+    double t3 = pp_character_now(prof);
     if (prof && b->logic != PP_SM_LOGIC_LOCOMOTION)
         prof->seconds[b->logic == PP_SM_LOGIC_RAGDOLL ? PP_STAGE_PHYSICS : PP_STAGE_BLEND] += t3 - t2;
     /* the transition blend (pp_sm_blend); local still holds the last output */
@@ -1373,20 +888,20 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         if (!ch->inert_ready) inert_start(ch);
         inert_apply(ch, ch->blend_t);
     } else if (ch->fading && ch->blend_t < ch->blend_T) {
-        blend2(ch, ch->fade_from, ch->pose, smoothstep01(ch->blend_t / ch->blend_T), ch->local);
+        pp_character_blend2(ch, ch->fade_from, ch->pose, pp_character_smoothstep01(ch->blend_t / ch->blend_T), ch->local);
     } else {
         ch->fading = false;
         memcpy(ch->local, ch->pose, sizeof(pp_transform) * ch->joint_count);
     }
-    double t4 = now(prof);
+    double t4 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_BLEND] += t4 - t3;
     /* 5. local to model, in the world */
-    pp_transform rt = root_transform(ch);
+    pp_transform rt = pp_character_root_transform(ch);
     pp_mat4 root_m = pp_mat4_from_transform(&rt);
     pp_local_to_model_job l2m = {def->skeleton, ch->local, ch->world, ch->joint_count, &root_m};
     pp_local_to_model_run(&l2m);
     if (prof) {
-        prof->seconds[PP_STAGE_LOCAL_TO_MODEL] += now(prof) - t4;
+        prof->seconds[PP_STAGE_LOCAL_TO_MODEL] += pp_character_now(prof) - t4;
         prof->updates++;
     }
     /* feet: contacts carried by phase from the blended clips */
@@ -1397,7 +912,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
-        f->foot_contact[k] = contact_vote(layers, layer_count, ch->ratios, j) >
+        f->foot_contact[k] = pp_character_contact_vote(ch->layers, ch->layer_count, ch->ratios, j) >
                                  pp_sync_contact_threshold(ch->layers_sync) &&
                              !ch->fading;
         pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
@@ -1410,8 +925,8 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         ch->prev_foot_model[k] = model;
         ch->prev_foot_contact[k] = f->foot_contact[k];
     }
-    ch->has_prev_feet = layer_count > 0;
-    if (layer_count == 0) f->foot_count = 0;
+    ch->has_prev_feet = ch->layer_count > 0;
+    if (ch->layer_count == 0) f->foot_count = 0;
     f->stance_foot = -1;
     for (uint32_t k = 0; k < def->foot_count; ++k)
         if (f->foot_contact[k] && (f->stance_foot < 0 || f->foot_world[k].y < f->foot_world[f->stance_foot].y))
@@ -1430,9 +945,9 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     }
     for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = f->foot_world[k];
     if (b->logic == PP_SM_LOGIC_LOCOMOTION && def->locos[b->loco].foot_ik && f->foot_count > 0) {
-        double t5 = now(prof);
+        double t5 = pp_character_now(prof);
         foot_ik(ch, f, &rt, &root_m, dt);
-        if (prof) prof->seconds[PP_STAGE_FOOT_IK] += now(prof) - t5;
+        if (prof) prof->seconds[PP_STAGE_FOOT_IK] += pp_character_now(prof) - t5;
     } else {
         for (uint32_t k = 0; k < PP_CHARACTER_MAX_FEET; ++k) ch->foot_locked[k] = false;
         memset(ch->foot_release_offset, 0, sizeof ch->foot_release_offset);
@@ -1488,12 +1003,12 @@ pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def,
     if (!step.changed && new_def->states[ch->sm.state].logic != old_logic) {
         /* the state kept its name but not its logic: start the new logic afresh */
         ch->fading = false;
-        enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);
+        enter_state(ch, ch->sm.state, UINT32_MAX, 1.0f / 60.0f);
     } else if (!step.changed && new_def->states[ch->sm.state].logic == PP_SM_LOGIC_RAGDOLL) {
-        enter_state(ch, ch->sm.state, false, 1.0f / 60.0f);   /* the new ragdoll starts from the pose */
+        enter_state(ch, ch->sm.state, UINT32_MAX, 1.0f / 60.0f);   /* the new ragdoll starts from the pose */
     } else if (step.changed) {
         ch->fading = false;
-        enter_state(ch, step.to, false, 1.0f / 60.0f);
+        enter_state(ch, step.to, UINT32_MAX, 1.0f / 60.0f);   /* as a fresh start: no get-up placement */
     }
     if (out_step_or_null) *out_step_or_null = step;
     return PP_OK;

@@ -9,8 +9,13 @@
  * A logic never allocates; it reads and writes only what the frame points to (and the
  * world's objects it manipulates).
  *
- * Today pick_up (logic_pick_up.h) and carry (logic_carry.h) use it; the older logics of
- * pp_character.c (locomotion, clip, jump, ragdoll, get_up) are to move behind it.
+ * Every logic is one file behind it: the character's own (logic_locomotion.h, logic_clip.h,
+ * logic_jump.h, logic_ragdoll.h, logic_get_up.h: they produce the state's animated pose
+ * and reach the character's bindings through frame->character) and the world's
+ * (logic_pick_up.h, logic_carry.h: IK over the pose in frame->local, objects of the world).
+ * pp_character.c only orchestrates: stick, context, state machine step, exit of the old
+ * logic and enter of the new one, the logic's update, the transition blend,
+ * local-to-model, foot IK.
  *
  * Ownership: the frame's arrays and world are borrowed for the call. Threading: one
  * character's logic on one thread.
@@ -27,7 +32,15 @@
 extern "C" {
 #endif
 
+struct pp_character;
+
 typedef struct pp_logic_frame {
+    struct pp_character *character; /* the character whose state runs (NULL outside one) */
+    uint32_t state;            /* its pp_sm_def state index */
+    uint32_t from_state;       /* enter: the state it comes from (UINT32_MAX: none) */
+    float start_blend;         /* out: > 0 asks the character for a transition blend of this
+                                  many seconds from the last output pose (a logic that
+                                  switches clips inside its state); 0 on entry */
     const pp_skeleton *skeleton;
     pp_transform *local;       /* [joint_count] in: this frame's animated pose; out: the logic's */
     pp_mat4 *model;            /* [joint_count] out: world-space matrices of the output pose */
