@@ -59,6 +59,8 @@ if(TARGET puppet-bake AND TARGET test_puppet)
             -o ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack -j 2 -q)
   set_tests_properties(runtime/character/bake_puppet PROPERTIES FIXTURES_SETUP character_puppet TIMEOUT 300)
   set_tests_properties(runtime/character/test_puppet PROPERTIES FIXTURES_REQUIRED character_puppet)
+  # the world's logics through the whole character on the baked puppet (issue 14)
+  set_tests_properties(runtime/character/test_character_pick_up PROPERTIES FIXTURES_REQUIRED character_puppet)
 endif()
 
 # The paper's machine (content/puppet/puppet.sm.yaml) on the baked puppet: every scenario

@@ -34,7 +34,8 @@ static const pp_expr_type var_types[PP_SM_VAR_COUNT_] = {
     PP_EXPR_BOOL, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER, PP_EXPR_NUMBER,
     PP_EXPR_BOOL, PP_EXPR_BOOL,
 };
-static const char *const logic_names[PP_SM_LOGIC_COUNT_] = {"locomotion", "clip", "jump", "ragdoll", "get_up"};
+static const char *const logic_names[PP_SM_LOGIC_COUNT_] = {"locomotion", "clip", "jump", "ragdoll", "get_up",
+                                                                  "pick_up", "carry"};
 
 const char *pp_sm_var_name(pp_sm_var var) {
     return (unsigned)var < (unsigned)PP_SM_VAR_COUNT_ ? var_names[var] : NULL;
@@ -85,6 +86,21 @@ static const param_spec param_specs[] = {
     {PP_SM_LOGIC_GET_UP, "face_up_clip", P_STR, OFF(get_up.face_up_clip), 0, "get_up", 0, 0},
     {PP_SM_LOGIC_GET_UP, "face_down_clip", P_STR, OFF(get_up.face_down_clip), 0, "get_up", 0, 0},
     {PP_SM_LOGIC_GET_UP, "blend_in", P_NUM, OFF(get_up.blend_in), 0.3f, NULL, 0.0f, 10.0f},
+    {PP_SM_LOGIC_PICK_UP, "clip", P_STR, OFF(pick_up.pose.clip), 0, "idle_crouched", 0, 0},
+    {PP_SM_LOGIC_PICK_UP, "loop", P_BOOL, OFF(pick_up.pose.loop), 1.0f, NULL, 0, 1},
+    {PP_SM_LOGIC_PICK_UP, "speed", P_NUM, OFF(pick_up.pose.speed), 1.0f, NULL, 0.0f, 100.0f},
+    {PP_SM_LOGIC_PICK_UP, "reach_time", P_NUM, OFF(pick_up.reach_time), 0.6f, NULL, 0.05f, 5.0f},
+    {PP_SM_LOGIC_PICK_UP, "turn_time", P_NUM, OFF(pick_up.turn_time), 0.4f, NULL, 0.0f, 5.0f},
+    {PP_SM_LOGIC_PICK_UP, "reach_forward", P_NUM, OFF(pick_up.reach_forward), 0.3f, NULL, 0.0f, 2.0f},
+    {PP_SM_LOGIC_PICK_UP, "max_bend_deg", P_NUM, OFF(pick_up.max_bend_deg), 85.0f, NULL, 0.0f, 120.0f},
+    {PP_SM_LOGIC_PICK_UP, "max_drop", P_NUM, OFF(pick_up.max_drop), 0.3f, NULL, 0.0f, 1.0f},
+    {PP_SM_LOGIC_PICK_UP, "grasp_tolerance", P_NUM, OFF(pick_up.grasp_tolerance), 0.01f, NULL, 0.0001f, 0.2f},
+    {PP_SM_LOGIC_CARRY, "blendspace", P_STR, OFF(carry.locomotion.blendspace), 0, "locomotion", 0, 0},
+    {PP_SM_LOGIC_CARRY, "turn_rate", P_NUM, OFF(carry.locomotion.turn_rate), 10.0f, NULL, 0.0f, 1000.0f},
+    {PP_SM_LOGIC_CARRY, "facing_min_speed", P_NUM, OFF(carry.locomotion.facing_min_speed), 0.1f, NULL, 0.0f, 100.0f},
+    {PP_SM_LOGIC_CARRY, "stride_match", P_NUM_OR_OFF, OFF(carry.locomotion.stride_match), 0.0f, NULL, 1.0f, 8.0f},
+    {PP_SM_LOGIC_CARRY, "foot_ik", P_BOOL, OFF(carry.locomotion.foot_ik), 0.0f, NULL, 0, 1},
+    {PP_SM_LOGIC_CARRY, "throw_speed", P_NUM, OFF(carry.throw_speed), 1.5f, NULL, 0.0f, 100.0f},
 };
 #undef OFF
 #define PARAM_SPEC_COUNT (sizeof param_specs / sizeof param_specs[0])
@@ -479,7 +495,7 @@ static int load_states(build *b, const yaml_node_t *map) {
         yaml_node_t *logic = map_get(b, v, "logic");
         char lpath[160];
         snprintf(lpath, sizeof lpath, "%s.logic", path);
-        if (!logic) return errf(b, PP_ERR_SCHEMA, v, "missing required key '%s' (one of: locomotion, clip, jump, ragdoll, get_up)", lpath);
+        if (!logic) return errf(b, PP_ERR_SCHEMA, v, "missing required key '%s' (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry)", lpath);
         if (expect_kind(b, logic, YAML_SCALAR_NODE, lpath) < 0) return -1;
         int found = -1;
         for (int i = 0; i < PP_SM_LOGIC_COUNT_; ++i)
@@ -487,7 +503,7 @@ static int load_states(build *b, const yaml_node_t *map) {
         if (found < 0) {
             const char *best = suggest(sval(logic), slen(logic), logic_names, PP_SM_LOGIC_COUNT_);
             if (best) return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (did you mean '%s'?)", sval(logic), lpath, best);
-            return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (one of: locomotion, clip, jump, ragdoll, get_up)",
+            return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry)",
                         sval(logic), lpath);
         }
         st->logic = (pp_sm_logic)found;

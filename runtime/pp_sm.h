@@ -37,6 +37,13 @@
  *               transition over this time)
  *   ragdoll     settle_speed m/s [0.1], settle_time s [0.5], hang_from_grab [true]
  *   get_up      face_up_clip ["get_up"], face_down_clip ["get_up"], blend_in s [0.3]
+ *   pick_up     clip ["idle_crouched"], loop [true], speed [1] (the pose under the reach),
+ *               reach_time s [0.6], turn_time s [0.4], reach_forward m [0.3],
+ *               max_bend_deg [85], max_drop m [0.3], grasp_tolerance m [0.01]: turns to
+ *               the nearest free object, reaches it with arm IK, grasps (holding true)
+ *   carry       the locomotion params (same defaults) and throw_speed m/s [1.5]: walks
+ *               with the held object in the hand; leaving the state releases it (thrown
+ *               with the hand's velocity above throw_speed, else put down)
  *   Clip and blend-space names are resolved against a pack by the logic's owner.
  *
  * Context (what conditions read). Standard variables (pp_sm_var, always present) plus
@@ -139,6 +146,8 @@ typedef enum pp_sm_logic {
     PP_SM_LOGIC_JUMP,
     PP_SM_LOGIC_RAGDOLL,
     PP_SM_LOGIC_GET_UP,
+    PP_SM_LOGIC_PICK_UP,           /* the world: crouch, reach and grasp the nearest object */
+    PP_SM_LOGIC_CARRY,             /* the world: walk with the held object in the hands */
     PP_SM_LOGIC_COUNT_
 } pp_sm_logic;
 
@@ -157,6 +166,24 @@ typedef struct pp_sm_jump_params {
 } pp_sm_jump_params;
 typedef struct pp_sm_ragdoll_params { float settle_speed, settle_time; bool hang_from_grab; } pp_sm_ragdoll_params;
 typedef struct pp_sm_get_up_params { const char *face_up_clip, *face_down_clip; float blend_in; } pp_sm_get_up_params;
+/* pick_up (runtime/character/logic_pick_up.h): `pose` is the animation under the reach,
+ * played like a clip state (clip idle_crouched, loop true, speed 1); the object is the
+ * nearest free one when the state starts; reach_time 0.6 s [0.05, 5], turn_time 0.4 s
+ * [0, 5], reach_forward 0.3 m [0, 2], max_bend_deg 85 [0, 120], max_drop 0.3 m [0, 1],
+ * grasp_tolerance 0.01 m [0.0001, 0.2]. The grasp sets `holding`. */
+typedef struct pp_sm_pick_up_params {
+    pp_sm_clip_params pose;
+    float reach_time, turn_time, reach_forward, max_bend_deg, max_drop, grasp_tolerance;
+} pp_sm_pick_up_params;
+/* carry (runtime/character/logic_carry.h): walks like a locomotion state (the same params
+ * and defaults) with the held object attached to the hand that grasped it; leaving the
+ * state releases it: thrown with the hand's velocity when that is faster than
+ * throw_speed (1.5 m/s, [0, 100]), else put down (on the floor, a box, or the snowball
+ * under it). */
+typedef struct pp_sm_carry_params {
+    pp_sm_locomotion_params locomotion;
+    float throw_speed;
+} pp_sm_carry_params;
 
 typedef struct pp_sm_state_info {
     const char *name;
@@ -168,6 +195,8 @@ typedef struct pp_sm_state_info {
         pp_sm_jump_params jump;
         pp_sm_ragdoll_params ragdoll;
         pp_sm_get_up_params get_up;
+        pp_sm_pick_up_params pick_up;
+        pp_sm_carry_params carry;
     } params;                      /* the member named by logic */
 } pp_sm_state_info;
 

@@ -11,10 +11,17 @@
 #        v
 #      get_up --clip finished--> locomotion
 #
+#   locomotion --held still, crouched, next to a small object--> pick_up --grasped--> carry
+#        ^                                                          |                  |
+#        +---------------- gave up (2 s, or let go) ----------------+                  |
+#        +---------------- let go: the object is put down (or thrown) -----------------+
+#
 # Context variables (set by the host every frame; see pp_sm_var in pp_sm.h):
 #   stick_speed, stick_height, vertical_velocity, ground_distance (numbers, m and m/s),
 #   held, touch, clip_finished, jump_valid, jump_landed, ragdoll_settled, facing_up,
-#   facing_down (bools), time_in_state (s, kept by the machine).
+#   facing_down (bools), time_in_state (s, kept by the machine); the world's
+#   object_distance, object_bearing, object_height, object_size (m, deg), object_kind
+#   (0 none, 1 snowball, 2 prop), holding, box_contact (runtime/world/pp_world.h).
 # Quote a condition when it starts with '!' (YAML would read it as a tag).
 version: 1
 name: puppet
@@ -27,6 +34,11 @@ constants:
   flick_speed: 1.2        # m/s upward stick speed that makes a grounded puppet jump
   lift_tolerance: 0.08    # m the feet may leave the ground before the puppet goes limp
   yank_speed: 6.0         # m/s of ground speed no animation can follow
+  small_object: 0.25      # m: objects up to this radius are picked up
+  pick_distance: 0.5      # m from the root to the object's surface
+  crouch_height: 0.9      # m: the stick below this (lowered from 1.2) asks to pick up
+  still_speed: 0.3        # m/s: slower than this counts as standing by the object
+  reach_height: 1.0       # m: grab points higher than this are out of the crouched puppet's reach
 
 states:
   locomotion:
@@ -70,6 +82,29 @@ states:
       face_down_clip: get_up
       blend_in: 0.3
 
+  pick_up:
+    description: Crouch, turn to the nearest small object, reach it with arm IK and grasp it (paper 3.2).
+    logic: pick_up
+    params:
+      clip: idle_crouched     # the pose under the reach
+      reach_time: 0.6         # s from the animated hand to the grab point
+      turn_time: 0.4          # s to turn to the object and step to it
+      reach_forward: 0.3      # m from the shoulder to the grab point
+      max_bend_deg: 85
+      max_drop: 0.3
+      grasp_tolerance: 0.01
+
+  carry:
+    description: Walk, run and crouch with the object in the hand; let go and it is put down (or thrown).
+    logic: carry
+    params:
+      blendspace: locomotion
+      turn_rate: 10
+      facing_min_speed: 0.1
+      stride_match: 1.5
+      foot_ik: true
+      throw_speed: 1.5        # m/s of the hand at the release above which the object flies
+
 transitions:
   # Anything, yanked faster than an animation can follow, goes limp.
   - from: any
@@ -85,7 +120,7 @@ transitions:
     crossfade: 0.1
 
   # Held in the air with no jump momentum: nothing fits but the ragdoll (paper 3.2).
-  - from: [locomotion, get_up]
+  - from: [locomotion, get_up, carry, pick_up]
     to: ragdoll
     when: held && ground_distance > lift_tolerance
     priority: 20
@@ -114,3 +149,28 @@ transitions:
     when: clip_finished
     priority: 10
     crossfade: 0.2
+
+  # The world (issue 14): brought next to a small object and lowered, the puppet picks it up.
+  - from: locomotion
+    to: pick_up
+    when: held && !holding && object_kind != 0 && object_size <= small_object && object_distance < pick_distance && object_height < reach_height && stick_speed < still_speed && stick_height < crouch_height
+    priority: 30
+    crossfade: 0.2
+
+  - from: pick_up
+    to: carry
+    when: holding
+    priority: 10
+    crossfade: 0.3
+
+  - from: pick_up
+    to: locomotion
+    when: "!holding && (!held || time_in_state > 2)"
+    priority: 20
+    crossfade: 0.3
+
+  - from: carry
+    to: locomotion
+    when: "!held"
+    priority: 10
+    crossfade: 0.3

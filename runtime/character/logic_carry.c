@@ -15,6 +15,9 @@ static pp_result enter(void *vs, const void *vp, pp_logic_frame *f) {
             (uint32_t)o->attach_joint < f->skeleton->joint_count) {
             s->object = (int32_t)i;
             s->joint = o->attach_joint;
+            s->last = o->position;
+            s->velocity = pp_v3(0, 0, 0);
+            s->updates = 0;
             return PP_OK;
         }
     }
@@ -29,13 +32,21 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     if (r != PP_OK) return r;
     pp_world_follow(f->world, (uint32_t)s->object, pp_mat4_translation(&f->model[s->joint]),
                     pp_logic_world_rotation(f, s->joint));
+    const pp_vec3 now = f->world->objects[s->object].position;
+    if (s->updates > 0 && f->dt > 0.0f) s->velocity = pp_v3_scale(pp_v3_sub(now, s->last), 1.0f / f->dt);
+    s->last = now;
+    ++s->updates;
     return PP_OK;
 }
 
 static void leave(void *vs, const void *vp, pp_logic_frame *f) {
     pp_carry_state *s = (pp_carry_state *)vs;
     const pp_carry_params *p = (const pp_carry_params *)vp;
-    if (f->world && s->object >= 0 && !(p && p->keep_on_exit)) pp_world_put_down(f->world, (uint32_t)s->object);
+    if (f->world && s->object >= 0 && (uint32_t)s->object < f->world->object_count && !(p && p->keep_on_exit)) {
+        const bool thrown = p && p->throw_speed > 0.0f && pp_v3_len(s->velocity) > p->throw_speed;
+        if (!thrown || pp_world_throw(f->world, (uint32_t)s->object, s->velocity) != PP_OK)
+            pp_world_put_down(f->world, (uint32_t)s->object);
+    }
     s->object = -1;
 }
 

@@ -8,8 +8,7 @@
 
 #include "pp_ik.h"
 
-#define BEND_STEP_DEG 2.5f
-#define DROP_STEP 0.02f
+#define BISECTIONS 24
 #define REACH_FRACTION 0.9f
 #define IK_PASSES 4
 
@@ -90,7 +89,19 @@ static pp_result enter(void *vs, const void *vp, pp_logic_frame *f) {
     return PP_OK;
 }
 
-/* The least (drop, bend) that brings the shoulder within reach of g, on the current pose. */
+/* The least posture that brings the shoulder within reach of g, on the current pose: the
+ * spine bends first (up to max_bend), then the pelvis drops (up to max_drop), each the
+ * least amount found by bisection. The answer is a continuous function of the pose and
+ * the placement (a search in fixed steps jumps a step at a time as the character turns,
+ * and the body pops by it). */
+static float shoulder_distance(pp_vec3 b, pp_vec3 sh, pp_vec3 axis, pp_vec3 g, float bend, float drop) {
+    const pp_vec3 s2 = pp_v3_add(b, pp_quat_rotate(pp_quat_axis_angle(axis, bend), pp_v3_sub(sh, b)));
+    return pp_v3_len(pp_v3_sub(pp_v3(s2.x, s2.y - drop, s2.z), g));
+}
+static bool within_reach(pp_vec3 b, pp_vec3 sh, pp_vec3 axis, pp_vec3 g, float reach, float bend, float drop) {
+    return shoulder_distance(b, sh, axis, g, bend, drop) <= reach;
+}
+
 static void find_posture(const pp_pick_up_params *p, const pp_logic_frame *f, const pp_arm *arm, pp_vec3 g,
                          float *out_bend, float *out_drop) {
     const pp_vec3 b = joint_pos(f, p->bend), sh = joint_pos(f, arm->upper);
@@ -98,22 +109,36 @@ static void find_posture(const pp_pick_up_params *p, const pp_logic_frame *f, co
                                           pp_v3_len(pp_v3_sub(joint_pos(f, arm->hand), joint_pos(f, arm->fore))));
     const pp_vec3 axis = pp_v3_normalize(pp_v3_cross(pp_v3(0, 1, 0), forward_of(f->yaw)));
     const float max_drop = p->pelvis >= 0 ? p->max_drop : 0.0f;
-    const int drops = (int)floorf(max_drop / DROP_STEP + 0.5f), bends = (int)floorf(p->max_bend_deg / BEND_STEP_DEG + 0.5f);
-    for (int di = 0; di <= drops; ++di) {
-        const float drop = (float)di * DROP_STEP;
-        for (int bi = 0; bi <= bends; ++bi) {
-            const float bend = (float)bi * BEND_STEP_DEG * (PP_PI / 180.0f);
-            const pp_vec3 s2 = pp_v3_add(b, pp_quat_rotate(pp_quat_axis_angle(axis, bend), pp_v3_sub(sh, b)));
-            const pp_vec3 s3 = pp_v3(s2.x, s2.y - drop, s2.z);
-            if (pp_v3_len(pp_v3_sub(s3, g)) <= reach) {
-                *out_bend = bend;
-                *out_drop = drop;
-                return;
-            }
+    const float max_bend = p->max_bend_deg * (PP_PI / 180.0f);
+    *out_bend = 0.0f;
+    *out_drop = 0.0f;
+    if (within_reach(b, sh, axis, g, reach, 0.0f, 0.0f)) return;
+    float lo = 0.0f, hi = 1.0f;
+    if (within_reach(b, sh, axis, g, reach, max_bend, 0.0f)) {
+        for (int i = 0; i < BISECTIONS; ++i) {
+            const float m = 0.5f * (lo + hi);
+            if (within_reach(b, sh, axis, g, reach, m * max_bend, 0.0f)) hi = m;
+            else lo = m;
         }
+        *out_bend = hi * max_bend;
+        return;
     }
-    *out_bend = p->max_bend_deg * (PP_PI / 180.0f);
-    *out_drop = max_drop;
+    if (!within_reach(b, sh, axis, g, reach, max_bend, max_drop)) {
+        /* out of reach either way: the posture that brings the shoulder nearer (none for
+         * a grab point above the shoulder, which bending only takes away from) */
+        if (shoulder_distance(b, sh, axis, g, max_bend, max_drop) < shoulder_distance(b, sh, axis, g, 0.0f, 0.0f)) {
+            *out_bend = max_bend;
+            *out_drop = max_drop;
+        }
+        return;
+    }
+    *out_bend = max_bend;
+    for (int i = 0; i < BISECTIONS; ++i) {
+        const float m = 0.5f * (lo + hi);
+        if (within_reach(b, sh, axis, g, reach, max_bend, m * max_drop)) hi = m;
+        else lo = m;
+    }
+    *out_drop = hi * max_drop;
 }
 
 static pp_result two_bone(pp_logic_frame *f, int32_t a, int32_t b, int32_t c, pp_vec3 target, pp_vec3 pole,
@@ -156,8 +181,21 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     const pp_vec3 g = s->grasped ? s->grab_point : grab_point(o, joint_pos(f, arm->upper));
     s->grab_point = g;
     const pp_vec3 hand_anim = joint_pos(f, arm->hand);
-    /* 2. posture: found at full weight, applied at w */
-    find_posture(p, f, arm, g, &s->bend, &s->drop);
+    /* 2. posture: found at full weight for the goal placement (while the character turns
+     * its shoulder swings round; the posture it needs where it ends up changes only with
+     * the animation), applied at w */
+    {
+        const pp_vec3 root_now = f->root;
+        const float yaw_now = f->yaw;
+        f->root = s->goal_root;
+        f->yaw = s->goal_yaw;
+        if ((r = pp_logic_pose_to_world(f)) != PP_OK) return r;
+        const pp_vec3 gg = s->grasped ? s->grab_point : grab_point(o, joint_pos(f, arm->upper));
+        find_posture(p, f, arm, gg, &s->bend, &s->drop);
+        f->root = root_now;
+        f->yaw = yaw_now;
+        if ((r = pp_logic_pose_to_world(f)) != PP_OK) return r;
+    }
     const pp_vec3 fw = forward_of(f->yaw), up = pp_v3(0, 1, 0);
     pp_vec3 feet[2];
     pp_quat feet_rot[2];

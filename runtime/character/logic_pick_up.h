@@ -8,7 +8,8 @@
  *   2. posture: on top of the animated pose (a crouch, typically), the spine bends
  *      forward and the pelvis drops (legs kept on their feet by two-bone IK) by the
  *      least amounts that bring the shoulder within 0.9 of the arm's length of the grab
- *      point (searched in 2.5 degree and 2 cm steps up to max_bend / max_drop), faded in
+ *      point (the bend first, up to max_bend, then the drop, up to max_drop, each found
+ *      by bisection: continuous in the pose, so the body does not step), faded in
  *      with the reach;
  *   3. reach: two-bone IK (pp_ik.h) on the arm (upper arm, forearm, hand), the target
  *      moving from the animated hand to the grab point (smoothstep over reach_time),

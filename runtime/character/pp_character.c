@@ -254,6 +254,16 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
                 e[1] = find_clip(def, pack_name, s, "face_down_clip", st->params.get_up.face_down_clip, &b->clip2,
                                  &ed[1]);
                 break;
+            case PP_SM_LOGIC_PICK_UP:
+                e[0] = find_clip(def, pack_name, s, "clip", st->params.pick_up.pose.clip, &b->clip, &ed[0]);
+                break;
+            case PP_SM_LOGIC_CARRY:
+                /* walks like a locomotion state: its params lead the carry params */
+                b->loco = (int32_t)def->loco_count;
+                e[0] = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], &ed[0]);
+                b->carry.keep_on_exit = false;
+                b->carry.throw_speed = st->params.carry.throw_speed;
+                break;
             default: break;
             }
             for (int k = 0; k < 2; ++k) {
@@ -334,6 +344,25 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         if (def->standing_height > top) top = def->standing_height;
         def->local_bounds.min = pp_v3(-rad - 0.1f, 0.0f, -rad - 0.1f);
         def->local_bounds.max = pp_v3(rad + 0.1f, top + 0.15f, rad + 0.1f);
+    }
+    /* pick_up: the skeleton's arms, legs (the feet found above) and spine */
+    for (uint32_t s = 0; s < def->state_count; ++s) {
+        if (def->states[s].logic != PP_SM_LOGIC_PICK_UP) continue;
+        const pp_sm_pick_up_params *sp = &pp_sm_def_state(sm, s)->params.pick_up;
+        pp_pick_up_params *pk = &def->states[s].pick;
+        if (pp_pick_up_params_default(sk, def->feet, def->foot_count, pk) != PP_OK) {
+            r = bind_error(def, s, "clip", PP_ERR_NOT_FOUND, diag,
+                           "state '%s': pick_up needs two arms (a joint named *hand* under a forearm and an "
+                           "upper arm on each side) and a spine above them; the skeleton of %s has none",
+                           pp_sm_def_state(sm, s)->name, pack_name);
+            goto fail;
+        }
+        pk->reach_time = sp->reach_time;
+        pk->turn_time = sp->turn_time;
+        pk->reach_forward = sp->reach_forward;
+        pk->max_bend_deg = sp->max_bend_deg;
+        pk->max_drop = sp->max_drop;
+        pk->grasp_tolerance = sp->grasp_tolerance;
     }
     def->ragdoll_state = -1;
     for (uint32_t st = 0; st < def->state_count; ++st)
@@ -472,7 +501,7 @@ void pp_character_destroy(pp_character *ch) {
 const pp_sm_instance *pp_character_sm(const pp_character *ch) { return &ch->sm; }
 const pp_stick_output *pp_character_stick(const pp_character *ch) { return &ch->so; }
 
-pp_result pp_character_set_world(pp_character *ch, const pp_world *world, uint32_t slot) {
+pp_result pp_character_set_world(pp_character *ch, pp_world *world, uint32_t slot) {
     if (world && slot >= PP_WORLD_MAX_CHARACTERS) return PP_ERR_INVALID_ARGUMENT;
     ch->world_ref = world;
     ch->world_slot = slot;
@@ -528,10 +557,14 @@ static void start_blend(pp_character *ch, float T, float dt) {
 
 /* ---- the logics ---------------------------------------------------------------------- */
 
+/* The logic that animates a state: pick_up plays its pose like a clip state, carry walks
+ * like a locomotion state (their params lead with those of clip / locomotion). */
 static const pp_logic *logic_of(pp_sm_logic logic) {
     switch (logic) {
-    case PP_SM_LOGIC_LOCOMOTION: return &pp_logic_locomotion;
-    case PP_SM_LOGIC_CLIP: return &pp_logic_clip;
+    case PP_SM_LOGIC_LOCOMOTION:
+    case PP_SM_LOGIC_CARRY: return &pp_logic_locomotion;
+    case PP_SM_LOGIC_CLIP:
+    case PP_SM_LOGIC_PICK_UP: return &pp_logic_clip;
     case PP_SM_LOGIC_JUMP: return &pp_logic_jump;
     case PP_SM_LOGIC_RAGDOLL: return &pp_logic_ragdoll;
     case PP_SM_LOGIC_GET_UP: return &pp_logic_get_up;
@@ -542,14 +575,28 @@ static const pp_logic *logic_of(pp_sm_logic logic) {
 /* The logic's block in the character (its lifetime: the character's). */
 static void *logic_state(pp_character *ch, pp_sm_logic logic) {
     switch (logic) {
-    case PP_SM_LOGIC_LOCOMOTION: return &ch->logic_locomotion;
-    case PP_SM_LOGIC_CLIP: return &ch->logic_clip;
+    case PP_SM_LOGIC_LOCOMOTION:
+    case PP_SM_LOGIC_CARRY: return &ch->logic_locomotion;
+    case PP_SM_LOGIC_CLIP:
+    case PP_SM_LOGIC_PICK_UP: return &ch->logic_clip;
     case PP_SM_LOGIC_JUMP: return &ch->logic_jump;
     case PP_SM_LOGIC_RAGDOLL: return &ch->logic_ragdoll;
     case PP_SM_LOGIC_GET_UP: return &ch->logic_get_up;
     default: return NULL;
     }
 }
+
+/* The world's logic a state runs over its output pose (NULL: none), its state and params. */
+static const pp_logic *overlay_of(pp_character *ch, uint32_t state, void **out_state, const void **out_params) {
+    const state_bind *b = &ch->def->states[state];
+    switch (b->logic) {
+    case PP_SM_LOGIC_PICK_UP: *out_state = &ch->logic_pick_up; *out_params = &b->pick; return &pp_logic_pick_up;
+    case PP_SM_LOGIC_CARRY: *out_state = &ch->logic_carry; *out_params = &b->carry; return &pp_logic_carry;
+    default: *out_state = NULL; *out_params = NULL; return NULL;
+    }
+}
+
+static bool follows_stick(pp_sm_logic logic) { return logic == PP_SM_LOGIC_LOCOMOTION || logic == PP_SM_LOGIC_CARRY; }
 
 /* The frame a logic of `state` sees: the character's placement (written back after the
  * call), its pose buffer, world and dt. */
@@ -572,12 +619,32 @@ static void enter_state(pp_character *ch, uint32_t state, uint32_t from, float d
     ch->clip_finished = false;
     ch->has_prev_feet = false;
     const pp_sm_logic logic = ch->def->states[state].logic;
+    if (!follows_stick(logic)) ch->root_return_pending = ch->root_return_active = false;
     const pp_logic *l = logic_of(logic);
     if (!l) return;
     pp_logic_frame lf;
     logic_frame(ch, state, dt, &lf);
     lf.from_state = from;
     (void)l->enter(logic_state(ch, logic), &pp_sm_def_state(ch->def->sm, state)->params, &lf);
+    ch->root = lf.root;
+    ch->yaw = lf.yaw;
+    void *os;
+    const void *op;
+    const pp_logic *ov = overlay_of(ch, state, &os, &op);
+    ch->overlay_ok = false;
+    if (!ov || !ch->world_ref) return;
+    logic_frame(ch, state, dt, &lf);
+    lf.from_state = from;
+    lf.local = ch->local;     /* the last output pose */
+    lf.world = ch->world_ref;
+    if (logic == PP_SM_LOGIC_PICK_UP) {
+        /* the object: the nearest free one */
+        pp_world_nearest near;
+        ch->logic_pick_up.object = pp_world_nearest_object(ch->world_ref, ch->root, &near) == PP_OK && near.object >= 0
+                                       ? (uint32_t)near.object
+                                       : UINT32_MAX;
+    }
+    ch->overlay_ok = ov->enter(os, op, &lf) == PP_OK;
     ch->root = lf.root;
     ch->yaw = lf.yaw;
 }
@@ -588,6 +655,17 @@ static void exit_state(pp_character *ch, uint32_t state, float dt) {
     const pp_logic *l = logic_of(logic);
     if (!l) return;
     pp_logic_frame lf;
+    void *os;
+    const void *op;
+    const pp_logic *ov = overlay_of(ch, state, &os, &op);
+    if (ov && ch->overlay_ok && ch->world_ref) {
+        logic_frame(ch, state, dt, &lf);
+        lf.local = ch->local;
+        lf.world = ch->world_ref;
+        ov->exit(os, op, &lf);
+    }
+    ch->overlay_ok = false;
+    if (logic == PP_SM_LOGIC_PICK_UP) ch->root_return_pending = true;   /* it stepped off the stick */
     logic_frame(ch, state, dt, &lf);
     l->exit(logic_state(ch, logic), &pp_sm_def_state(ch->def->sm, state)->params, &lf);
     ch->root = lf.root;
@@ -802,6 +880,34 @@ static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform 
     for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = pp_mat4_translation(&ch->world[def->feet[k]]);
 }
 
+/* After a pick_up stepped the root off the stick: on the first frame of the next
+ * stick-following state the offset from where the stick puts the root is taken, then it
+ * decays to zero over ROOT_RETURN_TIME with the transition's quintic (no speed at the
+ * start, none at the end), so the root does not jump back onto the stick. */
+#define ROOT_RETURN_TIME 1.0f
+static void root_return(pp_character *ch, pp_sm_logic logic, pp_vec3 root_before, float dt) {
+    if (!follows_stick(logic)) {
+        ch->root_return_pending = ch->root_return_active = false;
+        return;
+    }
+    if (ch->root_return_pending) {
+        ch->root_return_pending = false;
+        const pp_vec3 off = pp_v3(root_before.x - ch->root.x, 0.0f, root_before.z - ch->root.z);
+        if (!(pp_v3_len(off) > 1e-6f)) return;
+        ch->root_return_active = true;
+        ch->root_return_offset = off;
+        ch->root_return_t = 0.0f;
+    }
+    const float len = pp_v3_len(ch->root_return_offset);
+    const float x = inert_quintic(len, 0.0f, ROOT_RETURN_TIME, ch->root_return_t);
+    ch->root_return_t += dt;
+    if (!(x > 0.0f) || !(len > 0.0f)) {
+        ch->root_return_active = false;
+        return;
+    }
+    ch->root = pp_v3_add(ch->root, pp_v3_scale(ch->root_return_offset, x / len));
+}
+
 pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, float dt,
                               pp_character_frame *out_frame, pp_character_profile *prof, pp_diag *diag) {
     if (!(dt > 0.0f) || !pp_isfinitef(dt))
@@ -870,9 +976,11 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         const pp_logic *l = logic_of(b->logic);
         pp_logic_frame lf;
         logic_frame(ch, state, dt, &lf);
+        const pp_vec3 root_before = ch->root;
         if (l) (void)l->update(logic_state(ch, b->logic), &pp_sm_def_state(def->sm, state)->params, &lf);
         ch->root = lf.root;
         ch->yaw = lf.yaw;
+        if (ch->root_return_pending || ch->root_return_active) root_return(ch, b->logic, root_before, dt);
         /* a logic that switched clips: blend from the last output pose */
         if (lf.start_blend > 0.0f) start_blend(ch, lf.start_blend, dt);
     }
@@ -892,6 +1000,21 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     } else {
         ch->fading = false;
         memcpy(ch->local, ch->pose, sizeof(pp_transform) * ch->joint_count);
+    }
+    /* the world's logic over the output pose (pick_up's IK, carry's object in the hand) */
+    {
+        void *os;
+        const void *op;
+        const pp_logic *ov = overlay_of(ch, state, &os, &op);
+        if (ov && ch->overlay_ok && ch->world_ref) {
+            pp_logic_frame lf;
+            logic_frame(ch, state, dt, &lf);
+            lf.local = ch->local;
+            lf.world = ch->world_ref;
+            (void)ov->update(os, op, &lf);
+            ch->root = lf.root;
+            ch->yaw = lf.yaw;
+        }
     }
     double t4 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_BLEND] += t4 - t3;
@@ -944,7 +1067,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
         f->has_delivered_speed = true;
     }
     for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = f->foot_world[k];
-    if (b->logic == PP_SM_LOGIC_LOCOMOTION && def->locos[b->loco].foot_ik && f->foot_count > 0) {
+    if (b->loco >= 0 && def->locos[b->loco].foot_ik && f->foot_count > 0) {
         double t5 = pp_character_now(prof);
         foot_ik(ch, f, &rt, &root_m, dt);
         if (prof) prof->seconds[PP_STAGE_FOOT_IK] += pp_character_now(prof) - t5;

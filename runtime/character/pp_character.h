@@ -66,6 +66,16 @@
  *                  ragdoll_settled / facing_up / facing_down come from the simulation.
  *                  Without physics (or if the simulation diverges): holds the last pose,
  *                  settles settle_time after release, facing up.
+ *      pick_up     (the world) the state's pose clip plays (a crouch); on the output pose,
+ *                  after the transition blend: the character turns to the nearest free
+ *                  object and steps to it, bends and drops as little as the reach needs,
+ *                  arm IK brings the hand onto the grab point, and the object is attached
+ *                  to the hand (holding) - logic_pick_up.h. The root's step off the
+ *                  stick decays over 1 s in the next stick-following state.
+ *      carry       walks like locomotion (its params), the held object following the hand
+ *                  that grasped it; leaving the state releases it: thrown with the hand's
+ *                  velocity when faster than throw_speed, else put down on what is under
+ *                  it (floor, box, another snowball: stacking) - logic_carry.h.
  *      get_up      the character is placed where the ragdoll lies (pp_ragdoll_ground_frame:
  *                  pelvis on the ground, facing pelvis -> head), the ragdoll pose is
  *                  re-expressed in that placement, and face_up_clip (face_down_clip when
@@ -161,8 +171,11 @@ typedef struct pp_character_desc {
      * box_contact; pp_world_character_context at the root, facing and bounds of the
      * previous frame); world_slot is this character's slot in it (holding). It must
      * outlive the character or be replaced with pp_character_set_world. The stick's floor
-     * and boxes stay desc.stick's: pp_world_fill_stick_desc copies the world's. */
-    const pp_world *world;
+     * and boxes stay desc.stick's: pp_world_fill_stick_desc copies the world's. The
+     * character writes to it in the world's states: pick_up attaches the object it grasps
+     * (pp_world_attach), carry moves it with the hand and releases it on exit
+     * (pp_world_put_down or pp_world_throw); the host steps it (pp_world_step). */
+    pp_world *world;
     uint32_t world_slot;       /* < PP_WORLD_MAX_CHARACTERS */
 } pp_character_desc;
 
@@ -241,7 +254,7 @@ pp_result pp_character_rebind(pp_character *ch, const pp_character_def *new_def,
 
 const pp_sm_instance *pp_character_sm(const pp_character *ch);
 /* Replaces the borrowed world (NULL: none). PP_ERR_INVALID_ARGUMENT for a bad slot. */
-pp_result pp_character_set_world(pp_character *ch, const pp_world *world_or_null, uint32_t slot);
+pp_result pp_character_set_world(pp_character *ch, pp_world *world_or_null, uint32_t slot);
 /* The character's bounds in the world now (what the stick's ray must hit; the host
  * reports them with pp_world_set_character_bounds). */
 pp_aabb pp_character_bounds(const pp_character *ch);

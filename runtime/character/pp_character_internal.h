@@ -12,12 +12,20 @@
  * face_down). A logic that switches clips inside its state asks for a transition blend
  * with frame->start_blend (the character starts it after the update, from the last
  * output pose).
+ *
+ * The world's logics (pick_up, carry: logic_pick_up.h, logic_carry.h) are overlays: a
+ * pick_up state plays its pose like a clip state (logic_clip.c) and a carry state walks
+ * like a locomotion state (logic_locomotion.c, the same bindings); the overlay then runs
+ * on the output pose, after the transition blend (IK on it, the object following the
+ * hand), so a transition never offsets the IK'd hand.
  */
 #ifndef PP_CHARACTER_INTERNAL_H
 #define PP_CHARACTER_INTERNAL_H
 
 #include "pp_character.h"
 #include "pp_logic.h"
+#include "logic_carry.h"
+#include "logic_pick_up.h"
 
 #ifdef PP_HAVE_PHYSICS
 #include "pp_ragdoll.h"
@@ -46,7 +54,9 @@ typedef struct loco_bind {
 typedef struct state_bind {
     pp_sm_logic logic;
     int32_t loco;                        /* index into def->locos */
-    const pp_clip *clip, *clip2;         /* clip / jump (mid, landing) / get_up (up, down) */
+    const pp_clip *clip, *clip2;         /* clip / jump (mid, landing) / get_up (up, down) / pick_up (pose) */
+    pp_pick_up_params pick;              /* pick_up: the sm params and the skeleton's arms, legs, spine */
+    pp_carry_params carry;               /* carry */
 } state_bind;
 
 struct pp_character_def {
@@ -132,6 +142,14 @@ struct pp_character {
     pp_jump_logic_state logic_jump;
     pp_ragdoll_logic_state logic_ragdoll;
     pp_clip_logic_state logic_get_up;
+    pp_pick_up_state logic_pick_up;      /* the world's logics, over the output pose */
+    pp_carry_state logic_carry;
+    /* after a pick_up moved the root off the stick, the stick-following logics' root
+     * returns onto the stick over ROOT_RETURN_TIME (the offset decays like a transition) */
+    bool overlay_ok;                     /* the world's logic of this state entered */
+    bool root_return_pending, root_return_active;
+    pp_vec3 root_return_offset;
+    float root_return_t;
     /* the logics' signals to the machine (context variables of the next frame) */
     pp_jump_fault fault;
     bool jump_landed;
@@ -170,7 +188,7 @@ struct pp_character {
     bool prev_foot_contact[PP_CHARACTER_MAX_FEET];
     bool has_prev_feet;
     pp_character_frame frame;
-    const pp_world *world_ref;   /* borrowed, may be NULL (pp_character_desc.world) */
+    pp_world *world_ref;         /* borrowed, may be NULL (pp_character_desc.world) */
     uint32_t world_slot;
 };
 

@@ -12,6 +12,67 @@ static bool finite3(pp_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfini
 
 static pp_quat yaw_quat(float yaw) { return pp_quat_axis_angle(pp_v3(0.0f, 1.0f, 0.0f), yaw); }
 
+static float half_height(const pp_world_object *o) { return o->shape == PP_SHAPE_SPHERE ? o->radius : o->half_extents.y; }
+static bool is_free(const pp_world_object *o) { return o->kind != PP_OBJECT_NONE && o->held_by < 0 && !o->flying; }
+
+/* The free object object i rests on when its bottom is within gap of that object's top
+ * and its centre over it (horizontally within its radius), -1 when none. */
+static int32_t support_of(const pp_world *w, uint32_t i, float gap) {
+    const pp_world_object *o = &w->objects[i];
+    int32_t best = -1;
+    for (uint32_t k = 0; k < w->object_count; ++k) {
+        const pp_world_object *s = &w->objects[k];
+        if (k == i || !is_free(s) || s->rests_on == (int32_t)i) continue;
+        const float top = s->position.y + half_height(s);
+        if (hypotf(o->position.x - s->position.x, o->position.z - s->position.z) < s->radius &&
+            fabsf(o->position.y - half_height(o) - top) <= gap) {
+            best = (int32_t)k;
+            break;
+        }
+    }
+    return best;
+}
+
+/* Where object i comes to rest below its centre: the highest support whose top is under
+ * its centre (floor, a box top under it, a free object it is over). *on = that object or -1. */
+static float rest_height(const pp_world *w, uint32_t i, int32_t *on) {
+    const pp_world_object *o = &w->objects[i];
+    const pp_vec3 p = o->position;
+    float top = w->floor_y;
+    *on = -1;
+    for (uint32_t b = 0; b < w->box_count; ++b) {
+        const pp_aabb *a = &w->boxes[b];
+        if (p.x >= a->min.x && p.x <= a->max.x && p.z >= a->min.z && p.z <= a->max.z && a->max.y <= p.y &&
+            a->max.y > top)
+            top = a->max.y;
+    }
+    for (uint32_t k = 0; k < w->object_count; ++k) {
+        const pp_world_object *s = &w->objects[k];
+        if (k == i || !is_free(s) || s->rests_on == (int32_t)i) continue;
+        const float st = s->position.y + half_height(s);
+        if (hypotf(p.x - s->position.x, p.z - s->position.z) < s->radius && st <= p.y && st > top) {
+            top = st;
+            *on = (int32_t)k;
+        }
+    }
+    return top;
+}
+
+/* Puts object i on its support: centred on the object under it, else straight down. */
+static void settle(pp_world *w, uint32_t i) {
+    pp_world_object *o = &w->objects[i];
+    int32_t on = -1;
+    const float top = rest_height(w, i, &on);
+    o->position.y = top + half_height(o);
+    if (on >= 0) {
+        o->position.x = w->objects[on].position.x;
+        o->position.z = w->objects[on].position.z;
+    }
+    o->rests_on = on;
+    o->flying = false;
+    o->velocity = pp_v3(0, 0, 0);
+}
+
 void pp_world_init(pp_world *w, const pp_scene *scene) {
     assert(w);
     memset(w, 0, sizeof *w);
@@ -35,9 +96,12 @@ void pp_world_init(pp_world *w, const pp_scene *scene) {
         o->held_by = -1;
         o->attach_joint = -1;
         o->attach_rotation = pp_quat_identity();
+        o->rests_on = -1;
     }
     w->object_count = scene->object_count;
     w->character_count = scene->character_count;
+    /* objects the scene places on top of others rest on them */
+    for (uint32_t i = 0; i < w->object_count; ++i) w->objects[i].rests_on = support_of(w, i, 0.01f);
 }
 
 pp_result pp_world_add_object(pp_world *w, const pp_world_object *o, uint32_t *out_index) {
@@ -53,6 +117,10 @@ pp_result pp_world_add_object(pp_world *w, const pp_world_object *o, uint32_t *o
     w->objects[w->object_count].rotation = pp_quat_normalize(o->rotation);
     w->objects[w->object_count].attach_joint = -1;
     w->objects[w->object_count].attach_rotation = pp_quat_identity();
+    w->objects[w->object_count].flying = false;
+    w->objects[w->object_count].velocity = pp_v3(0, 0, 0);
+    w->objects[w->object_count].rests_on = -1;
+    w->objects[w->object_count].rests_on = support_of(w, w->object_count, 0.01f);
     if (out_index) *out_index = w->object_count;
     ++w->object_count;
     return PP_OK;
@@ -111,7 +179,92 @@ void pp_world_put_down(pp_world *w, uint32_t object) {
     const pp_vec3 f = pp_quat_rotate(o->rotation, pp_v3(0.0f, 0.0f, 1.0f));
     const float yaw = (fabsf(f.x) + fabsf(f.z) > 1e-6f) ? atan2f(f.x, f.z) : 0.0f;
     o->rotation = yaw_quat(yaw);
-    o->position.y = w->floor_y + (o->shape == PP_SHAPE_SPHERE ? o->radius : o->half_extents.y);
+    o->flying = false;
+    settle(w, object);
+}
+
+pp_result pp_world_throw(pp_world *w, uint32_t object, pp_vec3 velocity) {
+    assert(w);
+    if (object >= w->object_count || w->objects[object].kind == PP_OBJECT_NONE || !finite3(velocity))
+        return PP_ERR_INVALID_ARGUMENT;
+    pp_world_object *o = &w->objects[object];
+    o->held_by = -1;
+    o->attach_joint = -1;
+    o->rests_on = -1;
+    o->flying = true;
+    o->velocity = velocity;
+    return PP_OK;
+}
+
+#define GRAVITY 9.81f
+
+void pp_world_step(pp_world *w, float dt) {
+    assert(w);
+    if (!(dt > 0.0f) || !isfinite(dt)) return;
+    for (uint32_t i = 0; i < w->object_count; ++i) {
+        pp_world_object *o = &w->objects[i];
+        if (o->kind == PP_OBJECT_NONE || o->held_by >= 0) continue;
+        if (!o->flying && o->rests_on >= 0) {
+            /* its support still there, under it? else it falls */
+            const pp_world_object *s = &w->objects[o->rests_on];
+            const float top = s->position.y + half_height(s);
+            if (!is_free(s) || hypotf(o->position.x - s->position.x, o->position.z - s->position.z) >= s->radius ||
+                fabsf(o->position.y - half_height(o) - top) > 0.01f) {
+                o->rests_on = -1;
+                o->flying = true;
+                o->velocity = pp_v3(0, 0, 0);
+            }
+        }
+        if (!o->flying) continue;
+        const pp_vec3 before = o->position;
+        o->velocity.y -= GRAVITY * dt;
+        o->position = pp_v3_add(o->position, pp_v3_scale(o->velocity, dt));
+        /* landed when its bottom passes its support's top (searched from where it was) */
+        pp_vec3 now = o->position;
+        o->position = pp_v3(now.x, fmaxf(before.y, now.y), now.z);
+        int32_t on = -1;
+        const float top = rest_height(w, i, &on);
+        o->position = now;
+        if (now.y - half_height(o) <= top) settle(w, i);
+    }
+}
+
+void pp_world_find_stacks(const pp_world *w, pp_world_stack *out, uint32_t cap, uint32_t *out_count) {
+    assert(w && out_count);
+    uint32_t n = 0;
+    for (uint32_t b = 0; b < w->object_count; ++b) {
+        const pp_world_object *o = &w->objects[b];
+        if (!is_free(o) || o->rests_on >= 0) continue;
+        pp_world_stack st;
+        memset(&st, 0, sizeof st);
+        uint32_t cur = b;
+        for (;;) {
+            const pp_world_object *c = &w->objects[cur];
+            st.objects[st.count] = cur;
+            st.radii[st.count] = c->radius;
+            st.centres[st.count] = c->position;
+            ++st.count;
+            if (st.count == PP_WORLD_MAX_STACK) break;
+            int32_t next = -1;
+            for (uint32_t k = 0; k < w->object_count; ++k)
+                if (is_free(&w->objects[k]) && w->objects[k].rests_on == (int32_t)cur) { next = (int32_t)k; break; }
+            if (next < 0) break;
+            cur = (uint32_t)next;
+        }
+        if (st.count < 2) continue;
+        while (st.ball_count < st.count && w->objects[st.objects[st.ball_count]].kind == PP_OBJECT_SNOWBALL)
+            ++st.ball_count;
+        const uint32_t above = st.count - st.ball_count;
+        st.has_head = above == 1 || st.ball_count == 4;
+        if (st.ball_count == 4) st.ball_count = 3;   /* the fourth, smallest ball is the head */
+        st.snowman = st.ball_count >= 2 && st.ball_count <= 3 && above <= 1;
+        const pp_world_object *top = &w->objects[st.objects[st.count - 1]];
+        st.base = pp_v3(o->position.x, o->position.y - half_height(o), o->position.z);
+        st.height = top->position.y + half_height(top) - st.base.y;
+        if (n < cap && out) out[n] = st;
+        ++n;
+    }
+    *out_count = n;
 }
 
 pp_result pp_world_roll(pp_world *w, uint32_t object, pp_vec3 disp) {

@@ -67,6 +67,11 @@ typedef struct pp_world_object {
     int32_t attach_joint;
     pp_vec3 attach_offset;
     pp_quat attach_rotation;
+    /* stacking: the object it rests on (centred on its top), -1 on the floor or a box */
+    int32_t rests_on;
+    /* thrown (pp_world_throw): falling with velocity until pp_world_step lands it */
+    bool flying;
+    pp_vec3 velocity;          /* m/s while flying */
 } pp_world_object;
 
 typedef struct pp_world {
@@ -100,8 +105,41 @@ pp_result pp_world_attach(pp_world *world, uint32_t object, int32_t slot, int32_
                           pp_quat joint_rotation);
 /* Moves an attached object with its joint's new world pose. */
 void pp_world_follow(pp_world *world, uint32_t object, pp_vec3 joint_position, pp_quat joint_rotation);
-/* Lets go and puts it down where it is: upright on its yaw, resting on the floor. */
+/* Lets go and puts it down where it is: upright on its yaw, resting on its support: the
+ * highest of the floor, the top of a box under its centre, or the top of a free object
+ * it is over (its centre above that object's top, horizontally within that object's
+ * radius): then it is centred on it (rests_on; a ball released on top of another stays
+ * there, balanced). */
 void pp_world_put_down(pp_world *world, uint32_t object);
+/* Lets go with a velocity (a throw): it flies (gravity 9.81 m/s^2, no drag, no spin)
+ * until pp_world_step lands it on its support (as pp_world_put_down; walls of boxes are
+ * not hit on the way). PP_ERR_INVALID_ARGUMENT for a bad index or a non-finite velocity. */
+pp_result pp_world_throw(pp_world *world, uint32_t object, pp_vec3 velocity);
+/* Advances what moves by itself: thrown objects fly and land; an object whose support
+ * went away (held, thrown, rolled from under it) falls. dt > 0. The host calls it once per
+ * frame, after the characters' updates. */
+void pp_world_step(pp_world *world, float dt);
+
+/* A stack of objects resting on each other (pp_world_find_stacks): the bottom one on the
+ * floor (or a box), each next one resting on the one before. Two or three snowballs,
+ * optionally with a head (a prop, or a smaller snowball as a fourth) on top, make a
+ * snowman (pp_world_stack.snowman): the integrator spawns the snowman character from
+ * the radii and the base. */
+#define PP_WORLD_MAX_STACK 4
+typedef struct pp_world_stack {
+    uint32_t count;                          /* objects, bottom first */
+    uint32_t objects[PP_WORLD_MAX_STACK];
+    float radii[PP_WORLD_MAX_STACK];         /* m (a prop head: its bounding radius) */
+    pp_vec3 centres[PP_WORLD_MAX_STACK];
+    uint32_t ball_count;                     /* snowballs from the bottom up, before any prop */
+    bool has_head;                           /* the top is a prop (or the 4th snowball) */
+    bool snowman;                            /* ball_count 2 or 3 (and nothing but a head above) */
+    pp_vec3 base;                            /* the support point under the bottom ball */
+    float height;                            /* m, base to the top of the top object */
+} pp_world_stack;
+/* Every stack of at least two objects, bottom index order; at most cap written,
+ * *out_count the number found (may exceed cap). */
+void pp_world_find_stacks(const pp_world *world, pp_world_stack *out, uint32_t cap, uint32_t *out_count);
 /* Rolls a free snowball on the floor by the horizontal displacement (its y is ignored):
  * without slipping, growing with the distance rolled.
  *   Growth law: the ball picks up the snow under its contact strip, whose width grows with

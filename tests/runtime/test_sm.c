@@ -850,7 +850,47 @@ static void test_param_positions(void) {
     pp_sm_def_destroy(def);
 }
 
+/* The world's logics (issue 14): pick_up and carry load with their defaults, their params
+ * are checked like the others' (range, unknown key, another logic's key) at file:line:col. */
+static void test_world_logics(void) {
+    const char *ok = "version: 1\ndefault: rag\nstates:\n  pick: {logic: pick_up}\n"
+                     "  carry: {logic: carry, params: {stride_match: 1.5, throw_speed: 2}}\n  rag: {logic: ragdoll}\n";
+    pp_sm_def *def = NULL;
+    pp_diag d = {0};
+    PP_CHECK_MSG(pp_sm_def_load_memory(ok, strlen(ok), "w.sm.yaml", NULL, &def, &d) == PP_OK, "%s", d.message);
+    if (!def) return;
+    const pp_sm_state_info *pick = pp_sm_def_state(def, 0), *carry = pp_sm_def_state(def, 1);
+    PP_CHECK(pick->logic == PP_SM_LOGIC_PICK_UP && carry->logic == PP_SM_LOGIC_CARRY);
+    PP_CHECK(strcmp(pick->params.pick_up.pose.clip, "idle_crouched") == 0 && pick->params.pick_up.pose.loop);
+    PP_CHECK(pick->params.pick_up.reach_time == 0.6f && pick->params.pick_up.grasp_tolerance == 0.01f);
+    PP_CHECK(strcmp(carry->params.carry.locomotion.blendspace, "locomotion") == 0);
+    PP_CHECK(carry->params.carry.locomotion.stride_match == 1.5f && carry->params.carry.throw_speed == 2.0f);
+    PP_CHECK(strcmp(pp_sm_logic_name(PP_SM_LOGIC_PICK_UP), "pick_up") == 0);
+    PP_CHECK(strcmp(pp_sm_logic_name(PP_SM_LOGIC_CARRY), "carry") == 0);
+    pp_sm_def_destroy(def);
+    static const struct { const char *text; int line, col; const char *msg; } bad[] = {
+        {"version: 1\ndefault: rag\nstates:\n  pick: {logic: pick_up, params: {reach_time: 0}}\n  rag: {logic: ragdoll}\n",
+         4, 47, "reach_time"},
+        {"version: 1\ndefault: rag\nstates:\n  carry: {logic: carry, params: {throw_speed: -1}}\n  rag: {logic: ragdoll}\n",
+         4, 47, "throw_speed"},
+        {"version: 1\ndefault: rag\nstates:\n  pick: {logic: pick_up, params: {blend_in: 1}}\n  rag: {logic: ragdoll}\n",
+         4, 35, "blend_in"},
+        {"version: 1\ndefault: rag\nstates:\n  pick: {logic: pickup}\n  rag: {logic: ragdoll}\n", 4, 17,
+         "did you mean 'pick_up'"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        memset(&d, 0, sizeof d);
+        def = NULL;
+        PP_CHECK_EQ_INT(pp_sm_def_load_memory(bad[i].text, strlen(bad[i].text), "w.sm.yaml", NULL, &def, &d),
+                        PP_ERR_SCHEMA);
+        PP_CHECK_MSG(d.line == bad[i].line && d.col == bad[i].col && strstr(d.message, bad[i].msg),
+                     "case %zu: %d:%d %s", i, d.line, d.col, d.message);
+        pp_sm_def_destroy(def);
+    }
+}
+
 int main(void) {
+    PP_RUN(test_world_logics);
     PP_RUN(test_puppet_machine);
     PP_RUN(test_dot);
     PP_RUN(test_scenarios);

@@ -124,6 +124,7 @@ static void usage(FILE *f) {
 /* The scene (--scene) and the character's placement in it. */
 static pp_scene *g_scene;
 static int32_t g_scene_character = -1;
+static const pp_world *g_world_out;   /* the replay's world: its objects go in each frame */
 
 static void write_frame(strbuf *b, const pp_character_frame *f, const float *world_vars_or_null) {
     sb_printf(b, "{\"t\":%.6f,\"state\":\"%s\",\"held\":%s,\"fade\":", f->time, f->state_name, f->held ? "true" : "false");
@@ -170,6 +171,18 @@ static void write_frame(strbuf *b, const pp_character_frame *f, const float *wor
         sb_printf(b, ",\"object_kind\":\"%s\",\"holding\":%s,\"box_contact\":%s}", kind ? kind : "none",
                   v[PP_SM_VAR_HOLDING] != 0.0f ? "true" : "false", v[PP_SM_VAR_BOX_CONTACT] != 0.0f ? "true" : "false");
     }
+    if (world_vars_or_null && g_world_out) {
+        /* the objects: [x, y, z, radius, held_by (-1 free), rests_on (-1 floor or box)] */
+        sb_printf(b, ",\"objects\":[");
+        for (uint32_t i = 0; i < g_world_out->object_count; ++i) {
+            const pp_world_object *o = &g_world_out->objects[i];
+            sb_printf(b, "%s[", i ? "," : "");
+            sb_float(b, o->position.x); sb_printf(b, ","); sb_float(b, o->position.y); sb_printf(b, ",");
+            sb_float(b, o->position.z); sb_printf(b, ","); sb_float(b, o->radius);
+            sb_printf(b, ",%d,%d]", (int)o->held_by, (int)o->rests_on);
+        }
+        sb_printf(b, "]");
+    }
     sb_printf(b, "}\n");
 }
 
@@ -177,6 +190,7 @@ typedef struct run_result {
     pp_metrics_summary metrics;
     uint32_t state_changes;
     char states[512];        /* the state sequence, "locomotion>jump>..." */
+    char world[1024];        /* with --scene: the objects at the end, the stacks */
     uint64_t frames, held_frames, loco_frames, contact_frames, moving_frames;
 } run_result;
 
@@ -218,6 +232,7 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             cd.yaw = g_scene->characters[g_scene_character].yaw;
         }
     }
+    g_world_out = g_scene ? &world : NULL;
     pp_character *ch = NULL;
     pp_result r = pp_character_create(def, &cd, &ch, diag);
     if (r != PP_OK) return r;
@@ -250,10 +265,36 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
         if (g_scene) {
             const pp_aabb bounds = pp_character_bounds(ch);
             pp_world_set_character_bounds(&world, slot, &bounds);
+            pp_world_step(&world, (float)dt);   /* thrown objects fly, unsupported ones fall */
         }
         if (frames_or_null) write_frame(frames_or_null, &f, g_scene ? pp_character_sm(ch)->vars : NULL);
     }
     if (r == PP_OK) r = pp_metrics_finish(&m, &out->metrics);
+    if (g_scene) {
+        /* where the objects ended, and the stacks (a snowman: 2 or 3 balls and a head) */
+        size_t wl = 0;
+        int n = snprintf(out->world, sizeof out->world, "world:");
+        wl = n > 0 ? (size_t)n : 0;
+        for (uint32_t i = 0; i < world.object_count && wl < sizeof out->world; ++i) {
+            const pp_world_object *o = &world.objects[i];
+            n = snprintf(out->world + wl, sizeof out->world - wl, " %s (%.3f, %.3f, %.3f) r %.3f%s%s;",
+                         i < g_scene->object_count ? g_scene->objects[i].name : "object",
+                         (double)o->position.x, (double)o->position.y, (double)o->position.z, (double)o->radius,
+                         o->held_by >= 0 ? " held" : "", o->rests_on >= 0 ? " stacked" : "");
+            if (n > 0) wl += (size_t)n;
+        }
+        pp_world_stack stacks[4];
+        uint32_t sc = 0;
+        pp_world_find_stacks(&world, stacks, 4, &sc);
+        for (uint32_t k = 0; k < sc && k < 4 && wl < sizeof out->world; ++k) {
+            n = snprintf(out->world + wl, sizeof out->world - wl, " stack of %u (%u balls%s)%s at (%.3f, %.3f), %.3f m high;",
+                         stacks[k].count, stacks[k].ball_count, stacks[k].has_head ? " + head" : "",
+                         stacks[k].snowman ? ": a snowman" : "", (double)stacks[k].base.x, (double)stacks[k].base.z,
+                         (double)stacks[k].height);
+            if (n > 0) wl += (size_t)n;
+        }
+    }
+    g_world_out = NULL;
     pp_metrics_free(&m);
     pp_character_destroy(ch);
     return r;
@@ -696,6 +737,7 @@ int main(int argc, char **argv) {
     if (!quiet) {
         printf("%s: %u samples, %.2f s, dt %.4f s; states: %s\n", trace_path, trace.sample_count,
                pp_trace_end(&trace) - pp_trace_start(&trace), dt, res[0].states);
+        if (g_scene) printf("  %s\n", res[0].world);
         if (want_metrics) {
             printf("  %-11s %11s %10s %8s %12s %11s %10s %10s %10s\n", "mapping", "skate mean", "skate p95", "skating",
                    "stance mean", "stance p95", "speed err", "speed err", "after IK");

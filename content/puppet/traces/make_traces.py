@@ -173,6 +173,23 @@ def main():
     write(os.path.join(out, "demo.trace"),
           "demo: walk, run, crouched walk, jump, lift and hold, drop and get up, walk again",
           33.0, sp, ht, demo_touch, lift=jump_lift(16.0, 0.3, 0.35, 0.3), side=demo_side)
+    world_traces(out)
+
+
+def world_traces(out):
+    """The world's scenarios (issue 14), replayed with a scene of content/scenes/ (puppet-run
+    --scene): the puppet is held still, lowered next to an object (the machine's pick_up),
+    carries it, and is let go (carry puts it down)."""
+    grab = lambda t0, t1: (lambda t: t0 <= t < t1)
+    # pick_up.scene.yaml: the toy ball lies 0.35 m behind the puppet. Lower the phone 0.6 m
+    # (crouch): the puppet turns round and picks it up; stand up, walk 1.5 m on with it at
+    # 0.3 m/s the way it now faces (-Z: the phone steps back), stop and let go: it is put
+    # down.
+    sp = Path(0.0).hold(5.0).to(0.3, 6.0).hold(10.0).to(0.0, 11.0).hold(12.0)
+    ht = Path(STAND).hold(1.0).to(STAND - 0.6, 2.0).hold(4.0).to(STAND, 5.0).hold(12.0)
+    write(os.path.join(out, "pick_up_behind.trace"),
+          "pick up the toy ball from behind (pick_up.scene.yaml), carry it 1.5 m, let go (put down)",
+          12.5, sp, ht, grab(0.5, 12.0), heading=lambda t: math.pi)
 
 
 def sweep(out, levels, height=None):

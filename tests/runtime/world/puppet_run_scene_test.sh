@@ -23,7 +23,7 @@ case "$first" in
     echo "ok   first frame: toy ball at 0.8634 m (0.863398), bearing 148 deg";;
   *) echo "FAIL: first frame world: ${first##*\"world\"}"; fail=1;;
 esac
-sed 's/,"world":{[^}]*}//' "$work/scene.jsonl" > "$work/stripped.jsonl"
+sed 's/,"world":{[^}]*}//; s/,"objects":\[.*\]\]//' "$work/scene.jsonl" > "$work/stripped.jsonl"
 cmp -s "$work/stripped.jsonl" "$work/plain.jsonl" && echo "ok   same frames as without the scene" \
   || { echo "FAIL: the scene changed the frames"; fail=1; }
 if out=$("$run" "$pack" --sm "$sm" --trace "$trace" --scene "$scene" --character nobody -q 2>&1); then

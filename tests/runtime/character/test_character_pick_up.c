@@ -1,0 +1,291 @@
+/* test_character_pick_up.c: picking up through the whole character (issue 14): the baked
+ * puppet (runtime/character/bake_puppet) with its own machine (content/puppet/puppet.sm.yaml),
+ * a world holding one small ball, a phone that grabs the puppet and lowers it (the
+ * machine's locomotion -> pick_up -> carry). For 8 approach directions (the ball at 45
+ * degree steps round the puppet, behind it included) and 3 heights (on the floor, knee,
+ * table), at the frame of the grasp: the hand (the output pose's, after the transition
+ * blend) within 1 cm of the ball's grab point, and over the whole run no joint
+ * acceleration above the locomotion's own largest (the speed sweep through the same
+ * machine, pp_motion). Then the release: let go while still (put down on the floor) and
+ * while the phone swings (thrown, landing later), a ball put down on top of another
+ * stays (stacked), and the rerun is bitwise identical. Prints the figures. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "pp_character.h"
+#include "pp_motion.h"
+#include "pp_pack.h"
+#include "pp_test.h"
+#include "pp_trace.h"
+#include "pp_world.h"
+
+#define DT (1.0f / 60.0f)
+#define STAND 1.2f
+
+static pp_pack *g_pack;
+static pp_sm_def *g_sm;
+static pp_character_def *g_def;
+static float g_loco_accel;     /* the locomotion's own largest joint acceleration, m/s^2 */
+
+static float ramp(float t, float t0, float t1, float a, float b) {
+    if (t <= t0) return a;
+    if (t >= t1) return b;
+    const float s = 0.5f - 0.5f * cosf(PP_PI * (t - t0) / (t1 - t0));
+    return a + (b - a) * s;
+}
+
+/* The phone 1 m behind the puppet (which faces +Z at the origin) at the standing height,
+ * pointing at it; touch from 0.5 s until release_t; lowered 0.6 m between 1 and 2 s; from
+ * swing_t on it swings sideways at 3 m/s (a throw). */
+static pp_phone_sample phone_at(float t, float release_t, float swing_t) {
+    pp_phone_sample s;
+    memset(&s, 0, sizeof s);
+    s.time = t;
+    const float x = t > swing_t ? 3.0f * (t - swing_t) : 0.0f;
+    s.position = pp_v3(x, ramp(t, 1.0f, 2.0f, STAND, STAND - 0.6f), -1.0f);
+    s.orientation = (pp_quat){0.0f, 1.0f, 0.0f, 0.0f};
+    s.touch = t >= 0.5f && t < release_t;
+    return s;
+}
+
+static uint32_t add_ball(pp_world *w, pp_vec3 at, float r, pp_object_kind kind) {
+    pp_world_object o;
+    memset(&o, 0, sizeof o);
+    o.kind = kind;
+    o.shape = PP_SHAPE_SPHERE;
+    o.position = at;
+    o.rotation = pp_quat_identity();
+    o.radius = o.max_radius = r;
+    o.half_extents = pp_v3(r, r, r);
+    o.held_by = -1;
+    uint32_t i = 0;
+    PP_CHECK(pp_world_add_object(w, &o, &i) == PP_OK);
+    return i;
+}
+
+typedef struct run_out {
+    bool grasped;
+    float grasp_time, error;
+    float accel;               /* the run's largest joint acceleration (animated frames) */
+    float accel_time;          /* where */
+    uint32_t accel_joint;
+    char states[256];
+    pp_vec3 end_position;      /* the ball at the end */
+    int32_t end_held, end_rests_on;
+    bool flew;
+    uint64_t hash;             /* of every frame's joints (determinism) */
+} run_out;
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = (const unsigned char *)p;
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+/* One run: the ball `obj` of w, the phone as phone_at; duration s. */
+static void run(pp_world *w, uint32_t obj, float duration, float release_t, float swing_t, run_out *out) {
+    memset(out, 0, sizeof *out);
+    out->hash = 1469598103934665603ull;
+    pp_character_desc cd;
+    memset(&cd, 0, sizeof cd);
+    pp_world_fill_stick_desc(w, &cd.stick);
+    cd.world = w;
+    cd.world_slot = 0;
+    pp_character *ch = NULL;
+    pp_diag d = {0};
+    PP_CHECK_MSG(pp_character_create(g_def, &cd, &ch, &d) == PP_OK, "%s", d.message);
+    if (!ch) return;
+    pp_motion_check mc;
+    PP_CHECK(pp_motion_check_init(&mc, g_def, NULL) == PP_OK);
+    const pp_vec3 grab = pp_world_object_grab_point(&w->objects[obj]);
+    size_t sl = 0;
+    const int steps = (int)(duration / DT);
+    for (int k = 0; k < steps; ++k) {
+        const pp_phone_sample s = phone_at((float)k * DT, release_t, swing_t);
+        pp_character_frame f;
+        pp_result r = pp_character_update(ch, &s, DT, &f, NULL, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+        if (r != PP_OK) break;
+        const pp_aabb b = pp_character_bounds(ch);
+        pp_world_set_character_bounds(w, 0, &b);
+        pp_world_step(w, DT);
+        out->flew = out->flew || w->objects[obj].flying;
+        if (k == 0 || f.state_changed) {
+            int n = snprintf(out->states + sl, sizeof out->states - sl, "%s%s", k ? ">" : "", f.state_name);
+            if (n > 0 && (size_t)n < sizeof out->states - sl) sl += (size_t)n;
+        }
+        PP_CHECK(pp_motion_check_add(&mc, &f, DT) == PP_OK);
+        out->hash = fnv(out->hash, f.world, sizeof(pp_mat4) * f.joint_count);
+        const pp_world_object *o = &w->objects[obj];
+        if (!out->grasped && o->held_by == 0 && o->attach_joint >= 0) {
+            out->grasped = true;
+            out->grasp_time = (float)k * DT;
+            out->error = pp_v3_len(pp_v3_sub(pp_mat4_translation(&f.world[o->attach_joint]), grab));
+        }
+    }
+    pp_motion_summary ms;
+    pp_motion_check_finish(&mc, &ms);
+    out->accel = ms.animated.accel.value;
+    out->accel_time = (float)ms.animated.accel.time;
+    out->accel_joint = ms.animated.accel.joint;
+    pp_motion_check_free(&mc);
+    out->end_position = w->objects[obj].position;
+    out->end_held = w->objects[obj].held_by;
+    out->end_rests_on = w->objects[obj].rests_on;
+    pp_character_destroy(ch);
+}
+
+/* The locomotion's own: the speed sweep (walk, run, crouched walk) through the machine. */
+static void test_locomotion_reference(void) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/content/puppet/traces/speed_sweep.trace", PP_SOURCE_DIR);
+    pp_trace tr;
+    pp_diag d = {0};
+    PP_CHECK_MSG(pp_trace_load_file(path, NULL, &tr, &d) == PP_OK, "%s", d.message);
+    pp_character *ch = NULL;
+    PP_CHECK(pp_character_create(g_def, NULL, &ch, &d) == PP_OK);
+    pp_motion_check mc;
+    PP_CHECK(pp_motion_check_init(&mc, g_def, NULL) == PP_OK);
+    uint32_t n = 0;
+    PP_CHECK(pp_trace_step_count(&tr, DT, &n, &d) == PP_OK);
+    for (uint32_t k = 0; k < n; ++k) {
+        pp_phone_sample s;
+        pp_trace_sample_at(&tr, pp_trace_start(&tr) + (double)k * DT, &s);
+        pp_character_frame f;
+        PP_CHECK(pp_character_update(ch, &s, DT, &f, NULL, &d) == PP_OK);
+        PP_CHECK(strcmp(f.state_name, "locomotion") == 0);
+        pp_motion_check_add(&mc, &f, DT);
+    }
+    pp_motion_summary ms;
+    pp_motion_check_finish(&mc, &ms);
+    g_loco_accel = ms.animated.accel.value;
+    printf("  locomotion's own largest joint acceleration (speed sweep, %u frames): %.1f m/s^2\n", n,
+           (double)g_loco_accel);
+    PP_CHECK(g_loco_accel > 10.0f);
+    pp_motion_check_free(&mc);
+    pp_character_destroy(ch);
+    pp_trace_free(&tr);
+}
+
+static void test_directions_and_heights(void) {
+    static const float heights[3] = {0.06f, 0.40f, 0.70f};
+    const float r = 0.06f, dist = 0.35f;
+    float worst = 0.0f, worst_accel = 0.0f, slowest = 0.0f;
+    int grasps = 0;
+    printf("  %-9s %-7s %10s %9s %10s\n", "bearing", "height", "error mm", "grasp s", "accel m/s2");
+    for (int hi = 0; hi < 3; ++hi)
+        for (int k = 0; k < 8; ++k) {
+            const float a = (float)k * PP_PI / 4.0f;   /* from the facing (+Z), + = left (+X) */
+            pp_world w;
+            pp_world_init(&w, NULL);
+            const uint32_t obj = add_ball(&w, pp_v3(dist * sinf(a), heights[hi], dist * cosf(a)), r, PP_OBJECT_PROP);
+            run_out o;
+            run(&w, obj, 4.0f, 100.0f, 100.0f, &o);
+            printf("  %-9.0f %-7.2f %10.4f %9.3f %10.1f  %s\n", (double)(k * 45), (double)heights[hi],
+                   (double)(o.error * 1000.0f), (double)o.grasp_time, (double)o.accel, o.states);
+            PP_CHECK_MSG(o.grasped, "bearing %d, height %.2f: no grasp (%s)", k * 45, (double)heights[hi], o.states);
+            PP_CHECK_MSG(strcmp(o.states, "locomotion>pick_up>carry") == 0, "states %s", o.states);
+            PP_CHECK_MSG(o.error < 0.01f, "bearing %d, height %.2f: hand %.4f m from the grab point", k * 45,
+                         (double)heights[hi], (double)o.error);
+            PP_CHECK_MSG(o.accel <= g_loco_accel, "bearing %d, height %.2f: joint acceleration %.1f > locomotion's %.1f",
+                         k * 45, (double)heights[hi], (double)o.accel, (double)g_loco_accel);
+            grasps += o.grasped;
+            worst = fmaxf(worst, o.error);
+            worst_accel = fmaxf(worst_accel, o.accel);
+            slowest = fmaxf(slowest, o.grasp_time);
+        }
+    printf("  %d of 24 grasps; hand to grab point at the grasp: worst %.4f mm; largest joint acceleration %.1f m/s^2 "
+           "(locomotion's own %.1f, ratio %.2f); slowest grasp %.2f s after the start\n",
+           grasps, (double)(worst * 1000.0f), (double)worst_accel, (double)g_loco_accel,
+           (double)(worst_accel / g_loco_accel), (double)slowest);
+}
+
+/* Let go still: put down on the floor where the hand is; swung: thrown (flies, lands on
+ * the floor farther on); put down over another ball: it rests on its top. */
+static void test_release(void) {
+    pp_world w;
+    pp_world_init(&w, NULL);
+    uint32_t obj = add_ball(&w, pp_v3(0.0f, 0.06f, -0.35f), 0.06f, PP_OBJECT_PROP);
+    run_out o;
+    run(&w, obj, 5.0f, 3.5f, 100.0f, &o);
+    printf("  let go still: %s, the ball at (%.3f, %.3f, %.3f), held %d\n", o.states, (double)o.end_position.x,
+           (double)o.end_position.y, (double)o.end_position.z, o.end_held);
+    PP_CHECK(strcmp(o.states, "locomotion>pick_up>carry>locomotion") == 0);
+    PP_CHECK(o.end_held == -1 && !o.flew);
+    PP_CHECK(fabsf(o.end_position.y - 0.06f) < 1e-5f);   /* on the floor */
+
+    pp_world_init(&w, NULL);
+    obj = add_ball(&w, pp_v3(0.0f, 0.06f, -0.35f), 0.06f, PP_OBJECT_PROP);
+    run(&w, obj, 6.0f, 3.3f, 3.0f, &o);
+    printf("  let go swinging: %s, thrown %s, the ball at (%.3f, %.3f, %.3f)\n", o.states, o.flew ? "yes" : "no",
+           (double)o.end_position.x, (double)o.end_position.y, (double)o.end_position.z);
+    PP_CHECK(o.flew);
+    PP_CHECK(o.end_held == -1 && !w.objects[obj].flying && fabsf(o.end_position.y - 0.06f) < 1e-5f);
+
+    /* stacking: a ball carried and let go over a bigger one stays on its top */
+    pp_world_init(&w, NULL);
+    obj = add_ball(&w, pp_v3(0.0f, 0.06f, -0.35f), 0.06f, PP_OBJECT_SNOWBALL);
+    run_out first;
+    run(&w, obj, 3.2f, 100.0f, 100.0f, &first);   /* carrying it, the puppet stands still */
+    PP_CHECK(first.grasped);
+    const pp_vec3 held = w.objects[obj].position;
+    const uint32_t base = add_ball(&w, pp_v3(held.x + 0.05f, held.y - 0.06f - 0.15f, held.z), 0.15f, PP_OBJECT_SNOWBALL);
+    pp_world_put_down(&w, obj);
+    pp_world_step(&w, DT);
+    printf("  put down over a ball: rests on %d at (%.3f, %.3f, %.3f)\n", w.objects[obj].rests_on,
+           (double)w.objects[obj].position.x, (double)w.objects[obj].position.y, (double)w.objects[obj].position.z);
+    PP_CHECK(w.objects[obj].rests_on == (int32_t)base);
+    PP_CHECK(fabsf(w.objects[obj].position.y - (w.objects[base].position.y + 0.15f + 0.06f)) < 1e-5f);
+}
+
+/* Let go during the reach: it gives up (back to locomotion, holding nothing), without a
+ * pop. */
+static void test_give_up(void) {
+    pp_world w;
+    pp_world_init(&w, NULL);
+    const uint32_t obj = add_ball(&w, pp_v3(0.2f, 0.06f, -0.3f), 0.06f, PP_OBJECT_PROP);
+    run_out o;
+    run(&w, obj, 4.0f, 2.0f, 100.0f, &o);   /* after the turn (turn_time 0.4 s from 1.5 s), before the grasp (2.1 s) */
+    printf("  let go during the reach: %s, grasped %s, largest joint acceleration %.1f m/s^2 (joint %u at %.3f s)\n",
+           o.states, o.grasped ? "yes" : "no", (double)o.accel, o.accel_joint, (double)o.accel_time);
+    PP_CHECK(!o.grasped && strcmp(o.states, "locomotion>pick_up>locomotion") == 0);
+    PP_CHECK(w.objects[obj].held_by == -1);
+    PP_CHECK_MSG(o.accel <= g_loco_accel, "%.1f > %.1f", (double)o.accel, (double)g_loco_accel);
+}
+
+static void test_determinism(void) {
+    run_out a, b;
+    pp_world w;
+    pp_world_init(&w, NULL);
+    uint32_t obj = add_ball(&w, pp_v3(0.2f, 0.06f, -0.3f), 0.06f, PP_OBJECT_PROP);
+    run(&w, obj, 5.0f, 3.3f, 3.0f, &a);
+    pp_world_init(&w, NULL);
+    obj = add_ball(&w, pp_v3(0.2f, 0.06f, -0.3f), 0.06f, PP_OBJECT_PROP);
+    run(&w, obj, 5.0f, 3.3f, 3.0f, &b);
+    PP_CHECK(a.hash == b.hash);
+    PP_CHECK(memcmp(&a.end_position, &b.end_position, sizeof a.end_position) == 0);
+}
+
+int main(void) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/test-tmp/character/puppet.pack", PP_BINARY_DIR);
+    FILE *f = fopen(path, "rb");
+    if (!f) pp_test_skip("no baked puppet (runtime/character/bake_puppet makes it with puppet-bake)");
+    fclose(f);
+    pp_diag d = {0};
+    if (pp_pack_load_file(path, NULL, &g_pack, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    char sm[512];
+    snprintf(sm, sizeof sm, "%s/content/puppet/puppet.sm.yaml", PP_SOURCE_DIR);
+    if (pp_sm_def_load_file(sm, NULL, &g_sm, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    if (pp_character_def_create(g_pack, g_sm, NULL, &g_def, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
+    PP_RUN(test_locomotion_reference);
+    PP_RUN(test_directions_and_heights);
+    PP_RUN(test_release);
+    PP_RUN(test_give_up);
+    PP_RUN(test_determinism);
+    pp_character_def_destroy(g_def);
+    pp_sm_def_destroy(g_sm);
+    pp_pack_destroy(g_pack);
+    return pp_test_finish();
+}
