@@ -16,7 +16,7 @@ set_target_properties(pp_character PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Public headers compile as C and as C++.
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/pp_character_headers_check.cc
-     CONTENT "#include \"pp_character.h\"\n#include \"pp_trace.h\"\n#include \"pp_logic.h\"\n#include \"logic_pick_up.h\"\n#include \"logic_carry.h\"\n#include \"logic_locomotion.h\"\n#include \"logic_clip.h\"\n#include \"logic_jump.h\"\n#include \"logic_ragdoll.h\"\n#include \"logic_get_up.h\"\nint pp_character_headers_check_cc() { return 0; }\n")
+     CONTENT "#include \"pp_character.h\"\n#include \"pp_trace.h\"\n#include \"pp_logic.h\"\n#include \"logic_pick_up.h\"\n#include \"logic_carry.h\"\n#include \"logic_locomotion.h\"\n#include \"logic_clip.h\"\n#include \"logic_jump.h\"\n#include \"logic_ragdoll.h\"\n#include \"logic_get_up.h\"\n#include \"logic_roll.h\"\nint pp_character_headers_check_cc() { return 0; }\n")
 add_library(pp_character_headers_check OBJECT ${CMAKE_BINARY_DIR}/pp_character_headers_check.cc)
 target_include_directories(pp_character_headers_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime ${CMAKE_SOURCE_DIR}/runtime/world
                            ${CMAKE_SOURCE_DIR}/runtime/character)
@@ -60,7 +60,7 @@ if(TARGET puppet-bake AND TARGET test_puppet)
   set_tests_properties(runtime/character/bake_puppet PROPERTIES FIXTURES_SETUP character_puppet TIMEOUT 300)
   set_tests_properties(runtime/character/test_puppet PROPERTIES FIXTURES_REQUIRED character_puppet)
   # the world's logics through the whole character on the baked puppet (issue 14)
-  set_tests_properties(runtime/character/test_character_pick_up PROPERTIES FIXTURES_REQUIRED character_puppet)
+  set_tests_properties(runtime/character/test_character_world PROPERTIES FIXTURES_REQUIRED character_puppet)
 endif()
 
 # The paper's machine (content/puppet/puppet.sm.yaml) on the baked puppet: every scenario

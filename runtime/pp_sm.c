@@ -35,7 +35,7 @@ static const pp_expr_type var_types[PP_SM_VAR_COUNT_] = {
     PP_EXPR_BOOL, PP_EXPR_BOOL,
 };
 static const char *const logic_names[PP_SM_LOGIC_COUNT_] = {"locomotion", "clip", "jump", "ragdoll", "get_up",
-                                                                  "pick_up", "carry"};
+                                                                  "pick_up", "carry", "roll"};
 
 const char *pp_sm_var_name(pp_sm_var var) {
     return (unsigned)var < (unsigned)PP_SM_VAR_COUNT_ ? var_names[var] : NULL;
@@ -101,6 +101,12 @@ static const param_spec param_specs[] = {
     {PP_SM_LOGIC_CARRY, "stride_match", P_NUM_OR_OFF, OFF(carry.locomotion.stride_match), 0.0f, NULL, 1.0f, 8.0f},
     {PP_SM_LOGIC_CARRY, "foot_ik", P_BOOL, OFF(carry.locomotion.foot_ik), 0.0f, NULL, 0, 1},
     {PP_SM_LOGIC_CARRY, "throw_speed", P_NUM, OFF(carry.throw_speed), 1.5f, NULL, 0.0f, 100.0f},
+    {PP_SM_LOGIC_ROLL, "blendspace", P_STR, OFF(roll.locomotion.blendspace), 0, "locomotion", 0, 0},
+    {PP_SM_LOGIC_ROLL, "turn_rate", P_NUM, OFF(roll.locomotion.turn_rate), 10.0f, NULL, 0.0f, 1000.0f},
+    {PP_SM_LOGIC_ROLL, "facing_min_speed", P_NUM, OFF(roll.locomotion.facing_min_speed), 0.1f, NULL, 0.0f, 100.0f},
+    {PP_SM_LOGIC_ROLL, "stride_match", P_NUM_OR_OFF, OFF(roll.locomotion.stride_match), 0.0f, NULL, 1.0f, 8.0f},
+    {PP_SM_LOGIC_ROLL, "foot_ik", P_BOOL, OFF(roll.locomotion.foot_ik), 0.0f, NULL, 0, 1},
+    {PP_SM_LOGIC_ROLL, "hand_time", P_NUM, OFF(roll.hand_time), 0.3f, NULL, 0.0f, 5.0f},
 };
 #undef OFF
 #define PARAM_SPEC_COUNT (sizeof param_specs / sizeof param_specs[0])
@@ -495,7 +501,7 @@ static int load_states(build *b, const yaml_node_t *map) {
         yaml_node_t *logic = map_get(b, v, "logic");
         char lpath[160];
         snprintf(lpath, sizeof lpath, "%s.logic", path);
-        if (!logic) return errf(b, PP_ERR_SCHEMA, v, "missing required key '%s' (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry)", lpath);
+        if (!logic) return errf(b, PP_ERR_SCHEMA, v, "missing required key '%s' (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry, roll)", lpath);
         if (expect_kind(b, logic, YAML_SCALAR_NODE, lpath) < 0) return -1;
         int found = -1;
         for (int i = 0; i < PP_SM_LOGIC_COUNT_; ++i)
@@ -503,7 +509,7 @@ static int load_states(build *b, const yaml_node_t *map) {
         if (found < 0) {
             const char *best = suggest(sval(logic), slen(logic), logic_names, PP_SM_LOGIC_COUNT_);
             if (best) return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (did you mean '%s'?)", sval(logic), lpath, best);
-            return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry)",
+            return errf(b, PP_ERR_SCHEMA, logic, "unknown logic '%.64s' in %s (one of: locomotion, clip, jump, ragdoll, get_up, pick_up, carry, roll)",
                         sval(logic), lpath);
         }
         st->logic = (pp_sm_logic)found;

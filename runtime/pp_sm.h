@@ -44,6 +44,9 @@
  *   carry       the locomotion params (same defaults) and throw_speed m/s [1.5]: walks
  *               with the held object in the hand; leaving the state releases it (thrown
  *               with the hand's velocity above throw_speed, else put down)
+ *   roll        the locomotion params (same defaults) and hand_time s [0.3]: walks
+ *               pushing the snowball in front, both hands on it by IK; it rolls without
+ *               slipping and grows (pp_world_roll)
  *   Clip and blend-space names are resolved against a pack by the logic's owner.
  *
  * Context (what conditions read). Standard variables (pp_sm_var, always present) plus
@@ -148,6 +151,7 @@ typedef enum pp_sm_logic {
     PP_SM_LOGIC_GET_UP,
     PP_SM_LOGIC_PICK_UP,           /* the world: crouch, reach and grasp the nearest object */
     PP_SM_LOGIC_CARRY,             /* the world: walk with the held object in the hands */
+    PP_SM_LOGIC_ROLL,              /* the world: push a snowball with both hands, rolling it */
     PP_SM_LOGIC_COUNT_
 } pp_sm_logic;
 
@@ -184,6 +188,14 @@ typedef struct pp_sm_carry_params {
     pp_sm_locomotion_params locomotion;
     float throw_speed;
 } pp_sm_carry_params;
+/* roll (runtime/character/logic_roll.h): walks like a locomotion state (the same params;
+ * the crouched walk when the stick is low) pushing the snowball in front with both hands
+ * on it by IK, faded in over hand_time (0.3 s, [0, 5]); the ball rolls without slipping
+ * and grows (pp_world_roll). */
+typedef struct pp_sm_roll_params {
+    pp_sm_locomotion_params locomotion;
+    float hand_time;
+} pp_sm_roll_params;
 
 typedef struct pp_sm_state_info {
     const char *name;
@@ -197,6 +209,7 @@ typedef struct pp_sm_state_info {
         pp_sm_get_up_params get_up;
         pp_sm_pick_up_params pick_up;
         pp_sm_carry_params carry;
+        pp_sm_roll_params roll;
     } params;                      /* the member named by logic */
 } pp_sm_state_info;
 

@@ -105,3 +105,14 @@ if(TARGET puppet-run AND TARGET puppet-bake AND TARGET test_puppet)
   set_tests_properties(runtime/world/puppet_run_scene PROPERTIES FIXTURES_REQUIRED character_puppet
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# The world's scenario traces on the baked puppet: pick up from behind, roll a ball from
+# 0.2 to 0.5 m, stack three balls into a snowman (tests/runtime/world/world_scenarios_test.sh).
+if(TARGET puppet-run AND TARGET puppet-bake AND TARGET test_puppet)
+  add_test(NAME runtime/world/scenarios
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/world/world_scenarios_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/world/scenarios)
+  set_tests_properties(runtime/world/scenarios PROPERTIES FIXTURES_REQUIRED character_puppet
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

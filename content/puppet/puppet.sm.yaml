@@ -15,6 +15,7 @@
 #        ^                                                          |                  |
 #        +---------------- gave up (2 s, or let go) ----------------+                  |
 #        +---------------- let go: the object is put down (or thrown) -----------------+
+#   locomotion --crouched walk into a snowball in front--> roll --stood up or let go--> locomotion
 #
 # Context variables (set by the host every frame; see pp_sm_var in pp_sm.h):
 #   stick_speed, stick_height, vertical_velocity, ground_distance (numbers, m and m/s),
@@ -34,11 +35,16 @@ constants:
   flick_speed: 1.2        # m/s upward stick speed that makes a grounded puppet jump
   lift_tolerance: 0.08    # m the feet may leave the ground before the puppet goes limp
   yank_speed: 6.0         # m/s of ground speed no animation can follow
-  small_object: 0.25      # m: objects up to this radius are picked up
+  small_object: 0.25      # m: props up to this radius are picked up
+  small_snowball: 0.12    # m: snowballs up to this radius too (bigger ones are rolled)
   pick_distance: 0.5      # m from the root to the object's surface
   crouch_height: 0.9      # m: the stick below this (lowered from 1.2) asks to pick up
   still_speed: 0.3        # m/s: slower than this counts as standing by the object
   reach_height: 1.0       # m: grab points higher than this are out of the crouched puppet's reach
+  roll_distance: 0.35     # m from the root to a snowball's surface to start pushing it
+  roll_bearing: 40        # deg: the snowball within this of the facing
+  push_speed: 0.05        # m/s: walking at least this fast into it pushes it
+  stand_height: 1.0       # m: the stick above this again ends the push
 
 states:
   locomotion:
@@ -105,6 +111,17 @@ states:
       foot_ik: true
       throw_speed: 1.5        # m/s of the hand at the release above which the object flies
 
+  roll:
+    description: The crouched walk pushing a snowball, both hands on it by IK; it rolls and grows (paper 4).
+    logic: roll
+    params:
+      blendspace: locomotion
+      turn_rate: 3            # rad/s: a ball turns slowly
+      facing_min_speed: 0.1
+      stride_match: 1.5
+      foot_ik: true
+      hand_time: 0.3          # s to bring the hands onto the ball
+
 transitions:
   # Anything, yanked faster than an animation can follow, goes limp.
   - from: any
@@ -120,7 +137,7 @@ transitions:
     crossfade: 0.1
 
   # Held in the air with no jump momentum: nothing fits but the ragdoll (paper 3.2).
-  - from: [locomotion, get_up, carry, pick_up]
+  - from: [locomotion, get_up, carry, pick_up, roll]
     to: ragdoll
     when: held && ground_distance > lift_tolerance
     priority: 20
@@ -153,7 +170,7 @@ transitions:
   # The world (issue 14): brought next to a small object and lowered, the puppet picks it up.
   - from: locomotion
     to: pick_up
-    when: held && !holding && object_kind != 0 && object_size <= small_object && object_distance < pick_distance && object_height < reach_height && stick_speed < still_speed && stick_height < crouch_height
+    when: held && !holding && (object_kind == 2 && object_size <= small_object || object_kind == 1 && object_size <= small_snowball) && object_distance < pick_distance && object_height < reach_height && stick_speed < still_speed && stick_height < crouch_height
     priority: 30
     crossfade: 0.2
 
@@ -172,5 +189,17 @@ transitions:
   - from: carry
     to: locomotion
     when: "!held"
+    priority: 10
+    crossfade: 0.3
+
+  - from: locomotion
+    to: roll
+    when: held && !holding && object_kind == 1 && object_distance < roll_distance && abs(object_bearing) < roll_bearing && stick_height < crouch_height && stick_speed >= push_speed
+    priority: 25
+    crossfade: 0.3
+
+  - from: roll
+    to: locomotion
+    when: "!held || stick_height > stand_height"
     priority: 10
     crossfade: 0.3

@@ -141,27 +141,6 @@ static void find_posture(const pp_pick_up_params *p, const pp_logic_frame *f, co
     *out_drop = hi * max_drop;
 }
 
-static pp_result two_bone(pp_logic_frame *f, int32_t a, int32_t b, int32_t c, pp_vec3 target, pp_vec3 pole,
-                          bool keep_end, pp_quat end_rot) {
-    const int32_t pa = f->skeleton->parents[a];
-    pp_ik_two_bone_job job;
-    memset(&job, 0, sizeof job);
-    job.a = joint_pos(f, a);
-    job.b = joint_pos(f, b);
-    job.c = joint_pos(f, c);
-    job.a_rot = pp_logic_world_rotation(f, a);
-    job.b_rot = pp_logic_world_rotation(f, b);
-    job.c_rot = keep_end ? end_rot : pp_logic_world_rotation(f, c);
-    job.parent_rot = pa >= 0 ? pp_logic_world_rotation(f, pa) : pp_quat_axis_angle(pp_v3(0, 1, 0), f->yaw);
-    job.target = target;
-    job.pole = pole;
-    job.max_extension = 0.999f;
-    job.keep_end_rotation = keep_end;
-    job.a_local = &f->local[a].rotation;
-    job.b_local = &f->local[b].rotation;
-    job.c_local = &f->local[c].rotation;
-    return pp_ik_two_bone(&job, NULL);
-}
 
 static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     pp_pick_up_state *s = (pp_pick_up_state *)vs;
@@ -221,7 +200,7 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
         for (int i = 0; i < 2; ++i) {
             const pp_leg *l = &p->legs[i];
             if (l->foot < 0) continue;
-            if ((r = two_bone(f, l->thigh, l->shin, l->foot, feet[i], fw, true, feet_rot[i])) != PP_OK) return r;
+            if ((r = pp_logic_two_bone(f, l->thigh, l->shin, l->foot, feet[i], fw, true, feet_rot[i])) != PP_OK) return r;
         }
         if ((r = pp_logic_pose_to_world(f)) != PP_OK) return r;
     }
@@ -231,7 +210,7 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     /* rotations compose as quaternions: under a non-uniformly scaled parent (a breathing
      * chest) one solve lands a few mm off; solving again from there converges */
     for (int pass = 0; pass < IK_PASSES; ++pass) {
-        if ((r = two_bone(f, arm->upper, arm->fore, arm->hand, target, pole, false, pp_quat_identity())) != PP_OK)
+        if ((r = pp_logic_two_bone(f, arm->upper, arm->fore, arm->hand, target, pole, false, pp_quat_identity())) != PP_OK)
             return r;
         if ((r = pp_logic_pose_to_world(f)) != PP_OK) return r;
         if (pp_v3_len(pp_v3_sub(joint_pos(f, arm->hand), target)) < 1e-5f) break;

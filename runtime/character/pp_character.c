@@ -9,6 +9,7 @@
 #include "logic_jump.h"
 #include "logic_locomotion.h"
 #include "logic_ragdoll.h"
+#include "logic_roll.h"
 
 #include <assert.h>
 #include <math.h>
@@ -263,6 +264,15 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
                 e[0] = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], &ed[0]);
                 b->carry.keep_on_exit = false;
                 b->carry.throw_speed = st->params.carry.throw_speed;
+                break;
+            case PP_SM_LOGIC_ROLL:
+                b->loco = (int32_t)def->loco_count;
+                e[0] = bind_loco(def, pack_name, s, &def->locos[def->loco_count++], &ed[0]);
+                if (e[0] == PP_OK && pp_roll_params_default(sk, &b->roll) != PP_OK)
+                    e[0] = bind_error(def, s, "hand_time", PP_ERR_NOT_FOUND, &ed[0],
+                                      "state '%s': roll needs two arms (a joint named *hand* under a forearm and an "
+                                      "upper arm on each side); the skeleton of %s has none", st->name, pack_name);
+                b->roll.hand_time = st->params.roll.hand_time;
                 break;
             default: break;
             }
@@ -562,7 +572,8 @@ static void start_blend(pp_character *ch, float T, float dt) {
 static const pp_logic *logic_of(pp_sm_logic logic) {
     switch (logic) {
     case PP_SM_LOGIC_LOCOMOTION:
-    case PP_SM_LOGIC_CARRY: return &pp_logic_locomotion;
+    case PP_SM_LOGIC_CARRY:
+    case PP_SM_LOGIC_ROLL: return &pp_logic_locomotion;
     case PP_SM_LOGIC_CLIP:
     case PP_SM_LOGIC_PICK_UP: return &pp_logic_clip;
     case PP_SM_LOGIC_JUMP: return &pp_logic_jump;
@@ -576,7 +587,8 @@ static const pp_logic *logic_of(pp_sm_logic logic) {
 static void *logic_state(pp_character *ch, pp_sm_logic logic) {
     switch (logic) {
     case PP_SM_LOGIC_LOCOMOTION:
-    case PP_SM_LOGIC_CARRY: return &ch->logic_locomotion;
+    case PP_SM_LOGIC_CARRY:
+    case PP_SM_LOGIC_ROLL: return &ch->logic_locomotion;
     case PP_SM_LOGIC_CLIP:
     case PP_SM_LOGIC_PICK_UP: return &ch->logic_clip;
     case PP_SM_LOGIC_JUMP: return &ch->logic_jump;
@@ -592,11 +604,14 @@ static const pp_logic *overlay_of(pp_character *ch, uint32_t state, void **out_s
     switch (b->logic) {
     case PP_SM_LOGIC_PICK_UP: *out_state = &ch->logic_pick_up; *out_params = &b->pick; return &pp_logic_pick_up;
     case PP_SM_LOGIC_CARRY: *out_state = &ch->logic_carry; *out_params = &b->carry; return &pp_logic_carry;
+    case PP_SM_LOGIC_ROLL: *out_state = &ch->logic_roll; *out_params = &b->roll; return &pp_logic_roll;
     default: *out_state = NULL; *out_params = NULL; return NULL;
     }
 }
 
-static bool follows_stick(pp_sm_logic logic) { return logic == PP_SM_LOGIC_LOCOMOTION || logic == PP_SM_LOGIC_CARRY; }
+static bool follows_stick(pp_sm_logic logic) {
+    return logic == PP_SM_LOGIC_LOCOMOTION || logic == PP_SM_LOGIC_CARRY || logic == PP_SM_LOGIC_ROLL;
+}
 
 /* The frame a logic of `state` sees: the character's placement (written back after the
  * call), its pose buffer, world and dt. */

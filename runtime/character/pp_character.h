@@ -76,6 +76,10 @@
  *                  that grasped it; leaving the state releases it: thrown with the hand's
  *                  velocity when faster than throw_speed, else put down on what is under
  *                  it (floor, box, another snowball: stacking) - logic_carry.h.
+ *      roll        walks like locomotion (its params; crouched when the stick is low)
+ *                  pushing the snowball in front: it keeps its place relative to the
+ *                  character, rolled there without slipping and growing (pp_world_roll),
+ *                  both hands on its surface by IK - logic_roll.h.
  *      get_up      the character is placed where the ragdoll lies (pp_ragdoll_ground_frame:
  *                  pelvis on the ground, facing pelvis -> head), the ragdoll pose is
  *                  re-expressed in that placement, and face_up_clip (face_down_clip when

@@ -26,6 +26,7 @@
 #include "pp_logic.h"
 #include "logic_carry.h"
 #include "logic_pick_up.h"
+#include "logic_roll.h"
 
 #ifdef PP_HAVE_PHYSICS
 #include "pp_ragdoll.h"
@@ -57,6 +58,7 @@ typedef struct state_bind {
     const pp_clip *clip, *clip2;         /* clip / jump (mid, landing) / get_up (up, down) / pick_up (pose) */
     pp_pick_up_params pick;              /* pick_up: the sm params and the skeleton's arms, legs, spine */
     pp_carry_params carry;               /* carry */
+    pp_roll_params roll;                 /* roll: the arms */
 } state_bind;
 
 struct pp_character_def {
@@ -144,6 +146,7 @@ struct pp_character {
     pp_clip_logic_state logic_get_up;
     pp_pick_up_state logic_pick_up;      /* the world's logics, over the output pose */
     pp_carry_state logic_carry;
+    pp_roll_state logic_roll;
     /* after a pick_up moved the root off the stick, the stick-following logics' root
      * returns onto the stick over ROOT_RETURN_TIME (the offset decays like a transition) */
     bool overlay_ok;                     /* the world's logic of this state entered */

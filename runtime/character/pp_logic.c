@@ -5,6 +5,7 @@
 #include <ctype.h>
 #include <string.h>
 
+#include "pp_ik.h"
 #include "pp_pose.h"
 
 static bool has_hand(const char *name) {
@@ -74,4 +75,26 @@ pp_quat pp_logic_world_rotation(const pp_logic_frame *f, int32_t joint) {
     pp_quat q = pp_quat_identity();
     for (int32_t i = joint; i >= 0; i = f->skeleton->parents[i]) q = pp_quat_mul(f->local[i].rotation, q);
     return pp_quat_normalize(pp_quat_mul(pp_quat_axis_angle(pp_v3(0, 1, 0), f->yaw), q));
+}
+
+pp_result pp_logic_two_bone(pp_logic_frame *f, int32_t a, int32_t b, int32_t c, pp_vec3 target, pp_vec3 pole,
+                          bool keep_end, pp_quat end_rot) {
+    const int32_t pa = f->skeleton->parents[a];
+    pp_ik_two_bone_job job;
+    memset(&job, 0, sizeof job);
+    job.a = pp_mat4_translation(&f->model[a]);
+    job.b = pp_mat4_translation(&f->model[b]);
+    job.c = pp_mat4_translation(&f->model[c]);
+    job.a_rot = pp_logic_world_rotation(f, a);
+    job.b_rot = pp_logic_world_rotation(f, b);
+    job.c_rot = keep_end ? end_rot : pp_logic_world_rotation(f, c);
+    job.parent_rot = pa >= 0 ? pp_logic_world_rotation(f, pa) : pp_quat_axis_angle(pp_v3(0, 1, 0), f->yaw);
+    job.target = target;
+    job.pole = pole;
+    job.max_extension = 0.999f;
+    job.keep_end_rotation = keep_end;
+    job.a_local = &f->local[a].rotation;
+    job.b_local = &f->local[b].rotation;
+    job.c_local = &f->local[c].rotation;
+    return pp_ik_two_bone(&job, NULL);
 }

@@ -78,6 +78,12 @@ pp_mat4 pp_logic_root_matrix(pp_vec3 root, float yaw);
 pp_result pp_logic_pose_to_world(pp_logic_frame *frame);
 /* World rotation of joint j in frame->local under the placement (uniform scale). */
 pp_quat pp_logic_world_rotation(const pp_logic_frame *frame, int32_t joint);
+/* Two-bone IK (pp_ik.h) on the chain a -> b -> c of frame->local, whose world matrices
+ * frame->model holds: c onto target, the middle joint bent towards pole, within 0.999 of
+ * the chain's length; keep_end: c keeps the world rotation end_rot. Writes the three local
+ * rotations (frame->model is stale afterwards: pp_logic_pose_to_world). */
+pp_result pp_logic_two_bone(pp_logic_frame *frame, int32_t a, int32_t b, int32_t c, pp_vec3 target, pp_vec3 pole,
+                            bool keep_end, pp_quat end_rot);
 
 #ifdef __cplusplus
 }

@@ -472,3 +472,47 @@ void pp_world_context_write(const pp_world_context *c, float *v) {
     v[PP_SM_VAR_HOLDING] = c->holding ? 1.0f : 0.0f;
     v[PP_SM_VAR_BOX_CONTACT] = c->box_contact ? 1.0f : 0.0f;
 }
+
+pp_result pp_world_grab_begin(pp_world *w, pp_vec3 p, pp_quat q, pp_vec3 forward, float max_distance, pp_world_grab *out) {
+    assert(w && out);
+    memset(out, 0, sizeof *out);
+    out->object = -1;
+    if (!finite3(p) || !finite3(forward) || !(pp_quat_dot(q, q) > 0.25f) || !(max_distance > 0.0f))
+        return PP_ERR_INVALID_ARGUMENT;
+    q = pp_quat_normalize(q);
+    pp_world_hit hit;
+    pp_result r = pp_world_ray_cast(w, p, pp_quat_rotate(q, forward), max_distance, &hit);
+    if (r != PP_OK) return r;
+    if (hit.kind != PP_WORLD_HIT_OBJECT || hit.index < 0 || !is_free(&w->objects[hit.index])) return PP_ERR_NOT_FOUND;
+    pp_world_object *o = &w->objects[hit.index];
+    const pp_quat inv = pp_quat_conjugate(q);
+    out->object = hit.index;
+    out->offset = pp_quat_rotate(inv, pp_v3_sub(o->position, p));
+    out->rotation = pp_quat_normalize(pp_quat_mul(inv, o->rotation));
+    o->held_by = PP_WORLD_PHONE;
+    o->attach_joint = -1;
+    o->rests_on = -1;
+    return PP_OK;
+}
+
+void pp_world_grab_move(pp_world *w, pp_world_grab *g, pp_vec3 p, pp_quat q) {
+    assert(w && g);
+    if (g->object < 0 || (uint32_t)g->object >= w->object_count || !finite3(p) || !(pp_quat_dot(q, q) > 0.25f)) return;
+    pp_world_object *o = &w->objects[g->object];
+    q = pp_quat_normalize(q);
+    const pp_vec3 want = pp_v3_add(p, pp_quat_rotate(q, g->offset));
+    pp_world_segment seg;
+    const float h = half_height(o);
+    if (pp_world_shorten_segment(w, p, want, h, 0.05f, &seg) != PP_OK) return;
+    o->position = seg.end;
+    if (o->position.y < w->floor_y + h) o->position.y = w->floor_y + h;
+    o->rotation = pp_quat_normalize(pp_quat_mul(q, g->rotation));
+    g->shortened = seg.shortened;
+}
+
+void pp_world_grab_end(pp_world *w, pp_world_grab *g) {
+    assert(w && g);
+    if (g->object >= 0 && (uint32_t)g->object < w->object_count && w->objects[g->object].held_by == PP_WORLD_PHONE)
+        pp_world_put_down(w, (uint32_t)g->object);
+    g->object = -1;
+}

@@ -140,6 +140,29 @@ typedef struct pp_world_stack {
 /* Every stack of at least two objects, bottom index order; at most cap written,
  * *out_count the number found (may exceed cap). */
 void pp_world_find_stacks(const pp_world *world, pp_world_stack *out, uint32_t cap, uint32_t *out_count);
+
+/* The phone's own grab (paper 3.1): the MotionStick pointing at an object grabs it; the
+ * object keeps its distance and rotation to the phone, and the stick shortens on contact
+ * with the floor and the boxes (pp_world_shorten_segment, the object's half height of
+ * clearance), never passing through them; let go, it is put down (pp_world_put_down: on
+ * the floor, a box, or the object under it - stacking). An object the phone holds has
+ * held_by PP_WORLD_PHONE. The host calls begin on a touch down that the character's stick
+ * did not take, move every frame while touching, end on the touch up. */
+#define PP_WORLD_PHONE PP_WORLD_MAX_CHARACTERS
+typedef struct pp_world_grab {
+    int32_t object;            /* -1: holds nothing */
+    pp_vec3 offset;            /* the object's centre in the phone's frame at the grab */
+    pp_quat rotation;          /* its rotation in the phone's frame */
+    bool shortened;            /* the last move met the floor or a box */
+} pp_world_grab;
+/* Casts the ray from the phone (forward: the pointing direction in the phone's frame,
+ * e.g. (0, 0, -1)) up to max_distance; the first thing it meets being a free object, the
+ * phone holds it (PP_OK, out->object its index). Anything else: PP_ERR_NOT_FOUND, out->object
+ * -1. PP_ERR_INVALID_ARGUMENT for non-finite poses. */
+pp_result pp_world_grab_begin(pp_world *world, pp_vec3 phone_position, pp_quat phone_orientation, pp_vec3 forward,
+                              float max_distance, pp_world_grab *out);
+void pp_world_grab_move(pp_world *world, pp_world_grab *grab, pp_vec3 phone_position, pp_quat phone_orientation);
+void pp_world_grab_end(pp_world *world, pp_world_grab *grab);
 /* Rolls a free snowball on the floor by the horizontal displacement (its y is ignored):
  * without slipping, growing with the distance rolled.
  *   Growth law: the ball picks up the snow under its contact strip, whose width grows with

@@ -243,12 +243,23 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     r = pp_trace_step_count(trace, dt, &step_count, diag);
     const uint64_t steps = step_count;
     size_t slen = 0;
+    pp_world_grab grab = {-1, {0, 0, 0}, {0, 0, 0, 1}, false};
+    bool touch_prev = false;
     for (uint64_t k = 0; k < steps && r == PP_OK; ++k) {
         pp_phone_sample s;
         pp_trace_sample_at(trace, t0 + (double)k * dt, &s);
         pp_character_frame f;
         r = pp_character_update(ch, &s, (float)dt, &f, NULL, diag);
         if (r != PP_OK) break;
+        if (g_scene) {
+            /* the phone's own grab: a touch down the character's stick did not take grabs the
+             * object the phone points at; it follows the phone until the touch up */
+            if (s.touch && !touch_prev && !pp_character_stick(ch)->held)
+                (void)pp_world_grab_begin(&world, s.position, s.orientation, pp_v3(0, 0, -1), 20.0f, &grab);
+            if (s.touch && grab.object >= 0) pp_world_grab_move(&world, &grab, s.position, s.orientation);
+            if (!s.touch && grab.object >= 0) pp_world_grab_end(&world, &grab);
+            touch_prev = s.touch;
+        }
         if (k == 0 || f.state_changed) {
             int n = snprintf(out->states + slen, sizeof out->states - slen, "%s%s", k ? ">" : "", f.state_name);
             if (n > 0 && (size_t)n < sizeof out->states - slen) slen += (size_t)n;

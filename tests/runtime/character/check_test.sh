@@ -16,7 +16,7 @@ has() { printf '%s\n' "$1" | grep -qF -- "$2"; }
 # the paper's machine: clean, and its graph
 rm -f "$work/puppet.dot"
 out=$("$run" --check "$pack" --sm "$src/content/puppet/puppet.sm.yaml" --dot "$work/puppet.dot" 2>&1); rc=$?
-if [ $rc -eq 0 ] && has "$out" "0 error(s), 0 warning(s); 6 states, 14 transitions" && head -1 "$work/puppet.dot" | grep -q '^digraph'
+if [ $rc -eq 0 ] && has "$out" "0 error(s), 0 warning(s); 7 states, 17 transitions" && head -1 "$work/puppet.dot" | grep -q '^digraph'
 then ok "puppet.sm.yaml checks clean, graph written"; else bad "puppet.sm.yaml: rc $rc" "$out"; fi
 
 # three binding errors and three warnings, all reported

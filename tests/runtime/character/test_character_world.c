@@ -1,4 +1,5 @@
-/* test_character_pick_up.c: picking up through the whole character (issue 14): the baked
+/* test_character_world.c: the world's logics through the whole character (issue 14). First
+ * picking up: the baked
  * puppet (runtime/character/bake_puppet) with its own machine (content/puppet/puppet.sm.yaml),
  * a world holding one small ball, a phone that grabs the puppet and lowers it (the
  * machine's locomotion -> pick_up -> carry). For 8 approach directions (the ball at 45
@@ -8,7 +9,11 @@
  * acceleration above the locomotion's own largest (the speed sweep through the same
  * machine, pp_motion). Then the release: let go while still (put down on the floor) and
  * while the phone swings (thrown, landing later), a ball put down on top of another
- * stays (stacked), and the rerun is bitwise identical. Prints the figures. */
+ * stays (stacked), and the rerun is bitwise identical. Then rolling (roll.scene.yaml,
+ * roll_ball.trace): the ball grows from 0.2 to 0.5 m by r^2 = r0^2 + growth * distance
+ * (bounded), turns by distance / radius every frame (no slipping), both hands on its
+ * surface within 1 cm once they are there, no pop. Stacking three balls reports a
+ * snowman (pp_world_find_stacks). Prints the figures. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -18,6 +23,7 @@
 #include "pp_pack.h"
 #include "pp_test.h"
 #include "pp_trace.h"
+#include "pp_scene.h"
 #include "pp_world.h"
 
 #define DT (1.0f / 60.0f)
@@ -267,6 +273,142 @@ static void test_determinism(void) {
     PP_CHECK(memcmp(&a.end_position, &b.end_position, sizeof a.end_position) == 0);
 }
 
+static void test_roll(void) {
+    char path[512];
+    pp_diag d = {0};
+    snprintf(path, sizeof path, "%s/content/scenes/roll.scene.yaml", PP_SOURCE_DIR);
+    pp_scene *scene = NULL;
+    PP_CHECK_MSG(pp_scene_load_file(path, NULL, &scene, &d) == PP_OK, "%s", d.message);
+    snprintf(path, sizeof path, "%s/content/puppet/traces/roll_ball.trace", PP_SOURCE_DIR);
+    pp_trace tr;
+    PP_CHECK_MSG(pp_trace_load_file(path, NULL, &tr, &d) == PP_OK, "%s", d.message);
+    if (!scene) return;
+    static pp_world w;
+    pp_world_init(&w, scene);
+    pp_character_desc cd;
+    memset(&cd, 0, sizeof cd);
+    pp_world_fill_stick_desc(&w, &cd.stick);
+    cd.world = &w;
+    pp_character *ch = NULL;
+    PP_CHECK(pp_character_create(g_def, &cd, &ch, &d) == PP_OK);
+    pp_motion_check mc;
+    PP_CHECK(pp_motion_check_init(&mc, g_def, NULL) == PP_OK);
+    const pp_skeleton *sk = pp_character_def_skeleton(g_def);
+    int32_t hands[2] = {-1, -1};
+    for (uint32_t j = 0; j < sk->joint_count; ++j) {
+        if (!strcmp(sk->joint_names[j], "hand_l")) hands[0] = (int32_t)j;
+        if (!strcmp(sk->joint_names[j], "hand_r")) hands[1] = (int32_t)j;
+    }
+    PP_CHECK(hands[0] >= 0 && hands[1] >= 0);
+    const pp_world_object *ball = &w.objects[0];
+    const float r0 = ball->radius;
+    uint32_t n = 0;
+    PP_CHECK(pp_trace_step_count(&tr, DT, &n, &d) == PP_OK);
+    float worst_hand = 0.0f, worst_law = 0.0f, worst_slip = 0.0f, roll_time = 0.0f, max_r = 0.0f, r_at_cap = 0.0f;
+    double rolled_at_half = -1.0;
+    float first_push = -1.0f;   /* the hands come onto the ball over hand_time (0.3 s) from the first push */
+    pp_quat q_prev = ball->rotation;
+    pp_vec3 c_prev = ball->position;
+    float r_prev = ball->radius;
+    char states[128] = "";
+    size_t sl = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+        pp_phone_sample s;
+        pp_trace_sample_at(&tr, pp_trace_start(&tr) + (double)k * DT, &s);
+        pp_character_frame f;
+        PP_CHECK(pp_character_update(ch, &s, DT, &f, NULL, &d) == PP_OK);
+        const pp_aabb b = pp_character_bounds(ch);
+        pp_world_set_character_bounds(&w, 0, &b);
+        pp_world_step(&w, DT);
+        pp_motion_check_add(&mc, &f, DT);
+        if (k == 0 || f.state_changed) {
+            int m = snprintf(states + sl, sizeof states - sl, "%s%s", k ? ">" : "", f.state_name);
+            if (m > 0 && (size_t)m < sizeof states - sl) sl += (size_t)m;
+        }
+        const bool rolling = strcmp(f.state_name, "roll") == 0;
+        if (rolling) roll_time += DT;
+        /* growth law on every frame (until the cap) */
+        if (ball->radius < ball->max_radius - 1e-6f)
+            worst_law = fmaxf(worst_law, fabsf(ball->radius * ball->radius - (r0 * r0 + ball->growth * ball->rolled)));
+        else if (r_at_cap == 0.0f) r_at_cap = ball->rolled;
+        if (rolled_at_half < 0.0 && ball->radius >= 0.35f) rolled_at_half = ball->rolled;
+        max_r = fmaxf(max_r, ball->radius);
+        /* no slipping: this frame's turn against its distance over the mean radius */
+        const pp_vec3 dc = pp_v3_sub(ball->position, c_prev);
+        const float dist = hypotf(dc.x, dc.z);
+        const bool pushed = dist > 1e-4f;   /* the ball moved this frame */
+        const bool crosses_cap = r_prev < ball->max_radius && ball->radius >= ball->max_radius;
+        if (dist > 1e-4f && !crosses_cap) {
+            const pp_quat rel = pp_quat_mul(ball->rotation, pp_quat_conjugate(q_prev));
+            const float angle = 2.0f * asinf(fminf(1.0f, sqrtf(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z)));
+            /* the turn is the integral of ds / r: within the frame r goes r_prev -> r */
+            const float expect = ball->growth > 0.0f && ball->radius > r_prev ? 2.0f * (ball->radius - r_prev) / ball->growth
+                                                                              : dist / ball->radius;
+            worst_slip = fmaxf(worst_slip, fabsf(angle - expect) / expect);
+        }
+        q_prev = ball->rotation;
+        c_prev = ball->position;
+        r_prev = ball->radius;
+        /* the hands on the surface, once they are there (hand_time 0.3 s into the state) */
+        if (first_push < 0.0f && ball->rolled > 0.0f) first_push = (float)k * DT;
+        if (rolling && pushed && first_push >= 0.0f && (float)k * DT >= first_push + 0.3f)
+            for (int h = 0; h < 2; ++h) {
+                const float e = fabsf(pp_v3_len(pp_v3_sub(pp_mat4_translation(&f.world[hands[h]]), ball->position)) -
+                                      ball->radius);
+                worst_hand = fmaxf(worst_hand, e);
+            }
+    }
+    pp_motion_summary ms;
+    pp_motion_check_finish(&mc, &ms);
+    printf("  roll: %s, %.2f s rolling, %.3f m rolled, radius %.3f -> %.3f m (0.35 after %.3f m, capped after %.3f m: "
+           "(0.5^2 - 0.2^2) / 0.1 = 2.1), growth law off by %.2g m^2 at worst, turn vs distance / radius off by "
+           "%.2g (relative) at worst, hands %.2f mm from the surface at worst (frames that push it, from %.2f s, the first push, + 0.3 s), largest joint acceleration %.1f m/s^2\n",
+           states, (double)roll_time, (double)ball->rolled, (double)r0, (double)max_r, rolled_at_half, (double)r_at_cap,
+           (double)worst_law, (double)worst_slip, (double)(worst_hand * 1000.0f), (double)first_push,
+           (double)ms.animated.accel.value);
+    PP_CHECK(strcmp(states, "locomotion>roll>locomotion") == 0);
+    PP_CHECK(fabsf(max_r - 0.5f) < 1e-6f && ball->radius <= ball->max_radius);
+    PP_CHECK(fabsf(r_at_cap - 2.1f) < 0.02f);
+    PP_CHECK(worst_law < 1e-4f);
+    PP_CHECK(worst_slip < 1e-3f);
+    PP_CHECK(worst_hand < 0.01f);
+    PP_CHECK(ms.animated.accel.value <= g_loco_accel);
+    pp_motion_check_free(&mc);
+    pp_character_destroy(ch);
+    pp_trace_free(&tr);
+    pp_scene_destroy(scene);
+}
+
+/* Three balls put down on each other (and a head): the world reports a snowman. */
+static void test_stack(void) {
+    pp_world w;
+    pp_world_init(&w, NULL);
+    const uint32_t a = add_ball(&w, pp_v3(1.0f, 0.5f, 1.0f), 0.5f, PP_OBJECT_SNOWBALL);
+    const uint32_t b = add_ball(&w, pp_v3(1.1f, 1.6f, 0.95f), 0.35f, PP_OBJECT_SNOWBALL);
+    const uint32_t c = add_ball(&w, pp_v3(0.9f, 2.5f, 1.0f), 0.2f, PP_OBJECT_SNOWBALL);
+    pp_world_put_down(&w, b);   /* over a: lands on its top, centred */
+    pp_world_put_down(&w, c);
+    pp_world_stack st[2];
+    uint32_t count = 0;
+    pp_world_find_stacks(&w, st, 2, &count);
+    PP_CHECK_EQ_INT((int)count, 1);
+    if (count < 1) return;
+    printf("  stack: %u balls, radii %.2f %.2f %.2f, base (%.2f, %.2f, %.2f), %.2f m high, snowman %s\n", st[0].ball_count,
+           (double)st[0].radii[0], (double)st[0].radii[1], (double)st[0].radii[2], (double)st[0].base.x,
+           (double)st[0].base.y, (double)st[0].base.z, (double)st[0].height, st[0].snowman ? "yes" : "no");
+    PP_CHECK(st[0].snowman && st[0].ball_count == 3 && !st[0].has_head);
+    PP_CHECK(st[0].objects[0] == a && st[0].objects[1] == b && st[0].objects[2] == c);
+    PP_CHECK(fabsf(st[0].height - 2.0f * (0.5f + 0.35f + 0.2f)) < 1e-5f);
+    PP_CHECK(fabsf(w.objects[c].position.x - 1.0f) < 1e-6f && fabsf(w.objects[c].position.z - 1.0f) < 1e-6f);
+    /* the middle ball taken away: the top one falls onto the bottom one */
+    PP_CHECK(pp_world_hold(&w, b, 0) == PP_OK);
+    for (int i = 0; i < 120; ++i) pp_world_step(&w, DT);
+    PP_CHECK(w.objects[c].rests_on == (int32_t)a);
+    PP_CHECK(fabsf(w.objects[c].position.y - (1.0f + 0.2f)) < 1e-5f);
+    pp_world_find_stacks(&w, st, 2, &count);
+    PP_CHECK(count == 1 && st[0].ball_count == 2 && st[0].snowman);
+}
+
 int main(void) {
     char path[512];
     snprintf(path, sizeof path, "%s/test-tmp/character/puppet.pack", PP_BINARY_DIR);
@@ -284,6 +426,8 @@ int main(void) {
     PP_RUN(test_release);
     PP_RUN(test_give_up);
     PP_RUN(test_determinism);
+    PP_RUN(test_roll);
+    PP_RUN(test_stack);
     pp_character_def_destroy(g_def);
     pp_sm_def_destroy(g_sm);
     pp_pack_destroy(g_pack);
