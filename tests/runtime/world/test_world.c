@@ -421,6 +421,81 @@ static void test_roll(void) {
     PP_CHECK(pp_world_roll(&w2, 7, pp_v3(0, 0, 1)) == PP_ERR_INVALID_ARGUMENT);
 }
 
+/* The phone's own grab: the ball it points at follows it at the same distance and
+ * relative rotation; pushed into the floor or the table it stops before them; let go over
+ * the table it rests on the table top. Then thrown: it flies and lands on the floor where
+ * the parabola meets it (computed by hand). */
+static void test_grab(void) {
+    pp_scene *s = load();
+    if (!s) return;
+    pp_world w;
+    pp_world_init(&w, s);
+    /* the phone 1 m behind the ball, 0.8 m above its centre, pointing at it: -Z turned about
+     * +X onto (0, -0.8, 1) / |.| */
+    const pp_vec3 p0 = pp_v3(-1.0f, 1.0f, -1.0f);
+    const pp_quat q0 = pp_quat_axis_angle(pp_v3(1, 0, 0), atan2f(-0.8f, -1.0f));
+    PP_CHECK(pp_v3_len(pp_v3_sub(pp_quat_rotate(q0, pp_v3(0, 0, -1)), pp_v3_normalize(pp_v3(0, -0.8f, 1)))) < 1e-5f);
+    pp_world_grab g;
+    PP_CHECK_EQ_INT(pp_world_grab_begin(&w, p0, q0, pp_v3(0, 0, -1), 10.0f, &g), PP_OK);
+    PP_CHECK_EQ_INT(g.object, 0);
+    PP_CHECK_EQ_INT(w.objects[0].held_by, PP_WORLD_PHONE);
+    const float d0 = pp_v3_len(pp_v3_sub(w.objects[0].position, p0));   /* sqrt(0.64 + 1) = 1.2806 */
+    PP_CHECK(fabsf(d0 - 1.2806248f) < 1e-5f);
+    /* held: the free-object queries skip it */
+    pp_world_nearest n;
+    pp_world_nearest_object(&w, pp_v3(-1, 0, 0), &n);
+    PP_CHECK(n.object != 0);
+    /* turned 0.3 rad about +Y and moved: same distance, the same rotation relative to the phone */
+    const pp_quat q1 = pp_quat_mul(pp_quat_axis_angle(pp_v3(0, 1, 0), 0.3f), q0);
+    const pp_vec3 p1 = pp_v3(-0.5f, 1.1f, -1.0f);
+    pp_world_grab_move(&w, &g, p1, q1);
+    PP_CHECK(fabsf(pp_v3_len(pp_v3_sub(w.objects[0].position, p1)) - d0) < 1e-5f);
+    const pp_quat rel = pp_quat_mul(pp_quat_conjugate(q1), w.objects[0].rotation);
+    PP_CHECK(fabsf(pp_quat_dot(rel, g.rotation)) > 1.0f - 1e-6f);
+    PP_CHECK(!g.shortened);
+    /* lowered until the ball would go through the floor: it stays on it */
+    pp_world_grab_move(&w, &g, pp_v3(-1.0f, 0.3f, -1.0f), q0);
+    PP_CHECK(w.objects[0].position.y >= 0.2f - 1e-6f);
+    PP_CHECK(g.shortened);
+    /* pointed into the table's side (x = 1): it stops r before it */
+    const pp_quat qx = pp_quat_axis_angle(pp_v3(0, 1, 0), -PP_PI / 2.0f);   /* -Z onto +X */
+    pp_world_grab g2;
+    pp_world_init(&w, s);
+    PP_CHECK_EQ_INT(pp_world_grab_begin(&w, pp_v3(-2.0f, 0.2f, 0.0f), qx, pp_v3(0, 0, -1), 10.0f, &g2), PP_OK);
+    PP_CHECK_EQ_INT(g2.object, 0);   /* the ball, 1 m along +X */
+    pp_world_grab_move(&w, &g2, pp_v3(0.5f, 0.4f, 0.0f), qx);   /* would put its centre at x 1.5, in the table */
+    printf("  pushed into the table: centre x %.4f (the side at 1, r 0.2), shortened %d\n",
+           (double)w.objects[0].position.x, g2.shortened);
+    PP_CHECK(g2.shortened && w.objects[0].position.x <= 0.8f + 1e-4f);
+    /* lifted over the table top and let go: it rests on it (over the cup it would rest on the cup) */
+    pp_world_grab_move(&w, &g2, pp_v3(0.5f, 1.3f, 0.3f), qx);   /* centre (1.5, 1.3, 0.3): over the top, beside the cup */
+    PP_CHECK(!g2.shortened && fabsf(w.objects[0].position.x - 1.5f) < 1e-5f);
+    pp_world_grab_end(&w, &g2);
+    PP_CHECK_EQ_INT(w.objects[0].held_by, -1);
+    PP_CHECK(fabsf(w.objects[0].position.y - 0.95f) < 1e-6f);   /* 0.75 + 0.2 */
+    /* pointing at the floor grabs nothing */
+    PP_CHECK_EQ_INT(pp_world_grab_begin(&w, pp_v3(-3.0f, 1.0f, -3.0f), pp_quat_axis_angle(pp_v3(1, 0, 0), -PP_PI / 2.0f),
+                                        pp_v3(0, 0, -1), 10.0f, &g2),
+                    PP_ERR_NOT_FOUND);
+    PP_CHECK_EQ_INT(g2.object, -1);
+    /* thrown from the table top at (1.5, 0.95, 0.3) with (2, 2, 0) m/s: over the table's edge
+     * (x 2) and down to the floor: y(t) = 0.95 + 2 t - 4.905 t^2 = 0.2 at
+     * t = (2 + sqrt(4 + 4 * 4.905 * 0.75)) / 9.81 = 0.6449 s, x = 1.5 + 2 t = 2.790
+     * (semi-implicit Euler steps at 1/600 s land within a step: 1.7 ms, 3.3 mm) */
+    PP_CHECK_EQ_INT(pp_world_throw(&w, 0, pp_v3(2.0f, 2.0f, 0.0f)), PP_OK);
+    int steps = 0;
+    while (w.objects[0].flying && steps < 6000) {
+        pp_world_step(&w, 1.0f / 600.0f);
+        ++steps;
+    }
+    printf("  thrown: landed after %.4f s at x %.4f (by hand: 0.6449 s, 2.790)\n", steps / 600.0,
+           (double)w.objects[0].position.x);
+    PP_CHECK(!w.objects[0].flying && fabsf(w.objects[0].position.y - 0.2f) < 1e-6f);
+    PP_CHECK(fabs(steps / 600.0 - 0.6449) < 0.004 && fabsf(w.objects[0].position.x - 2.790f) < 0.01f);
+    PP_CHECK_EQ_INT(pp_world_throw(&w, 9, pp_v3(0, 0, 0)), PP_ERR_INVALID_ARGUMENT);
+    pp_scene_destroy(s);
+}
+
 int main(void) {
     PP_RUN(test_init);
     PP_RUN(test_nearest);
@@ -430,5 +505,6 @@ int main(void) {
     PP_RUN(test_machine_reads_world);
     PP_RUN(test_add_object);
     PP_RUN(test_roll);
+    PP_RUN(test_grab);
     return pp_test_finish();
 }
