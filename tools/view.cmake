@@ -24,6 +24,15 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp/view)
 add_test(NAME tools/view/logic COMMAND test_view_logic WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools/view/logic PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 
+# The scene's world for puppet-view --scene: focus, the phone's grab, the draw list (no GL).
+add_library(pp_view_world STATIC ${CMAKE_SOURCE_DIR}/tools/view/pp_view_world.c)
+target_include_directories(pp_view_world PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
+target_link_libraries(pp_view_world PUBLIC pp_runtime)
+add_executable(test_view_world ${CMAKE_SOURCE_DIR}/tests/tools/view/test_view_world.c)
+target_link_libraries(test_view_world PRIVATE pp_view_world pp_testsupport)
+add_test(NAME tools/view/world COMMAND test_view_world WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools/view/world PROPERTIES TIMEOUT 60)
+
 if(NOT EPOXY_FOUND)
   message(STATUS "puppet-view: libepoxy not found; the viewer is not built")
   return()
