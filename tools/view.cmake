@@ -53,7 +53,7 @@ if(TARGET pp_character)
 endif()
 
 add_executable(puppet-view ${CMAKE_SOURCE_DIR}/tools/view/puppet_view.c)
-target_link_libraries(puppet-view PRIVATE pp_view_core pp_view_logic pp_image)
+target_link_libraries(puppet-view PRIVATE pp_view_core pp_view_logic pp_view_world pp_image)
 if(GLFW_FOUND)
   target_link_libraries(puppet-view PRIVATE PkgConfig::GLFW)
   target_compile_definitions(puppet-view PRIVATE PP_VIEW_HAVE_GLFW=1)

@@ -586,6 +586,52 @@ static void draw_meshes(pp_view_renderer *r, const pp_mat4 *vp, float extrude, c
     glBindVertexArray(0);
 }
 
+/* The scene's boxes and objects as wireframes (boxes: their edges; spheres: three great
+ * circles), each through its model matrix (a unit cube / sphere); the focus one in the
+ * outline's yellow and drawn thicker. */
+static void push_line(pp_view_renderer *r, const pp_mat4 *m, pp_vec3 a, pp_vec3 b, const uint8_t c[4]) {
+    const pp_vec3 wa = pp_mat4_point(m, a), wb = pp_mat4_point(m, b);
+    flat_push(r, wa.x, wa.y, wa.z, c);
+    flat_push(r, wb.x, wb.y, wb.z, c);
+}
+static void draw_world_items(pp_view_renderer *r, const pp_mat4 *vp, const pp_view_draw *draw) {
+    static const uint8_t box_c[4] = {150, 150, 160, 255}, snow_c[4] = {245, 248, 255, 255},
+                         prop_c[4] = {200, 140, 80, 255}, focus_c[4] = {255, 217, 51, 255};
+    for (int pass = 0; pass < 2; ++pass) {   /* the focus item last, thicker */
+        for (uint32_t i = 0; i < draw->world_item_count; ++i) {
+            const pp_view_world_item *it = &draw->world_items[i];
+            if (it->focus != (pass == 1)) continue;
+            const uint8_t *c = it->focus ? focus_c
+                               : it->kind == PP_VIEW_ITEM_BOX ? box_c
+                               : it->object_kind == PP_OBJECT_SNOWBALL ? snow_c : prop_c;
+            if (it->kind == PP_VIEW_ITEM_SPHERE) {
+                enum { SEG = 32 };
+                for (int axis = 0; axis < 3; ++axis)
+                    for (int k = 0; k < SEG; ++k) {
+                        const float a0 = 2.0f * PP_PI * (float)k / SEG, a1 = 2.0f * PP_PI * (float)(k + 1) / SEG;
+                        pp_vec3 p0, p1;
+                        if (axis == 0) { p0 = pp_v3(0, cosf(a0), sinf(a0)); p1 = pp_v3(0, cosf(a1), sinf(a1)); }
+                        else if (axis == 1) { p0 = pp_v3(cosf(a0), 0, sinf(a0)); p1 = pp_v3(cosf(a1), 0, sinf(a1)); }
+                        else { p0 = pp_v3(cosf(a0), sinf(a0), 0); p1 = pp_v3(cosf(a1), sinf(a1), 0); }
+                        push_line(r, &it->model, p0, p1, c);
+                    }
+            } else {
+                for (int e = 0; e < 12; ++e) {
+                    /* the cube's 12 edges: 4 along each axis */
+                    const int axis = e / 4, s1 = (e & 1) ? 1 : -1, s2 = (e & 2) ? 1 : -1;
+                    pp_vec3 p0, p1;
+                    if (axis == 0) { p0 = pp_v3(-1, (float)s1, (float)s2); p1 = pp_v3(1, (float)s1, (float)s2); }
+                    else if (axis == 1) { p0 = pp_v3((float)s1, -1, (float)s2); p1 = pp_v3((float)s1, 1, (float)s2); }
+                    else { p0 = pp_v3((float)s1, (float)s2, -1); p1 = pp_v3((float)s1, (float)s2, 1); }
+                    push_line(r, &it->model, p0, p1, c);
+                }
+            }
+        }
+        glLineWidth(pass == 1 ? 4.0f : 1.5f);
+        flat_draw(r, GL_LINES, vp);
+    }
+}
+
 void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const pp_view_scene_frame *f,
                           const pp_view_draw *draw) {
     static const pp_view_draw none;
@@ -634,6 +680,8 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         glDrawArrays(GL_TRIANGLES, 0, 6);
         glDisable(GL_POLYGON_OFFSET_FILL);
     }
+
+    if (draw->world_items && draw->world_item_count > 0) draw_world_items(r, &vp, draw);
 
     if (f && !draw->hide_character && f->joint_count > 0) {
         upload_skin(r, f);

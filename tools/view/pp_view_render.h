@@ -26,6 +26,7 @@
 #include "pp_math.h"
 #include "pp_mesh.h"
 #include "pp_view_scene.h"
+#include "pp_view_world.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -79,6 +80,10 @@ typedef struct pp_view_draw {
     const uint8_t *qr;
     uint32_t qr_width;
     const char *qr_caption;    /* one line under it (the URL); NULL = none */
+    /* --scene: the boxes and objects (pp_view_world_items), drawn as wireframes, the one
+     * in focus (what the phone points at or holds) thicker and yellow; NULL = none */
+    const struct pp_view_world_item *world_items;
+    uint32_t world_item_count;
 } pp_view_draw;
 
 void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const pp_view_scene_frame *frame,

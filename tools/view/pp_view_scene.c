@@ -503,6 +503,10 @@ static pp_result make_character(pp_view_scene *s, const pp_sm_def *sm, pp_vec3 p
     memset(&cd, 0, sizeof cd);
     cd.position = pos;
     cd.yaw = yaw;
+    if (s->desc.world) {
+        cd.world = s->desc.world;
+        pp_world_fill_stick_desc(s->desc.world, &cd.stick);
+    }
     r = pp_character_create(*out_def, &cd, out_ch, diag);
     if (r != PP_OK) {
         pp_character_def_destroy(*out_def);

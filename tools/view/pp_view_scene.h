@@ -61,6 +61,9 @@ typedef struct pp_view_scene_desc {
     float yaw;
     bool bone_meshes;          /* force generated bone boxes even when the pack has meshes */
     bool no_textures;          /* ignore the pack's textures (flat material colours) */
+    /* --scene: the world the character lives in (borrowed, outlives the scene; its floor
+     * and boxes stop the stick); NULL: none */
+    struct pp_world *world;
 } pp_view_scene_desc;
 
 typedef struct pp_view_scene pp_view_scene;

@@ -32,6 +32,7 @@
 #include "pp_view_logic.h"
 #include "pp_view_render.h"
 #include "pp_view_scene.h"
+#include "pp_view_world.h"
 
 #include "pp_image.h"
 #if defined(PP_VIEW_HAVE_CHARACTER)
@@ -56,7 +57,7 @@
 #include <unistd.h>
 
 typedef struct options {
-    const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip;
+    const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip, *scene;
     float p[3];
     uint32_t width, height, fps, frame_count;
     bool follow, bone_meshes, no_textures, no_hud, bench, quiet, headless, window, print_hud;
@@ -76,12 +77,27 @@ static double now_s(void) {
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* --scene: the world (tools/view/pp_view_world.h) and its draw list */
+static pp_view_world g_world;
+static bool g_have_world;
+static pp_view_world_item g_items[PP_WORLD_MAX_OBJECTS + PP_SCENE_MAX_BOXES];
+
+/* After the character's update: focus, the phone's grab, the world's step; the items to draw. */
+static void world_frame(const pp_phone_sample *s, bool character_holds, float dt, pp_view_draw *draw) {
+    if (!g_have_world) return;
+    if (dt > 0.0f) pp_view_world_step(&g_world, s, pp_v3(0, 0, -1), character_holds, dt);
+    if (!draw) return;
+    uint32_t n = pp_view_world_items(&g_world, g_items, (uint32_t)(sizeof g_items / sizeof g_items[0]));
+    draw->world_items = g_items;
+    draw->world_item_count = n < sizeof g_items / sizeof g_items[0] ? n : (uint32_t)(sizeof g_items / sizeof g_items[0]);
+}
+
 static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
             "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
-            "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet]\n"
+            "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet] [--scene SCENE.yaml]\n"
             "       puppet-view PACK --sm SM.yaml --phone [--listen ADDR[:PORT]] [--cert PEM --key PEM]\n"
             "                   [--controllers N] [--web DIR] [--phone-seconds S] [--phone-frames F]\n"
             "                   [--phone-stats F] [--no-qr] [--record PATH]\n"
@@ -90,6 +106,8 @@ static void usage(FILE *f) {
             "headless (EGL, no display needed) into PNG frames or a video.\n"
             "  --sm SM.yaml       drive a runtime character with this state machine (hot-reloaded)\n"
             "  --trace TRACE      replay a phone trace (schemas/trace.md) instead of live input\n"
+            "  --scene SCENE.yaml the world (content/scenes/): boxes and objects drawn, the one the phone\n"
+            "                     points at outlined; a touch on an object grabs and moves it\n"
             "  --clip NAME        without --sm: play this clip (default: the first)\n"
             "  --blend NAME --p A,B  without --sm: play blend space NAME at parameters p\n"
             "  --frames DIR       headless: write DIR/frame_NNNNN.png\n"
@@ -219,6 +237,7 @@ static int parse_args(int argc, char **argv, options *o) {
         } else if (!strcmp(a, "--bone-meshes")) o->bone_meshes = true;
         else if (!strcmp(a, "--no-textures")) o->no_textures = true;
         else if (!strcmp(a, "--no-hud")) o->no_hud = true;
+        else if (!strcmp(a, "--scene")) { NEED_VALUE(); o->scene = v; }
         else if (!strcmp(a, "--bench")) { o->bench = true; o->headless = true; }
         else if (!strcmp(a, "--quiet")) o->quiet = true;
         else if (!strcmp(a, "--window")) o->window = true;
@@ -459,6 +478,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
                 fprintf(stderr, "puppet-view: t = %.4f s: %s\n", ts, d.message);
                 goto done;
             }
+            world_frame(&s, f.held, (float)step, NULL);
             pp_view_skate_add(&skate, f.feet, f.foot_contact, f.foot_count, (float)step);
         }
         double b = now_s();
@@ -476,6 +496,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         draw.hud_text = hud;
         draw.inset = true;
         draw.draw_phone = o->follow && pp_view_scene_has_character(scene);
+        world_frame(&s, f.held, 0.0f, &draw);
         pp_view_render_frame(ren, &cam, &f, &draw);
         pp_view_render_finish(ren);
         double b2 = now_s();
@@ -969,6 +990,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
             double a = now_s();
             if (pp_view_scene_update(scene, &s, dt, &f, &d) != PP_OK) snprintf(msg, sizeof msg, "%s", d.message);
             else have_frame = true;
+            if (have_frame) world_frame(&s, f.held, dt, NULL);
 #if defined(PP_VIEW_HAVE_PHONE)
             if (phone.server && have_frame) phone_bridge_frame(&phone, &s, &f);
 #endif
@@ -1014,6 +1036,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         draw.help_text = logic.show_help ? pp_view_help_text() : NULL;
         draw.inset = true;
         draw.draw_phone = o->follow;
+        world_frame(NULL, false, 0.0f, &draw);
 #if defined(PP_VIEW_HAVE_PHONE)
         /* the pairing QR code while no phone is connected (the terminal shows it too) */
         if (phone.server && phone.hud.connected == 0) {
@@ -1080,6 +1103,16 @@ int main(int argc, char **argv) {
     pp_view_scene *scene = NULL;
     pp_diag d;
     memset(&d, 0, sizeof d);
+    pp_scene *world_scene = NULL;
+    if (o.scene) {
+        if (pp_scene_load_file(o.scene, NULL, &world_scene, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: %s\n", d.message);
+            return 1;
+        }
+        pp_view_world_init(&g_world, world_scene);
+        g_have_world = true;
+        sd.world = &g_world.world;
+    }
     if (pp_view_scene_create(&sd, &scene, &d) != PP_OK) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
         return 1;
@@ -1115,5 +1148,6 @@ int main(int argc, char **argv) {
 #endif
     }
     pp_view_scene_destroy(scene);
+    pp_scene_destroy(world_scene);
     return rc;
 }

@@ -43,6 +43,22 @@ cmp -s "$work/a/frame_00000.png" "$work/a/frame_00002.png" && { echo "FAIL: the 
 # --no-textures: accepted; the fixture pack has no textures, so the same picture
 "$view" "$pack" --clip walk --size 96x64 --fps 30 --frame-count 3 --frames "$work/c" --no-textures --quiet >/dev/null 2>&1
 cmp -s "$work/a/frame_00002.png" "$work/c/frame_00002.png" && echo "ok: --no-textures" || { echo "FAIL: --no-textures"; fail=1; }
+# --scene: a bad scene exits 1 at its file:line:col and writes no frame; a ball in view is
+# drawn (the frame differs from the one without the scene), the same run twice gives the
+# same file
+printf 'version: 1\nobjects:\n  b: {kind: snowbal, position: [0, 0.2, 0], radius: 0.2}\n' > "$work/bad.scene.yaml"
+expect 1 "bad --scene" -- "$view" "$pack" --clip walk --scene "$work/bad.scene.yaml" --frames "$work/bad"
+grep -q "bad.scene.yaml:3:" "$work/err.txt" && [ ! -e "$work/bad" ] && echo "ok: bad --scene at its line" \
+  || { echo "FAIL: bad --scene message"; cat "$work/err.txt"; fail=1; }
+printf 'version: 1\nboxes:\n  t: {min: [0.3, 0, 0.3], max: [0.6, 0.3, 0.6]}\nobjects:\n  b: {kind: snowball, position: [-0.3, 0.2, 0.3], radius: 0.2}\n' \
+  > "$work/s.scene.yaml"
+"$view" "$pack" --clip walk --size 96x64 --fps 30 --frame-count 3 --frames "$work/s1" --scene "$work/s.scene.yaml" --quiet \
+  >/dev/null 2>"$work/err.txt" || { echo "FAIL: --scene run"; cat "$work/err.txt"; fail=1; }
+"$view" "$pack" --clip walk --size 96x64 --fps 30 --frame-count 3 --frames "$work/s2" --scene "$work/s.scene.yaml" --quiet \
+  >/dev/null 2>&1
+if [ -s "$work/s1/frame_00002.png" ] && ! cmp -s "$work/a/frame_00002.png" "$work/s1/frame_00002.png" \
+   && cmp -s "$work/s1/frame_00002.png" "$work/s2/frame_00002.png"; then echo "ok: --scene drawn, deterministic"
+else echo "FAIL: --scene frames"; fail=1; fi
 # --strip: one PNG of 8 thumbnails; --video without ffmpeg on PATH: exit 1 and no file.
 "$view" "$pack" --clip run --size 96x64 --frame-count 9 --strip "$work/strip.png" --quiet >/dev/null 2>"$work/err.txt" \
   && [ -s "$work/strip.png" ] && echo "ok: contact strip" || { echo "FAIL: --strip"; cat "$work/err.txt"; fail=1; }
