@@ -41,6 +41,7 @@ constants:
   crouch_height: 0.9      # m: the stick below this (lowered from 1.2) asks to pick up
   still_speed: 0.3        # m/s: slower than this counts as standing by the object
   reach_height: 1.0       # m: grab points higher than this are out of the crouched puppet's reach
+  pick_turn_time: 0.45    # s: pick_up's turn to the object (turn_time 0.4) is not cut short
   roll_distance: 0.35     # m from the root to a snowball's surface to start pushing it
   roll_bearing: 40        # deg: the snowball within this of the facing
   push_speed: 0.05        # m/s: walking at least this fast into it pushes it
@@ -180,9 +181,11 @@ transitions:
     priority: 10
     crossfade: 0.3
 
+  # gave up (let go, or no grasp in 2 s), never inside the turn to the object: stopping it
+  # halfway would stop the body's swing in one frame
   - from: pick_up
     to: locomotion
-    when: "!holding && (!held || time_in_state > 2)"
+    when: "!holding && time_in_state > pick_turn_time && (!held || time_in_state > 2)"
     priority: 20
     crossfade: 0.3
 

@@ -245,15 +245,15 @@ static void test_release(void) {
     PP_CHECK(fabsf(w.objects[obj].position.y - (w.objects[base].position.y + 0.15f + 0.06f)) < 1e-5f);
 }
 
-/* Let go during the reach: it gives up (back to locomotion, holding nothing), without a
- * pop. */
+/* Let go during the turn to the object: the machine lets the turn end (pick_turn_time),
+ * then it gives up (back to locomotion, holding nothing), without a pop. */
 static void test_give_up(void) {
     pp_world w;
     pp_world_init(&w, NULL);
     const uint32_t obj = add_ball(&w, pp_v3(0.2f, 0.06f, -0.3f), 0.06f, PP_OBJECT_PROP);
     run_out o;
-    run(&w, obj, 4.0f, 2.0f, 100.0f, &o);   /* after the turn (turn_time 0.4 s from 1.5 s), before the grasp (2.1 s) */
-    printf("  let go during the reach: %s, grasped %s, largest joint acceleration %.1f m/s^2 (joint %u at %.3f s)\n",
+    run(&w, obj, 4.0f, 1.8f, 100.0f, &o);   /* inside the turn (turn_time 0.4 s from 1.52 s): the machine lets it end */
+    printf("  let go during the turn: %s, grasped %s, largest joint acceleration %.1f m/s^2 (joint %u at %.3f s)\n",
            o.states, o.grasped ? "yes" : "no", (double)o.accel, o.accel_joint, (double)o.accel_time);
     PP_CHECK(!o.grasped && strcmp(o.states, "locomotion>pick_up>locomotion") == 0);
     PP_CHECK(w.objects[obj].held_by == -1);
