@@ -62,6 +62,9 @@ file(GLOB PP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.c $
 file(GLOB PP_RUNTIME_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.h ${CMAKE_SOURCE_DIR}/runtime/world/*.h)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 add_library(pp_runtime STATIC ${PP_RUNTIME_SOURCES})
+# The pose jobs take square roots of values that are never negative (squared lengths):
+# without errno the compiler emits the bare instruction (no check and libm call per root).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/runtime/pp_pose.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(pp_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/runtime>
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/runtime/world>

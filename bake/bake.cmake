@@ -50,6 +50,12 @@ if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   add_test(NAME bake/test_bake COMMAND test_bake WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(bake/test_bake PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+  # the fused blend against the reference on every committed and shared character (issue 15)
+  add_executable(test_pose_characters ${CMAKE_SOURCE_DIR}/tests/bake/test_pose_characters.c)
+  target_link_libraries(test_pose_characters PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_pose_characters COMMAND test_pose_characters WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_pose_characters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
   add_test(NAME bake/bake_cli
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/bake_cli_test.sh $<TARGET_FILE:puppet-bake>
             ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bake-cli-test ${PP_SHARED_DIR})

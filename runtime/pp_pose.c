@@ -378,21 +378,30 @@ bool pp_sync_blend_validate(const pp_sync_blend_job *job) {
 typedef struct layer_rows {
     const pp_transform *a, *b; /* bracketing frames */
     float wa, wb;              /* normalised weight * (1 - alpha), * alpha */
+    float c, k;                /* |(1 - alpha) qa + alpha qb|^2 = c + k |qa . qb| for unit keys */
 } layer_rows;
 
-/* Per-joint accumulation of one layer into the running sums (the inner kernel). */
+/* Per-joint accumulation of one layer into the running sums (the inner kernel).
+ * The layer's rotation is its nlerp between the bracketing frames, normalised as
+ * pp_sample_run normalises it, so that the blend weighs every layer by its weight alone
+ * (an un-normalised lerp is shorter by cos of half the angle between the frames, and a
+ * joint that turns a lot between two frames would lose weight). The length comes from
+ * the dot product already needed for the sign fix: |(1-a) qa + a qb|^2 = c + k |qa.qb|
+ * with c = (1-a)^2 + a^2 and k = 2 a (1-a), for unit keys (the loader accepts keys of
+ * unit length to 1e-3; the bake writes them unit to float rounding). */
 #define PP_ACCUMULATE_LAYER(L, j)                                                                     \
     do {                                                                                              \
         const pp_transform *restrict ta_ = &(L).a[j], *restrict tb_ = &(L).b[j];                      \
         const float wa_ = (L).wa;                                                                     \
-        const float d_ = ta_->rotation.x * tb_->rotation.x + ta_->rotation.y * tb_->rotation.y +      \
-                         ta_->rotation.z * tb_->rotation.z + ta_->rotation.w * tb_->rotation.w;       \
+        const float d_ = (ta_->rotation.x * tb_->rotation.x + ta_->rotation.z * tb_->rotation.z) +    \
+                         (ta_->rotation.y * tb_->rotation.y + ta_->rotation.w * tb_->rotation.w);     \
         const float wb_ = d_ < 0.0f ? -(L).wb : (L).wb;                                               \
+        const float f_ = 1.0f / sqrtf((L).c + (L).k * fabsf(d_));                                     \
         const float x_ = ta_->rotation.x * wa_ + tb_->rotation.x * wb_;                               \
         const float y_ = ta_->rotation.y * wa_ + tb_->rotation.y * wb_;                               \
         const float z_ = ta_->rotation.z * wa_ + tb_->rotation.z * wb_;                               \
         const float w_ = ta_->rotation.w * wa_ + tb_->rotation.w * wb_;                               \
-        const float s_ = (qx * x_ + qy * y_ + qz * z_ + qw * w_) < 0.0f ? -1.0f : 1.0f;               \
+        const float s_ = ((qx * x_ + qz * z_) + (qy * y_ + qw * w_)) < 0.0f ? -f_ : f_;               \
         qx += x_ * s_;                                                                                \
         qy += y_ * s_;                                                                                \
         qz += z_ * s_;                                                                                \
@@ -457,6 +466,8 @@ static uint32_t sync_rows(const pp_sync_blend_job *job, layer_rows *rows) {
         rows[count].b = c->frames + (size_t)i1 * c->joint_count;
         rows[count].wa = w * (1.0f - a);
         rows[count].wb = w * a;
+        rows[count].c = (1.0f - a) * (1.0f - a) + a * a;
+        rows[count].k = 2.0f * a * (1.0f - a);
         ++count;
     }
     return count;
@@ -608,15 +619,6 @@ static inline void mul_parent_trs(float *restrict out, const float *p, const pp_
     f4_store(out + 12, f4_comb3_add(c0, t->translation.x, c1, t->translation.y, c2, t->translation.z, c3));
 }
 
-static inline void store_trs(float *out, const pp_transform *t) {
-    float m[9];
-    rs_from_trs(m, t);
-    out[0] = m[0]; out[1] = m[1]; out[2] = m[2]; out[3] = 0.0f;
-    out[4] = m[3]; out[5] = m[4]; out[6] = m[5]; out[7] = 0.0f;
-    out[8] = m[6]; out[9] = m[7]; out[10] = m[8]; out[11] = 0.0f;
-    out[12] = t->translation.x; out[13] = t->translation.y; out[14] = t->translation.z; out[15] = 1.0f;
-}
-
 pp_result pp_local_to_model_run(const pp_local_to_model_job *job) {
     if (!pp_local_to_model_validate(job)) return PP_ERR_INVALID_ARGUMENT;
     const uint32_t n = job->skeleton->joint_count;
@@ -624,14 +626,15 @@ pp_result pp_local_to_model_run(const pp_local_to_model_job *job) {
     const pp_transform *in = job->input;
     pp_mat4 *out = job->output;
     const pp_mat4 *root = job->root_or_null;
+    /* one call site, so that the product is inlined: a root without root_or_null takes
+     * the identity as its parent (1 * x + 0 * y is x exactly) */
+    static const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    const float *root_m = root ? root->m : identity;
     for (uint32_t i = 0; i < n; ++i) {
         const int p = parents[i];
-        if (p >= 0 && p < (int)i) /* parent order is validated at load; stay in bounds anyway */
-            mul_parent_trs(out[i].m, out[p].m, &in[i]);
-        else if (root)
-            mul_parent_trs(out[i].m, root->m, &in[i]);
-        else
-            store_trs(out[i].m, &in[i]);
+        /* parent order is validated at load; stay in bounds anyway */
+        const float *parent = (p >= 0 && p < (int)i) ? out[p].m : root_m;
+        mul_parent_trs(out[i].m, parent, &in[i]);
     }
     return PP_OK;
 }

@@ -54,9 +54,14 @@ pp_result pp_blend_run(const pp_blend_job *job);
  *   D = sum(w_i * duration_i) / sum(w_i)
  * so advancing phase by dt * speed_factor / D keeps every clip's feet in step.
  * pp_sync_blend_run gives the same pose as sampling each layer with pp_sample_run at
- * pp_sync_clip_ratio and blending with pp_blend_run (to float rounding, ~1e-6), in one
- * pass without scratch poses: ~2x faster for 3-4 layers (tools/bench). Layers with weight
- * 0 are skipped (their data is not read). At most PP_SYNC_MAX_LAYERS layers. */
+ * pp_sync_clip_ratio and blending with pp_blend_run, in one pass without scratch poses:
+ * each layer's rotation is its normalised nlerp between frames (the length comes from the
+ * sign-fix dot product, for unit keys), so every layer weighs exactly its weight at any
+ * phase, on frames and between them. Agreement: float rounding, below 1e-5 m in model
+ * space at every joint of every committed and shared character at random phases
+ * (tests/bake/test_pose_characters.c, puppet-bench's self-check); ~2x faster than the
+ * reference for 3-4 layers (tools/bench). Layers with weight 0 are skipped (their data is
+ * not read). At most PP_SYNC_MAX_LAYERS layers. */
 typedef struct pp_sync_clip { const pp_clip *clip; float weight; } pp_sync_clip;
 
 /* Most layers a synchronised blend takes (validation fails beyond). */

@@ -170,7 +170,7 @@ static void test_fused_matches_reference(void) {
     if (!f) { PP_CHECK(f != NULL); return; }
     const pp_skeleton *sk = &f->skeleton;
     srand(12345);
-    float max_t = 0.0f, max_q = 0.0f;
+    float max_t = 0.0f, max_q = 0.0f, max_m = 0.0f;
     for (int it = 0; it < 200; ++it) {
         uint32_t count = 1u + (uint32_t)(it % 5);
         pp_sync_clip layers[5];
@@ -184,7 +184,12 @@ static void test_fused_matches_reference(void) {
         pp_sync_blend_job job = {sk, layers, count, phase, fused, 67, PP_SYNC_PHASE, NULL};
         PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
         reference_blend(sk, layers, count, phase, ref);
+        pp_mat4 mf[67], mr[67];
+        l2m(sk, fused, mf);
+        l2m(sk, ref, mr);
         for (int j = 0; j < 67; ++j) {
+            float dm = pp_v3_len(pp_v3_sub(model_pos(&mf[j]), model_pos(&mr[j])));
+            if (dm > max_m) max_m = dm;
             float dt = pp_v3_len(pp_v3_sub(fused[j].translation, ref[j].translation));
             float ds = pp_v3_len(pp_v3_sub(fused[j].scale, ref[j].scale));
             float dq = 1.0f - fabsf(pp_quat_dot(fused[j].rotation, ref[j].rotation));
@@ -196,7 +201,51 @@ static void test_fused_matches_reference(void) {
     }
     PP_CHECK_MSG(max_t < 1e-5f, "fused vs reference translation/scale differ by %g", (double)max_t);
     PP_CHECK_MSG(max_q < 1e-5f, "fused vs reference rotation differ: 1-|dot| = %g", (double)max_q);
+    PP_CHECK_MSG(max_m < 1e-5f, "fused vs reference joint positions in model space differ by %g m", (double)max_m);
     pp_fixture_destroy(f);
+}
+
+/* A joint that turns a lot between two frames (60 degrees, as the Knight's lower leg in
+ * its walk): the fused path must weigh that layer by its weight alone, as the reference
+ * does. An un-normalised lerp between the frames is shorter by cos(15 deg) at mid-frame,
+ * so that layer would lose ~3% of its weight and the chain's tip would move by
+ * millimetres. Model space, metres, phases between frames. */
+static void test_fused_reference_large_turn(void) {
+    enum { J = 3, F = 7 };
+    const int16_t parents[J] = {-1, 0, 1};
+    pp_transform rest[J];
+    for (int j = 0; j < J; ++j) rest[j] = trs(pp_quat_identity(), pp_v3(0, j ? -0.5f : 1.0f, 0), pp_v3(1, 1, 1));
+    const pp_skeleton sk = {J, parents, rest, NULL, NULL};
+    static pp_transform fa[F * J], fb[F * J];
+    for (int f = 0; f < F; ++f)
+        for (int j = 0; j < J; ++j) {
+            /* clip a: joint 1 swings 60 degrees per frame; clip b: a slow sway */
+            float angle_a = j == 1 ? (float)f * 1.0471976f : 0.1f * (float)j;
+            float angle_b = j == 1 ? -0.3f + 0.05f * (float)f : 0.05f * (float)f;
+            fa[f * J + j] = trs(pp_quat_axis_angle(pp_v3(1, 0, 0), angle_a), rest[j].translation, pp_v3(1, 1, 1));
+            fb[f * J + j] = trs(pp_quat_axis_angle(pp_v3(1, 0, 0), angle_b), rest[j].translation, pp_v3(1, 1, 1));
+        }
+    pp_clip ca = {"a", 1.0f, F, J, 0, 0, 0.0f, 0.0f, fa, NULL, 0, NULL};
+    pp_clip cb = ca;
+    cb.name = "b";
+    cb.frames = fb;
+    double worst = 0.0;
+    for (int i = 0; i < 97; ++i) {
+        float phase = ((float)i + 0.5f) / 97.0f; /* never on a frame of these 7-frame clips */
+        pp_sync_clip layers[2] = {{&ca, 0.7f}, {&cb, 0.3f}};
+        pp_transform fused[J], ref[J];
+        pp_mat4 mf[J], mr[J];
+        pp_sync_blend_job job = {&sk, layers, 2, phase, fused, J, PP_SYNC_PHASE, NULL};
+        PP_CHECK_EQ_INT(pp_sync_blend_run(&job), PP_OK);
+        reference_blend(&sk, layers, 2, phase, ref);
+        l2m(&sk, fused, mf);
+        l2m(&sk, ref, mr);
+        for (int j = 0; j < J; ++j) {
+            double d = (double)pp_v3_len(pp_v3_sub(model_pos(&mf[j]), model_pos(&mr[j])));
+            if (d > worst) worst = d;
+        }
+    }
+    PP_CHECK_MSG(worst < 1e-6, "fused vs reference in model space: %.3g m", worst);
 }
 
 /* A copy of clip whose cycle starts `shift` frames later (sync marker moves accordingly),
@@ -853,6 +902,7 @@ int main(void) {
     PP_RUN(test_blend_zero_weight_and_validation);
     PP_RUN(test_sync_duration_and_advance);
     PP_RUN(test_fused_matches_reference);
+    PP_RUN(test_fused_reference_large_turn);
     PP_RUN(test_phase_sync_markers);
     PP_RUN(test_phase_sync_feet_in_step);
     PP_RUN(test_fused_sign_fix);

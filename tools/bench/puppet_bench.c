@@ -136,24 +136,28 @@ static stat3 measure(const config *c, stage s, uint32_t batches, uint32_t batch_
     return r;
 }
 
-/* max difference between the fused and the reference local pose over a few phases */
+/* Max distance (metres) between the fused and the reference pose in model space, every
+ * joint's position after local-to-model, over 64 pseudo-random phases: phases on frames
+ * would hide a fused path that weighs the layers differently between frames. */
 static double path_difference(const config *c) {
     static pp_transform ref[MAX_J];
+    static pp_mat4 mref[MAX_J];
     double worst = 0.0;
-    for (int i = 0; i < 16; ++i) {
-        float phase = (float)i / 16.0f;
+    uint32_t state = 0x9e3779b9u;
+    for (int i = 0; i < 64; ++i) {
+        state = state * 1664525u + 1013904223u;
+        float phase = (float)(state >> 8) / 16777216.0f;
         do_sample(c, phase);
         do_blend(c);
+        do_l2m(c);
         memcpy(ref, g_buf.local, sizeof(pp_transform) * c->sk->joint_count);
+        memcpy(mref, g_buf.model, sizeof(pp_mat4) * c->sk->joint_count);
         do_fused(c, phase);
+        do_l2m(c);
         for (uint32_t j = 0; j < c->sk->joint_count; ++j) {
-            const pp_transform *a = &ref[j], *b = &g_buf.local[j];
-            double d = fabs((double)pp_quat_dot(a->rotation, b->rotation));
-            d = 1.0 - d;
-            double dt = (double)pp_v3_len(pp_v3_sub(a->translation, b->translation));
-            if (!isfinite(d) || !isfinite(dt)) return INFINITY;
+            double d = (double)pp_v3_len(pp_v3_sub(pp_mat4_translation(&mref[j]), pp_mat4_translation(&g_buf.model[j])));
+            if (!isfinite(d)) return INFINITY;
             if (d > worst) worst = d;
-            if (dt > worst) worst = dt;
         }
     }
     return worst;
@@ -169,7 +173,7 @@ static row_result bench_config(const config *c, uint32_t batches, uint32_t batch
     for (int s = 0; s < ST_COUNT; ++s)
         if (!(st[s].median > 0.0) || !isfinite(st[s].median)) rr.sane = 0;
     double diff = path_difference(c);
-    if (!(diff < 1e-4)) rr.sane = 0;
+    if (!(diff <= 1e-5)) rr.sane = 0; /* metres, model space (issue 15) */
     rr.ref_update = st[ST_REF_UPDATE].median;
     rr.fused_update = st[ST_FUSED_UPDATE].median;
     if (!quiet) {
@@ -191,7 +195,7 @@ static void print_header(uint32_t batches, uint32_t batch_size) {
     printf("stages in ns per joint; updates in us per character (sample + blend + local-to-model)\n");
     printf("reference = pp_sample_run per clip + pp_blend_run + l2m; fused = pp_sync_blend_run + l2m\n\n");
     printf("%-22s %6s %5s | %7s %7s %7s %7s %7s | %-22s | %-22s | %6s | %s\n", "config", "joints", "clips", "sample",
-           "blend", "fused", "l2m", "skin", "reference us", "fused us", "ratio", "max|diff|");
+           "blend", "fused", "l2m", "skin", "reference us", "fused us", "ratio", "max|diff| m");
 }
 
 /* ---- fixture configurations -------------------------------------------------------- */

@@ -167,7 +167,7 @@ def main():
           .to(0.6, 14.5).hold(18.0).to(0.0, 19.0).hold(28.0).to(0.5, 29.0).hold(31.5).to(0.0, 32.5).hold(33.0))
     ht = (Path(STAND).hold(8.5).to(STAND - 0.6, 10.0).hold(12.0).to(STAND, 14.0).hold(19.5)
           .to(STAND + 0.5, 21.0).hold(22.5).to(STAND, 25.0).hold(33.0))
-    demo_touch = lambda t: (0.5 <= t < 22.5) or (27.5 <= t < 32.8)   # grab again after get_up
+    demo_touch = lambda t: (0.5 <= t < 22.4) or (27.5 <= t < 32.8)   # grab again after get_up
     # the puppet gets up 0.29 m to the side of where it fell: step over to point at it again
     demo_side = lambda t: ramp(t, 25.5, 27.0, 0.0, 0.29)
     write(os.path.join(out, "demo.trace"),
