@@ -80,12 +80,19 @@ install(EXPORT puppetphoneTargets NAMESPACE puppetphone:: DESTINATION ${CMAKE_IN
 configure_file(${CMAKE_SOURCE_DIR}/cmake/puppetphone.pc.in ${CMAKE_BINARY_DIR}/puppetphone.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/puppetphone.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# Building lookup tables (bake/pp_lookup_build.c): offline code the runtime never calls, pure
+# C on the runtime; the bake links it, and so do the runtime tests that build their tables.
+add_library(pp_lookup_build STATIC ${CMAKE_SOURCE_DIR}/bake/pp_lookup_build.c)
+target_include_directories(pp_lookup_build PUBLIC ${CMAKE_SOURCE_DIR}/bake)
+target_link_libraries(pp_lookup_build PUBLIC pp_runtime)
+set_target_properties(pp_lookup_build PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # ---------------------------------------------------------------------------
 # Test support + runtime unit tests: every tests/runtime/test_*.c is one ctest.
 add_library(pp_testsupport STATIC ${CMAKE_SOURCE_DIR}/tests/support/pp_test.c
   ${CMAKE_SOURCE_DIR}/tests/support/fixtures.c)
 target_include_directories(pp_testsupport PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
-target_link_libraries(pp_testsupport PUBLIC pp_runtime)
+target_link_libraries(pp_testsupport PUBLIC pp_runtime pp_lookup_build)
 target_compile_definitions(pp_testsupport PUBLIC
   PP_SHARED_DIR="${PP_SHARED_DIR}" PP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PP_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,7 +1,8 @@
 # bake/lookup.cmake: the CGAL shim (Delaunay, hulls, alpha shapes, areas) and the probe
 # measurement of blend spaces for the lookup table, with their tests.
-# runtime/pp_lookup.c (IDW, dense grid, border, sections) is part of pp_runtime and its
-# test tests/runtime/test_lookup.c is registered by the root CMakeLists.txt.
+# runtime/pp_lookup.c (IDW, dense grid, border, parsing the sections) is part of pp_runtime;
+# bake/pp_lookup_build.c (grid map, resampling, encoding) is pp_lookup_build, defined by the
+# root CMakeLists.txt next to the runtime's tests, which build tables with it.
 
 # CGAL behind a C shim: one slow C++ TU, kept alone.
 if(EXISTS ${CMAKE_SOURCE_DIR}/bake/pp_cgal.cc)
@@ -15,7 +16,7 @@ endif()
 if(TARGET pp_cgal AND EXISTS ${CMAKE_SOURCE_DIR}/bake/pp_probe.c)
   add_library(pp_probe STATIC ${CMAKE_SOURCE_DIR}/bake/pp_probe.c)
   target_include_directories(pp_probe PUBLIC ${CMAKE_SOURCE_DIR}/bake)
-  target_link_libraries(pp_probe PUBLIC pp_cgal pp_runtime Threads::Threads)
+  target_link_libraries(pp_probe PUBLIC pp_cgal pp_lookup_build pp_runtime Threads::Threads)
   set_target_properties(pp_probe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 

@@ -12,7 +12,7 @@
 #include "pp_cgal.h"
 #include "pp_gltf_read.h"
 #include "pp_import.h"
-#include "pp_lookup.h"
+#include "pp_lookup_build.h"
 #include "pp_pack.h"
 #include "pp_pack_write.h"
 #include "pp_rig.h"

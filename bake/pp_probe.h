@@ -50,7 +50,7 @@
 #include "pp_clip.h"
 #include "pp_pose.h"
 #include "pp_blendspace.h"
-#include "pp_lookup.h"
+#include "pp_lookup_build.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -21,7 +21,8 @@
  *   sharp steps between neighbouring probes, so the grid must resolve the probe spacing
  *   everywhere: a per-axis warp crowds samples where probes are dense, and in 2D a shear
  *   maps each row of the measured axis onto its feasible extent (crouched rows are
- *   slower than standing ones). pp_lookup_build_grid_map builds both; with the defaults
+ *   slower than standing ones). The bake's pp_lookup_build_grid_map (bake/pp_lookup_build.h)
+ *   builds both; with the defaults
  *   (33 x 33 probes, 384 x 384 grid) grid vs exact stays below 0.01 in p.
  *
  * Nodal functions (pp_lookup_table.nodal)
@@ -179,48 +180,18 @@ typedef struct pp_border_projection {
     bool inside;
 } pp_border_projection;
 
-/* ---- building and checking tables ---------------------------------------------- */
+/* ---- checking tables ------------------------------------------------------------ */
 
 /* Structural check of a view: dims, counts, finite values, ranges, grid sizes, p in
  * [0,1]. PP_OK or PP_ERR_CORRUPT with a message naming the field. */
 pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag);
 pp_result pp_lookup_border_validate(const pp_lookup_border *b, pp_diag *diag);
 
-/* Probe positions on the grid: writes product(density) * dim values, axis 0 fastest,
- * coordinate i of an axis is i / (density - 1). Returns the probe count (0 if invalid). */
-uint32_t pp_lookup_grid_points(uint32_t dim, const uint32_t *density, float *out_p);
-/* Sets t->u_min/u_max from t->probe_u (the probe range per axis). */
-void pp_lookup_compute_range(pp_lookup_table *t);
-/* Default dense grid size per axis for a dimension (1D 1024, 2D 384, 3D 40). */
-uint32_t pp_lookup_default_grid_size(uint32_t dim);
-/* Builds a warp (see pp_lookup_table.warp) from the probes' distribution along each
- * axis: half the grid samples follow the probes' marginal distribution, half are
- * uniform, so no cell grows beyond twice its uniform size. t->probe_u and the range
- * must be set. Writes dim * knots floats. knots: 2..PP_LOOKUP_MAX_WARP_KNOTS. */
-pp_result pp_lookup_build_warp(const pp_lookup_table *t, uint32_t knots, float *out_warp);
-/* Builds the dense grid's coordinate map: the warp and, for 2D tables with a measured
- * axis, the shear (out_shear_or_null [2 * grid_size of the other axis]). t->grid_size,
- * probes and range must be set; sets t->warp_knots/warp and t->shear_axis/shear to the
- * given arrays. Call before pp_lookup_resample*. */
-pp_result pp_lookup_build_grid_map(pp_lookup_table *t, uint32_t knots, float *out_warp,
-                                   float *out_shear_or_null);
 /* Number of grid samples (product of grid_size[0..dim)); 0 when no grid. */
 size_t pp_lookup_grid_cell_count(const pp_lookup_table *t);
-/* Resamples the exact IDW into grid samples [first, first + count) of t's grid
- * (t->grid_size set; t->grid_p ignored), writing count * dim floats to out. Independent
- * ranges can be filled by different threads; the result does not depend on the split. */
-pp_result pp_lookup_resample(const pp_lookup_table *t, size_t first, size_t count, float *out);
 
-/* Faster resampling for the bake: probes bucketed in a uniform bin grid (built in the
- * caller's scratch, size from pp_lookup_resample_scratch_size), and probes whose
- * relative IDW weight (d_min / d)^q is below PP_LOOKUP_RESAMPLE_CUTOFF skipped: the
- * result differs from the exact IDW by less than probe_count * cutoff (~1e-4 for
- * 33 x 33 probes), far below the dense grid's own interpolation error. Deterministic
- * and independent of how the samples are split between calls. */
-#define PP_LOOKUP_RESAMPLE_CUTOFF 1e-7
-size_t pp_lookup_resample_scratch_size(const pp_lookup_table *t);
-pp_result pp_lookup_resample_binned(const pp_lookup_table *t, size_t first, size_t count, float *out,
-                                    void *scratch, size_t scratch_size);
+/* Building tables (probe grids, the dense grid's warp and shear, resampling) and encoding
+ * the sections is the bake's: bake/pp_lookup_build.h. */
 
 /* ---- per-frame queries (never allocate) ---------------------------------------- */
 
@@ -251,21 +222,42 @@ pp_result pp_lookup_border_project(const pp_lookup_border *b, const float *u,
 
 /* ---- pack sections (schemas/pack.md (LOOK, BORD)) ------------------------------------ */
 
-/* Encodes tables into a PP_SECTION_LOOKUP payload. out_or_null == NULL: only
- * *out_size is computed. Otherwise capacity must be >= that size. Validates every table
- * first (nothing written on failure). Output is deterministic (same views, same bytes). */
-pp_result pp_lookup_encode(const pp_lookup_table *tables, uint32_t count, void *out_or_null,
-                           size_t capacity, size_t *out_size, pp_diag *diag);
-/* Same for borders into a PP_SECTION_BORDER payload. */
-pp_result pp_lookup_border_encode(const pp_lookup_border *borders, uint32_t count,
-                                  void *out_or_null, size_t capacity, size_t *out_size,
-                                  pp_diag *diag);
+/* Section versions the runtime reads (LOOK 1..3, BORD 1) and their fixed word counts. */
+#define PP_LOOKUP_SECTION_VERSION 3u        /* v3 adds the sync word, v2 the nodal word */
+#define PP_BORDER_SECTION_VERSION 1u
+#define PP_LOOKUP_TABLE_HEADER_WORDS 30u    /* v2: 29 (no sync word), v1: 28 (no nodal word) */
+#define PP_LOOKUP_BORDER_HEADER_WORDS 13u
+#define PP_LOOKUP_SECTION_HEADER_WORDS 4u
+
 /* Zero-copy parse: fills up to capacity views pointing into bytes (4-byte aligned;
  * pack sections are 64-byte aligned). PP_ERR_LIMIT when more tables than capacity. */
 pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_tables,
                           uint32_t capacity, uint32_t *out_count, pp_diag *diag);
 pp_result pp_lookup_border_parse(const void *bytes, size_t size, pp_lookup_border *out_borders,
                                  uint32_t capacity, uint32_t *out_count, pp_diag *diag);
+
+/* ---- evaluation primitives shared with the table builder ---------------------------
+ * The bake resamples the dense grid from the very IDW and grid map the queries use, so
+ * the builder (bake/pp_lookup_build.c) calls these instead of keeping its own copies.
+ * Inputs are trusted (a table the builder made): no validation. */
+
+/* 1 / (u_max - u_min) of an axis (1 for a zero range): normalised u = (u - u_min) * scale. */
+double pp_lookup_axis_scale(const pp_lookup_table *t, uint32_t axis);
+/* Grid coordinate (0..1) of normalised u along an axis through the table's warp (u itself
+ * without a warp). */
+double pp_lookup_warp_coord(const pp_lookup_table *t, uint32_t axis, double un);
+/* Does the table carry a usable shear (2D, shear axis 0 or 1, array present)? */
+bool pp_lookup_has_shear(const pp_lookup_table *t);
+/* Normalised u of the shear axis relative to its feasible extent at continuous grid
+ * position pos_other (0..G-1) of the other axis, clamped to [0,1]. */
+double pp_lookup_shear_coord(const pp_lookup_table *t, double pos_other, double un);
+/* Exact IDW at a normalised point (double); true on an exact hit. Writes dim floats. */
+bool pp_lookup_idw_normalized(const pp_lookup_table *t, const double *un, float *out_p);
+/* Probe k's nodal value at normalised un (pk_un: the probe's normalised u); dim doubles. */
+void pp_lookup_nodal_value(const pp_lookup_table *t, uint32_t k, const double *pk_un, const double *un,
+                           double *out);
+/* Relative IDW weight (d2min / d2)^(q/2) of r = d2min / d2; q7: q == 7 (done without pow). */
+double pp_lookup_relative_weight(double r, double half_q, bool q7);
 
 /* First table / border of blend space index bs, or NULL. */
 const pp_lookup_table *pp_lookup_find(const pp_lookup_table *tables, uint32_t count, uint32_t bs);

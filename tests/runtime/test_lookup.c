@@ -1,5 +1,6 @@
 /* test_lookup.c: IDW lookup tables, dense grids, borders and their pack sections. */
 #include "pp_lookup.h"
+#include "pp_lookup_build.h"
 #include "pp_pose.h"
 #include "pp_test.h"
 
