@@ -123,6 +123,7 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
     }
     pd.power = ms->idw_power > 0.0f ? ms->idw_power : PP_MANIFEST_DEFAULT_IDW_POWER;
     pd.nodal = ms->idw_nodal;
+    pd.grid_encoding = PP_LOOKUP_GRID_U16; /* LOOK v4: the measured axes in 16 bits (issue 15) */
     pd.sync = ms->sync;
     pd.samples = d->probe_samples;
     pd.threads = d->threads ? d->threads : 1;

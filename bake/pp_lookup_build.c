@@ -439,16 +439,56 @@ static void w_f32s(wcur *w, const float *f, size_t n) {
     for (size_t i = 0; i < n; ++i) w_f32(w, f[i]);
 }
 
+uint16_t pp_lookup_grid_quant(float p) {
+    const float c = pp_clampf(p, 0.0f, 1.0f);
+    return (uint16_t)lrintf(c * 65535.0f);
+}
+
+void pp_lookup_grid_quantize(const pp_lookup_table *t, float *grid) {
+    const size_t cells = pp_lookup_grid_cell_count(t);
+    for (size_t c = 0; c < cells; ++c)
+        for (uint32_t j = 0; j < t->dim; ++j)
+            if (t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR)
+                grid[c * t->dim + j] = pp_lookup_grid_dequant(pp_lookup_grid_quant(grid[c * t->dim + j]));
+}
+
+/* Words of the grid: f32 one per value; u16 two per word, the last one zero-padded. */
+static size_t grid_words(const pp_lookup_table *t, size_t cells) {
+    size_t values = cells * pp_lookup_grid_stored_axes(t);
+    return t->grid_encoding == PP_LOOKUP_GRID_U16 ? (values + 1u) / 2u : values;
+}
+
 static size_t table_bytes(const pp_lookup_table *t) {
-    size_t cells = pp_lookup_grid_cell_count(t);
-    if (!t->grid_p) cells = 0;
+    size_t cells = pp_lookup_has_grid(t) ? pp_lookup_grid_cell_count(t) : 0;
     size_t warp = (cells && t->warp) ? (size_t)t->warp_knots * t->dim : 0;
     size_t shear = (cells && pp_lookup_has_shear(t)) ? 2u * (size_t)t->grid_size[1 - t->shear_axis] : 0;
-    return 4u * (PP_LOOKUP_TABLE_HEADER_WORDS + 2u * (size_t)t->probe_count * t->dim + cells * t->dim + warp + shear);
+    return 4u * (PP_LOOKUP_TABLE_HEADER_WORDS + 2u * (size_t)t->probe_count * t->dim + grid_words(t, cells) + warp +
+                 shear);
+}
+
+/* The 16-bit grid: the measured axes of each sample in order, from the float grid of a built
+ * table or the 16-bit one of a parsed table. */
+static void write_grid_u16(wcur *w, const pp_lookup_table *t, size_t cells) {
+    const size_t stored = pp_lookup_grid_stored_axes(t), values = cells * stored;
+    uint32_t pending = 0;
+    for (size_t v = 0; v < values; ++v) {
+        uint16_t q;
+        if (t->grid_p) {
+            size_t c = v / stored, m = v % stored, j = 0;
+            for (uint32_t a = 0, seen = 0; a < t->dim; ++a)
+                if (t->axes[a].kind != PP_LOOKUP_AXIS_LINEAR && seen++ == m) j = a;
+            q = pp_lookup_grid_quant(t->grid_p[c * t->dim + j]);
+        } else {
+            q = t->grid_q[v];
+        }
+        if (v & 1u) w_u32(w, pending | ((uint32_t)q << 16));
+        else pending = q;
+    }
+    if (values & 1u) w_u32(w, pending);
 }
 
 static void write_table(wcur *w, const pp_lookup_table *t) {
-    size_t cells = t->grid_p ? pp_lookup_grid_cell_count(t) : 0;
+    size_t cells = pp_lookup_has_grid(t) ? pp_lookup_grid_cell_count(t) : 0;
     w_u32(w, (uint32_t)table_bytes(t));
     w_u32(w, t->blendspace);
     w_u32(w, t->dim);
@@ -470,9 +510,11 @@ static void write_table(wcur *w, const pp_lookup_table *t) {
     w_u32(w, sh ? (uint32_t)t->shear_axis : 0xFFFFFFFFu);
     w_u32(w, t->nodal);
     w_u32(w, t->sync);
+    w_u32(w, t->grid_encoding);
     w_f32s(w, t->probe_p, (size_t)t->probe_count * t->dim);
     w_f32s(w, t->probe_u, (size_t)t->probe_count * t->dim);
-    if (cells) w_f32s(w, t->grid_p, cells * t->dim);
+    if (cells && t->grid_encoding == PP_LOOKUP_GRID_U16) write_grid_u16(w, t, cells);
+    else if (cells) w_f32s(w, t->grid_p, cells * t->dim);
     if (knots) w_f32s(w, t->warp, (size_t)knots * t->dim);
     if (sh) w_f32s(w, t->shear, 2u * (size_t)t->grid_size[1 - t->shear_axis]);
 }

@@ -64,6 +64,18 @@ size_t pp_lookup_resample_scratch_size(const pp_lookup_table *t);
 pp_result pp_lookup_resample_binned(const pp_lookup_table *t, size_t first, size_t count, float *out,
                                     void *scratch, size_t scratch_size);
 
+/* 16-bit dense grids (PP_LOOKUP_GRID_U16): the default 2D grid size (the puppet's grid
+ * error at 224: 0.0037, at 384: 0.0020, both far below 0.01) and the quantisation step. */
+#define PP_LOOKUP_U16_GRID_SIZE_2D 224u
+/* Above this grid-vs-exact error the bake takes the finer f32 default size instead (the
+ * fixture's sharper map: 0.014 at 224). Below 0.01 with room for the 16-bit steps. */
+#define PP_LOOKUP_U16_MAX_GRID_ERROR 0.008f
+/* The 16-bit sample of p (clamped to [0,1], rounded to the nearest step). */
+uint16_t pp_lookup_grid_quant(float p);
+/* Rounds the measured axes of a grid of t (grid [cells * dim], t->grid_size set) to their
+ * 16-bit steps in place: the float grid then holds exactly what the pack will store. */
+void pp_lookup_grid_quantize(const pp_lookup_table *t, float *grid);
+
 /* ---- pack sections ------------------------------------------------------------------ */
 
 

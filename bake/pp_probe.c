@@ -302,6 +302,9 @@ static pp_result check_probe_desc(const pp_probe_desc *d, pp_diag *diag) {
     if (!isfinite(power) || power > 64.0f || d->power < 0.0f)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: IDW power %g, expected 0 < q <= 64",
                            (double)d->power);
+    if (d->grid_encoding >= PP_LOOKUP_GRID_ENCODING_COUNT_)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown grid encoding %u",
+                           d->grid_encoding);
     if (d->nodal >= PP_LOOKUP_NODAL_COUNT_)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe grid: unknown nodal kind %u", d->nodal);
     if (d->sync >= PP_SYNC_MODE_COUNT_)
@@ -745,7 +748,7 @@ static pp_result build_border(const pp_probe_desc *d, pp_probe_result *res, pp_d
     return PP_OK;
 }
 
-pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag *diag) {
+static pp_result probe_bake_once(const pp_probe_desc *desc, pp_probe_result *out, pp_diag *diag) {
     if (!out) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "probe bake: NULL output");
     memset(out, 0, sizeof *out);
     pp_result r = check_probe_desc(desc, diag);
@@ -760,6 +763,7 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
     t->dim = dim;
     t->power = desc->power > 0.0f ? desc->power : PP_LOOKUP_DEFAULT_POWER;
     t->nodal = desc->nodal;
+    t->grid_encoding = desc->grid_encoding;
     t->sync = desc->sync;
     for (uint32_t j = 0; j < dim; ++j) {
         t->axes[j] = desc->axes[j];
@@ -822,7 +826,9 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
     /* dense grid (warped), resampled from the exact IDW in parallel slices */
     if (!desc->no_grid) {
         for (uint32_t j = 0; j < dim; ++j)
-            t->grid_size[j] = desc->grid_size[j] ? desc->grid_size[j] : pp_lookup_default_grid_size(dim);
+            t->grid_size[j] = desc->grid_size[j]                                           ? desc->grid_size[j]
+                              : (desc->grid_encoding == PP_LOOKUP_GRID_U16 && dim == 2) ? PP_LOOKUP_U16_GRID_SIZE_2D
+                                                                                         : pp_lookup_default_grid_size(dim);
         size_t cells = pp_lookup_grid_cell_count(t);
         if (!cells || cells > PP_LOOKUP_MAX_GRID_CELLS) {
             pp_probe_result_free(&res);
@@ -863,6 +869,7 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
                     return pp_diag_set(diag, PP_ERR_IO, NULL, 0, 0, "interrupted");
                 return pp_diag_set(diag, PP_ERR_INTERNAL, NULL, 0, 0, "probe bake: dense grid resampling failed");
             }
+        if (t->grid_encoding == PP_LOOKUP_GRID_U16) pp_lookup_grid_quantize(t, grid);
         t->grid_p = grid;
     }
     double t2 = now_seconds();
@@ -923,4 +930,18 @@ pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag
     }
     *out = res;
     return PP_OK;
+}
+
+/* A 2D 16-bit grid at its default size (PP_LOOKUP_U16_GRID_SIZE_2D) whose error against the
+ * exact IDW exceeds PP_LOOKUP_U16_MAX_GRID_ERROR is baked again at the f32 default size
+ * (384): the compact size where it is accurate, the fine one where the map needs it. */
+pp_result pp_probe_bake(const pp_probe_desc *desc, pp_probe_result *out, pp_diag *diag) {
+    pp_result r = probe_bake_once(desc, out, diag);
+    if (r != PP_OK || !desc || desc->grid_encoding != PP_LOOKUP_GRID_U16 || desc->no_grid || out->table.dim != 2 ||
+        desc->grid_size[0] || desc->grid_size[1] || !(out->stats.grid_max_error > PP_LOOKUP_U16_MAX_GRID_ERROR))
+        return r;
+    pp_probe_desc fine = *desc;
+    fine.grid_size[0] = fine.grid_size[1] = pp_lookup_default_grid_size(2);
+    pp_probe_result_free(out);
+    return probe_bake_once(&fine, out, diag);
 }

@@ -109,7 +109,11 @@ typedef struct pp_probe_desc {
     uint32_t threads;              /* 0 = 1 */
     uint32_t foot_count;           /* <= PP_MAX_FEET */
     int32_t feet[PP_MAX_FEET];     /* -1 = unknown */
-    uint32_t grid_size[PP_LOOKUP_MAX_DIM];    /* dense grid; 0 = pp_lookup_default_grid_size */
+    uint32_t grid_size[PP_LOOKUP_MAX_DIM];    /* dense grid; 0 = pp_lookup_default_grid_size
+                                                 (2D 16-bit grids: PP_LOOKUP_U16_GRID_SIZE_2D) */
+    uint32_t grid_encoding;        /* pp_lookup_grid_encoding (0 = f32); U16: the grid's measured
+                                      axes rounded to 16-bit steps before the statistics, so
+                                      grid_max_error is the error of what the pack stores */
     int no_grid;                   /* nonzero: no dense grid (exact IDW only) */
     uint32_t border_kind;          /* pp_border_kind; 2D only for the concave kinds */
     float alpha;                   /* PP_BORDER_ALPHA_SHAPE: squared radius in normalised

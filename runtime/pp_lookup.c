@@ -43,6 +43,19 @@ static pp_result check_range(const float *u_min, const float *u_max, uint32_t di
     return PP_OK;
 }
 
+uint32_t pp_lookup_grid_stored_axes(const pp_lookup_table *t) {
+    uint32_t dim = dim_or_zero(t->dim);
+    if (t->grid_encoding != PP_LOOKUP_GRID_U16) return dim;
+    uint32_t n = 0;
+    for (uint32_t j = 0; j < dim; ++j) n += t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR;
+    return n;
+}
+
+bool pp_lookup_has_grid(const pp_lookup_table *t) {
+    return t && (t->grid_p || (t->grid_encoding == PP_LOOKUP_GRID_U16 && t->grid_q)) &&
+           pp_lookup_grid_cell_count(t) != 0;
+}
+
 size_t pp_lookup_grid_cell_count(const pp_lookup_table *t) {
     uint32_t dim = dim_or_zero(t->dim);
     if (!dim) return 0;
@@ -81,6 +94,10 @@ pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag) {
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "lookup table of blend space %u: nodal kind %u, expected 0 (constant) or 1 (linear)", b,
                            t->nodal);
+    if (t->grid_encoding >= PP_LOOKUP_GRID_ENCODING_COUNT_)
+        return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                           "lookup table of blend space %u: dense grid encoding %u, expected 0 (f32) or 1 (u16)", b,
+                           t->grid_encoding);
     if (t->sync >= PP_SYNC_MODE_COUNT_)
         return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                            "lookup table of blend space %u: sync mode %u, expected 0 (phase) or 1 (contacts)", b,
@@ -137,10 +154,14 @@ pp_result pp_lookup_validate(const pp_lookup_table *t, pp_diag *diag) {
                                    "lookup table of blend space %u: dense grid exceeds %u samples", b,
                                    PP_LOOKUP_MAX_GRID_CELLS);
         }
-        if (!t->grid_p)
+        if (t->grid_encoding == PP_LOOKUP_GRID_U16 && pp_lookup_grid_stored_axes(t) == 0)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "lookup table of blend space %u: 16-bit dense grid without a measured axis", b);
+        if (!t->grid_p && !(t->grid_encoding == PP_LOOKUP_GRID_U16 && t->grid_q))
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                                "lookup table of blend space %u: dense grid array missing", b);
-        size_t gn = cells * dim;
+        /* 16-bit samples are in [0,1] by construction; float samples are checked */
+        size_t gn = t->grid_p ? cells * dim : 0;
         for (size_t i = 0; i < gn; ++i) {
             float p = t->grid_p[i];
             if (!isfinite(p) || p < -P_SLACK || p > 1.0f + P_SLACK)
@@ -501,7 +522,7 @@ pp_result pp_lookup_idw(const pp_lookup_table *t, const float *u, float *out_p) 
 
 pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p) {
     if (!query_ok(t, u) || !out_p) return PP_ERR_INVALID_ARGUMENT;
-    if (!t->grid_p || !pp_lookup_grid_cell_count(t)) return PP_ERR_UNSUPPORTED;
+    if (!pp_lookup_has_grid(t)) return PP_ERR_UNSUPPORTED;
     const uint32_t dim = t->dim;
     size_t base = 0, stride[PP_LOOKUP_MAX_DIM] = {0, 0, 0};
     float frac[PP_LOOKUP_MAX_DIM] = {0.0f, 0.0f, 0.0f};
@@ -509,6 +530,7 @@ pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p)
     double un[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0}, gpos[PP_LOOKUP_MAX_DIM] = {0.0, 0.0, 0.0};
     for (uint32_t j = 0; j < dim; ++j) un[j] = ((double)u[j] - (double)t->u_min[j]) * axis_scale(t->u_min, t->u_max, j);
     grid_pos_of(t, un, gpos);
+    const size_t stored = pp_lookup_grid_stored_axes(t);
     for (uint32_t j = 0; j < dim; ++j) {
         uint32_t g = t->grid_size[j];
         double pos = gpos[j];
@@ -531,7 +553,13 @@ pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p)
                 w *= 1.0f - frac[j];
             }
         }
-        for (uint32_t j = 0; j < dim; ++j) acc[j] += w * t->grid_p[idx * dim + j];
+        if (t->grid_p) {
+            for (uint32_t j = 0; j < dim; ++j) acc[j] += w * t->grid_p[idx * dim + j];
+        } else { /* 16-bit: the measured axes in order (linear axes are set below) */
+            const uint16_t *q = t->grid_q + idx * stored;
+            for (uint32_t j = 0, m = 0; j < dim; ++j)
+                if (t->axes[j].kind != PP_LOOKUP_AXIS_LINEAR) acc[j] += w * pp_lookup_grid_dequant(q[m++]);
+        }
     }
     for (uint32_t j = 0; j < dim; ++j) out_p[j] = pp_clampf(acc[j], 0.0f, 1.0f);
     apply_linear_axes(t, u, out_p);
@@ -539,7 +567,7 @@ pp_result pp_lookup_grid(const pp_lookup_table *t, const float *u, float *out_p)
 }
 
 pp_result pp_lookup_query(const pp_lookup_table *t, const float *u, float *out_p) {
-    if (t && t->grid_p && pp_lookup_grid_cell_count(t)) return pp_lookup_grid(t, u, out_p);
+    if (pp_lookup_has_grid(t)) return pp_lookup_grid(t, u, out_p);
     return pp_lookup_idw(t, u, out_p);
 }
 
@@ -887,6 +915,7 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
         ok = ok && r_u32(&r, &t.warp_knots) && r_u32(&r, &shear_word);
         if (version >= 2u) ok = ok && r_u32(&r, &t.nodal);   /* v1 tables are constant */
         if (version >= 3u) ok = ok && r_u32(&r, &t.sync);    /* v1, v2 tables are phase-synced */
+        if (version >= 4u) ok = ok && r_u32(&r, &t.grid_encoding); /* v1..v3 grids are f32 */
         if (!ok)
             return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
                                "section LOOK: table %u: header truncated at byte %zu of %zu", i, r.used,
@@ -917,9 +946,16 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
             t.shear_axis = (int32_t)shear_word;
             shear_n = 2u * (size_t)t.grid_size[1 - shear_word];
         }
+        if (t.grid_encoding >= PP_LOOKUP_GRID_ENCODING_COUNT_)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section LOOK: table %u: grid encoding %u", i,
+                               t.grid_encoding);
+        /* grid words: f32 one per value; u16 two values per word, the last word zero-padded */
+        const bool u16 = t.grid_encoding == PP_LOOKUP_GRID_U16;
+        const size_t stored = pp_lookup_grid_stored_axes(&t), grid_values = cells * stored;
+        const size_t grid_words = u16 ? (grid_values + 1u) / 2u : grid_values;
         const void *pp_ = NULL, *pu = NULL, *pg = NULL, *pw = NULL, *psh = NULL;
         size_t pn = (size_t)t.probe_count * dim;
-        if (!r_span(&r, pn, &pp_) || !r_span(&r, pn, &pu) || (cells && !r_span(&r, cells * dim, &pg)) ||
+        if (!r_span(&r, pn, &pp_) || !r_span(&r, pn, &pu) || (cells && !r_span(&r, grid_words, &pg)) ||
             (t.warp_knots && !r_span(&r, (size_t)t.warp_knots * dim, &pw)) ||
             (shear_n && !r_span(&r, shear_n, &psh)))
             return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
@@ -930,9 +966,12 @@ pp_result pp_lookup_parse(const void *bytes, size_t size, pp_lookup_table *out_t
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                                "section LOOK: table %u: size field %u, contents take %zu bytes", i, tsize,
                                r.used - start);
+        if (u16 && cells && (grid_values & 1u) && ((const uint16_t *)pg)[grid_values] != 0)
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0, "section LOOK: table %u: grid padding not zero", i);
         t.probe_p = (const float *)pp_;
         t.probe_u = (const float *)pu;
-        t.grid_p = (const float *)pg;
+        t.grid_p = u16 ? NULL : (const float *)pg;
+        t.grid_q = u16 ? (const uint16_t *)pg : NULL;
         t.warp = (const float *)pw;
         t.shear = (const float *)psh;
         if (!t.shear) t.shear_axis = -1;

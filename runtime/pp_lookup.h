@@ -22,8 +22,8 @@
  *   everywhere: a per-axis warp crowds samples where probes are dense, and in 2D a shear
  *   maps each row of the measured axis onto its feasible extent (crouched rows are
  *   slower than standing ones). The bake's pp_lookup_build_grid_map (bake/pp_lookup_build.h)
- *   builds both; with the defaults
- *   (33 x 33 probes, 384 x 384 grid) grid vs exact stays below 0.01 in p.
+ *   builds both; with the defaults (33 x 33 probes, 224 x 224 grid of 16-bit samples, the
+ *   measured axis only: 98 KB) grid vs exact stays below 0.01 in p (the puppet: 0.0037).
  *
  * Nodal functions (pp_lookup_table.nodal)
  *   With a constant nodal value p*_k (eq. 1-2 as printed) and q = 7 the IDW is close to
@@ -118,6 +118,16 @@ typedef enum pp_lookup_nodal {
     PP_LOOKUP_NODAL_COUNT_
 } pp_lookup_nodal;
 
+/* Storage of the dense grid (pp_lookup_table.grid_encoding). */
+typedef enum pp_lookup_grid_encoding {
+    PP_LOOKUP_GRID_F32 = 0,         /* every axis, 32-bit floats (LOOK v1..v3) */
+    PP_LOOKUP_GRID_U16 = 1,         /* measured axes only, 16-bit steps of 1/65535 (LOOK v4) */
+    PP_LOOKUP_GRID_ENCODING_COUNT_
+} pp_lookup_grid_encoding;
+
+/* p of a 16-bit grid sample (the one formula the bake quantises to and the runtime reads). */
+static inline float pp_lookup_grid_dequant(uint16_t q) { return (float)q * (1.0f / 65535.0f); }
+
 typedef struct pp_lookup_axis {
     uint32_t kind;   /* pp_lookup_axis_kind */
     float a, b;      /* LINEAR: input range (a != b); measured axes: unused (0) */
@@ -138,6 +148,14 @@ typedef struct pp_lookup_table {
     float u_max[PP_LOOKUP_MAX_DIM];
     uint32_t grid_size[PP_LOOKUP_MAX_DIM];  /* dense grid samples per axis; all 0 = none */
     const float *grid_p;                    /* [cells * dim] or NULL */
+    /* How the dense grid is stored (pp_lookup_grid_encoding). PP_LOOKUP_GRID_U16 (LOOK v4):
+     * only the measured (non-linear) axes, whose p the queries read from the grid (linear
+     * axes take their exact map), each quantised to q / 65535 (pp_lookup_grid_dequant):
+     * grid_q [cells * measured axes], grid_p NULL in a parsed table. A table the bake
+     * builds keeps grid_p (values already on the quantisation steps) and the encoder
+     * writes grid_q from it. */
+    uint32_t grid_encoding;
+    const uint16_t *grid_q;
     /* Optional per-axis warp of the dense grid, so that its samples crowd where the
      * probes do (slow blends are dense in u): for axis j, warp[j * warp_knots + i] is
      * the grid coordinate (0..1) of normalised u = i / (warp_knots - 1), strictly
@@ -189,6 +207,10 @@ pp_result pp_lookup_border_validate(const pp_lookup_border *b, pp_diag *diag);
 
 /* Number of grid samples (product of grid_size[0..dim)); 0 when no grid. */
 size_t pp_lookup_grid_cell_count(const pp_lookup_table *t);
+/* Does the table carry a dense grid (sizes set and an array in either encoding)? */
+bool pp_lookup_has_grid(const pp_lookup_table *t);
+/* Axes the grid stores: all dim for PP_LOOKUP_GRID_F32, the non-linear ones for U16. */
+uint32_t pp_lookup_grid_stored_axes(const pp_lookup_table *t);
 
 /* Building tables (probe grids, the dense grid's warp and shear, resampling) and encoding
  * the sections is the bake's: bake/pp_lookup_build.h. */
@@ -223,9 +245,9 @@ pp_result pp_lookup_border_project(const pp_lookup_border *b, const float *u,
 /* ---- pack sections (schemas/pack.md (LOOK, BORD)) ------------------------------------ */
 
 /* Section versions the runtime reads (LOOK 1..3, BORD 1) and their fixed word counts. */
-#define PP_LOOKUP_SECTION_VERSION 3u        /* v3 adds the sync word, v2 the nodal word */
+#define PP_LOOKUP_SECTION_VERSION 4u        /* v4 the grid encoding word, v3 sync, v2 nodal */
 #define PP_BORDER_SECTION_VERSION 1u
-#define PP_LOOKUP_TABLE_HEADER_WORDS 30u    /* v2: 29 (no sync word), v1: 28 (no nodal word) */
+#define PP_LOOKUP_TABLE_HEADER_WORDS 31u    /* v3: 30 (no encoding word), v2: 29, v1: 28 */
 #define PP_LOOKUP_BORDER_HEADER_WORDS 13u
 #define PP_LOOKUP_SECTION_HEADER_WORDS 4u
 

@@ -8,6 +8,7 @@
  * Run: scripts/fuzz.sh build-fuzz 60 (seeds: tests/fuzz/corpus/pack/).
  */
 #include "pp_clip.h"
+#include "pp_lookup.h"
 #include "pp_pack.h"
 #include "pp_pose.h"
 
@@ -70,6 +71,33 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             pp_blendspace_weights(b, p, w, proj);
             for (uint32_t k = 0; k < b->point_count; ++k)
                 if (pp_pack_clip(pk, b->clips[k]) == NULL) abort(); /* indices were validated */
+        }
+        /* lookup tables and borders (LOOK v1..v4, BORD): parsed from untrusted bytes, then
+         * every accepted table queried (grid in either encoding, exact IDW) and every border
+         * projected onto */
+        uint64_t look_n = 0, bord_n = 0;
+        const void *look = pp_pack_section(pk, PP_SECTION_LOOKUP, &look_n);
+        const void *bord = pp_pack_section(pk, PP_SECTION_BORDER, &bord_n);
+        static pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];
+        static pp_lookup_border borders[PP_LOOKUP_MAX_TABLES];
+        uint32_t nt = 0, nb = 0;
+        pp_diag ld = {0};
+        if (look && pp_lookup_parse(look, (size_t)look_n, tables, PP_LOOKUP_MAX_TABLES, &nt, &ld) == PP_OK) {
+            for (uint32_t i = 0; i < nt; ++i) {
+                float u[PP_LOOKUP_MAX_DIM] = {0.37f, 0.8f, 0.5f}, pq[PP_LOOKUP_MAX_DIM];
+                if (pp_lookup_query(&tables[i], u, pq) == PP_OK) sink += (uint32_t)(pq[0] != pq[0]);
+                if (tables[i].probe_count <= 4096 && pp_lookup_idw(&tables[i], u, pq) == PP_OK)
+                    sink += (uint32_t)(pq[0] != pq[0]);
+            }
+        } else if (look && ld.message[0] == '\0') {
+            abort();
+        }
+        if (bord && pp_lookup_border_parse(bord, (size_t)bord_n, borders, PP_LOOKUP_MAX_TABLES, &nb, &ld) == PP_OK) {
+            for (uint32_t i = 0; i < nb; ++i) {
+                float u[PP_LOOKUP_MAX_DIM] = {2.5f, 0.8f, 0.5f};
+                pp_border_projection pr;
+                if (pp_lookup_border_project(&borders[i], u, &pr) == PP_OK) sink += (uint32_t)(pr.speed_factor != pr.speed_factor);
+            }
         }
         for (uint32_t i = 0; i < pp_pack_section_count(pk); ++i) {
             const pp_pack_section_info *s = pp_pack_section_info_at(pk, i);

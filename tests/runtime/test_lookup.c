@@ -1,6 +1,9 @@
 /* test_lookup.c: IDW lookup tables, dense grids, borders and their pack sections. */
+#include "fixtures.h"
 #include "pp_lookup.h"
 #include "pp_lookup_build.h"
+#include "pp_pack.h"
+#include "pp_pack_write.h"
 #include "pp_pose.h"
 #include "pp_test.h"
 
@@ -708,21 +711,31 @@ static void test_lookup_section_versions(void) {
     PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, bytes, size, &size, &diag), PP_OK);
     uint32_t word;
     memcpy(&word, bytes, 4);
-    PP_CHECK_EQ_INT(word, 3);
+    PP_CHECK_EQ_INT(word, 4);
     pp_lookup_table back[1];
     uint32_t count = 0;
     PP_CHECK_EQ_INT(pp_lookup_parse(bytes, size, back, 1, &count, &diag), PP_OK);
     PP_CHECK_EQ_INT(back[0].nodal, PP_LOOKUP_NODAL_LINEAR);
     PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_CONTACTS);
-    /* nodal word (entry offset 112) and sync word (116) out of range */
-    for (int k = 0; k < 2; ++k) {
+    PP_CHECK_EQ_INT(back[0].grid_encoding, PP_LOOKUP_GRID_F32);
+    /* nodal word (entry offset 112), sync word (116) and grid encoding word (120) out of range */
+    for (int k = 0; k < 3; ++k) {
         uint8_t *c = aligned_copy(bytes, size);
         word = 2;
         memcpy(c + 16 + 112 + 4 * k, &word, 4);
         PP_CHECK_EQ_INT(pp_lookup_parse(c, size, back, 1, &count, &diag), PP_ERR_CORRUPT);
-        PP_CHECK_MSG(strstr(diag.message, k ? "sync" : "nodal") != NULL, "%s", diag.message);
+        PP_CHECK_MSG(strstr(diag.message, k == 2 ? "encoding" : k ? "sync" : "nodal") != NULL, "%s", diag.message);
         free(c);
     }
+    /* the same table as a v3 section: no grid encoding word (f32 grid) */
+    uint8_t *v3 = drop_word(bytes, size, 120, 3);
+    PP_CHECK_EQ_INT(pp_lookup_parse(v3, size - 4, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_CONTACTS);
+    PP_CHECK_EQ_INT(back[0].grid_encoding, PP_LOOKUP_GRID_F32);
+    PP_CHECK(back[0].grid_p != NULL && back[0].grid_q == NULL);
+    free(bytes);
+    bytes = v3;
+    size -= 4;
     /* the same table as a v2 section: no sync word */
     uint8_t *v2 = drop_word(bytes, size, 116, 2);
     PP_CHECK_EQ_INT(pp_lookup_parse(v2, size - 4, back, 1, &count, &diag), PP_OK);
@@ -736,8 +749,8 @@ static void test_lookup_section_versions(void) {
     PP_CHECK_EQ_INT(back[0].sync, PP_SYNC_PHASE);
     PP_CHECK_EQ_INT(back[0].probe_count, 16);
     PP_CHECK(memcmp(back[0].probe_u, f.u, sizeof(float) * 32) == 0);
-    /* version 4 is from the future */
-    word = 4;
+    /* version 5 is from the future */
+    word = 5;
     memcpy(v1, &word, 4);
     PP_CHECK_EQ_INT(pp_lookup_parse(v1, size - 8, back, 1, &count, &diag), PP_ERR_VERSION);
     free(v1);
@@ -746,8 +759,94 @@ static void test_lookup_section_versions(void) {
     free_table(&f);
 }
 
+/* LOOK v4's 16-bit grid: only the measured axis stored, in steps of 1/65535; the parsed
+ * table answers every query exactly as the bake's float table rounded to those steps; about
+ * a quarter of the f32 grid's bytes; truncations, a bad encoding and nonzero padding refused. */
+static void test_lookup_u16_grid(void) {
+    table_fixture f;
+    make_table(&f, 9, 7); /* 49 samples: an odd count, so the last word is padded */
+    pp_diag diag = {0};
+    size_t size32 = 0, size = 0;
+    PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, NULL, 0, &size32, &diag), PP_OK);
+    f.t.grid_encoding = PP_LOOKUP_GRID_U16;
+    PP_CHECK_EQ_INT(pp_lookup_grid_stored_axes(&f.t), 1); /* axis 1 is linear */
+    pp_lookup_grid_quantize(&f.t, f.grid);
+    PP_CHECK_EQ_INT(pp_lookup_validate(&f.t, &diag), PP_OK);
+    PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, NULL, 0, &size, &diag), PP_OK);
+    /* 49 * 2 floats against 25 words */
+    PP_CHECK_EQ_INT(size32 - size, 4u * (49u * 2u - 25u));
+    uint8_t *bytes = malloc(size);
+    PP_CHECK_EQ_INT(pp_lookup_encode(&f.t, 1, bytes, size, &size, &diag), PP_OK);
+    pp_lookup_table back[1];
+    uint32_t count = 0;
+    PP_CHECK_EQ_INT(pp_lookup_parse(bytes, size, back, 1, &count, &diag), PP_OK);
+    PP_CHECK_EQ_INT(back[0].grid_encoding, PP_LOOKUP_GRID_U16);
+    PP_CHECK(back[0].grid_p == NULL && back[0].grid_q != NULL && pp_lookup_has_grid(&back[0]));
+    int differ = 0;
+    for (int i = 0; i <= 40; ++i)
+        for (int k = 0; k <= 10; ++k) {
+            float u[2] = {-0.1f + 1.8f * (float)i / 40.0f, 0.2f + 1.1f * (float)k / 10.0f}, a[2], b[2];
+            PP_CHECK_EQ_INT(pp_lookup_query(&f.t, u, a), PP_OK);
+            PP_CHECK_EQ_INT(pp_lookup_query(&back[0], u, b), PP_OK);
+            differ += a[0] != b[0] || a[1] != b[1];
+        }
+    PP_CHECK_MSG(differ == 0, "%d queries differ between the bake's table and the parsed 16-bit one", differ);
+    /* re-encoding the parsed table gives the same bytes */
+    uint8_t *again = malloc(size);
+    size_t size2 = 0;
+    PP_CHECK_EQ_INT(pp_lookup_encode(&back[0], 1, again, size, &size2, &diag), PP_OK);
+    PP_CHECK(size2 == size && memcmp(again, bytes, size) == 0);
+    free(again);
+    int accepted = 0;
+    for (size_t n = 0; n < size; ++n) {
+        void *c = aligned_copy(bytes, n);
+        pp_result r = pp_lookup_parse(c, n, back, 1, &count, &diag);
+        if (r != PP_ERR_TRUNCATED && r != PP_ERR_CORRUPT) ++accepted;
+        free(c);
+    }
+    PP_CHECK_MSG(accepted == 0, "%d truncations of the 16-bit table accepted or mis-coded", accepted);
+    /* the pad half-word after the 49th sample: grid starts after header + probes */
+    size_t grid_at = 16 + 124 + 2 * 81 * 2 * 4;
+    uint8_t *c = aligned_copy(bytes, size);
+    c[grid_at + 49 * 2] = 1;
+    PP_CHECK_EQ_INT(pp_lookup_parse(c, size, back, 1, &count, &diag), PP_ERR_CORRUPT);
+    PP_CHECK_MSG(strstr(diag.message, "padding") != NULL, "%s", diag.message);
+    free(c);
+    /* in a pack: the loader's section, parsed and queried like the bare bytes. The pack is
+     * also the fuzz seed tests/fuzz/corpus/pack/look-v4-u16.pack (written to the build tree;
+     * the committed copy is this output) */
+    pp_fixture *fx = pp_fixture_create(&(pp_fixture_desc){.joint_count = 12});
+    pp_pack_writer *w = NULL;
+    PP_CHECK(fx != NULL);
+    if (fx && pp_pack_writer_create(NULL, &w, &diag) == PP_OK) {
+        const void *pb = NULL;
+        size_t pn = 0;
+        PP_CHECK_EQ_INT(pp_pack_writer_set_skeleton(w, &fx->skeleton, &diag), PP_OK);
+        PP_CHECK_EQ_INT(pp_pack_writer_add_section(w, PP_SECTION_LOOKUP, bytes, size, 0, &diag), PP_OK);
+        PP_CHECK_EQ_INT(pp_pack_writer_finish(w, &pb, &pn, &diag), PP_OK);
+        pp_pack *pk = NULL;
+        PP_CHECK_MSG(pb && pp_pack_load_memory(pb, pn, NULL, &pk, &diag) == PP_OK, "%s", diag.message);
+        uint64_t ln = 0;
+        const void *look = pk ? pp_pack_section(pk, PP_SECTION_LOOKUP, &ln) : NULL;
+        PP_CHECK(look && ln == size && pp_lookup_parse(look, (size_t)ln, back, 1, &count, &diag) == PP_OK);
+        FILE *seed = fopen(PP_BINARY_DIR "/look-v4-u16.pack", "wb");
+        if (seed && pb) fwrite(pb, 1, pn, seed);
+        if (seed) fclose(seed);
+        pp_pack_destroy(pk);
+        pp_pack_writer_destroy(w);
+    }
+    pp_fixture_destroy(fx);
+    /* a 16-bit grid without a measured axis has nothing to store */
+    pp_lookup_table lin = f.t;
+    lin.axes[0] = lin.axes[1];
+    PP_CHECK_EQ_INT(pp_lookup_validate(&lin, &diag), PP_ERR_CORRUPT);
+    free(bytes);
+    free_table(&f);
+}
+
 int main(void) {
     PP_RUN(test_exact_hit);
+    PP_RUN(test_lookup_u16_grid);
     PP_RUN(test_idw_stable_scales);
     PP_RUN(test_grid_vs_exact);
     PP_RUN(test_1d_and_3d);

@@ -50,7 +50,7 @@ def main():
         print("FAIL no LOOK section in the baked pack"); return 1
     e, off, size = look
     version, = struct.unpack_from("<I", b, off)
-    header = {1: 112, 2: 116, 3: 120}.get(version)
+    header = {1: 112, 2: 116, 3: 120, 4: 124}.get(version)
     if header is None:
         print("FAIL LOOK section version", version); return 1
     dim, = struct.unpack_from("<I", b, off + 16 + 8)

@@ -138,7 +138,11 @@ static void print_text(const pp_pack *pk, const char *path, size_t file_size) {
                    sync_name(t->sync));
             for (uint32_t d = 0; d < t->dim; ++d)
                 printf(" [%.3g, %.3g]", (double)t->u_min[d], (double)t->u_max[d]);
-            printf("%s\n", t->grid_p ? ", dense grid" : "");
+            if (pp_lookup_has_grid(t))
+                printf(", dense grid %u x %u x %u %s", t->grid_size[0], t->dim > 1 ? t->grid_size[1] : 1u,
+                       t->dim > 2 ? t->grid_size[2] : 1u,
+                       t->grid_encoding == PP_LOOKUP_GRID_U16 ? "(16-bit, measured axes)" : "(f32)");
+            printf("\n");
         }
         for (uint32_t k = 0; k < b->point_count; ++k) {
             printf("    (");
@@ -230,7 +234,7 @@ static void print_json(const pp_pack *pk, const char *path, size_t file_size) {
             printf("], \"idw_power\": ");
             json_num((double)t->power);
             printf(", \"nodal\": \"%s\", \"sync\": \"%s\", \"grid\": %s}", nodal_name(t->nodal), sync_name(t->sync),
-                   t->grid_p ? "true" : "false");
+                   pp_lookup_has_grid(t) ? "true" : "false");
         }
         printf("}");
     }
