@@ -34,13 +34,6 @@ static void probe_progress(void *user, uint32_t done, uint32_t total) {
     p->desc->progress(p->desc->progress_user, p->stage, done, total);
 }
 
-static void put_u32(uint8_t *p, uint32_t v) {
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-    p[2] = (uint8_t)(v >> 16);
-    p[3] = (uint8_t)(v >> 24);
-}
-
 void pp_bake_result_free(pp_bake_result *r) {
     if (!r) return;
     for (uint32_t i = 0; i < r->space_count && r->spaces; ++i) {
@@ -316,14 +309,14 @@ static pp_result add_textures(pp_pack_writer *w, const pp_bake_desc *d, pp_bake_
         uint8_t *buf = (uint8_t *)calloc(1, total);
         if (!buf) res = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
         else {
-            put_u32(buf, PP_BAKE_TEXTURE_VERSION);
-            put_u32(buf + 4, d->texture_count);
+            pp_wr_u32le(buf, PP_BAKE_TEXTURE_VERSION);
+            pp_wr_u32le(buf + 4, d->texture_count);
             size_t off = 8;
             for (uint32_t i = 0; i < d->texture_count; ++i) {
-                put_u32(buf + off, dims[i * 3]);
-                put_u32(buf + off + 4, dims[i * 3 + 1]);
-                put_u32(buf + off + 8, dims[i * 3 + 2]);
-                put_u32(buf + off + 12, (uint32_t)png_size[i]);
+                pp_wr_u32le(buf + off, dims[i * 3]);
+                pp_wr_u32le(buf + off + 4, dims[i * 3 + 1]);
+                pp_wr_u32le(buf + off + 8, dims[i * 3 + 2]);
+                pp_wr_u32le(buf + off + 12, (uint32_t)png_size[i]);
                 memcpy(buf + off + 16, png[i], png_size[i]);
                 off += 16 + ((png_size[i] + 3) & ~(size_t)3);
             }

@@ -421,13 +421,7 @@ typedef struct wcur {
 } wcur;
 
 static void w_u32(wcur *w, uint32_t v) {
-    if (w->p) {
-        uint8_t *d = w->p + w->used;
-        d[0] = (uint8_t)v;
-        d[1] = (uint8_t)(v >> 8);
-        d[2] = (uint8_t)(v >> 16);
-        d[3] = (uint8_t)(v >> 24);
-    }
+    if (w->p) pp_wr_u32le(w->p + w->used, v);
     w->used += 4;
 }
 static void w_f32(wcur *w, float f) {

@@ -98,6 +98,27 @@ void pp_free(const pp_allocator *a, void *ptr);
 pp_result pp_file_read_text(const char *path, size_t max_size, const pp_allocator *allocator_or_null,
                             const char *what, char **out_text, size_t *out_size, pp_diag *diag);
 
+/* Little-endian bytes, whatever the host (the one copy the pack, its sections and the bake
+ * use), and rounding up to a power-of-two alignment a. */
+static inline uint32_t pp_rd_u32le(const uint8_t *p) {
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+static inline uint64_t pp_rd_u64le(const uint8_t *p) {
+    return (uint64_t)pp_rd_u32le(p) | ((uint64_t)pp_rd_u32le(p + 4) << 32);
+}
+static inline void pp_wr_u32le(uint8_t *p, uint32_t v) {
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+static inline void pp_wr_u64le(uint8_t *p, uint64_t v) {
+    pp_wr_u32le(p, (uint32_t)v);
+    pp_wr_u32le(p + 4, (uint32_t)(v >> 32));
+}
+static inline size_t pp_align_up(size_t v, size_t a) { return (v + (a - 1)) & ~(a - 1); }
+static inline uint64_t pp_align_up64(uint64_t v, uint64_t a) { return (v + (a - 1)) & ~(a - 1); }
+
 /* Overflow-checked size arithmetic: returns false on overflow. */
 static inline bool pp_size_mul(size_t a, size_t b, size_t *out) {
     if (a != 0 && b > SIZE_MAX / a) return false;

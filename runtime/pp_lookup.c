@@ -831,8 +831,7 @@ typedef struct rcur {
 
 static bool r_u32(rcur *r, uint32_t *v) {
     if (r->size - r->used < 4) return false;
-    const uint8_t *s = r->base + r->used;
-    *v = (uint32_t)s[0] | ((uint32_t)s[1] << 8) | ((uint32_t)s[2] << 16) | ((uint32_t)s[3] << 24);
+    *v = pp_rd_u32le(r->base + r->used);
     r->used += 4;
     return true;
 }

@@ -32,44 +32,29 @@ enum {
 
 #define BLOB_ALIGN 8u
 
-static uint32_t rd_u32(const uint8_t *p) {
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-static uint64_t rd_u64(const uint8_t *p) { return (uint64_t)rd_u32(p) | ((uint64_t)rd_u32(p + 4) << 32); }
 static int32_t rd_i32(const uint8_t *p) {
-    uint32_t u = rd_u32(p);
+    uint32_t u = pp_rd_u32le(p);
     int32_t i;
     memcpy(&i, &u, sizeof i);
     return i;
 }
 static float rd_f32(const uint8_t *p) {
-    uint32_t u = rd_u32(p);
+    uint32_t u = pp_rd_u32le(p);
     float f;
     memcpy(&f, &u, sizeof f);
     return f;
 }
-static void wr_u32(uint8_t *p, uint32_t v) {
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-    p[2] = (uint8_t)(v >> 16);
-    p[3] = (uint8_t)(v >> 24);
-}
-static void wr_u64(uint8_t *p, uint64_t v) {
-    wr_u32(p, (uint32_t)v);
-    wr_u32(p + 4, (uint32_t)(v >> 32));
-}
 static void wr_i32(uint8_t *p, int32_t v) {
     uint32_t u;
     memcpy(&u, &v, sizeof u);
-    wr_u32(p, u);
+    pp_wr_u32le(p, u);
 }
 static void wr_f32(uint8_t *p, float f) {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
-    wr_u32(p, u);
+    pp_wr_u32le(p, u);
 }
 
-static uint64_t align_up(uint64_t x, uint64_t a) { return (x + (a - 1)) & ~(a - 1); }
 
 /* Field checks shared by parse and write. idx names the record in messages. */
 static pp_result check_fields(const pp_mesh_record *r, uint32_t idx, const char *name_for_msg,
@@ -151,11 +136,11 @@ static pp_result check_unique(const pp_mesh_record *recs, uint32_t i, pp_diag *d
 /* Decodes record i (bounds of offsets are checked by the caller). */
 static void read_record(const uint8_t *base, uint64_t size, const uint8_t *rp, pp_mesh_record *r) {
     memset(r, 0, sizeof *r);
-    r->name = (const char *)base + rd_u32(rp + R_NAME_OFFSET);
-    r->vertex_count = rd_u32(rp + R_VERTEX_COUNT);
-    r->index_count = rd_u32(rp + R_INDEX_COUNT);
-    r->joint_count = rd_u32(rp + R_JOINT_COUNT);
-    r->attributes = rd_u32(rp + R_ATTRIBUTES);
+    r->name = (const char *)base + pp_rd_u32le(rp + R_NAME_OFFSET);
+    r->vertex_count = pp_rd_u32le(rp + R_VERTEX_COUNT);
+    r->index_count = pp_rd_u32le(rp + R_INDEX_COUNT);
+    r->joint_count = pp_rd_u32le(rp + R_JOINT_COUNT);
+    r->attributes = pp_rd_u32le(rp + R_ATTRIBUTES);
     r->texture = rd_i32(rp + R_TEXTURE);
     r->material = rd_i32(rp + R_MATERIAL);
     r->rigid_joint = rd_i32(rp + R_RIGID_JOINT);
@@ -166,8 +151,8 @@ static void read_record(const uint8_t *base, uint64_t size, const uint8_t *rp, p
     r->quantization.weight_bits = rp[R_WEIGHT_BITS];
     r->bounds_min = pp_v3(rd_f32(rp + R_BOUNDS_MIN), rd_f32(rp + R_BOUNDS_MIN + 4), rd_f32(rp + R_BOUNDS_MIN + 8));
     r->bounds_max = pp_v3(rd_f32(rp + R_BOUNDS_MAX), rd_f32(rp + R_BOUNDS_MAX + 4), rd_f32(rp + R_BOUNDS_MAX + 8));
-    r->blob_offset = rd_u64(rp + R_BLOB_OFFSET);
-    r->blob_size = rd_u64(rp + R_BLOB_SIZE);
+    r->blob_offset = pp_rd_u64le(rp + R_BLOB_OFFSET);
+    r->blob_size = pp_rd_u64le(rp + R_BLOB_SIZE);
     /* No pointer is formed from an offset before it is known to be inside the bytes. */
     r->blob = r->blob_offset <= size ? base + r->blob_offset : NULL;
 }
@@ -182,8 +167,8 @@ pp_result pp_mesh_section_parse(const void *bytes, uint64_t size, pp_mesh_sectio
         return pp_diag_set(diag, PP_ERR_TRUNCATED, NULL, 0, 0,
                            "MESH section: %llu bytes, shorter than its %u-byte header",
                            (unsigned long long)size, PP_MESH_SECTION_HEADER_SIZE);
-    uint32_t version = rd_u32(b), count = rd_u32(b + 4), rec_size = rd_u32(b + 8),
-             reserved = rd_u32(b + 12);
+    uint32_t version = pp_rd_u32le(b), count = pp_rd_u32le(b + 4), rec_size = pp_rd_u32le(b + 8),
+             reserved = pp_rd_u32le(b + 12);
     if (version != PP_MESH_SECTION_VERSION)
         return pp_diag_set(diag, PP_ERR_VERSION, NULL, 0, 0,
                            "MESH section version %u, runtime expects %u: re-bake", version,
@@ -205,7 +190,7 @@ pp_result pp_mesh_section_parse(const void *bytes, uint64_t size, pp_mesh_sectio
                            (unsigned long long)data_start, (unsigned long long)size);
     for (uint32_t i = 0; i < count; ++i) {
         const uint8_t *rp = b + PP_MESH_SECTION_HEADER_SIZE + (uint64_t)i * PP_MESH_RECORD_SIZE;
-        uint32_t name_off = rd_u32(rp + R_NAME_OFFSET), name_len = rd_u32(rp + R_NAME_LENGTH);
+        uint32_t name_off = pp_rd_u32le(rp + R_NAME_OFFSET), name_len = pp_rd_u32le(rp + R_NAME_LENGTH);
         if (name_len == 0 || name_len > PP_MESH_MAX_NAME)
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                                "MESH section: record %u: name length %u not in 1..%u", i, name_len,
@@ -227,8 +212,8 @@ pp_result pp_mesh_section_parse(const void *bytes, uint64_t size, pp_mesh_sectio
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                                "MESH section: record %u: name is not a %u-byte NUL-terminated string", i,
                                name_len);
-        if (rp[R_RESERVED0] || rp[R_RESERVED0 + 1] || rp[R_RESERVED0 + 2] || rd_u32(rp + R_RESERVED1) ||
-            rd_u32(rp + R_RESERVED2) || rd_u32(rp + R_RESERVED2 + 4))
+        if (rp[R_RESERVED0] || rp[R_RESERVED0 + 1] || rp[R_RESERVED0 + 2] || pp_rd_u32le(rp + R_RESERVED1) ||
+            pp_rd_u32le(rp + R_RESERVED2) || pp_rd_u32le(rp + R_RESERVED2 + 4))
             return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
                                "MESH section: record %u ('%s'): reserved bytes are not zero", i, nm);
         pp_mesh_record r;
@@ -249,8 +234,8 @@ pp_result pp_mesh_section_parse(const void *bytes, uint64_t size, pp_mesh_sectio
         /* A name inside a blob means the offsets are scrambled. */
         for (uint32_t j = 0; j <= i; ++j) {
             const uint8_t *rq = b + PP_MESH_SECTION_HEADER_SIZE + (uint64_t)j * PP_MESH_RECORD_SIZE;
-            uint64_t o2 = rd_u64(rq + R_BLOB_OFFSET), s2 = rd_u64(rq + R_BLOB_SIZE);
-            uint64_t n2 = rd_u32(rq + R_NAME_OFFSET), l2 = (uint64_t)rd_u32(rq + R_NAME_LENGTH) + 1;
+            uint64_t o2 = pp_rd_u64le(rq + R_BLOB_OFFSET), s2 = pp_rd_u64le(rq + R_BLOB_SIZE);
+            uint64_t n2 = pp_rd_u32le(rq + R_NAME_OFFSET), l2 = (uint64_t)pp_rd_u32le(rq + R_NAME_LENGTH) + 1;
             /* blob i vs blob j (j < i), name i vs blob j, name j vs blob i */
             if (j < i && r.blob_offset < o2 + s2 && o2 < r.blob_offset + r.blob_size)
                 return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
@@ -335,10 +320,10 @@ static pp_result layout(const pp_mesh_record *records, uint32_t count, uint64_t 
             return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "MESH section: blobs too large");
         /* Blobs start 8-aligned; nothing follows the last one, so any truncation
          * of a written section cuts into a blob and is detected. */
-        blobs = (i + 1 < count) ? align_up(blobs + r->blob_size, BLOB_ALIGN) : blobs + r->blob_size;
+        blobs = (i + 1 < count) ? pp_align_up64(blobs + r->blob_size, BLOB_ALIGN) : blobs + r->blob_size;
     }
     uint64_t names_start = PP_MESH_SECTION_HEADER_SIZE + (uint64_t)count * PP_MESH_RECORD_SIZE;
-    uint64_t blobs_start = align_up(names_start + names, BLOB_ALIGN);
+    uint64_t blobs_start = pp_align_up64(names_start + names, BLOB_ALIGN);
     *out_names_start = names_start;
     *out_blobs_start = blobs_start;
     *out_size = blobs_start + blobs;
@@ -364,22 +349,22 @@ pp_result pp_mesh_section_write(const pp_mesh_record *records, uint32_t count, v
                            (unsigned long long)capacity);
     uint8_t *b = (uint8_t *)out;
     memset(b, 0, (size_t)size);
-    wr_u32(b, PP_MESH_SECTION_VERSION);
-    wr_u32(b + 4, count);
-    wr_u32(b + 8, PP_MESH_RECORD_SIZE);
+    pp_wr_u32le(b, PP_MESH_SECTION_VERSION);
+    pp_wr_u32le(b + 4, count);
+    pp_wr_u32le(b + 8, PP_MESH_RECORD_SIZE);
     uint64_t name_at = names_start, blob_at = blobs_start;
     for (uint32_t i = 0; i < count; ++i) {
         const pp_mesh_record *r = &records[i];
         uint8_t *rp = b + PP_MESH_SECTION_HEADER_SIZE + (uint64_t)i * PP_MESH_RECORD_SIZE;
         size_t len = strlen(r->name);
         memcpy(b + name_at, r->name, len + 1);
-        wr_u32(rp + R_NAME_OFFSET, (uint32_t)name_at);
-        wr_u32(rp + R_NAME_LENGTH, (uint32_t)len);
+        pp_wr_u32le(rp + R_NAME_OFFSET, (uint32_t)name_at);
+        pp_wr_u32le(rp + R_NAME_LENGTH, (uint32_t)len);
         name_at += len + 1;
-        wr_u32(rp + R_VERTEX_COUNT, r->vertex_count);
-        wr_u32(rp + R_INDEX_COUNT, r->index_count);
-        wr_u32(rp + R_JOINT_COUNT, r->joint_count);
-        wr_u32(rp + R_ATTRIBUTES, r->attributes);
+        pp_wr_u32le(rp + R_VERTEX_COUNT, r->vertex_count);
+        pp_wr_u32le(rp + R_INDEX_COUNT, r->index_count);
+        pp_wr_u32le(rp + R_JOINT_COUNT, r->joint_count);
+        pp_wr_u32le(rp + R_ATTRIBUTES, r->attributes);
         wr_i32(rp + R_TEXTURE, r->texture);
         wr_i32(rp + R_MATERIAL, r->material);
         wr_i32(rp + R_RIGID_JOINT, r->rigid_joint);
@@ -394,10 +379,10 @@ pp_result pp_mesh_section_write(const pp_mesh_record *records, uint32_t count, v
         wr_f32(rp + R_BOUNDS_MAX, r->bounds_max.x);
         wr_f32(rp + R_BOUNDS_MAX + 4, r->bounds_max.y);
         wr_f32(rp + R_BOUNDS_MAX + 8, r->bounds_max.z);
-        wr_u64(rp + R_BLOB_OFFSET, blob_at);
-        wr_u64(rp + R_BLOB_SIZE, r->blob_size);
+        pp_wr_u64le(rp + R_BLOB_OFFSET, blob_at);
+        pp_wr_u64le(rp + R_BLOB_SIZE, r->blob_size);
         memcpy(b + blob_at, r->blob, (size_t)r->blob_size);
-        blob_at = align_up(blob_at + r->blob_size, BLOB_ALIGN);
+        blob_at = pp_align_up64(blob_at + r->blob_size, BLOB_ALIGN);
     }
     if (out_size) *out_size = size;
     return PP_OK;

@@ -69,11 +69,6 @@ struct pp_pack {
 static uint32_t rd32(const uint8_t *p) { uint32_t v; memcpy(&v, p, 4); return v; }
 static uint64_t rd64(const uint8_t *p) { uint64_t v; memcpy(&v, p, 8); return v; }
 static float rdf(const uint8_t *p) { float v; memcpy(&v, p, 4); return v; }
-static uint32_t rd32_le(const uint8_t *p) {
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
-static size_t align_up(size_t v, size_t a) { return (v + (a - 1)) & ~(a - 1); }
 
 const char *pp_section_type_name(uint32_t type, char buf[5]) {
     for (int i = 0; i < 4; ++i) {
@@ -182,7 +177,7 @@ static pp_result check_header(const ctx *c, const uint8_t *b, size_t size, uint3
     if (size < HEADER_SIZE)
         return fail(c, PP_ERR_TRUNCATED, "truncated pack: %zu bytes, the header alone is %u", size,
                     HEADER_SIZE);
-    uint32_t version = rd32_le(b + 8);
+    uint32_t version = pp_rd_u32le(b + 8);
     if (version != PP_PACK_FORMAT_VERSION)
         return fail(c, PP_ERR_VERSION, "pack format %u, runtime expects %u: re-bake", version,
                     PP_PACK_FORMAT_VERSION);
@@ -375,9 +370,9 @@ static pp_result parse_skeleton(const ctx *c, pp_pack *pk, const span *skel) {
     if (rd32(p + 8) != 0 || rd32(p + 12) != 0)
         return fail(c, PP_ERR_CORRUPT, "section SKEL: reserved fields are not zero");
     size_t names_off = TABLE_HEAD;
-    size_t parents_off = align_up(names_off + 4u * (size_t)n, 16);
-    size_t rest_off = align_up(parents_off + 2u * (size_t)n, 16);
-    size_t ib_off = align_up(rest_off + 40u * (size_t)n, 16);
+    size_t parents_off = pp_align_up(names_off + 4u * (size_t)n, 16);
+    size_t rest_off = pp_align_up(parents_off + 2u * (size_t)n, 16);
+    size_t ib_off = pp_align_up(rest_off + 40u * (size_t)n, 16);
     size_t expected = (flags & 1u) ? ib_off + 64u * (size_t)n : rest_off + 40u * (size_t)n;
     if (skel->size != expected)
         return fail(c, PP_ERR_CORRUPT, "section SKEL: %zu bytes, %u joints need exactly %zu", skel->size, n,
@@ -593,10 +588,10 @@ static pp_result load(const ctx *c, const uint8_t *b, size_t size, const pp_pack
     r = read_counts(c, &skel, &clip, &bspc, &joints, &clips, &bss);
     if (r != PP_OK) return r;
 
-    size_t off_sections = align_up(sizeof(pp_pack), 16);
-    size_t off_clips = align_up(off_sections + (size_t)count * sizeof(pp_pack_section_info), 16);
-    size_t off_bs = align_up(off_clips + (size_t)clips * sizeof(pp_clip), 16);
-    size_t off_names = align_up(off_bs + (size_t)bss * sizeof(pp_blendspace), 16);
+    size_t off_sections = pp_align_up(sizeof(pp_pack), 16);
+    size_t off_clips = pp_align_up(off_sections + (size_t)count * sizeof(pp_pack_section_info), 16);
+    size_t off_bs = pp_align_up(off_clips + (size_t)clips * sizeof(pp_clip), 16);
+    size_t off_names = pp_align_up(off_bs + (size_t)bss * sizeof(pp_blendspace), 16);
     size_t total = off_names + (size_t)joints * sizeof(char *);
     pp_allocator al = pp_allocator_resolve(desc ? &desc->allocator : NULL);
     uint8_t *block = (uint8_t *)al.alloc(total, 16, al.user);

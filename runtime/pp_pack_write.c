@@ -355,18 +355,10 @@ pp_result pp_pack_writer_add_section(pp_pack_writer *w, uint32_t type, const voi
 }
 
 /* ---- layout ---- */
-static size_t align_up(size_t v, size_t a) { return (v + (a - 1)) & ~(a - 1); }
-static void wr32(uint8_t *p, uint32_t v) {
-    p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); p[2] = (uint8_t)(v >> 16); p[3] = (uint8_t)(v >> 24);
-}
-static void wr64(uint8_t *p, uint64_t v) {
-    wr32(p, (uint32_t)v);
-    wr32(p + 4, (uint32_t)(v >> 32));
-}
 static void wrf(uint8_t *p, float f) {
     uint32_t v;
     memcpy(&v, &f, 4);
-    wr32(p, v);
+    pp_wr_u32le(p, v);
 }
 /* Floats are stored as their IEEE-754 bits, little-endian: copying the host's arrays is
  * only valid on little-endian hosts, so arrays are written element by element. */
@@ -376,21 +368,21 @@ static void wr_floats(uint8_t *p, const float *f, size_t n) {
 
 static size_t skel_size(const pp_pack_writer *w) {
     size_t n = w->joint_count;
-    size_t parents_off = align_up(TABLE_HEAD + 4u * n, 16);
-    size_t rest_off = align_up(parents_off + 2u * n, 16);
-    size_t ib_off = align_up(rest_off + 40u * n, 16);
+    size_t parents_off = pp_align_up(TABLE_HEAD + 4u * n, 16);
+    size_t rest_off = pp_align_up(parents_off + 2u * n, 16);
+    size_t ib_off = pp_align_up(rest_off + 40u * n, 16);
     return w->inverse_bind ? ib_off + 64u * n : rest_off + 40u * n;
 }
 
 static void put_skel(const pp_pack_writer *w, uint8_t *p) {
     size_t n = w->joint_count;
-    size_t parents_off = align_up(TABLE_HEAD + 4u * n, 16);
-    size_t rest_off = align_up(parents_off + 2u * n, 16);
-    size_t ib_off = align_up(rest_off + 40u * n, 16);
-    wr32(p, w->joint_count);
-    wr32(p + 4, w->inverse_bind ? 1u : 0u);
+    size_t parents_off = pp_align_up(TABLE_HEAD + 4u * n, 16);
+    size_t rest_off = pp_align_up(parents_off + 2u * n, 16);
+    size_t ib_off = pp_align_up(rest_off + 40u * n, 16);
+    pp_wr_u32le(p, w->joint_count);
+    pp_wr_u32le(p + 4, w->inverse_bind ? 1u : 0u);
     for (size_t i = 0; i < n; ++i) {
-        wr32(p + TABLE_HEAD + 4 * i, w->joint_names[i]);
+        pp_wr_u32le(p + TABLE_HEAD + 4 * i, w->joint_names[i]);
         uint16_t u = (uint16_t)w->parents[i];
         p[parents_off + 2 * i] = (uint8_t)u;
         p[parents_off + 2 * i + 1] = (uint8_t)(u >> 8);
@@ -402,63 +394,63 @@ static void put_skel(const pp_pack_writer *w, uint8_t *p) {
 /* Computes (fill == NULL) or writes the CLIP section; returns its size. */
 static size_t put_clips(const pp_pack_writer *w, uint8_t *p) {
     size_t cur = TABLE_HEAD + (size_t)w->clip_count * CLIP_ENTRY_SIZE;
-    if (p) wr32(p, w->clip_count);
+    if (p) pp_wr_u32le(p, w->clip_count);
     for (uint32_t i = 0; i < w->clip_count; ++i) {
         const wclip *c = &w->clips[i];
         size_t keys = (size_t)c->meta.frame_count * c->meta.joint_count;
-        size_t frames_off = align_up(cur, 16);
+        size_t frames_off = pp_align_up(cur, 16);
         cur = frames_off + keys * 40u;
         size_t root_off = 0, contacts_off = 0;
         if (c->root) {
-            root_off = align_up(cur, 16);
+            root_off = pp_align_up(cur, 16);
             cur = root_off + (size_t)c->meta.frame_count * 16u;
         }
         if (c->meta.contact_count) {
-            contacts_off = align_up(cur, 16);
+            contacts_off = pp_align_up(cur, 16);
             cur = contacts_off + (size_t)c->meta.contact_count * 12u;
         }
         if (!p) continue;
         uint8_t *e = p + TABLE_HEAD + (size_t)i * CLIP_ENTRY_SIZE;
-        wr32(e, c->name);
-        wr32(e + 4, c->meta.flags);
+        pp_wr_u32le(e, c->name);
+        pp_wr_u32le(e + 4, c->meta.flags);
         wrf(e + 8, c->meta.duration);
-        wr32(e + 12, c->meta.frame_count);
-        wr32(e + 16, c->meta.joint_count);
-        wr32(e + 20, c->meta.root_joint);
+        pp_wr_u32le(e + 12, c->meta.frame_count);
+        pp_wr_u32le(e + 16, c->meta.joint_count);
+        pp_wr_u32le(e + 20, c->meta.root_joint);
         wrf(e + 24, c->meta.sync_phase);
         wrf(e + 28, c->meta.speed);
-        wr64(e + 32, frames_off);
-        wr64(e + 40, root_off);
-        wr64(e + 48, contacts_off);
-        wr32(e + 56, c->meta.contact_count);
+        pp_wr_u64le(e + 32, frames_off);
+        pp_wr_u64le(e + 40, root_off);
+        pp_wr_u64le(e + 48, contacts_off);
+        pp_wr_u32le(e + 56, c->meta.contact_count);
         wr_floats(p + frames_off, &c->frames[0].rotation.x, keys * 10u);
         if (c->root) wr_floats(p + root_off, &c->root[0].position.x, (size_t)c->meta.frame_count * 4u);
         for (uint32_t k = 0; k < c->meta.contact_count; ++k) {
-            wr32(p + contacts_off + 12u * k, c->contacts[k].joint);
+            pp_wr_u32le(p + contacts_off + 12u * k, c->contacts[k].joint);
             wrf(p + contacts_off + 12u * k + 4, c->contacts[k].start);
             wrf(p + contacts_off + 12u * k + 8, c->contacts[k].end);
         }
     }
-    return align_up(cur, 16);
+    return pp_align_up(cur, 16);
 }
 
 static size_t put_bspc(const pp_pack_writer *w, uint8_t *p) {
     size_t cur = TABLE_HEAD + (size_t)w->bs_count * BSPC_ENTRY_SIZE;
-    if (p) wr32(p, w->bs_count);
+    if (p) pp_wr_u32le(p, w->bs_count);
     for (uint32_t i = 0; i < w->bs_count; ++i) {
         const wbs *b = &w->bss[i];
-        size_t off = align_up(cur, 16);
+        size_t off = pp_align_up(cur, 16);
         cur = off + b->word_count * 4u;
         if (!p) continue;
         uint8_t *e = p + TABLE_HEAD + (size_t)i * BSPC_ENTRY_SIZE;
-        wr32(e, b->name);
-        wr32(e + 4, b->meta.dim);
-        wr32(e + 8, b->meta.point_count);
-        wr32(e + 12, b->meta.simplex_count);
-        wr64(e + 16, off);
-        for (size_t k = 0; k < b->word_count; ++k) wr32(p + off + 4 * k, b->words[k]);
+        pp_wr_u32le(e, b->name);
+        pp_wr_u32le(e + 4, b->meta.dim);
+        pp_wr_u32le(e + 8, b->meta.point_count);
+        pp_wr_u32le(e + 12, b->meta.simplex_count);
+        pp_wr_u64le(e + 16, off);
+        for (size_t k = 0; k < b->word_count; ++k) pp_wr_u32le(p + off + 4 * k, b->words[k]);
     }
-    return align_up(cur, 16);
+    return pp_align_up(cur, 16);
 }
 
 pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_t *out_size, pp_diag *diag) {
@@ -487,7 +479,7 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     }
     size_t cur = HEADER_SIZE + (size_t)count * ENTRY_SIZE;
     for (uint32_t i = 0; i < count; ++i) {
-        offs[i] = align_up(cur, 64);
+        offs[i] = pp_align_up(cur, 64);
         if (sizes[i] > SIZE_MAX - offs[i] - 64)
             return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "pack writer: pack larger than the address space");
         cur = offs[i] + sizes[i];
@@ -498,13 +490,13 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     memset(b, 0, total);
     static const uint8_t magic[8] = {'P', 'P', 'A', 'K', 0x0D, 0x0A, 0x1A, 0x0A};
     memcpy(b, magic, 8);
-    wr32(b + 8, PP_PACK_FORMAT_VERSION);
-    wr32(b + 12, 0x0A0B0C0Du);
+    pp_wr_u32le(b + 8, PP_PACK_FORMAT_VERSION);
+    pp_wr_u32le(b + 12, 0x0A0B0C0Du);
     wrf(b + 16, 370.5f);
-    wr32(b + 20, HEADER_SIZE);
-    wr64(b + 24, total);
-    wr32(b + 32, count);
-    wr32(b + 36, HEADER_SIZE);
+    pp_wr_u32le(b + 20, HEADER_SIZE);
+    pp_wr_u64le(b + 24, total);
+    pp_wr_u32le(b + 32, count);
+    pp_wr_u32le(b + 36, HEADER_SIZE);
     memcpy(b + offs[0], w->strs, w->strs_size);
     put_skel(w, b + offs[1]);
     put_clips(w, b + offs[2]);
@@ -513,13 +505,13 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
         if (w->secs[i].size) memcpy(b + offs[4 + i], w->secs[i].bytes, w->secs[i].size);
     for (uint32_t i = 0; i < count; ++i) {
         uint8_t *e = b + HEADER_SIZE + (size_t)i * ENTRY_SIZE;
-        wr32(e, types[i]);
-        wr32(e + 4, flags[i]);
-        wr64(e + 8, offs[i]);
-        wr64(e + 16, sizes[i]);
-        wr32(e + 24, pp_crc32c(b + offs[i], sizes[i]));
+        pp_wr_u32le(e, types[i]);
+        pp_wr_u32le(e + 4, flags[i]);
+        pp_wr_u64le(e + 8, offs[i]);
+        pp_wr_u64le(e + 16, sizes[i]);
+        pp_wr_u32le(e + 24, pp_crc32c(b + offs[i], sizes[i]));
     }
-    wr32(b + 40, pp_crc32c(b + HEADER_SIZE, (size_t)count * ENTRY_SIZE));
+    pp_wr_u32le(b + 40, pp_crc32c(b + HEADER_SIZE, (size_t)count * ENTRY_SIZE));
 
     /* The loader is the one definition of a valid pack. */
     pp_pack_desc desc;
