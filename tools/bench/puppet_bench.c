@@ -444,6 +444,18 @@ int main(int argc, char **argv) {
     if (pack) {
         row_result r = bench_config(&pc, batches, batch_size, quiet);
         sane = r.sane;
+        if (!quiet) { /* what the selected clips cost to store (issue 15: clip bytes per second) */
+            double bytes = 0.0, seconds = 0.0;
+            for (uint32_t i = 0; i < pc.layer_count; ++i) {
+                const pp_clip *clip = pc.layers[i].clip;
+                bytes += (double)clip->frame_count * clip->joint_count * sizeof(pp_transform);
+                if (clip->root_motion) bytes += (double)clip->frame_count * sizeof(pp_root_sample);
+                seconds += (double)clip->duration;
+            }
+            printf("\nclip data of these %u clips: %.1f KB for %.2f s of animation = %.1f KB per second "
+                   "(uniform float frames)\n",
+                   pc.layer_count, bytes / 1024.0, seconds, seconds > 0.0 ? bytes / 1024.0 / seconds : 0.0);
+        }
         pp_pack_destroy(pack);
     } else {
         const uint32_t sizes[2] = {41, 67}, counts[3] = {1, 3, 4};
