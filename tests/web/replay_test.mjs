@@ -45,8 +45,14 @@ web.loadSm(fs.readFileSync(args.sm), args.sm);
 const nativeMetrics = {};
 function nativeFrames(tool, trace, name) {
   const out = path.join(args.tmp, `${name}.jsonl`), mj = path.join(args.tmp, `${name}.metrics.json`);
-  execFileSync(tool, [args.pack, '--sm', args.sm, '--trace', trace, '--out', out, '--metrics-json', mj, '--quiet'],
-               { stdio: ['ignore', 'ignore', 'pipe'] });
+  try {
+    execFileSync(tool, [args.pack, '--sm', args.sm, '--trace', trace, '--out', out, '--metrics-json', mj, '--quiet'],
+                 { stdio: ['ignore', 'ignore', 'pipe'] });
+  } catch (e) {
+    // exit 3: the run is complete but its metrics are n/a (e.g. a world trace whose phone
+    // grabs only objects, never the character); frames and metrics json are written
+    if (e.status !== 3) throw e;
+  }
   nativeMetrics[name] = JSON.parse(fs.readFileSync(mj, 'utf8')).lookup;
   return fs.readFileSync(out, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
 }
@@ -127,12 +133,17 @@ for (const f of traces) {
   {
     const nm = nativeMetrics[`${name}.nophysics`];
     let worstKey = '', worstD = 0;
+    const na = [];
     for (const k of METRIC_KEYS) {
+      // n/a natively (null in the json: puppet-run withholds a figure it has no samples
+      // for, or all of them when the character is never held): not compared, listed
+      if (nm[k] === null || nm[k] === undefined) { na.push(k); continue; }
       const d = Math.abs(Number(wasmMetrics[k].toFixed(4)) - nm[k]);
       if (!(d <= worstD)) { worstD = d; worstKey = k; }
     }
     if (worstD <= 0.01) {
-      console.log(`ok   ${name} metrics: ${METRIC_KEYS.length} figures agree within 0.01 (worst ${worstD.toFixed(4)}` +
+      console.log(`ok   ${name} metrics: ${METRIC_KEYS.length - na.length} figures agree within 0.01 (worst ${worstD.toFixed(4)}` +
+                  (na.length ? `; n/a natively, not compared: ${na.join(', ')}` : '') +
                   `${worstKey ? ' ' + worstKey : ''}; foot skate ${wasmMetrics.foot_skate_mean_cm_s.toFixed(2)} cm/s, ` +
                   `speed error ${wasmMetrics.speed_error_mean_pct.toFixed(2)}%)`);
       pass++;
