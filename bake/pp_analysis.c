@@ -10,17 +10,6 @@
 #include "pp_pose.h"
 #include "pp_probe.h"
 
-static int cmp_float(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
-}
-
-static float median(float *v, uint32_t n) {
-    if (n == 0) return 0.0f;
-    qsort(v, n, sizeof(float), cmp_float);
-    return n % 2 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
-}
-
 typedef struct run { uint32_t a, len; } run;
 
 /* Runs of 1s in flags[0..n) (circular when loop). Returns the count written. */
@@ -141,11 +130,11 @@ static pp_result foot_contacts(const pp_analysis_desc *d, const pp_clip *clip, c
     uint32_t low = 0;
     for (uint32_t i = 0; i < n; ++i)
         if (h[i] <= hthr) tmp[low++] = vx[i];
-    float svx = median(tmp, low);
+    float svx = pp_median(tmp, low);
     low = 0;
     for (uint32_t i = 0; i < n; ++i)
         if (h[i] <= hthr) tmp[low++] = vz[i];
-    float svz = median(tmp, low);
+    float svz = pp_median(tmp, low);
     float smin = INFINITY, smax = 0.0f, abs_max = 0.0f;
     for (uint32_t i = 0; i < n; ++i) {
         float dx = vx[i] - svx, dz = vz[i] - svz;

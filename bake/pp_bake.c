@@ -12,7 +12,9 @@
 #include "pp_cgal.h"
 #include "pp_gltf_read.h"
 #include "pp_import.h"
+#include "pp_input.h"
 #include "pp_lookup.h"
+#include "pp_meta.h"
 #include "pp_pack.h"
 #include "pp_pack_write.h"
 #include "pp_rig.h"
@@ -56,6 +58,19 @@ void pp_bake_result_free(pp_bake_result *r) {
     free(r->mesh_info);
     pp_pack_writer_destroy((pp_pack_writer *)r->writer_);
     memset(r, 0, sizeof *r);
+}
+
+/* The inputs of a space's axes: the manifest's (the loader applies the defaults); a desc
+ * built in code that leaves them 0 gets today's rule (pp_input_legacy). */
+static void space_inputs(const pp_manifest_blend_space *ms, uint8_t *out) {
+    uint32_t kinds[PP_INPUT_MAX_AXES] = {0};
+    uint8_t legacy[PP_INPUT_MAX_AXES] = {0};
+    const uint32_t dim = ms->dim < PP_INPUT_MAX_AXES ? ms->dim : PP_INPUT_MAX_AXES;
+    for (uint32_t j = 0; j < dim; ++j) kinds[j] = ms->axes[j].kind == PP_MANIFEST_AXIS_LINEAR ? 1u : 0u;
+    pp_input_legacy(kinds, dim, legacy);
+    int declared = 0;
+    for (uint32_t j = 0; j < dim; ++j) declared |= ms->axes[j].input != PP_INPUT_NONE;
+    for (uint32_t j = 0; j < dim; ++j) out[j] = declared ? (uint8_t)ms->axes[j].input : legacy[j];
 }
 
 static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t index, pp_diag *diag) {
@@ -121,6 +136,7 @@ static pp_result bake_space(const pp_bake_desc *d, pp_bake_result *r, uint32_t i
         }
         pd.density[j] = ms->grid ? ms->grid : PP_MANIFEST_DEFAULT_GRID;
     }
+    space_inputs(ms, pd.inputs);
     pd.power = ms->idw_power > 0.0f ? ms->idw_power : PP_MANIFEST_DEFAULT_IDW_POWER;
     pd.nodal = ms->idw_nodal;
     pd.sync = ms->sync;
@@ -417,7 +433,7 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     r->timings.textures = pp_bake_now() - t0;
     t0 = pp_bake_now();
     if (res == PP_OK) {
-        char meta[2048], feet[1100] = "";
+        char meta[8192], feet[1100] = "";
         const pp_skeleton *sk = d->skeleton;
         size_t used = 0;
         for (uint32_t k = 0; k < d->foot_count && k < PP_MAX_FEET; ++k) {
@@ -432,7 +448,16 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
                          d->forward_found ? d->forward_found : "+z",
                          d->probe_samples ? d->probe_samples : PP_PROBE_DEFAULT_SAMPLES);
         if (n < 0 || (size_t)n >= sizeof meta) n = (int)strlen(meta);
-        res = pp_pack_writer_add_section(w, PP_SECTION_META, meta, (size_t)n, 0, diag);
+        /* each blend space's axis inputs (pp_input.h): what the runtime feeds its axes */
+        for (uint32_t i = 0; i < d->blend_space_count && res == PP_OK; ++i) {
+            const pp_manifest_blend_space *ms = &d->blend_spaces[i];
+            uint8_t inputs[PP_INPUT_MAX_AXES] = {0};
+            space_inputs(ms, inputs);
+            size_t k = pp_input_meta_line(i, inputs, ms->dim, meta + n, sizeof meta - (size_t)n);
+            if (!k) res = pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "META: too many blend spaces for the text");
+            n += (int)k;
+        }
+        if (res == PP_OK) res = pp_pack_writer_add_section(w, PP_SECTION_META, meta, (size_t)n, 0, diag);
     }
     if (res == PP_OK) res = pp_pack_writer_finish(w, &r->pack_bytes, &r->pack_size, diag);
     r->timings.pack = t_pack + (pp_bake_now() - t0);
@@ -829,25 +854,6 @@ void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, co
 /* ---- validating a baked pack ------------------------------------------------------ */
 
 /* Value of "key: value" in META text (copied into out), 0 when absent. */
-static int meta_value(const char *meta, size_t size, const char *key, char *out, size_t out_size) {
-    size_t klen = strlen(key);
-    size_t i = 0;
-    while (i < size) {
-        size_t e = i;
-        while (e < size && meta[e] != '\n') ++e;
-        if (e - i > klen + 1 && memcmp(meta + i, key, klen) == 0 && meta[i + klen] == ':') {
-            size_t v = i + klen + 1;
-            while (v < e && meta[v] == ' ') ++v;
-            size_t n = e - v < out_size - 1 ? e - v : out_size - 1;
-            memcpy(out, meta + v, n);
-            out[n] = '\0';
-            return 1;
-        }
-        i = e + 1;
-    }
-    return 0;
-}
-
 pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tolerance,
                              pp_bake_check_result *out, pp_diag *diag) {
     pp_bake_check_result res;
@@ -866,7 +872,7 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
     uint32_t foot_count = 0;
     uint32_t samples = 0;
     if (meta) {
-        if (meta_value(meta, (size_t)msize, "feet", feet_s, sizeof feet_s)) {
+        if (pp_meta_value(meta, (size_t)msize, "feet", feet_s, sizeof feet_s)) {
             /* "a, b, c": joint names (a name holds no ", ") */
             for (char *p = feet_s; *p && foot_count < PP_MAX_FEET;) {
                 char *e = strstr(p, ", ");
@@ -878,15 +884,15 @@ pp_result pp_bake_check_pack(const pp_pack *pack, uint32_t max_probes, float tol
             }
         } else { /* packs before "feet:" */
             int32_t j;
-            if (meta_value(meta, (size_t)msize, "left_foot", lname, sizeof lname) &&
+            if (pp_meta_value(meta, (size_t)msize, "left_foot", lname, sizeof lname) &&
                 (j = pp_skeleton_find_joint(sk, lname)) >= 0)
                 feet[foot_count++] = j;
-            if (meta_value(meta, (size_t)msize, "right_foot", rname, sizeof rname) &&
+            if (pp_meta_value(meta, (size_t)msize, "right_foot", rname, sizeof rname) &&
                 (j = pp_skeleton_find_joint(sk, rname)) >= 0)
                 feet[foot_count++] = j;
             if (foot_count < 2) foot_count = 0; /* the old bake measured feet only as a pair */
         }
-        if (meta_value(meta, (size_t)msize, "probe_samples", samples_s, sizeof samples_s))
+        if (pp_meta_value(meta, (size_t)msize, "probe_samples", samples_s, sizeof samples_s))
             samples = (uint32_t)strtoul(samples_s, NULL, 10);
     }
     pp_lookup_table tables[PP_LOOKUP_MAX_TABLES];

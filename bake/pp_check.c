@@ -7,7 +7,7 @@
 
 const char *const pp_check_classes[] = {"foot-off-ground", "facing-disagree", "facing-mismatch", "facing-diagonal",
                                         "standing-clip", "speed-order", "facing-rest", "lookup-monotone",
-                                        "turning", "speed-variation", "no-feet", "many-legs", NULL};
+                                        "turning", "speed-variation", "no-feet", "many-legs", "input-default", NULL};
 
 int pp_check_class_known(const char *name) {
     for (size_t i = 0; name && pp_check_classes[i]; ++i)
@@ -58,6 +58,7 @@ int pp_check_has(const pp_check_list *list, const char *cls) {
 
 #include "pp_bake.h"
 #include "pp_pose.h"
+#include "pp_input.h"
 
 static const char *clip_name(const pp_bake_result *r, uint32_t c) {
     return c < r->clip_count && r->clips[c].name ? r->clips[c].name : "?";
@@ -108,15 +109,35 @@ void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list
     if (!d || !r || !list) return;
     for (uint32_t s = 0; s < r->space_count && s < d->blend_space_count; ++s) {
         const pp_manifest_blend_space *ms = &d->blend_spaces[s];
+        /* input-default: an old manifest's axis without `input` keeps today's rule */
+        for (uint32_t a = 0; a < ms->dim; ++a) {
+            const pp_manifest_axis *ax = &ms->axes[a];
+            if (ax->input_declared || !ax->pos.line) continue;
+            pp_check_add(list, "input-default", 0,
+                         "%s:%d:%d: axis '%s' of blend space '%s' declares no input; it gets %s (the default%s): "
+                         "write 'input: %s' (or another input, runtime/pp_input.h)",
+                         d->manifest_path ? d->manifest_path : "manifest", ax->pos.line, ax->pos.col, ax->name,
+                         ms->name, pp_input_name((pp_input)ax->input),
+                         ax->input == PP_INPUT_STICK_SPEED    ? " of the first measured axis"
+                         : ax->input == PP_INPUT_STICK_HEIGHT ? " of the first linear axis"
+                                                              : " of any other axis: fed 0",
+                         ax->input                                 ? pp_input_name((pp_input)ax->input)
+                         : ax->kind == PP_MANIFEST_AXIS_MEASURED ? "stick_forward' or 'stick_lateral"
+                                                                  : "phone_tilt");
+        }
         for (uint32_t a = 0; a < ms->dim; ++a) {
             if (ms->axes[a].kind != PP_MANIFEST_AXIS_MEASURED || ms->axes[a].measure != PP_MANIFEST_MEASURE_SPEED)
                 continue;
+            /* a signed velocity component (stick_forward / stick_lateral) runs through 0 (a
+             * backwards walk, a strafe left): the clip speeds' order and standing clips are
+             * about magnitudes, so only the probes' monotonicity applies */
+            const int component = pp_input_is_velocity_component((pp_input)ms->axes[a].input);
             float vmax = 0.0f;
             for (uint32_t i = 0; i < ms->point_count; ++i)
                 if (ms->points[i].clip < r->clip_count) vmax = fmaxf(vmax, r->analyses[ms->points[i].clip].speed);
             const float still = fmaxf(0.02f, 0.02f * vmax);
             /* standing-clip: placed at speed > 0, does not move */
-            for (uint32_t i = 0; i < ms->point_count; ++i) {
+            for (uint32_t i = 0; !component && i < ms->point_count; ++i) {
                 const uint32_t c = ms->points[i].clip;
                 if (c >= r->clip_count || !(ms->points[i].at[a] > 1e-6f)) continue;
                 const float v = r->analyses[c].speed;
@@ -129,7 +150,7 @@ void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list
                                  r->analyses[c].method == 1 ? "root motion" : r->analyses[c].method == 2 ? "stance foot" : "none");
             }
             /* speed-order: along the axis, with the other coordinates equal, speeds increase */
-            for (uint32_t i = 0; i < ms->point_count; ++i)
+            for (uint32_t i = 0; !component && i < ms->point_count; ++i)
                 for (uint32_t k = 0; k < ms->point_count; ++k) {
                     if (i == k || !(ms->points[k].at[a] > ms->points[i].at[a])) continue;
                     int same = 1;

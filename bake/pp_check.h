@@ -23,6 +23,8 @@
  *                              than 15% (root-motion takes: the importer's warning)
  *   warning  no-feet           no feet: speeds come from root motion only
  *   warning  many-legs         more leg ends than PP_MAX_FEET reach the ground
+ *   warning  input-default     a blend-space axis without `input` (a manifest written before
+ *                              inputs were declared): it keeps today's rule, file:line:col
  *
  * Ownership: a pp_check_list is a plain value (fixed capacity, no allocation).
  */

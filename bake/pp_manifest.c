@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "pp_blendspace.h"
+#include "pp_input.h"
 
 /* ---- arena: every string and array of a manifest lives here ----------------------- */
 
@@ -714,11 +715,12 @@ static void clip_list(const pp_manifest *m, char *out, size_t size) {
 }
 
 static int parse_axis(ctx *c, const yaml_node_t *n, pp_manifest_axis *ax) {
-    static const char *const keys[] = {"name", "kind", "measure", "range", NULL};
+    static const char *const keys[] = {"name", "kind", "measure", "range", "input", NULL};
     static const char *const kinds[] = {"measured", "linear", NULL};
     static const char *const measures[] = {"speed", "turn_rate", NULL};
     if (!check_map(c, n, keys, "an axis")) return 0;
     ax->pos = node_pos(n);
+    ax->input_pos = ax->pos;
     yaml_node_t *v;
     if (!(v = find_key(c, n, "name", NULL))) return fail(c, n, PP_ERR_SCHEMA, "an axis needs a 'name'");
     size_t m2 = path_push(c, "name");
@@ -731,6 +733,22 @@ static int parse_axis(ctx *c, const yaml_node_t *n, pp_manifest_axis *ax) {
     if (!get_enum(c, v, "kind", kinds, &kind)) return 0;
     ax->kind = (pp_manifest_axis_kind)kind;
     path_pop(c, m2);
+    yaml_node_t *input = find_key(c, n, "input", NULL);
+    if (input) {
+        m2 = path_push(c, "input");
+        int in = 0;
+        if (!get_enum(c, input, "input", pp_input_names(), &in)) return 0;
+        ax->input = (uint32_t)(in + 1);
+        ax->input_declared = 1;
+        ax->input_pos = node_pos(input);
+        if (ax->kind == PP_MANIFEST_AXIS_MEASURED && !pp_input_measurable((pp_input)ax->input))
+            return fail(c, input, PP_ERR_UNSUPPORTED,
+                        "axis '%s' is measured, but the bake cannot measure '%s' on a blend (it measures the "
+                        "ground speed and velocity): a measured axis takes stick_speed, stick_forward or "
+                        "stick_lateral; make it 'kind: linear' with a 'range' to feed %s directly",
+                        ax->name, pp_input_name((pp_input)ax->input), pp_input_name((pp_input)ax->input));
+        path_pop(c, m2);
+    }
     yaml_node_t *measure = find_key(c, n, "measure", NULL);
     yaml_node_t *range = find_key(c, n, "range", NULL);
     if (ax->kind == PP_MANIFEST_AXIS_MEASURED) {
@@ -855,6 +873,23 @@ static int parse_blend_space(ctx *c, const yaml_node_t *key, const yaml_node_t *
                            "version; use 'speed' or a linear axis", bs->axes[i].name);
         path_pop(c, m3);
     }
+    /* undeclared axes keep today's rule: the first measured axis stick_speed, the first
+     * linear axis stick_height, any other none (fed 0); the bake warns (input-default) */
+    int linear_seen = 0, measured_seen = 0;
+    for (size_t i = 0; i < na; ++i) {
+        pp_manifest_axis *ax = &bs->axes[i];
+        const int linear = ax->kind == PP_MANIFEST_AXIS_LINEAR;
+        if (!ax->input_declared && !(linear ? linear_seen : measured_seen))
+            ax->input = linear ? PP_INPUT_STICK_HEIGHT : PP_INPUT_STICK_SPEED;
+        if (linear) linear_seen = 1; else measured_seen = 1;
+    }
+    for (size_t i = 0; i < na; ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (bs->axes[i].input != PP_INPUT_NONE && bs->axes[i].input == bs->axes[j].input)
+                return fail_at(c, bs->axes[i].input_pos, PP_ERR_SCHEMA,
+                               "blend space '%s': axes '%s' and '%s' both take input '%s'; each input drives one "
+                               "axis", bs->name, bs->axes[j].name, bs->axes[i].name,
+                               pp_input_name((pp_input)bs->axes[i].input));
     path_pop(c, m2);
     yaml_node_t *pts = find_key(c, n, "points", NULL);
     if (!pts) return fail(c, n, PP_ERR_SCHEMA, "blend space '%s' needs 'points'", bs->name);

@@ -106,12 +106,26 @@ typedef enum pp_manifest_measure {
     PP_MANIFEST_MEASURE_TURN_RATE = 1  /* yaw rate, rad/s (reserved: bake reports unsupported) */
 } pp_manifest_measure;
 
+/* An axis names the input that drives it at run time (`input:`, pp_input.h):
+ *   measured axes: stick_speed (default), stick_forward or stick_lateral: the bake measures
+ *     that quantity (ground speed, or the signed ground velocity along the character's
+ *     facing / to its right) on every probe; any other input is refused at its line:col
+ *     (the bake cannot measure a blend's height, tilt or turn rate);
+ *   linear axes: any input; `range: [a, b]` is that input's range in its units (m, m/s,
+ *     rad, rad/s).
+ * An axis without `input` keeps today's rule (the first measured axis stick_speed, the
+ * first linear axis stick_height, any other none: fed 0) and the bake warns (class
+ * input-default).
+ * Two axes of a space cannot take the same input. */
 typedef struct pp_manifest_axis {
     const char *name;
     pp_manifest_axis_kind kind;
     pp_manifest_measure measure;  /* measured axes */
     float range[2];               /* linear axes: input [a, b], a != b */
+    uint32_t input;               /* pp_input; PP_INPUT_NONE only when undeclared */
+    int input_declared;           /* 0: `input` absent, the default above */
     pp_manifest_pos pos;
+    pp_manifest_pos input_pos;    /* the value (the axis when absent) */
 } pp_manifest_axis;
 
 typedef struct pp_manifest_point {

@@ -4,6 +4,8 @@
 
 #include "pp_cgal.h"
 #include "pp_math.h"
+#include "pp_input.h"
+#include "pp_stance.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -35,6 +37,8 @@ typedef struct scratch {
     pp_vec3 *feet;         /* [samples * PP_MAX_FEET] foot positions in the root frame */
     uint8_t *contact;      /* [samples * PP_MAX_FEET] 1 = stance by labels, 0 = not, 2 = unknown */
     float *speeds;         /* [samples] */
+    float *forward;        /* [samples] ground velocity along +Z (the facing) */
+    float *lateral;        /* [samples] ground velocity along -X (the character's right) */
     int8_t *stance;        /* [samples] the stance foot (index into the desc's feet) or -1 */
     void *block;
 } scratch;
@@ -45,18 +49,6 @@ static void scratch_free(scratch *s) {
 }
 
 static size_t up64(size_t v) { return (v + 63u) & ~(size_t)63u; }
-
-static int cmp_float(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
-}
-
-/* Median of v[0..n) (sorts v). */
-static float median(float *v, uint32_t n) {
-    if (!n) return 0.0f;
-    qsort(v, n, sizeof(float), cmp_float);
-    return (n & 1u) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints, uint32_t samples,
                               pp_diag *diag) {
@@ -69,7 +61,9 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
     size_t o_feet = up64(o_model + sizeof(pp_mat4) * joints);
     size_t o_contact = up64(o_feet + sizeof(pp_vec3) * PP_MAX_FEET * samples);
     size_t o_speeds = up64(o_contact + (size_t)PP_MAX_FEET * samples);
-    size_t o_stance = up64(o_speeds + sizeof(float) * samples);
+    size_t o_forward = up64(o_speeds + sizeof(float) * samples);
+    size_t o_lateral = up64(o_forward + sizeof(float) * samples);
+    size_t o_stance = up64(o_lateral + sizeof(float) * samples);
     size_t total = up64(o_stance + (size_t)samples);
     unsigned char *b = pp_alloc(&s->alloc, total, 64);
     if (!b) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "probe measurement: out of memory");
@@ -79,6 +73,8 @@ static pp_result scratch_init(scratch *s, const pp_allocator *a, uint32_t joints
     s->feet = (pp_vec3 *)(void *)(b + o_feet);
     s->contact = b + o_contact;
     s->speeds = (float *)(void *)(b + o_speeds);
+    s->forward = (float *)(void *)(b + o_forward);
+    s->lateral = (float *)(void *)(b + o_lateral);
     s->stance = (int8_t *)(void *)(b + o_stance);
     return PP_OK;
 }
@@ -143,26 +139,17 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
         vx /= (double)S;
         vz /= (double)S;
         m.root_speed = (float)sqrt(vx * vx + vz * vz);
+        m.root_forward = (float)vz;
+        m.root_lateral = (float)-vx;
         m.turn_rate = (float)(yaw / (double)S);
     }
     if (feet) {
         uint32_t n = 0;
-        for (uint32_t i = 0; i < S; ++i) {
-            int best = -1;
-            const pp_vec3 *fp = s->feet + (size_t)PP_MAX_FEET * i;
-            for (uint32_t f = 0; f < F; ++f) {
-                uint8_t c = s->contact[PP_MAX_FEET * i + f];
-                bool stance = c == 1;
-                if (c == 2) { /* no labels: the lowest foot stands */
-                    stance = true;
-                    for (uint32_t g = 0; g < F; ++g)
-                        if (g != f && fp[g].y < fp[f].y) stance = false;
-                }
-                if (!stance) continue;
-                if (best < 0 || fp[f].y < fp[best].y) best = (int)f;
-            }
-            s->stance[i] = (int8_t)best;
-        }
+        /* the stance foot: the runtime's one rule (pp_stance.h), as the character's
+         * delivered speed uses it */
+        for (uint32_t i = 0; i < S; ++i)
+            s->stance[i] = (int8_t)pp_stance_foot(s->feet + (size_t)PP_MAX_FEET * i,
+                                                  s->contact + (size_t)PP_MAX_FEET * i, F);
         /* central differences only where the same foot stands at both neighbours: at a
          * touchdown or a lift-off the difference would straddle the swing */
         for (uint32_t i = 0; i < S; ++i) {
@@ -170,23 +157,33 @@ static pp_result measure_impl(const pp_measure_desc *d, scratch *s, pp_measureme
             int best = s->stance[i];
             if (best < 0 || s->stance[ip] != best || s->stance[in] != best) continue;
             pp_vec3 a = s->feet[PP_MAX_FEET * ip + (uint32_t)best], b = s->feet[PP_MAX_FEET * in + (uint32_t)best];
-            double dx = (double)b.x - (double)a.x, dz = (double)b.z - (double)a.z;
-            s->speeds[n++] = (float)(sqrt(dx * dx + dz * dz) / (2.0 * dt));
+            pp_ground_velocity g = pp_stance_ground_velocity(a, b, 2.0 * dt);
+            s->speeds[n] = (float)pp_stance_speed(g);
+            s->forward[n] = (float)g.z;
+            s->lateral[n] = (float)-g.x;
+            ++n;
         }
         m.contact_samples = n;
-        m.foot_speed = median(s->speeds, n);
+        m.foot_speed = pp_median(s->speeds, n);
+        m.foot_forward = pp_median(s->forward, n);
+        m.foot_lateral = pp_median(s->lateral, n);
     }
     if (root_motion) {
         m.method = PP_MEASURE_ROOT_MOTION;
         m.ground_speed = m.root_speed;
+        m.ground_forward = m.root_forward;
+        m.ground_lateral = m.root_lateral;
     } else if (feet && m.contact_samples > 0) {
         m.method = PP_MEASURE_STANCE_FOOT;
         m.ground_speed = m.foot_speed;
+        m.ground_forward = m.foot_forward;
+        m.ground_lateral = m.foot_lateral;
     } else {
         m.method = PP_MEASURE_NONE;
         m.ground_speed = 0.0f;
     }
-    if (!isfinite(m.ground_speed) || !isfinite(m.turn_rate))
+    if (!isfinite(m.ground_speed) || !isfinite(m.turn_rate) || !isfinite(m.ground_forward) ||
+        !isfinite(m.ground_lateral))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0,
                            "probe measurement: measured speed is not finite (clip data)");
     *out = m;
@@ -374,8 +371,11 @@ static pp_result probe_point(const pp_probe_desc *d, uint32_t samples, scratch *
     if (r != PP_OK) return r;
     for (uint32_t j = 0; j < dim; ++j) {
         const pp_lookup_axis *a = &d->axes[j];
-        out_u[j] = a->kind == PP_LOOKUP_AXIS_LINEAR ? pp_lookup_axis_linear_u(a, p[j])
+        const pp_input in = (pp_input)d->inputs[j];
+        out_u[j] = a->kind == PP_LOOKUP_AXIS_LINEAR      ? pp_lookup_axis_linear_u(a, p[j])
                    : a->kind == PP_LOOKUP_AXIS_TURN_RATE ? m.turn_rate
+                   : in == PP_INPUT_STICK_FORWARD        ? m.ground_forward
+                   : in == PP_INPUT_STICK_LATERAL        ? m.ground_lateral
                                                           : m.ground_speed;
     }
     if (out_m_or_null) *out_m_or_null = m;

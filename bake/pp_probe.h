@@ -82,6 +82,11 @@ typedef struct pp_measurement {
     float turn_rate;              /* rad/s, the value of a TURN_RATE axis */
     float root_speed;             /* m/s from root motion (0 when no layer travels) */
     float foot_speed;             /* m/s stance-foot estimate (0 when no feet) */
+    /* the ground velocity's components in the character's frame (m/s, signed; what
+     * stick_forward / stick_lateral axes measure): along +Z (the facing) and along -X
+     * (its right); root motion's mean or the stance foot's medians, like ground_speed */
+    float ground_forward, ground_lateral;
+    float root_forward, root_lateral, foot_forward, foot_lateral;
     float cycle_duration;         /* s, pp_sync_duration of the layers */
     uint32_t method;              /* pp_measure_method used for ground_speed */
     uint32_t contact_samples;     /* samples that had a stance foot */
@@ -101,6 +106,9 @@ typedef struct pp_probe_desc {
     const pp_blendspace *blendspace;
     uint32_t blendspace_index;     /* stored in table/border .blendspace */
     pp_lookup_axis axes[PP_LOOKUP_MAX_DIM];   /* one per blend-space axis */
+    /* pp_input of each axis: a SPEED axis measures stick_forward / stick_lateral as the
+     * signed velocity component, anything else (0 = none) as the ground speed */
+    uint8_t inputs[PP_LOOKUP_MAX_DIM];
     uint32_t density[PP_LOOKUP_MAX_DIM];      /* probes per axis; 0 = 33 */
     float power;                   /* IDW q; 0 = 7 */
     uint32_t nodal;                /* pp_lookup_nodal (0 = constant, the paper's form) */

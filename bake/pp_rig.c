@@ -8,6 +8,7 @@
 
 #include "pp_bake.h"
 #include "pp_import.h"
+#include "pp_input.h"
 #include "pp_pose.h"
 
 static const float PI_F = 3.14159265358979f;
@@ -112,8 +113,38 @@ void pp_rig_turn(pp_imported *imp, float yaw) {
 
 /* ---- feet --------------------------------------------------------------------------- */
 
+/* In a directional space (an axis fed stick_forward or stick_lateral) only the clips on
+ * its forward line walk forwards: the points with the lateral coordinates of the point
+ * furthest along stick_forward, except the rearmost of them (the backwards walk). 1 for
+ * those, 0 for the strafes and the backwards walk (they show the feet, but are no
+ * evidence of the facing). */
+static int walks_forward(const pp_manifest_blend_space *bs, uint32_t p) {
+    int fwd = -1, dir = 0;
+    for (uint32_t a = 0; a < bs->dim; ++a) {
+        if (bs->axes[a].input == PP_INPUT_STICK_FORWARD && fwd < 0) fwd = (int)a;
+        dir |= pp_input_is_velocity_component((pp_input)bs->axes[a].input);
+    }
+    if (!dir) return 1;
+    if (fwd < 0) return 0;
+    uint32_t top = 0;
+    for (uint32_t q = 1; q < bs->point_count; ++q)
+        if (bs->points[q].at[fwd] > bs->points[top].at[fwd]) top = q;
+    float rear = bs->points[top].at[fwd];
+    int on_line_p = 1;
+    for (uint32_t q = 0; q < bs->point_count; ++q) {
+        int on = 1;
+        for (uint32_t a = 0; a < bs->dim; ++a)
+            if ((int)a != fwd && fabsf(bs->points[q].at[a] - bs->points[top].at[a]) > 1e-4f) on = 0;
+        if (on && bs->points[q].at[fwd] < rear) rear = bs->points[q].at[fwd];
+        if (q == p) on_line_p = on;
+    }
+    return on_line_p && bs->points[p].at[fwd] > rear + 1e-4f;
+}
+
 /* The clips that locomotion is made of: those placed in a blend space with a measured
- * axis (all clips when there is none). Writes a compact copy of their views. */
+ * axis (all clips when there is none). Writes a compact copy of their views. Flags: 1
+ * locomotion (votes on the facing and is held to it), 2 no measured space (votes, not
+ * held), 3 a directional space's strafe or backwards walk (feet only). */
 static uint32_t locomotion_clips(const pp_manifest *m, const pp_imported *imp, pp_clip *out, int *flags) {
     uint32_t n = 0;
     for (uint32_t i = 0; i < imp->clip_count; ++i) flags[i] = 0;
@@ -122,8 +153,12 @@ static uint32_t locomotion_clips(const pp_manifest *m, const pp_imported *imp, p
         int measured = 0;
         for (uint32_t a = 0; a < bs->dim; ++a) measured |= bs->axes[a].kind == PP_MANIFEST_AXIS_MEASURED;
         if (!measured) continue;
-        for (uint32_t p = 0; p < bs->point_count; ++p)
-            if (bs->points[p].clip < imp->clip_count) flags[bs->points[p].clip] = 1;
+        for (uint32_t p = 0; p < bs->point_count; ++p) {
+            const uint32_t c = bs->points[p].clip;
+            if (c >= imp->clip_count) continue;
+            if (walks_forward(bs, p)) flags[c] = 1;
+            else if (!flags[c]) flags[c] = 3;
+        }
     }
     int any = 0;
     for (uint32_t i = 0; i < imp->clip_count; ++i) any |= flags[i];
@@ -286,7 +321,7 @@ static pp_result decide_facing(const pp_manifest *m, pp_imported *imp, const int
         rc->travel_speed = a.travel_speed;
         rc->dir = a.travel_dir;
         rc->facing = a.travel_speed > moving ? pp_facing_of(a.travel_dir) : PP_FACING_NONE;
-        if (loco_flags[i] && rc->facing != PP_FACING_NONE) votes[rc->facing]++;
+        if ((loco_flags[i] == 1 || loco_flags[i] == 2) && rc->facing != PP_FACING_NONE) votes[rc->facing]++;
     }
     out->rest_facing = rest_pose_facing(sk, out->feet, out->foot_count);
     /* the clips' verdict: the most common axis among moving locomotion clips */

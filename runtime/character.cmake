@@ -88,3 +88,13 @@ if(TARGET puppet-bake AND TARGET puppet-run)
             $<TARGET_FILE:puppet-run> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/character/real_sweep)
   set_tests_properties(runtime/character/real_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# Declared axis inputs on the KayKit Knight's speed x direction space (../shared/data;
+# skips without it): forwards, backwards and sideways sweeps against its speed-only space
+# (tests/runtime/character/directional_test.sh).
+if(TARGET puppet-bake AND TARGET puppet-run)
+  add_test(NAME runtime/character/directional
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/character/directional_test.sh $<TARGET_FILE:puppet-bake>
+            $<TARGET_FILE:puppet-run> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/character/directional)
+  set_tests_properties(runtime/character/directional PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -121,3 +121,14 @@ pp_result pp_file_read_text(const char *path, size_t max_size, const pp_allocato
     *out_size = n;
     return PP_OK;
 }
+
+static int cmp_float(const void *a, const void *b) {
+    const float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+float pp_median(float *v, uint32_t n) {
+    if (n == 0) return 0.0f;
+    qsort(v, n, sizeof(float), cmp_float);
+    return (n & 1u) ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+}

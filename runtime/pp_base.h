@@ -98,6 +98,10 @@ void pp_free(const pp_allocator *a, void *ptr);
 pp_result pp_file_read_text(const char *path, size_t max_size, const pp_allocator *allocator_or_null,
                             const char *what, char **out_text, size_t *out_size, pp_diag *diag);
 
+/* Median of v[0..n) (sorts v in place; the mean of the two middle values when n is even;
+ * 0 when n is 0). The one median of the tree (probes, clip analysis, metrics). */
+float pp_median(float *v, uint32_t n);
+
 /* Overflow-checked size arithmetic: returns false on overflow. */
 static inline bool pp_size_mul(size_t a, size_t b, size_t *out) {
     if (a != 0 && b > SIZE_MAX / a) return false;

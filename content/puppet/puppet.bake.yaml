@@ -22,8 +22,8 @@ blend_spaces:
   # Paper Fig. 3: velocity (measured on the blends) x crouching height (linear).
   locomotion:
     axes:
-      - {name: speed, kind: measured, measure: speed}
-      - {name: height, kind: linear, range: [0.4, 1.2]}   # phone height, m
+      - {name: speed, kind: measured, measure: speed, input: stick_speed}
+      - {name: height, kind: linear, range: [0.4, 1.2], input: stick_height}   # phone height, m
     points:
       - {clip: idle, at: [0, 1]}
       - {clip: walk, at: [0.5, 1]}

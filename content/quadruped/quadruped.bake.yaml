@@ -21,7 +21,7 @@ blend_spaces:
   # One measured-speed axis: each clip placed by the speed measured on its blends.
   locomotion:
     axes:
-      - {name: speed, kind: measured, measure: speed}
+      - {name: speed, kind: measured, measure: speed, input: stick_speed}
     points:
       - {clip: idle, at: [0]}
       - {clip: walk, at: [0.33]}

@@ -2,6 +2,8 @@
  * (see pp_character.h). */
 #include "pp_character.h"
 #include "pp_ik.h"
+#include "pp_input.h"
+#include "pp_stance.h"
 
 #ifdef PP_HAVE_PHYSICS
 #include "pp_ragdoll.h"
@@ -25,6 +27,7 @@ typedef struct loco_bind {
     const pp_lookup_table *table;
     const pp_lookup_border *border;      /* NULL: everything counts as inside */
     int32_t speed_axis, height_axis;     /* table axes, -1 = none */
+    uint8_t inputs[PP_INPUT_MAX_AXES];   /* pp_input of each axis (pack META, or today's rule) */
     float linear_u_max;                  /* baseline: fastest probe speed */
     float clip_speed_max;                /* thresholds: fastest clip's own speed */
     pp_blendspace thresholds;            /* clips at their own measured speed */
@@ -175,6 +178,42 @@ static pp_result find_clip(const pp_character_def *def, const char *pack_name, u
     return PP_OK;
 }
 
+/* Each axis's input: the pack's META `inputs.N` (the manifest's `input:`), or for a pack
+ * baked before inputs were declared today's rule with a warning. speed_axis is the
+ * stick_speed axis (baseline and thresholds), height_axis the stick_height one. */
+static pp_result bind_inputs(pp_character_def *def, const char *pack_name, loco_bind *lb, pp_diag *diag) {
+    uint64_t msize = 0;
+    const char *meta = (const char *)pp_pack_section(def->pack, PP_SECTION_META, &msize);
+    const uint32_t dim = lb->table->dim < PP_INPUT_MAX_AXES ? lb->table->dim : PP_INPUT_MAX_AXES;
+    pp_diag md = {0};
+    pp_result r = meta ? pp_input_from_meta(meta, (size_t)msize, lb->bs_index, dim, lb->inputs, &md) : PP_ERR_NOT_FOUND;
+    if (r == PP_ERR_NOT_FOUND) {
+        uint32_t kinds[PP_INPUT_MAX_AXES] = {0};
+        for (uint32_t j = 0; j < dim; ++j) kinds[j] = lb->table->axes[j].kind;
+        pp_input_legacy(kinds, dim, lb->inputs);
+        size_t used = strlen(def->warning);
+        if (used + 1 < sizeof def->warning)
+            snprintf(def->warning + used, sizeof def->warning - used,
+                     "%sblend space '%.64s' declares no axis inputs (baked before `input:`): the first speed axis "
+                     "gets stick_speed, the first linear axis stick_height, others 0; re-bake", used ? "; " : "",
+                     lb->bs->name ? lb->bs->name : "?");
+    } else if (r != PP_OK) {
+        return pp_diag_set(diag, r, NULL, 0, 0, "%s: %s", pack_name, md.message);
+    }
+    lb->speed_axis = lb->height_axis = -1;
+    for (uint32_t j = 0; j < dim; ++j) {
+        const pp_input in = (pp_input)lb->inputs[j];
+        const bool measured = lb->table->axes[j].kind != PP_LOOKUP_AXIS_LINEAR;
+        if (measured && in != PP_INPUT_NONE && !pp_input_measurable(in))
+            return pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                               "%s: blend space '%s', axis %u: measured axis fed '%s', which is not measured", pack_name,
+                               lb->bs->name ? lb->bs->name : "?", j, pp_input_name(in));
+        if (in == PP_INPUT_STICK_SPEED && lb->speed_axis < 0) lb->speed_axis = (int32_t)j;
+        if (in == PP_INPUT_STICK_HEIGHT && lb->height_axis < 0) lb->height_axis = (int32_t)j;
+    }
+    return PP_OK;
+}
+
 static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_t state, loco_bind *lb,
                            pp_diag *diag) {
     const pp_sm_state_info *st = pp_sm_def_state(def->sm, state);
@@ -210,11 +249,8 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_
                            name, lb->table->dim, lb->bs->dim);
     lb->border = pp_lookup_border_find(def->borders, def->border_count, lb->bs_index);
     if (lb->border && lb->border->dim != lb->bs->dim) lb->border = NULL;
-    lb->speed_axis = lb->height_axis = -1;
-    for (uint32_t j = 0; j < lb->table->dim; ++j) {
-        if (lb->table->axes[j].kind == PP_LOOKUP_AXIS_SPEED && lb->speed_axis < 0) lb->speed_axis = (int32_t)j;
-        if (lb->table->axes[j].kind == PP_LOOKUP_AXIS_LINEAR && lb->height_axis < 0) lb->height_axis = (int32_t)j;
-    }
+    pp_result ir = bind_inputs(def, pack_name, lb, diag);
+    if (ir != PP_OK) return ir;
     if (lb->bs->point_count > MAX_BS_POINTS)
         return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "blend space '%s': too many points", name);
     uint32_t cc = pp_pack_clip_count(def->pack);
@@ -401,8 +437,9 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         pp_diag rdiag = {0};
         if (pp_ragdoll_def_create(&rdd, &def->ragdoll, &rdiag) != PP_OK) {
             def->ragdoll = NULL;
-            snprintf(def->warning, sizeof def->warning, "no physics ragdoll (%.400s): the ragdoll state holds the pose",
-                     rdiag.message);
+            size_t used = strlen(def->warning);
+            snprintf(def->warning + used, sizeof def->warning - used,
+                     "%sno physics ragdoll (%.400s): the ragdoll state holds the pose", used ? "; " : "", rdiag.message);
         }
     }
 #endif
@@ -444,6 +481,7 @@ struct pp_character {
     pp_vec3 root;
     float yaw;
     float phase;                 /* locomotion */
+    pp_input_state input_state;  /* stick_heading_rate's last direction of travel */
     pp_sync_mode layers_sync;    /* how this frame's layers are put in step (their table's) */
     float ratios[PP_SYNC_MAX_LAYERS]; /* this frame's layers' clip ratios at phase */
     pp_sync_markers markers[PP_SYNC_MAX_LAYERS]; /* this frame's layers' markers */
@@ -844,8 +882,11 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
     const uint32_t dim = lb->bs->dim;
     double t0 = now(prof);
     float u[PP_LOOKUP_MAX_DIM] = {0}, p[PP_BLENDSPACE_MAX_DIM] = {0};
-    for (uint32_t j = 0; j < dim; ++j)
-        u[j] = (int32_t)j == lb->speed_axis ? speed : ((int32_t)j == lb->height_axis ? height : 0.0f);
+    /* every axis from its declared input (pp_input.h) */
+    pp_input_frame in;
+    const pp_input_source src = {held, ch->so.velocity, ch->yaw, height, ch->def->standing_height, ch->so.ray_direction};
+    pp_input_frame_compute(&src, &ch->input_state, dt, &in);
+    pp_input_axes_u(lb->inputs, dim, &in, u);
     float factor = 1.0f;
     bool inside = true;
     float up[PP_LOOKUP_MAX_DIM];
@@ -858,7 +899,7 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
              * the region) counts as inside: no projection, no speed-up */
             if (pp_lookup_border_project(lb->border, u, &proj) == PP_OK && !proj.inside && proj.distance > 1e-4f) {
                 memcpy(up, proj.u, sizeof up);
-                factor = proj.speed_factor;
+                factor = pp_input_speed_factor(lb->inputs, dim, u, proj.u, proj.speed_factor);
                 inside = false;
             }
         }
@@ -866,8 +907,9 @@ static void run_locomotion(pp_character *ch, const loco_bind *lb, float dt, pp_c
         pp_blendspace_weights(lb->bs, p, weights, NULL);
     } else {
         for (uint32_t j = 0; j < dim; ++j) {
-            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height);
-            else if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+            if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+            else if ((int32_t)j != lb->speed_axis && t->u_max[j] > t->u_min[j]) /* a velocity component */
+                p[j] = pp_clampf((u[j] - t->u_min[j]) / (t->u_max[j] - t->u_min[j]), 0.0f, 1.0f);
         }
         if (ch->mapping == PP_MAPPING_LINEAR) {
             if (lb->speed_axis >= 0 && lb->linear_u_max > 0.0f) {
@@ -1287,6 +1329,7 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     memset(f, 0, sizeof *f);
     f->speed_factor = 1.0f;
     f->delivered_speed = 0.0f;
+    f->delivered_velocity = pp_v3(0, 0, 0);
     f->has_delivered_speed = false;
     const uint32_t state = ch->sm.state;
     const state_bind *b = &def->states[state];
@@ -1392,24 +1435,24 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     /* feet: contacts carried by phase from the blended clips */
     f->foot_count = def->foot_count;
     const pp_quat inv = pp_quat_conjugate(rt.rotation);
-    int stance = -1;            /* the lowest contact foot: what the probes measure */
-    pp_vec3 stance_model = pp_v3(0, 0, 0), stance_prev = pp_v3(0, 0, 0);
+    /* the stance foot, the probes' rule (pp_stance.h): the lowest foot in contact on this
+     * frame and the last */
+    pp_vec3 feet_model[PP_CHARACTER_MAX_FEET], feet_prev[PP_CHARACTER_MAX_FEET];
+    uint8_t both[PP_CHARACTER_MAX_FEET];
     for (uint32_t k = 0; k < def->foot_count; ++k) {
         const uint32_t j = def->feet[k];
         f->foot_world[k] = pp_mat4_translation(&ch->world[j]);
         f->foot_contact[k] = contact_vote(layers, layer_count, ch->ratios, j) >
                                  pp_sync_contact_threshold(ch->layers_sync) &&
                              !ch->fading;
-        pp_vec3 model = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
-        if (ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] &&
-            (stance < 0 || model.y < stance_model.y)) {
-            stance = (int)k;
-            stance_model = model;
-            stance_prev = ch->prev_foot_model[k];
-        }
-        ch->prev_foot_model[k] = model;
+        feet_model[k] = pp_quat_rotate(inv, pp_v3_sub(f->foot_world[k], ch->root));
+        feet_prev[k] = ch->prev_foot_model[k];
+        both[k] = ch->has_prev_feet && f->foot_contact[k] && ch->prev_foot_contact[k] ? PP_STANCE_CONTACT_YES
+                                                                                      : PP_STANCE_CONTACT_NO;
+        ch->prev_foot_model[k] = feet_model[k];
         ch->prev_foot_contact[k] = f->foot_contact[k];
     }
+    const int32_t stance = pp_stance_foot(feet_model, both, def->foot_count);
     ch->has_prev_feet = layer_count > 0;
     if (layer_count == 0) f->foot_count = 0;
     f->stance_foot = -1;
@@ -1421,11 +1464,11 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
          * along the requested direction (the stick's velocity, in the root frame; the
          * character's forward +Z when the stick stands still), so a character that
          * walks backwards delivers a negative speed */
-        pp_vec3 d = pp_v3_sub(stance_model, stance_prev);
+        pp_ground_velocity g = pp_stance_ground_velocity(feet_prev[stance], feet_model[stance], (double)dt);
         pp_vec3 want = pp_quat_rotate(inv, pp_v3(ch->so.velocity.x, 0.0f, ch->so.velocity.z));
-        float wl = sqrtf(want.x * want.x + want.z * want.z);
-        pp_vec3 dir = wl > 1e-4f ? pp_v3_scale(want, 1.0f / wl) : pp_v3(0, 0, 1);
-        f->delivered_speed = -(d.x * dir.x + d.z * dir.z) / dt;
+        f->delivered_speed = pp_stance_speed_along(g, want);
+        f->delivered_velocity = pp_quat_rotate(rt.rotation, pp_v3((float)g.x, 0.0f, (float)g.z));
+        f->delivered_velocity.y = 0.0f;
         f->has_delivered_speed = true;
     }
     for (uint32_t k = 0; k < def->foot_count; ++k) f->foot_world_final[k] = f->foot_world[k];

@@ -191,6 +191,10 @@ typedef struct pp_character_frame {
                                   (the stance foot, as the probes measure it), signed
                                   along the requested direction: a character that walks
                                   backwards delivers a negative speed */
+    pp_vec3 delivered_velocity;/* m/s, world, horizontal: the ground velocity under the stance
+                                  foot (pp_stance.h), whose component along the request is
+                                  delivered_speed; its direction against the stick's gives
+                                  the heading error of a directional blend space */
     bool has_delivered_speed;  /* false: no stance foot on this and the last frame */
     /* root */
     pp_vec3 root_position;

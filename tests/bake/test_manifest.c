@@ -1,6 +1,7 @@
 /* test_manifest.c: the bake manifest loader: contents, defaults, and compiler-grade
  * errors (code, file:line:col, key path, did-you-mean, name resolution). */
 #include "pp_manifest.h"
+#include "pp_input.h"
 #include "pp_lookup.h"
 #include "pp_pose.h"
 #include "pp_test.h"
@@ -149,6 +150,8 @@ static void test_content_puppet(void) {
     PP_CHECK_EQ_INT(bs->point_count, 5);
     PP_CHECK(bs->dim == 2 && bs->axes[0].kind == PP_MANIFEST_AXIS_MEASURED &&
              bs->axes[1].kind == PP_MANIFEST_AXIS_LINEAR && bs->grid == 33);
+    PP_CHECK(bs->axes[0].input == PP_INPUT_STICK_SPEED && bs->axes[1].input == PP_INPUT_STICK_HEIGHT &&
+             bs->axes[0].input_declared && bs->axes[1].input_declared);
     for (uint32_t i = 0; i < 5 && i < bs->point_count; ++i) {
         PP_CHECK(strcmp(m->clips[bs->points[i].clip].name, fig3[i].clip) == 0);
         PP_CHECK(bs->points[i].at[0] == fig3[i].v && bs->points[i].at[1] == fig3[i].h);
@@ -183,6 +186,53 @@ static void test_bad_files(void) {
     pp_diag d = {0};
     PP_CHECK_EQ_INT(pp_manifest_load_file("tests/bake/data/does_not_exist.yaml", NULL, &m, &d), PP_ERR_IO);
     PP_CHECK(strstr(d.message, "does_not_exist.yaml") != NULL);
+}
+
+/* Declared axis inputs (pp_input.h): parsed, defaulted to today's rule when absent,
+ * refused where the bake cannot measure them or two axes share one. */
+static void test_inputs(void) {
+    const char *head = "character: {source: a.glb}\nclips: {idle: Idle, walk: Walk, left: L}\n";
+    char buf[1024];
+    pp_manifest *m = NULL;
+    pp_diag d = {0};
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  dir:\n    axes:\n"
+             "      - {name: f, kind: measured, input: stick_forward}\n"
+             "      - {name: l, kind: measured, input: stick_lateral}\n"
+             "      - {name: t, kind: linear, range: [-0.5, 0.5], input: phone_tilt}\n"
+             "    points: [{clip: idle, at: [0, 0, 0]}, {clip: walk, at: [1, 0, 0]}, {clip: left, at: [0, 1, 1]}]\n"
+             "  old:\n    axes: [{name: v, kind: measured}, {name: h, kind: linear, range: [0, 1]}, "
+             "{name: w, kind: linear, range: [0, 1]}]\n"
+             "    points: [{clip: idle, at: [0, 0, 0]}, {clip: walk, at: [1, 1, 1]}]\n", head);
+    pp_result r = pp_manifest_load_memory(buf, strlen(buf), "in.yaml", &no_files, &m, &d);
+    PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+    if (m) {
+        const pp_manifest_blend_space *bs = &m->blend_spaces[0];
+        PP_CHECK(bs->axes[0].input == PP_INPUT_STICK_FORWARD && bs->axes[0].input_declared);
+        PP_CHECK(bs->axes[1].input == PP_INPUT_STICK_LATERAL && bs->axes[2].input == PP_INPUT_PHONE_TILT);
+        PP_CHECK_EQ_INT(bs->axes[0].input_pos.line, 6);
+        PP_CHECK_EQ_INT(bs->axes[0].input_pos.col, 42);
+        const pp_manifest_blend_space *old = &m->blend_spaces[1];
+        PP_CHECK(old->axes[0].input == PP_INPUT_STICK_SPEED && !old->axes[0].input_declared);
+        PP_CHECK(old->axes[1].input == PP_INPUT_STICK_HEIGHT && old->axes[2].input == PP_INPUT_NONE);
+        pp_manifest_destroy(m);
+    }
+    /* a measured axis cannot take an input the bake cannot measure on a blend */
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured, input: stick_height}]\n"
+             "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n", head);
+    expect_error(buf, PP_ERR_UNSUPPORTED, 5, 45, "axis 'v' is measured, but the bake cannot measure 'stick_height'");
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured, input: stick_heading_rate}]\n"
+             "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n", head);
+    expect_error(buf, PP_ERR_UNSUPPORTED, 5, 45, "a measured axis takes stick_speed, stick_forward or stick_lateral");
+    /* unknown input: did you mean, the list */
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured, input: stick_sped}]\n"
+             "    points: [{clip: idle, at: [0]}, {clip: walk, at: [1]}]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 5, 45, "'input' is 'stick_sped'; did you mean 'stick_speed'? (one of stick_speed, "
+                 "stick_forward, stick_lateral, stick_height, stick_heading_rate, phone_tilt)");
+    /* two axes, one input */
+    snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured}, "
+             "{name: w, kind: measured, input: stick_speed}]\n"
+             "    points: [{clip: idle, at: [0, 0]}, {clip: walk, at: [1, 1]}]\n", head);
+    expect_error(buf, PP_ERR_SCHEMA, 5, 72, "axes 'v' and 'w' both take input 'stick_speed'");
 }
 
 static void test_errors(void) {
@@ -469,6 +519,7 @@ int main(void) {
     PP_RUN(test_content_puppet);
     PP_RUN(test_bad_files);
     PP_RUN(test_errors);
+    PP_RUN(test_inputs);
     PP_RUN(test_clip_selection);
     PP_RUN(test_out_of_memory);
     PP_RUN(test_edit_distance);

@@ -140,6 +140,14 @@ static void write_frame(strbuf *b, const pp_character_frame *f, const float *wor
     sb_float(b, f->requested_speed);
     sb_printf(b, ",\"delivered_speed\":");
     if (f->has_delivered_speed) sb_float(b, f->delivered_speed); else sb_printf(b, "null");
+    sb_printf(b, ",\"delivered_velocity\":");
+    if (f->has_delivered_speed) {
+        sb_printf(b, "[");
+        sb_float(b, f->delivered_velocity.x); sb_printf(b, ","); sb_float(b, f->delivered_velocity.z);
+        sb_printf(b, "]");
+    } else {
+        sb_printf(b, "null");
+    }
     sb_printf(b, ",\"jump_fault\":\"%s\",\"root\":{\"position\":[", pp_jump_fault_name(f->jump_fault));
     sb_float(b, f->root_position.x); sb_printf(b, ","); sb_float(b, f->root_position.y); sb_printf(b, ",");
     sb_float(b, f->root_position.z);

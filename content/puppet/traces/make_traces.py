@@ -2,7 +2,7 @@
 """Generates the scenario traces of content/puppet/traces/ (format: schemas/trace.md).
 
     python3 content/puppet/traces/make_traces.py [OUTDIR]
-    python3 content/puppet/traces/make_traces.py --sweep OUT.trace V1,V2,... [--height H]
+    python3 content/puppet/traces/make_traces.py --sweep OUT.trace V1,V2,... [--height H] [--heading DEG]
 
 The second form writes a standing speed sweep for another character (speeds in m/s,
 rising then falling: 0 -> V1 -> ... -> Vn -> ... -> V1 -> 0, 1 s ramps, 2 s holds), e.g.
@@ -10,7 +10,10 @@ for the real characters of ../shared/data, whose walk and run are faster than th
 --height H sizes the phone to a character H metres tall (puppet-bake's report gives it as
 skeleton.height): the phone stands 0.6 H high and max(1, 0.8 H) m behind it, so its
 pointing ray hits a 0.6 m fox as well as a 3 m robot. Without it, the puppet's 1.2 m and
-1 m (the committed traces).
+1 m (the committed traces). --heading DEG moves the phone along DEG degrees about +Y from
++Z (90 = +X, the character's left; -90 its right; 180 backwards) while it keeps pointing
+along +Z: the stick travels sideways or backwards relative to where the character faces
+(directional blend spaces; a machine with turn_rate 0 keeps the facing).
 
 Deterministic: no randomness, fixed sample rate, fixed number formatting, so rerunning
 it reproduces the committed files byte for byte. Every scenario is a phone path: the
@@ -175,7 +178,7 @@ def main():
           33.0, sp, ht, demo_touch, lift=jump_lift(16.0, 0.3, 0.35, 0.3), side=demo_side)
 
 
-def sweep(out, levels, height=None):
+def sweep(out, levels, height=None, heading_deg=0.0):
     p = Path(0.0).hold(1.0)
     t = 1.0
     for v in levels + levels[-2::-1] + [0.0]:
@@ -185,20 +188,33 @@ def sweep(out, levels, height=None):
     if height is not None:
         stand, behind = 0.6 * height, max(1.0, 0.8 * height)
         title += " (phone sized to a %g m character: %.3g m high, %.3g m behind)" % (height, stand, behind)
-    write(out, title, t + 0.5, p, Path(stand).hold(t + 0.5), lambda x: 0.5 <= x < t + 0.2, behind=behind)
+    h = math.radians(heading_deg)
+    if heading_deg:
+        title += ", heading %g deg" % heading_deg
+    write(out, title, t + 0.5, p, Path(stand).hold(t + 0.5), lambda x: 0.5 <= x < t + 0.2, behind=behind,
+          heading=(lambda x: h) if heading_deg else None)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) in (4, 6) and sys.argv[1] == "--sweep":
-        h = None
-        if len(sys.argv) == 6:
-            if sys.argv[4] != "--height":
-                sys.exit("usage: make_traces.py --sweep OUT.trace V1,V2,... [--height H]")
-            h = float(sys.argv[5])
-            if not (0.05 <= h <= 100.0):
-                sys.exit("make_traces.py: --height takes a character height in metres (0.05 to 100)")
-        sweep(sys.argv[2], [float(v) for v in sys.argv[3].split(",")], h)
+    usage = "usage: make_traces.py [OUTDIR] | --sweep OUT.trace V1,V2,... [--height H] [--heading DEG]"
+    if len(sys.argv) >= 4 and sys.argv[1] == "--sweep":
+        h, hd = None, 0.0
+        opts = sys.argv[4:]
+        if len(opts) % 2:
+            sys.exit(usage)
+        for k, v in zip(opts[::2], opts[1::2]):
+            if k == "--height":
+                h = float(v)
+                if not (0.05 <= h <= 100.0):
+                    sys.exit("make_traces.py: --height takes a character height in metres (0.05 to 100)")
+            elif k == "--heading":
+                hd = float(v)
+                if not (-360.0 <= hd <= 360.0):
+                    sys.exit("make_traces.py: --heading takes degrees (-360 to 360)")
+            else:
+                sys.exit(usage)
+        sweep(sys.argv[2], [float(v) for v in sys.argv[3].split(",")], h, hd)
     elif len(sys.argv) > 2:
-        sys.exit("usage: make_traces.py [OUTDIR] | --sweep OUT.trace V1,V2,... [--height H]")
+        sys.exit(usage)
     else:
         main()

@@ -9,7 +9,7 @@ clips:
   run: {source: ../../../../shared/data/kaykit-rig-medium/Med_MovementBasic.glb, animation: "Rig_Medium|Running_A"}
 blend_spaces:
   locomotion:
-    axes: [{name: speed, kind: measured}]
+    axes: [{name: speed, kind: measured, input: stick_speed}]
     points:
       - {clip: idle, at: [0]}
       - {clip: walk, at: [0.5]}

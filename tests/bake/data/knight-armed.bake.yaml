@@ -19,7 +19,7 @@ meshes:
     - Cylinder.022    # Spike_Shield
 blend_spaces:
   locomotion:
-    axes: [{name: speed, kind: measured}]
+    axes: [{name: speed, kind: measured, input: stick_speed}]
     points:
       - {clip: idle, at: [0]}
       - {clip: walk, at: [0.5]}

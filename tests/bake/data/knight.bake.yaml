@@ -8,7 +8,7 @@ clips:
   run: Running_A
 blend_spaces:
   locomotion:
-    axes: [{name: speed, kind: measured}]
+    axes: [{name: speed, kind: measured, input: stick_speed}]
     points:
       - {clip: idle, at: [0]}
       - {clip: walk, at: [0.5]}
