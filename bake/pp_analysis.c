@@ -537,8 +537,7 @@ pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, u
                 if (hts[(size_t)f * jc + j] <= ground + ground_band)
                     tmp[n++] = hts[(size_t)f * jc + (uint32_t)b] - hts[(size_t)f * jc + j];
             if (!n) break;
-            qsort(tmp, n, sizeof(float), cmp_float_asc);
-            const float rise = tmp[n / 2];
+            const float rise = pp_median(tmp, n);
             const pp_vec3 br = pp_mat4_translation(&model[b]);
             const float horiz = sqrtf((br.x - leaf_rest.x) * (br.x - leaf_rest.x) + (br.z - leaf_rest.z) * (br.z - leaf_rest.z));
             const int on_foot = rise <= foot_band || (rise <= flat_band && horiz >= 0.5f * rise);

@@ -18,6 +18,7 @@
 #include "pp_pack.h"
 #include "pp_pack_write.h"
 #include "pp_rig.h"
+#include "pp_roles.h"
 #ifdef PP_BAKE_HAVE_MESH
 #include "pp_draco_encode.h"
 #include "pp_snowball.h"
@@ -433,7 +434,7 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     r->timings.textures = pp_bake_now() - t0;
     t0 = pp_bake_now();
     if (res == PP_OK) {
-        char meta[8192], feet[1100] = "";
+        char meta[12288], feet[1100] = "";
         const pp_skeleton *sk = d->skeleton;
         size_t used = 0;
         for (uint32_t k = 0; k < d->foot_count && k < PP_MAX_FEET; ++k) {
@@ -455,6 +456,15 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
             space_inputs(ms, inputs);
             size_t k = pp_input_meta_line(i, inputs, ms->dim, meta + n, sizeof meta - (size_t)n);
             if (!k) res = pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "META: too many blend spaces for the text");
+            n += (int)k;
+        }
+        /* the joint roles, decided here once: from the names, refined by the contact joints */
+        uint8_t roles[PP_MAX_JOINTS];
+        if (res == PP_OK && sk->joint_count <= PP_MAX_JOINTS) {
+            pp_roles_guess(sk, roles);
+            pp_roles_refine_feet(sk, d->feet, d->foot_count < PP_MAX_FEET ? d->foot_count : PP_MAX_FEET, roles);
+            size_t k = pp_roles_meta_line(roles, sk->joint_count, meta + n, sizeof meta - (size_t)n);
+            if (!k) res = pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "META: no room for the joint roles");
             n += (int)k;
         }
         if (res == PP_OK) res = pp_pack_writer_add_section(w, PP_SECTION_META, meta, (size_t)n, 0, diag);

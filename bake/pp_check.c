@@ -59,6 +59,7 @@ int pp_check_has(const pp_check_list *list, const char *cls) {
 #include "pp_bake.h"
 #include "pp_pose.h"
 #include "pp_input.h"
+#include "pp_stance.h"
 
 static const char *clip_name(const pp_bake_result *r, uint32_t c) {
     return c < r->clip_count && r->clips[c].name ? r->clips[c].name : "?";
@@ -81,28 +82,24 @@ static uint32_t stance_speeds(const pp_skeleton *sk, const pp_clip *c, float *sp
         float a = ct->start + 0.25f * (ct->end - ct->start), b = ct->end - 0.25f * (ct->end - ct->start);
         uint32_t fa = (uint32_t)ceilf(a * (float)(fc - 1)), fb = (uint32_t)floorf(b * (float)(fc - 1));
         if (fb <= fa || fb >= fc) continue;
-        float dist;
+        const double span = (double)(fb - fa) * (double)dt;
+        pp_ground_velocity g;
         if (rm) {
-            pp_vec3 d = pp_v3_sub(c->root_motion[fb].position, c->root_motion[fa].position);
-            dist = sqrtf(d.x * d.x + d.z * d.z);
+            /* the root travels forward where the ground under a planted foot moves back */
+            g = pp_stance_ground_velocity(c->root_motion[fb].position, c->root_motion[fa].position, span);
         } else {
             pp_local_to_model_job j0 = {sk, c->frames + (size_t)fa * jc, m, jc, NULL};
             pp_local_to_model_job j1 = {sk, c->frames + (size_t)fb * jc, m + jc, jc, NULL};
             if (pp_local_to_model_run(&j0) != PP_OK || pp_local_to_model_run(&j1) != PP_OK) continue;
-            pp_vec3 d = pp_v3_sub(pp_mat4_translation(&m[jc + ct->joint]), pp_mat4_translation(&m[ct->joint]));
-            dist = sqrtf(d.x * d.x + d.z * d.z);
+            g = pp_stance_ground_velocity(pp_mat4_translation(&m[ct->joint]), pp_mat4_translation(&m[jc + ct->joint]),
+                                          span);
         }
-        speed[n] = dist / ((float)(fb - fa) * dt);
+        speed[n] = (float)pp_stance_speed(g);
         time[n] = 0.5f * (a + b) * c->duration;
         ++n;
     }
     free(m);
     return n;
-}
-
-static int cmp_f(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
 }
 
 void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list *list) {
@@ -244,8 +241,7 @@ void pp_check_bake(const pp_bake_desc *d, const pp_bake_result *r, pp_check_list
                 uint32_t n = stance_speeds(d->skeleton, cl, sp_v, sp_t, 64);
                 if (n < 3) continue;
                 memcpy(sorted, sp_v, sizeof(float) * n);
-                qsort(sorted, n, sizeof(float), cmp_f);
-                const float med = sorted[n / 2];
+                const float med = pp_median(sorted, n);   /* sorts */
                 if (!(med > still)) continue;
                 const float lo = sorted[0], hi = sorted[n - 1];
                 if (lo >= 0.85f * med && hi <= 1.15f * med) continue;

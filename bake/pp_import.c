@@ -56,32 +56,6 @@ static pp_transform xf_compose(const pp_transform *a, const pp_transform *b) {
     return r;
 }
 
-static int mat4_inverse(const pp_mat4 *in, pp_mat4 *out) {
-    const float *m = in->m;
-    float inv[16];
-    inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] + m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
-    inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] - m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
-    inv[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] + m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
-    inv[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] - m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
-    inv[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] - m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
-    inv[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] + m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
-    inv[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] - m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
-    inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] + m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
-    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] + m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
-    inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] - m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
-    inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] + m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
-    inv[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] - m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
-    inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] - m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
-    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] + m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
-    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] - m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
-    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
-    float det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
-    if (!(fabsf(det) > 1e-20f) || !isfinite(det)) return 0;
-    float s = 1.0f / det;
-    for (int i = 0; i < 16; ++i) out->m[i] = inv[i] * s;
-    return 1;
-}
-
 static void fk(const int16_t *parents, const pp_transform *local, uint32_t n, pp_mat4 *out) {
     for (uint32_t i = 0; i < n; ++i) {
         pp_mat4 l = pp_mat4_from_transform(&local[i]);
@@ -457,7 +431,7 @@ static pp_result import_gltf_character(pp_imported *imp, import_impl *im, const 
     publish_skeleton(imp, im, jc);
     /* inverse bind matrices: from the skins, else the inverse rest pose */
     for (uint32_t j = 0; j < jc; ++j) {
-        if (!mat4_inverse(&im->rest_model[j], &im->inverse_bind[j])) im->inverse_bind[j] = pp_mat4_identity();
+        if (!pp_mat4_inverse(&im->rest_model[j], &im->inverse_bind[j])) im->inverse_bind[j] = pp_mat4_identity();
     }
     {
         uint8_t *have = (uint8_t *)calloc(jc, 1);
@@ -533,7 +507,7 @@ static double bind_fit(const import_impl *im, const pp_gltf *g, const pp_gltf_me
             uint16_t ji = pr->joints[v * 4 + best];
             if (ji >= skin->joint_count) continue;
             pp_mat4 bind;
-            if (!mat4_inverse(&im->inverse_bind[remap[ji]], &bind)) continue;
+            if (!pp_mat4_inverse(&im->inverse_bind[remap[ji]], &bind)) continue;
             pp_vec3 p = pp_v3(pr->positions[v * 3], pr->positions[v * 3 + 1], pr->positions[v * 3 + 2]);
             if (m) p = pp_mat4_point(m, p);
             sum += pp_v3_len(pp_v3_sub(p, pp_mat4_translation(&bind)));
@@ -593,7 +567,7 @@ static pp_result gltf_meshes(pp_imported *imp, import_impl *im, const pp_gltf *g
             }
             /* p = inv(IBM_j) * inv(rest_model_j) * world * v keeps it rigid on joint j */
             pp_mat4 a, b, t;
-            if (!mat4_inverse(&im->inverse_bind[rigid], &a) || !mat4_inverse(&im->rest_model[rigid], &b)) {
+            if (!pp_mat4_inverse(&im->inverse_bind[rigid], &a) || !pp_mat4_inverse(&im->rest_model[rigid], &b)) {
                 warn(imp, im->path, "mesh '%s': joint matrix not invertible; skipped", gm->name);
                 continue;
             }
@@ -748,7 +722,7 @@ static pp_result import_bvh_character(pp_imported *imp, import_impl *im, const p
     }
     publish_skeleton(imp, im, b->joint_count);
     for (uint32_t j = 0; j < b->joint_count; ++j)
-        if (!mat4_inverse(&im->rest_model[j], &im->inverse_bind[j])) im->inverse_bind[j] = pp_mat4_identity();
+        if (!pp_mat4_inverse(&im->rest_model[j], &im->inverse_bind[j])) im->inverse_bind[j] = pp_mat4_identity();
     detect_limbs(imp, desc->root_joint);
     if (desc->root_joint && imp->root_joint < 0)
         return pp_diag_set(diag, PP_ERR_NOT_FOUND, im->path, 0, 0, "root joint '%s' not found", desc->root_joint);

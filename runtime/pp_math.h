@@ -4,12 +4,14 @@
  * Conventions: right-handed, +Y up, metres, seconds. Quaternions are (x, y, z, w),
  * unit length, rotating vectors as q v q*. Matrices are column-major (glTF, OpenGL):
  * m[col*4 + row]; a point transforms as M * (x, y, z, 1).
- * No global state; everything here is header-only and reentrant.
+ * No global state; everything here is reentrant (header-only but for pp_mat4_inverse,
+ * in pp_math.c).
  */
 #ifndef PP_MATH_H
 #define PP_MATH_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -129,6 +131,11 @@ static inline pp_vec3 pp_mat4_translation(const pp_mat4 *m) { return pp_v3(m->m[
 
 static inline float pp_clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 static inline int pp_isfinitef(float x) { return isfinite(x) ? 1 : 0; }
+
+/* The general 4x4 inverse (cofactors), the one copy of the tree (the importer's inverse
+ * binds, the viewer's camera and bone boxes). False, out untouched, when the determinant
+ * is 0, tiny (|det| <= 1e-20) or not finite. */
+bool pp_mat4_inverse(const pp_mat4 *in, pp_mat4 *out);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,7 @@
 #include "pp_character.h"
 #include "pp_ik.h"
 #include "pp_input.h"
+#include "pp_roles.h"
 #include "pp_stance.h"
 
 #ifdef PP_HAVE_PHYSICS
@@ -213,6 +214,26 @@ static pp_result bind_inputs(pp_character_def *def, const char *pack_name, loco_
     }
     return PP_OK;
 }
+
+#ifdef PP_HAVE_PHYSICS
+/* The joint roles the bake decided (META `roles:`); an old pack gets none (the ragdoll
+ * guesses from names) and a warning. */
+static pp_result pack_roles(pp_character_def *def, const char *pack_name, uint8_t *roles) {
+    uint64_t msize = 0;
+    const char *meta = (const char *)pp_pack_section(def->pack, PP_SECTION_META, &msize);
+    pp_diag md = {0};
+    pp_result r = meta ? pp_roles_from_meta(meta, (size_t)msize, def->skeleton->joint_count, roles, &md)
+                       : PP_ERR_NOT_FOUND;
+    if (r != PP_OK) {
+        size_t used = strlen(def->warning);
+        if (used + 1 < sizeof def->warning)
+            snprintf(def->warning + used, sizeof def->warning - used,
+                     "%s%.100s: %.300s: the ragdoll guesses joint roles from their names", used ? "; " : "", pack_name,
+                     r == PP_ERR_NOT_FOUND ? "no joint roles (baked before roles:)" : md.message);
+    }
+    return r;
+}
+#endif
 
 static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_t state, loco_bind *lb,
                            pp_diag *diag) {
@@ -432,10 +453,14 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
         memset(&rdd, 0, sizeof rdd);
         rdd.skeleton = sk;
         rdd.allocator = a;
+        uint8_t *roles = (uint8_t *)pp_alloc(&a, sk->joint_count ? sk->joint_count : 1u, 16);
+        if (roles && pack_roles(def, pack_name, roles) == PP_OK) rdd.roles_or_null = roles;
         /* not fatal: a skeleton the ragdoll heuristics cannot use still animates; the
          * ragdoll state then holds the pose (pp_character_def_warning says why) */
         pp_diag rdiag = {0};
-        if (pp_ragdoll_def_create(&rdd, &def->ragdoll, &rdiag) != PP_OK) {
+        const pp_result rr = pp_ragdoll_def_create(&rdd, &def->ragdoll, &rdiag);
+        if (roles) pp_free(&a, roles);
+        if (rr != PP_OK) {
             def->ragdoll = NULL;
             size_t used = strlen(def->warning);
             snprintf(def->warning + used, sizeof def->warning - used,

@@ -13,6 +13,7 @@
  * to the parent, axis 1 = flex x twist (abduction, limited below pi/2).
  */
 #include "pp_ragdoll.h"
+#include "pp_roles.h"
 
 #include <ode/ode.h>
 
@@ -196,7 +197,7 @@ static bool transform_ok(const pp_transform *t) {
     return pp_quat_dot(t->rotation, t->rotation) > 1e-12f;
 }
 
-/* ---- limb classes (name heuristics) ------------------------------------------------ */
+/* ---- limb classes (joint roles, pp_roles.h) --------------------------------------------- */
 
 typedef enum limb {
     L_OTHER, L_TORSO, L_NECK, L_HEAD, L_CLAVICLE, L_UPPER_ARM, L_FOREARM, L_HAND,
@@ -225,78 +226,8 @@ static const limb_info limb_table[L_COUNT_] = {
     [L_FINGER] = {0.01f, PP_RAGDOLL_JOINT_BALL, {-60, -15, -10}, {60, 15, 10}},
 };
 
-static bool has_any(const char *s, const char *const *words) {
-    for (; *words; ++words)
-        if (strstr(s, *words)) return true;
-    return false;
-}
-
-static limb classify(const char *name) {
-    char s[96];
-    size_t n = 0;
-    for (; name && name[n] && n + 1 < sizeof s; ++n) s[n] = (char)tolower((unsigned char)name[n]);
-    s[n] = '\0';
-    static const char *const finger[] = {"finger", "thumb", "index", "middle", "ring", "pinky", NULL};
-    static const char *const forearm[] = {"forearm", "lowerarm", "lower_arm", "elbow", "ulna", NULL};
-    static const char *const upper_arm[] = {"upperarm", "upper_arm", "uparm", "humerus", NULL};
-    static const char *const hand[] = {"hand", "wrist", "palm", NULL};
-    static const char *const toe[] = {"toe", NULL};
-    static const char *const foot[] = {"foot", "ankle", NULL};
-    static const char *const shin[] = {"shin", "calf", "knee", "lowerleg", "lower_leg", "tibia", NULL};
-    static const char *const thigh[] = {"thigh", "upleg", "up_leg", "upperleg", "upper_leg", "femur", NULL};
-    static const char *const leg[] = {"leg", NULL};
-    static const char *const clavicle[] = {"clavicle", "collar", "shoulder", NULL};
-    static const char *const arm[] = {"arm", NULL};
-    static const char *const neck[] = {"neck", NULL};
-    static const char *const head[] = {"head", NULL};
-    static const char *const torso[] = {"spine", "chest", "torso", "pelvis", "hips", "abdomen", "waist", NULL};
-    if (has_any(s, finger)) return L_FINGER;
-    if (has_any(s, forearm)) return L_FOREARM;
-    if (has_any(s, upper_arm)) return L_UPPER_ARM;
-    if (has_any(s, hand)) return L_HAND;
-    if (has_any(s, toe)) return L_TOE;
-    if (has_any(s, foot)) return L_FOOT;
-    if (has_any(s, shin)) return L_SHIN;
-    if (has_any(s, thigh)) return L_THIGH;
-    if (has_any(s, leg)) return L_SHIN;       /* Mixamo "LeftLeg" is the shin */
-    if (has_any(s, clavicle)) return L_CLAVICLE;
-    if (has_any(s, arm)) return L_UPPER_ARM;  /* Mixamo "LeftArm" */
-    if (has_any(s, neck)) return L_NECK;
-    if (has_any(s, head)) return L_HEAD;
-    if (has_any(s, torso)) return L_TORSO;
-    return L_OTHER;
-}
-
-static bool is_motion_root(const char *name) {
-    char s[96];
-    size_t n = 0;
-    for (; name && name[n] && n + 1 < sizeof s; ++n) s[n] = (char)tolower((unsigned char)name[n]);
-    s[n] = '\0';
-    static const char *const words[] = {"root", "armature", "reference", NULL};
-    return has_any(s, words);
-}
-
-/* Rig helpers that are not body parts: IK targets and poles, controls, attachment slots.
- * "IK" counts as a word: "ik" between non-letters ("ik_foot", "foot.ik"), or capital "IK"
- * not inside a capitalised word ("kneeIK.l", "IK-foot"; not "SPIKE"). */
-static bool is_helper(const char *name) {
-    char s[96];
-    size_t n = 0;
-    for (; name && name[n] && n + 1 < sizeof s; ++n) s[n] = (char)tolower((unsigned char)name[n]);
-    s[n] = '\0';
-    static const char *const words[] = {"pole", "target", "control", "ctrl", "slot", "socket", NULL};
-    if (has_any(s, words)) return true;
-    for (size_t i = 0; i + 1 < n; ++i) {
-        if (s[i] != 'i' || s[i + 1] != 'k') continue;
-        const bool before = i == 0 || !isalpha((unsigned char)s[i - 1]);
-        const bool after = !isalpha((unsigned char)s[i + 2]);
-        const bool caps = name[i] == 'I' && name[i + 1] == 'K';
-        const bool caps_before = i > 0 && isupper((unsigned char)name[i - 1]);
-        const bool caps_after = isupper((unsigned char)name[i + 2]) != 0;
-        if ((before && after) || (caps && !caps_before && !caps_after)) return true;
-    }
-    return false;
-}
+/* The limb of a joint's role (pp_roles.h: the first roles are the limbs, same order). */
+static limb limb_of(uint8_t role) { return role < (uint8_t)L_COUNT_ ? (limb)role : L_OTHER; }
 
 /* ---- definition ------------------------------------------------------------------- */
 
@@ -404,6 +335,8 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
     off = align_up(off + n * sizeof(frame), 16);
     const size_t off_tmp = off;           /* per joint: override index (int32) */
     off += n * sizeof(int32_t);
+    const size_t off_roles = off;         /* per joint: pp_joint_role */
+    off += n;
     pp_allocator alloc = pp_allocator_resolve(&desc->allocator);
     unsigned char *mem = pp_alloc(&alloc, off, 64);
     if (!mem) return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "ragdoll def: out of memory (%zu bytes)", off);
@@ -417,6 +350,9 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
     for (uint32_t j = 0; j < n; ++j) def->build_scale[j] = pose[j].scale;
     frame *model = (frame *)(void *)(mem + off_model);
     int32_t *ovr = (int32_t *)(void *)(mem + off_tmp);
+    uint8_t *roles = mem + off_roles;
+    if (desc->roles_or_null) memcpy(roles, desc->roles_or_null, n);
+    else pp_roles_guess(sk, roles);   /* a pack without roles: from the names */
     memcpy(def->parents, sk->parents, n * sizeof(int16_t));
 
     pp_result res = PP_OK;
@@ -475,14 +411,15 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         const pp_ragdoll_joint_override *o = ovr[j] >= 0 ? &desc->overrides[ovr[j]] : NULL;
         const char *name = sk->joint_names[j];
         float parent_len = parent >= 0 ? pp_v3_len(pp_v3_sub(model[j].t, model[parent].t)) : 0.0f;
-        const limb lb = classify(name);
+        const limb lb = limb_of(roles[j]);
         bool body = true;
-        /* motion roots: by name, or a root that is no body part lying on the floor (a rig
+        /* motion roots: by role, or a root that is no body part lying on the floor (a rig
          * root such as Blender's "Bone" carrying the hierarchy and the IK controls) */
-        if (parent < 0 && (is_motion_root(name) || (lb == L_OTHER && model[j].t.y - lo.y < 0.1f * size))) body = false;
+        if (parent < 0 && (roles[j] == PP_ROLE_MOTION_ROOT || (lb == L_OTHER && model[j].t.y - lo.y < 0.1f * size)))
+            body = false;
         if (parent >= 0 && parent_len < min_len) body = false;
         if (lb == L_FINGER) body = false; /* too light to simulate stably */
-        if (is_helper(name)) body = false;
+        if (roles[j] == PP_ROLE_HELPER) body = false;
         /* a sibling at the same place (within a tenth of min_bone_length) already has a
          * body (three palms on one wrist) */
         for (uint32_t c = 0; body && parent >= 0 && c < j; ++c)
@@ -503,7 +440,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         int32_t child = -1;
         float best = -INFINITY;
         for (uint32_t c = j + 1; c < n; ++c) {
-            if (sk->parents[c] != (int16_t)j || is_helper(sk->joint_names[c])) continue;
+            if (sk->parents[c] != (int16_t)j || roles[c] == PP_ROLE_HELPER) continue;
             pp_vec3 d = pp_v3_sub(model[c].t, model[j].t);
             float len = pp_v3_len(d);
             if (len < min_len) continue;
@@ -584,7 +521,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
             const int32_t bj = b->joint;
             const pp_ragdoll_joint_override *o = ovr[bj] >= 0 ? &desc->overrides[ovr[bj]] : NULL;
             b->parent_body = near;
-            b->kind = o && o->kind != PP_RAGDOLL_JOINT_AUTO ? o->kind : limb_table[classify(sk->joint_names[bj])].kind;
+            b->kind = o && o->kind != PP_RAGDOLL_JOINT_AUTO ? o->kind : limb_table[limb_of(roles[bj])].kind;
         }
         for (uint32_t pass = 0; pass < nb; ++pass) /* depths after the re-parenting */
             for (uint32_t i = 0; i < nb; ++i)
@@ -642,7 +579,7 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
         int32_t best = -1;
         uint32_t best_depth = 0;
         for (uint32_t i = 0; i < nb; ++i) {
-            if (classify(sk->joint_names[def->bodies[i].joint]) != L_TORSO) continue;
+            if (limb_of(roles[def->bodies[i].joint]) != L_TORSO) continue;
             if (best < 0 || def->bodies[i].depth > best_depth) { best = (int32_t)i; best_depth = def->bodies[i].depth; }
         }
         if (best >= 0) def->chest_body = best;

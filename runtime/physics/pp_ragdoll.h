@@ -181,6 +181,9 @@ typedef struct pp_ragdoll_def_desc {
     const pp_skeleton *skeleton;               /* required; borrowed only during create */
     const pp_transform *build_pose_or_null;    /* [joint_count] local; NULL = skeleton->rest */
     const float *radii_or_null;                /* [joint_count] capsule radius per joint, <= 0 = heuristic */
+    /* [joint_count] pp_joint_role (pp_roles.h), the pack's META `roles:` as the bake decided
+     * them; NULL = guessed from the joint names (pp_roles_guess: packs without roles) */
+    const uint8_t *roles_or_null;
     const pp_ragdoll_joint_override *overrides;
     uint32_t override_count;
     pp_vec3 forward;               /* character forward at the build pose; zero = (0, 0, 1) */

@@ -37,7 +37,7 @@ pp_mat4 pp_view_camera_view_proj(const pp_view_camera *cam, float aspect) {
     t.rotation = pp_quat_normalize(cam->orientation);
     t.translation = cam->eye;
     pp_mat4 world = pp_mat4_from_transform(&t), view;
-    pp_view_mat4_inverse_affine(&world, &view);
+    pp_mat4_inverse(&world, &view);
     pp_mat4 proj = perspective(cam->fov_y > 0.0f ? cam->fov_y : PP_PI / 3.0f, aspect, PP_VIEW_NEAR, PP_VIEW_FAR);
     pp_mat4 vp;
     pp_mat4_mul(&vp, &proj, &view);

@@ -4,6 +4,7 @@
 
 #include "pp_lookup.h"
 #include "pp_pose.h"
+#include "pp_roles.h"
 #if defined(PP_VIEW_HAVE_DRACO)
 #include "pp_draco.h"
 #endif
@@ -63,6 +64,7 @@ struct pp_view_scene {
     char pack_path[1024];
     char sm_path[1024];
     pp_pack *pack;
+    uint8_t *roles;                /* [joint_count] pp_joint_role (META roles:, or guessed) */
     const pp_skeleton *skeleton;
     pp_skeleton skin_skeleton;     /* skeleton with the inverse bind matching the meshes */
     pp_mat4 *inv_rest;             /* bone boxes: inverse rest model matrices */
@@ -115,36 +117,8 @@ struct pp_view_scene {
     int32_t border;
 };
 
-bool pp_view_mat4_inverse_affine(const pp_mat4 *m, pp_mat4 *out) {
-    const float *a = m->m;
-    /* 3x3 part, column-major: a[c*4+r] */
-    float a00 = a[0], a10 = a[1], a20 = a[2];
-    float a01 = a[4], a11 = a[5], a21 = a[6];
-    float a02 = a[8], a12 = a[9], a22 = a[10];
-    float c00 = a11 * a22 - a12 * a21, c01 = a02 * a21 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-    float c10 = a12 * a20 - a10 * a22, c11 = a00 * a22 - a02 * a20, c12 = a02 * a10 - a00 * a12;
-    float c20 = a10 * a21 - a11 * a20, c21 = a01 * a20 - a00 * a21, c22 = a00 * a11 - a01 * a10;
-    float det = a00 * c00 + a01 * c10 + a02 * c20;
-    if (!(fabsf(det) > 1e-20f) || !isfinite(det)) return false;
-    float id = 1.0f / det;
-    pp_mat4 r;
-    /* inverse rows: inv[r][c] = c_rc * id */
-    r.m[0] = c00 * id; r.m[4] = c01 * id; r.m[8] = c02 * id;
-    r.m[1] = c10 * id; r.m[5] = c11 * id; r.m[9] = c12 * id;
-    r.m[2] = c20 * id; r.m[6] = c21 * id; r.m[10] = c22 * id;
-    float tx = a[12], ty = a[13], tz = a[14];
-    r.m[12] = -(r.m[0] * tx + r.m[4] * ty + r.m[8] * tz);
-    r.m[13] = -(r.m[1] * tx + r.m[5] * ty + r.m[9] * tz);
-    r.m[14] = -(r.m[2] * tx + r.m[6] * ty + r.m[10] * tz);
-    r.m[3] = r.m[7] = r.m[11] = 0.0f;
-    r.m[15] = 1.0f;
-    *out = r;
-    return true;
-}
-
 /* ---- bone boxes ------------------------------------------------------------------ */
 
-static bool name_has(const char *name, const char *part) { return name && strstr(name, part) != NULL; }
 
 static void add_box(pp_mesh *m, uint32_t *vi, uint32_t *ii, pp_vec3 a, pp_vec3 b, float half, uint16_t joint,
                     const uint8_t rgb[3]) {
@@ -198,7 +172,7 @@ static void add_box(pp_mesh *m, uint32_t *vi, uint32_t *ii, pp_vec3 a, pp_vec3 b
     }
 }
 
-pp_result pp_view_bone_mesh_build(const pp_skeleton *sk, pp_mesh *out, pp_diag *diag) {
+pp_result pp_view_bone_mesh_build(const pp_skeleton *sk, const uint8_t *roles_or_null, pp_mesh *out, pp_diag *diag) {
     memset(out, 0, sizeof *out);
     const uint32_t n = sk->joint_count;
     if (n == 0 || n > PP_MAX_JOINTS) return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "bone mesh: %u joints", n);
@@ -226,7 +200,9 @@ pp_result pp_view_bone_mesh_build(const pp_skeleton *sk, pp_mesh *out, pp_diag *
         if (sk->parents[j] >= 0 && (uint32_t)sk->parents[j] < j) children[sk->parents[j]]++;
     uint32_t vi = 0, ii = 0;
     for (uint32_t j = 0; j < n; ++j) {
-        const char *name = sk->joint_names ? sk->joint_names[j] : NULL;
+        const bool head = roles_or_null ? roles_or_null[j] == PP_ROLE_HEAD
+                                        : pp_roles_guess_name(sk->joint_names ? sk->joint_names[j] : NULL,
+                                                              sk->parents[j] < 0) == PP_ROLE_HEAD;
         uint8_t rgb[3] = {(uint8_t)(150 + (j * 37) % 90), (uint8_t)(120 + (j * 53) % 100), (uint8_t)(90 + (j * 71) % 80)};
         int32_t p = sk->parents[j];
         pp_vec3 pj = pp_mat4_translation(&model[j]);
@@ -237,9 +213,9 @@ pp_result pp_view_bone_mesh_build(const pp_skeleton *sk, pp_mesh *out, pp_diag *
             if (len > 1e-4f) add_box(out, &vi, &ii, pp, pj, half, (uint16_t)p, rgb);
         }
         if (children[j] == 0) {
-            float half = name_has(name, "head") ? 0.11f : 0.035f;
+            float half = head ? 0.11f : 0.035f;
             pp_vec3 a = pj, b = pj;
-            if (name_has(name, "head")) b = pp_v3_add(pj, pp_v3(0, 2.0f * half, 0));
+            if (head) b = pp_v3_add(pj, pp_v3(0, 2.0f * half, 0));
             add_box(out, &vi, &ii, a, b, half, (uint16_t)j, rgb);
         }
     }
@@ -369,16 +345,24 @@ uint32_t pp_view_textures_decode(const void *bytes, uint64_t size, pp_view_textu
 
 static void find_joints(pp_view_scene *s) {
     const pp_skeleton *sk = s->skeleton;
-    s->head = pp_skeleton_find_joint(sk, "head");
-    if (s->head < 0) s->head = pp_skeleton_find_joint(sk, "Head");
-    s->pelvis = pp_skeleton_find_joint(sk, "pelvis");
-    if (s->pelvis < 0) s->pelvis = pp_skeleton_find_joint(sk, "hips");
-    if (s->pelvis < 0 && sk->joint_count > 1) s->pelvis = 1;
-    s->foot_count = 0;
-    for (uint32_t j = 0; j < sk->joint_count && s->foot_count < 4; ++j) {
-        const char *nm = sk->joint_names ? sk->joint_names[j] : NULL;
-        if (name_has(nm, "foot") || name_has(nm, "Foot")) s->feet[s->foot_count++] = (int32_t)j;
+    /* the roles the bake decided (META roles:), else guessed from the names with a warning */
+    uint64_t msize = 0;
+    const char *meta = (const char *)pp_pack_section(s->pack, PP_SECTION_META, &msize);
+    pp_diag md = {0};
+    pp_result rr = meta ? pp_roles_from_meta(meta, (size_t)msize, sk->joint_count, s->roles, &md) : PP_ERR_NOT_FOUND;
+    if (rr != PP_OK) {
+        pp_roles_guess(sk, s->roles);
+        warn_line(s->warnings, sizeof s->warnings, "%s: %s: joint roles guessed from their names (re-bake)", s->pack_path,
+                  rr == PP_ERR_NOT_FOUND ? "no joint roles (baked before roles:)" : md.message);
     }
+    s->head = s->pelvis = -1;
+    s->foot_count = 0;
+    for (uint32_t j = 0; j < sk->joint_count; ++j) {
+        if (s->roles[j] == PP_ROLE_HEAD && s->head < 0) s->head = (int32_t)j;
+        if (s->roles[j] == PP_ROLE_TORSO && s->pelvis < 0) s->pelvis = (int32_t)j;
+        if (s->roles[j] == PP_ROLE_FOOT && s->foot_count < 4) s->feet[s->foot_count++] = (int32_t)j;
+    }
+    if (s->pelvis < 0 && sk->joint_count > 1) s->pelvis = 1;
     if (s->head < 0) {
         /* the highest joint in the rest pose */
         pp_local_to_model_job job = {sk, sk->rest, s->world, s->joint_count, NULL};
@@ -428,7 +412,7 @@ static pp_result load_meshes(pp_view_scene *s, pp_diag *diag) {
         }
     }
 #endif
-    pp_result r = pp_view_bone_mesh_build(sk, &s->bone_mesh, diag);
+    pp_result r = pp_view_bone_mesh_build(sk, s->roles, &s->bone_mesh, diag);
     if (r != PP_OK) return r;
     s->has_bone_mesh = true;
     free(s->meshes);
@@ -440,7 +424,7 @@ static pp_result load_meshes(pp_view_scene *s, pp_diag *diag) {
     pp_local_to_model_job job = {sk, sk->rest, s->world, s->joint_count, NULL};
     pp_local_to_model_run(&job);
     for (uint32_t j = 0; j < s->joint_count; ++j)
-        if (!pp_view_mat4_inverse_affine(&s->world[j], &s->inv_rest[j])) s->inv_rest[j] = pp_mat4_identity();
+        if (!pp_mat4_inverse(&s->world[j], &s->inv_rest[j])) s->inv_rest[j] = pp_mat4_identity();
     s->skin_skeleton.inverse_bind = s->inv_rest;
     return PP_OK;
 }
@@ -540,7 +524,8 @@ pp_result pp_view_scene_create(const pp_view_scene_desc *desc, pp_view_scene **o
     s->local = (pp_transform *)malloc(sizeof(pp_transform) * s->joint_count);
     s->world = (pp_mat4 *)malloc(sizeof(pp_mat4) * s->joint_count);
     s->skin = (pp_mat4 *)malloc(sizeof(pp_mat4) * s->joint_count);
-    if (!s->local || !s->world || !s->skin) {
+    s->roles = (uint8_t *)malloc(s->joint_count ? s->joint_count : 1u);
+    if (!s->local || !s->world || !s->skin || !s->roles) {
         r = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
         goto fail;
     }
@@ -689,6 +674,7 @@ void pp_view_scene_destroy(pp_view_scene *s) {
     free(s->local);
     free(s->world);
     free(s->skin);
+    free(s->roles);
     pp_pack_destroy(s->pack);
     free(s);
 }

@@ -153,7 +153,8 @@ bool pp_view_scene_border(const pp_view_scene *scene, uint32_t *out_count, const
 /* Generated bone boxes for a skeleton (exposed for tests): one mesh, bind-pose model
  * positions from the rest pose, normals, per-box colours, rigidly skinned. Caller frees
  * with pp_view_bone_mesh_free. */
-pp_result pp_view_bone_mesh_build(const pp_skeleton *skeleton, pp_mesh *out, pp_diag *diag);
+pp_result pp_view_bone_mesh_build(const pp_skeleton *skeleton, const uint8_t *roles_or_null, pp_mesh *out,
+                                  pp_diag *diag);
 void pp_view_bone_mesh_free(pp_mesh *mesh);
 
 /* Camera framing for a character of this rest-pose box: scale = height /
@@ -170,9 +171,6 @@ typedef struct pp_view_framing {
 } pp_view_framing;
 pp_view_framing pp_view_framing_from_bounds(pp_vec3 min, pp_vec3 max);
 
-/* Affine inverse of a matrix with bottom row 0 0 0 1 (general 3x3 part). False when
- * singular. */
-bool pp_view_mat4_inverse_affine(const pp_mat4 *m, pp_mat4 *out);
 
 #ifdef __cplusplus
 }

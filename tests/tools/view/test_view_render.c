@@ -220,7 +220,7 @@ static void test_bone_mesh(void) {
     if (!scene) return;
     const pp_skeleton *sk = pp_pack_skeleton(pp_view_scene_pack(scene));
     pp_mesh m;
-    PP_CHECK(pp_view_bone_mesh_build(sk, &m, &d) == PP_OK);
+    PP_CHECK(pp_view_bone_mesh_build(sk, NULL, &m, &d) == PP_OK);
     PP_CHECK(m.vertex_count >= 24 * (sk->joint_count - 1));
     PP_CHECK_EQ_INT(m.index_count % 3, 0);
     PP_CHECK_MSG(pp_mesh_validate(&m, sk->joint_count, 1e-5f, &d) == PP_OK, "%s", d.message);
