@@ -107,6 +107,13 @@ if(TARGET puppet-bake AND TARGET pp_character)
             ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_SOURCE_DIR}/content/puppet/traces/demo.trace)
   set_tests_properties(tools/view/low-fps PROPERTIES TIMEOUT 120
     FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # p, u and the foot skate only in states that use the blend space (tests/tools/view/hud_states_test.sh)
+  add_test(NAME tools/view/hud-states
+    COMMAND sh ${CMAKE_SOURCE_DIR}/tests/tools/view/hud_states_test.sh $<TARGET_FILE:puppet-view> ${_view_tmp}/puppet.pack
+            ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${CMAKE_SOURCE_DIR}/content/puppet/traces/demo.trace
+    WORKING_DIRECTORY ${_view_tmp})
+  set_tests_properties(tools/view/hud-states PROPERTIES TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
   # The Knight from ../shared with one weapon set (meshes.exclude in the manifest): its
   # texture drawn, framed whole at 2.3 m (skipped when ../shared/data is absent).
   set(_knight_glb ${PP_SHARED_DIR}/data/kaykit-knight/Knight.glb)

@@ -522,6 +522,21 @@ static void text(pp_view_renderer *r, float x, float y, float scale, const char 
     }
 }
 
+/* Window pixels (origin top left) of world point p through vp; false behind the camera or
+ * off screen. */
+static bool project(const pp_mat4 *vp, pp_vec3 p, uint32_t width, uint32_t height, float *out_x, float *out_y) {
+    const float *m = vp->m;
+    const float cx = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
+    const float cy = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
+    const float cw = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
+    if (!(cw > 1e-4f)) return false;
+    const float nx = cx / cw, ny = cy / cw;
+    if (!(fabsf(nx) <= 1.0f && fabsf(ny) <= 1.0f)) return false;
+    *out_x = (nx * 0.5f + 0.5f) * (float)width;
+    *out_y = (0.5f - ny * 0.5f) * (float)height;
+    return true;
+}
+
 static void text_box(pp_view_renderer *r, float x, float y, float scale, const char *s, const uint8_t fg[4]) {
     /* panel behind the lines */
     int lines = 0, widest = 0;
@@ -635,6 +650,9 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         glDisable(GL_POLYGON_OFFSET_FILL);
     }
 
+    /* where the labels of the phone and the stick's end go (drawn with the HUD) */
+    bool label_phone = false, label_end = false;
+    float phone_x = 0, phone_y = 0, end_x = 0, end_y = 0;
     if (f && !draw->hide_character && f->joint_count > 0) {
         upload_skin(r, f);
         if (f->pointing && !f->held) {
@@ -661,6 +679,7 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
                 flat_push(r, f->grab_point.x, f->grab_point.y, f->grab_point.z, stick);
                 glLineWidth(2.0f);
                 flat_draw(r, GL_LINES, &vp);
+                label_end = project(&vp, f->grab_point, r->width, r->height, &end_x, &end_y);
             }
             if (draw->draw_phone) {
                 const float s = 0.04f;
@@ -673,6 +692,7 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
                 flat_push(r, p.x, p.y, p.z - s, phone);
                 flat_push(r, p.x, p.y, p.z + s, phone);
                 flat_draw(r, GL_LINES, &vp);
+                label_phone = project(&vp, p, r->width, r->height, &phone_x, &phone_y);
             }
         }
     }
@@ -685,6 +705,18 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
     const float scale = r->height >= 600 ? 2.0f : 1.0f;
     static const uint8_t fg[4] = {235, 240, 245, 255};
     if (!draw->hide_hud && draw->hud_text && draw->hud_text[0]) text_box(r, 12, 12, scale, draw->hud_text, fg);
+    if (!draw->hide_hud && (label_phone || label_end)) {
+        /* the left one of the two points is labelled on its left, the other on its right,
+         * so the labels never cover each other */
+        const bool phone_left = label_phone && label_end && phone_x < end_x;
+        const float wp = (float)stb_easy_font_width((char *)"phone") * scale;
+        const float we = (float)stb_easy_font_width((char *)"stick end") * scale;
+        if (label_phone)
+            text_box(r, phone_left ? phone_x - 14.0f - wp : phone_x + 10.0f, phone_y - 6.0f * scale, scale, "phone", fg);
+        if (label_end)
+            text_box(r, label_phone && !phone_left ? end_x - 14.0f - we : end_x + 10.0f, end_y - 6.0f * scale, scale,
+                     "stick end", fg);
+    }
     if (!draw->hide_hud && draw->help_text) {
         text_box(r, 12, (float)r->height * 0.5f, scale, draw->help_text, fg);
     }
@@ -714,7 +746,12 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         const float side = (float)r->height * 0.28f, x0 = (float)r->width - side - 14, y0 = 14;
         static const uint8_t panel[4] = {20, 22, 26, 170}, line[4] = {120, 200, 255, 255};
         static const uint8_t ucol[4] = {255, 90, 80, 255}, pcol[4] = {120, 255, 120, 255};
-        flat_rect(r, x0 - 6, y0 - 6, x0 + side + 6, y0 + side + 8 + 12 * scale, panel);
+        /* the caption at an integer font scale, in as many lines as the inset's width needs
+         * (two at 640x360) */
+        const char *caption = "u: speed > height ^";
+        if ((float)stb_easy_font_width((char *)caption) * scale > side + 6.0f) caption = "u: speed >\n   height ^";
+        const float caption_lines = strchr(caption, '\n') ? 2.0f : 1.0f;
+        flat_rect(r, x0 - 6, y0 - 6, x0 + side + 6, y0 + side + 8 + 12 * scale * caption_lines, panel);
         flat_draw(r, GL_TRIANGLES, &ortho);
         /* x = speed (normalised), y = height, up */
         float sx = umax[0] > umin[0] ? umax[0] - umin[0] : 1.0f, sy = umax[1] > umin[1] ? umax[1] - umin[1] : 1.0f;
@@ -726,6 +763,8 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
             flat_push(r, bx, by, 0, line);
         }
         flat_draw(r, GL_LINES, &ortho);
+        /* the input's marker only in a state that uses the blend space (p_dim > 0) */
+        if (f->p_dim > 0) {
         float ux = x0 + pp_clampf((f->u[0] - umin[0]) / sx, -0.1f, 1.1f) * side;
         float uy = y0 + side - pp_clampf((f->u[1] - umin[1]) / sy, -0.1f, 1.1f) * side;
         float px = x0 + pp_clampf((f->u_projected[0] - umin[0]) / sx, -0.1f, 1.1f) * side;
@@ -735,7 +774,8 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         flat_draw(r, GL_LINES, &ortho);
         flat_rect(r, ux - 4, uy - 4, ux + 4, uy + 4, ucol);
         flat_rect(r, px - 3, py - 3, px + 3, py + 3, pcol);
-        text(r, x0, y0 + side + 8, scale * 0.8f, "u: speed > height ^", fg);
+        }
+        text(r, x0, y0 + side + 8, scale, caption, fg);
     }
     flat_draw(r, GL_TRIANGLES, &ortho);
     glDisable(GL_BLEND);

@@ -319,7 +319,8 @@ static void fill_hud(pp_view_hud *h, const pp_view_scene_frame *f, const pp_view
     memcpy(h->u_projected, f->u_projected, sizeof h->u_projected);
     h->inside = f->inside;
     h->speed_factor = f->speed_factor;
-    h->foot_skate_cm_s = pp_view_skate_mean_cm_s(skate);
+    /* foot skate is a measure of blended locomotion: only in states that use the blend space */
+    h->foot_skate_cm_s = f->p_dim > 0 ? pp_view_skate_mean_cm_s(skate) : -1.0f;
     h->frame_ms = frame_ms;
     h->update_ms = update_ms;
     h->held = f->held;
