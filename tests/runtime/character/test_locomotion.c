@@ -6,6 +6,7 @@
 #include "pp_test.h"
 #include "character_fixture.h"
 #include "pp_trace.h"
+#include "pp_probe.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -98,15 +99,7 @@ typedef struct segment {
     float values[1024];        /* delivered speed per frame (median = how the probes measure) */
 } segment;
 
-static int cmp_float(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return x < y ? -1 : (x > y ? 1 : 0);
-}
-static double seg_median(segment *s) {
-    if (s->nd == 0) return 0.0;
-    qsort(s->values, (size_t)s->nd, sizeof(float), cmp_float);
-    return s->values[s->nd / 2];
-}
+static double seg_median(segment *s) { return pp_median(s->values, (uint32_t)s->nd); }
 
 static pp_result replay_segments(const char *name, pp_mapping m, segment *segs, int nseg, pp_metrics_summary *sum,
                                  char *states, size_t cap) {
@@ -187,6 +180,22 @@ static void test_speed_sweep(void) {
         PP_CHECK_MSG(fabs(err) <= tol, "segment %d: delivered %.4f vs requested %.4f (%.2f%% > %.0f%%)", i, del, req,
                      err, tol);
         PP_CHECK(fabs(del - req) < fabs(base - req) || req > 1.0);
+    }
+    /* bake and play agree (one stance-foot rule, runtime/pp_stance.h): at 1.4 m/s the
+     * lookup plays the walk alone, and the character's delivered speed (median over the
+     * hold) is the speed the bake's probe measures for the walk */
+    {
+        const pp_fixture *fx = g_pack.fixture;
+        pp_measurement wm;
+        pp_diag md = {0};
+        PP_CHECK_EQ_INT(pp_probe_measure_clip(&fx->skeleton, &fx->clips[1], (const int32_t[]){fx->left_foot, fx->right_foot},
+                                              2, &wm, &md), PP_OK);
+        const double play = seg_median(&segs[0][1]);
+        printf("  walk: bake %.4f m/s (stance foot), play %.4f m/s (delivered, median)\n", (double)wm.ground_speed, play);
+        PP_CHECK_MSG(fabs(play - (double)wm.ground_speed) <= 0.005 * (double)wm.ground_speed,
+                     "bake %.4f vs play %.4f m/s", (double)wm.ground_speed, play);
+        PP_CHECK_NEAR(wm.ground_forward, wm.ground_speed, 1e-3 * (double)wm.ground_speed);   /* walks +Z */
+        PP_CHECK_NEAR(wm.ground_lateral, 0.0, 1e-3);
     }
     for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
         printf("  %-10s skate mean %6.2f cm/s p95 %6.2f ratio %.3f | stance %6.2f cm/s | speed error %6.2f%%\n",
