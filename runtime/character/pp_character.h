@@ -39,8 +39,11 @@
  *      running. Logics that switch clips inside a state (the jump's take-off and
  *      landing) blend the same way over the jump's stage_blend.
  *   4. logic:
- *      locomotion  u = (stick ground speed, stick height) -> pp_lookup_border_project ->
- *                  u', speed factor -> pp_lookup_query -> p -> pp_blendspace_weights ->
+ *      locomotion  u = each axis's declared input (pp_input.h, the pack's META inputs.N:
+ *                  stick_speed, stick_forward, stick_lateral, stick_height, ...; packs
+ *                  without it: (stick ground speed, stick height)) -> pp_lookup_border_project ->
+ *                  u', speed factor (|v| / |v'| over the velocity components of a
+ *                  directional space) -> pp_lookup_query -> p -> pp_blendspace_weights ->
  *                  pp_sync_advance (dt * factor) [-> stride matching: with stride_match
  *                  r >= 1 the phase step is warped within [1/r, r] so the planted foot
  *                  travels the root's distance; two extra blends] -> pp_sync_blend_run.
