@@ -1,5 +1,6 @@
 /* pp_report.c: the bake report as JSON (see pp_report.h). */
 #include "pp_report.h"
+#include "pp_input.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -296,6 +297,8 @@ pp_result pp_report_json(const pp_bake_result *r, const pp_report_info *info, ch
             kstr(&b, "kind", ms->axes[j].kind == PP_MANIFEST_AXIS_LINEAR ? "linear" : "measured");
             if (ms->axes[j].kind == PP_MANIFEST_AXIS_LINEAR) num_array(&b, "range", ms->axes[j].range, 2);
             else kstr(&b, "measure", ms->axes[j].measure == PP_MANIFEST_MEASURE_TURN_RATE ? "turn_rate" : "speed");
+            kstr(&b, "input", pp_input_name((pp_input)ms->axes[j].input));
+            kstr(&b, "input_source", ms->axes[j].input_declared ? "manifest" : "default");
             close_(&b, "}");
         }
         close_(&b, "]");
