@@ -93,10 +93,13 @@ void pp_roles_refine_feet(const pp_skeleton *sk, const int32_t *feet, uint32_t c
         const int32_t f = feet[k];
         if (f < 0 || (uint32_t)f >= sk->joint_count || roles[f] == PP_ROLE_HELPER) continue;
         roles[f] = PP_ROLE_FOOT;
+        /* a root joint is never a leg bone (a rig's root that holds the feet directly, as
+         * RobotExpressive's "Bone" does, stays what its name says) */
         const int32_t shin = sk->parents[f];
-        if (shin >= 0 && roles[shin] == PP_ROLE_OTHER) roles[shin] = PP_ROLE_SHIN;
-        const int32_t thigh = shin >= 0 ? sk->parents[shin] : -1;
-        if (thigh >= 0 && roles[thigh] == PP_ROLE_OTHER) roles[thigh] = PP_ROLE_THIGH;
+        const bool shin_ok = shin >= 0 && sk->parents[shin] >= 0;
+        if (shin_ok && roles[shin] == PP_ROLE_OTHER) roles[shin] = PP_ROLE_SHIN;
+        const int32_t thigh = shin_ok ? sk->parents[shin] : -1;
+        if (thigh >= 0 && sk->parents[thigh] >= 0 && roles[thigh] == PP_ROLE_OTHER) roles[thigh] = PP_ROLE_THIGH;
         for (uint32_t c = 0; c < sk->joint_count; ++c)
             if (sk->parents[c] == f && roles[c] == PP_ROLE_OTHER) roles[c] = PP_ROLE_TOE;
     }

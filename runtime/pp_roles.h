@@ -6,7 +6,7 @@
  * load, Mixamo's "LeftLeg" is a shin, "ik"/"pole"/"ctrl" joints are rig helpers, a root
  * named root/armature/reference is the motion root) and refines them with what it
  * measured: its contact joints are feet, a foot's unnamed parent and grandparent the shin
- * and thigh, a foot's unnamed children toes (pp_roles_refine_feet). Packs baked before
+ * and thigh (never a root joint), a foot's unnamed children toes (pp_roles_refine_feet). Packs baked before
  * roles were stored have no `roles:`; their readers guess from names and say so.
  *
  * Letters: o other, t torso, n neck, h head, c clavicle, u upper arm, f forearm, a hand,

@@ -36,6 +36,15 @@ static void test_refine_and_meta(void) {
     pp_roles_refine_feet(&sk, feet, 1, roles);
     PP_CHECK(roles[1] == PP_ROLE_THIGH && roles[2] == PP_ROLE_SHIN && roles[3] == PP_ROLE_FOOT &&
              roles[4] == PP_ROLE_TOE && roles[0] == PP_ROLE_OTHER && roles[5] == PP_ROLE_HEAD);
+    /* a foot held by the root directly (RobotExpressive): the root is no shin */
+    static const int16_t flat[3] = {-1, 0, 1};
+    static const char *const flat_names[3] = {"Bone", "FootL", "ToeL"};
+    const pp_skeleton fk = {3, flat, NULL, NULL, flat_names};
+    uint8_t fr[3];
+    pp_roles_guess(&fk, fr);
+    const int32_t ff[1] = {1};
+    pp_roles_refine_feet(&fk, ff, 1, fr);
+    PP_CHECK(fr[0] == PP_ROLE_OTHER && fr[1] == PP_ROLE_FOOT && fr[2] == PP_ROLE_TOE);
     char line[64];
     size_t n = pp_roles_meta_line(roles, 6, line, sizeof line);
     PP_CHECK(n == 14 && strcmp(line, "roles: olspeh\n") == 0);

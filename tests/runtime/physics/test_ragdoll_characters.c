@@ -8,6 +8,7 @@
  * bodies. Skips (77) when the shared data is absent. Prints per character the body count,
  * when the pelvis is down (90% of its drop: the fall's pace), the settle time and the step
  * cost, the project's puppet (content/puppet, always there) first as the reference. */
+#include "pp_roles.h"
 #include "pp_ragdoll.h"
 #include "pp_pack.h"
 #include "pp_pose.h"
@@ -69,6 +70,13 @@ static void drop_character(const character *c) {
     const uint32_t n = sk->joint_count;
     pp_ragdoll_def_desc dd = {0};
     dd.skeleton = sk;
+    /* the joint roles the bake decided, as the character passes them (pp_roles.h) */
+    static uint8_t roles[PP_MAX_JOINTS];
+    uint64_t msize = 0;
+    const char *meta = (const char *)pp_pack_section(pack, PP_SECTION_META, &msize);
+    PP_CHECK_MSG(meta && n <= PP_MAX_JOINTS && pp_roles_from_meta(meta, (size_t)msize, n, roles, &diag) == PP_OK,
+                 "%s: no joint roles in META: %s", c->pack, diag.message);
+    dd.roles_or_null = meta && n <= PP_MAX_JOINTS ? roles : NULL;
     pp_ragdoll_def *def = NULL;
     pp_ragdoll *rd = NULL;
     PP_CHECK_MSG(pp_ragdoll_def_create(&dd, &def, &diag) == PP_OK, "%s: %s", c->pack, diag.message);
