@@ -118,6 +118,9 @@ static inline void pp_wr_u64le(uint8_t *p, uint64_t v) {
 }
 static inline size_t pp_align_up(size_t v, size_t a) { return (v + (a - 1)) & ~(a - 1); }
 static inline uint64_t pp_align_up64(uint64_t v, uint64_t a) { return (v + (a - 1)) & ~(a - 1); }
+/* Median of v[0..n) (sorts v in place; the mean of the two middle values when n is even;
+ * 0 when n is 0). The one median of the tree (probes, clip analysis, metrics). */
+float pp_median(float *v, uint32_t n);
 
 /* Overflow-checked size arithmetic: returns false on overflow. */
 static inline bool pp_size_mul(size_t a, size_t b, size_t *out) {

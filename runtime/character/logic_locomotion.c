@@ -96,8 +96,12 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *lf) {
     /* the lookup, the baselines and stride matching work in the pack's units: a character
      * scaled by s moves s times as far for the same pose (pp_character_desc.scale) */
     const float inv_scale = 1.0f / ch->scale, speed_u = speed * inv_scale, height_u = height * inv_scale;
-    for (uint32_t j = 0; j < dim; ++j)
-        u[j] = (int32_t)j == lb->speed_axis ? speed_u : ((int32_t)j == lb->height_axis ? height_u : 0.0f);
+    /* every axis from its declared input (pp_input.h), in the pack's units */
+    pp_input_frame in;
+    const pp_input_source src = {held, pp_v3_scale(ch->so.velocity, inv_scale), ch->yaw, height_u,
+                                 ch->def->standing_height, ch->so.ray_direction};
+    pp_input_frame_compute(&src, &s->input_state, dt, &in);
+    pp_input_axes_u(lb->inputs, dim, &in, u);
     float factor = 1.0f;
     bool inside = true;
     float up[PP_LOOKUP_MAX_DIM];
@@ -110,7 +114,7 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *lf) {
              * the region) counts as inside: no projection, no speed-up */
             if (pp_lookup_border_project(lb->border, u, &proj) == PP_OK && !proj.inside && proj.distance > 1e-4f) {
                 memcpy(up, proj.u, sizeof up);
-                factor = proj.speed_factor;
+                factor = pp_input_speed_factor(lb->inputs, dim, u, proj.u, proj.speed_factor);
                 inside = false;
             }
         }
@@ -118,8 +122,9 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *lf) {
         pp_blendspace_weights(lb->bs, p, weights, NULL);
     } else {
         for (uint32_t j = 0; j < dim; ++j) {
-            if ((int32_t)j == lb->height_axis) p[j] = pp_lookup_axis_linear_p(&t->axes[j], height_u);
-            else if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+            if (t->axes[j].kind == PP_LOOKUP_AXIS_LINEAR) p[j] = pp_lookup_axis_linear_p(&t->axes[j], u[j]);
+            else if ((int32_t)j != lb->speed_axis && t->u_max[j] > t->u_min[j]) /* a velocity component */
+                p[j] = pp_clampf((u[j] - t->u_min[j]) / (t->u_max[j] - t->u_min[j]), 0.0f, 1.0f);
         }
         if (ch->mapping == PP_MAPPING_LINEAR) {
             if (lb->speed_axis >= 0 && lb->linear_u_max > 0.0f) {

@@ -23,6 +23,7 @@
 #define PP_CHARACTER_INTERNAL_H
 
 #include "pp_character.h"
+#include "pp_input.h"
 #include "pp_logic.h"
 #include "logic_carry.h"
 #include "logic_pick_up.h"
@@ -41,6 +42,7 @@ typedef struct loco_bind {
     const pp_lookup_table *table;
     const pp_lookup_border *border;      /* NULL: everything counts as inside */
     int32_t speed_axis, height_axis;     /* table axes, -1 = none */
+    uint8_t inputs[PP_INPUT_MAX_AXES];   /* pp_input of each axis (pack META, or today's rule) */
     float linear_u_max;                  /* baseline: fastest probe speed */
     float clip_speed_max;                /* thresholds: fastest clip's own speed */
     pp_blendspace thresholds;            /* clips at their own measured speed */
@@ -94,6 +96,7 @@ struct pp_character_def {
 /* locomotion's block (logic_locomotion.c) */
 typedef struct pp_locomotion_logic_state {
     float phase;
+    pp_input_state input_state;  /* stick_heading_rate's last direction of travel */
     float p_smoothed[PP_BLENDSPACE_MAX_DIM];
     bool has_p;
 } pp_locomotion_logic_state;
