@@ -786,7 +786,7 @@ static void analyse(build *b) {
 
 /* ---- load: finalise -------------------------------------------------------------- */
 
-static size_t align_up(size_t x) { return (x + 15u) & ~(size_t)15u; }
+static size_t align16(size_t x) { return pp_align_up(x, 16u); }
 
 static const char *rebase(const build *b, const char *p, char *pool) {
     if (p >= b->pool && p < b->pool + POOL_CAP) return pool + (p - b->pool);
@@ -796,15 +796,15 @@ static const char *rebase(const build *b, const char *p, char *pool) {
 static pp_result finalise(build *b, pp_sm_def **out) {
     const pp_allocator a = pp_allocator_resolve(b->desc ? &b->desc->allocator : NULL);
     const uint32_t cand_count = b->cand_start[b->state_count];
-    size_t off = align_up(sizeof(pp_sm_def));
-    const size_t o_states = off; off = align_up(off + sizeof(pp_sm_state_info) * b->state_count);
-    const size_t o_entries = off; off = align_up(off + sizeof(pp_sm_transition_info) * b->entry_count);
-    const size_t o_codes = off; off = align_up(off + sizeof(entry_code) * b->entry_count);
-    const size_t o_start = off; off = align_up(off + sizeof(uint32_t) * (b->state_count + 1));
-    const size_t o_cand = off; off = align_up(off + sizeof(uint16_t) * cand_count);
-    const size_t o_code = off; off = align_up(off + sizeof(pp_expr_op) * b->code_count);
-    const size_t o_vars = off; off = align_up(off + sizeof(const char *) * b->slot_count);
-    const size_t o_ppos = off; off = align_up(off + sizeof(int32_t) * 2u * PARAM_SPEC_COUNT * b->state_count);
+    size_t off = align16(sizeof(pp_sm_def));
+    const size_t o_states = off; off = align16(off + sizeof(pp_sm_state_info) * b->state_count);
+    const size_t o_entries = off; off = align16(off + sizeof(pp_sm_transition_info) * b->entry_count);
+    const size_t o_codes = off; off = align16(off + sizeof(entry_code) * b->entry_count);
+    const size_t o_start = off; off = align16(off + sizeof(uint32_t) * (b->state_count + 1));
+    const size_t o_cand = off; off = align16(off + sizeof(uint16_t) * cand_count);
+    const size_t o_code = off; off = align16(off + sizeof(pp_expr_op) * b->code_count);
+    const size_t o_vars = off; off = align16(off + sizeof(const char *) * b->slot_count);
+    const size_t o_ppos = off; off = align16(off + sizeof(int32_t) * 2u * PARAM_SPEC_COUNT * b->state_count);
     const size_t o_pool = off; off += b->pool_used + 1;
     char *mem = (char *)a.alloc(off, 16, a.user);
     if (!mem) return pp_diag_set(b->diag, PP_ERR_OUT_OF_MEMORY, b->file, 0, 0, "out of memory (%zu bytes)", off);

@@ -293,7 +293,6 @@ struct pp_ragdoll_def {
     uint32_t nonuniform_count;     /* joints whose world scale at the build pose is not uniform */
 };
 
-static size_t align_up(size_t v, size_t a) { return (v + a - 1) & ~(a - 1); }
 
 pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def **out_def,
                                 pp_diag *diag) {
@@ -324,15 +323,15 @@ pp_result pp_ragdoll_def_create(const pp_ragdoll_def_desc *desc, pp_ragdoll_def 
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "ragdoll def: radius of joint '%s' is not finite", sk->joint_names[j]);
     }
 
-    size_t off = align_up(sizeof(pp_ragdoll_def), 64);
+    size_t off = pp_align_up(sizeof(pp_ragdoll_def), 64);
     const size_t off_parents = off;
-    off = align_up(off + n * sizeof(int16_t), 16);
+    off = pp_align_up(off + n * sizeof(int16_t), 16);
     const size_t off_jb = off;
-    off = align_up(off + n * sizeof(int32_t), 16);
+    off = pp_align_up(off + n * sizeof(int32_t), 16);
     const size_t off_scale = off;
-    off = align_up(off + n * sizeof(pp_vec3), 16);
+    off = pp_align_up(off + n * sizeof(pp_vec3), 16);
     const size_t off_model = off;
-    off = align_up(off + n * sizeof(frame), 16);
+    off = pp_align_up(off + n * sizeof(frame), 16);
     const size_t off_tmp = off;           /* per joint: override index (int32) */
     off += n * sizeof(int32_t);
     const size_t off_roles = off;         /* per joint: pp_joint_role */
@@ -733,11 +732,11 @@ pp_result pp_ragdoll_create(const pp_ragdoll_desc *desc, pp_ragdoll **out, pp_di
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "ragdoll: box %u is not finite or has min > max", i);
     }
     const uint32_t n = def->joint_count;
-    size_t off = align_up(sizeof(pp_ragdoll), 64);
+    size_t off = pp_align_up(sizeof(pp_ragdoll), 64);
     const size_t off_local = off;
-    off = align_up(off + n * sizeof(pp_transform), 16);
+    off = pp_align_up(off + n * sizeof(pp_transform), 16);
     const size_t off_scratch = off;
-    off = align_up(off + 2u * n * sizeof(frame), 16);
+    off = pp_align_up(off + 2u * n * sizeof(frame), 16);
     const size_t off_boxes = off;
     off += desc->box_count * sizeof(dGeomID);
     pp_allocator alloc = pp_allocator_resolve(&desc->allocator);

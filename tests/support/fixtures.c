@@ -116,7 +116,6 @@ static float frac01(float x) {
 
 static pp_quat qaxis(float x, float y, float z, float angle) { return pp_quat_axis_angle(pp_v3(x, y, z), angle); }
 
-static size_t align_up(size_t v, size_t a) { return (v + a - 1) & ~(a - 1); }
 
 /* Model-space target of a foot (relative to the root) at its own phase u. */
 static rigid foot_target(const clip_def *cd, float duration, float speed, float side, float u) {
@@ -230,22 +229,22 @@ pp_fixture *pp_fixture_create(const pp_fixture_desc *desc) {
 
     /* one allocation: fixture, parents, rest, inverse bind, names, name chars, frames,
      * root motion, contacts */
-    size_t off = align_up(sizeof(pp_fixture), 64);
-    size_t off_parents = off; off = align_up(off + n * sizeof(int16_t), 64);
-    size_t off_rest = off; off = align_up(off + n * sizeof(pp_transform), 64);
-    size_t off_ibm = off; off = align_up(off + n * sizeof(pp_mat4), 64);
-    size_t off_names = off; off = align_up(off + n * sizeof(char *), 64);
-    size_t off_chars = off; off = align_up(off + (size_t)n * NAME_LEN, 64);
+    size_t off = pp_align_up(sizeof(pp_fixture), 64);
+    size_t off_parents = off; off = pp_align_up(off + n * sizeof(int16_t), 64);
+    size_t off_rest = off; off = pp_align_up(off + n * sizeof(pp_transform), 64);
+    size_t off_ibm = off; off = pp_align_up(off + n * sizeof(pp_mat4), 64);
+    size_t off_names = off; off = pp_align_up(off + n * sizeof(char *), 64);
+    size_t off_chars = off; off = pp_align_up(off + (size_t)n * NAME_LEN, 64);
     size_t off_frames[5], off_root[5];
     for (uint32_t c = 0; c < clip_count; ++c) {
         off_frames[c] = off;
-        off = align_up(off + (size_t)frames[c] * n * sizeof(pp_transform), 64);
+        off = pp_align_up(off + (size_t)frames[c] * n * sizeof(pp_transform), 64);
     }
     for (uint32_t c = 0; c < clip_count; ++c) {
         off_root[c] = off;
-        off = align_up(off + (size_t)frames[c] * sizeof(pp_root_sample), 64);
+        off = pp_align_up(off + (size_t)frames[c] * sizeof(pp_root_sample), 64);
     }
-    size_t off_contacts = off; off = align_up(off + clip_count * 2 * sizeof(pp_contact), 64);
+    size_t off_contacts = off; off = pp_align_up(off + clip_count * 2 * sizeof(pp_contact), 64);
     unsigned char *mem = aligned_alloc(64, off);
     if (!mem) return NULL;
     memset(mem, 0, off);
