@@ -3,7 +3,8 @@
 add_library(pp_import STATIC
   ${CMAKE_SOURCE_DIR}/bake/pp_gltf_read.cc
   ${CMAKE_SOURCE_DIR}/bake/pp_bvh.c
-  ${CMAKE_SOURCE_DIR}/bake/pp_import.c)
+  ${CMAKE_SOURCE_DIR}/bake/pp_import.c
+  ${CMAKE_SOURCE_DIR}/bake/pp_source_fit.cc)
 target_include_directories(pp_import PUBLIC ${CMAKE_SOURCE_DIR}/bake)
 target_link_libraries(pp_import PUBLIC pp_runtime pp_image PRIVATE pp_tinygltf)
 set_target_properties(pp_import PROPERTIES POSITION_INDEPENDENT_CODE ON)
