@@ -17,3 +17,9 @@ foreach(name test_import test_bvh)
     set_tests_properties(bake/${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endif()
 endforeach()
+
+# puppet-bench PACK --source FILE.glb: the clips' model-space error against their source.
+if(TARGET puppet-bench)
+  target_link_libraries(puppet-bench PRIVATE pp_import)
+  target_compile_definitions(puppet-bench PRIVATE PP_BENCH_SOURCE_FIT=1)
+endif()
