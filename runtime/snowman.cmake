@@ -14,6 +14,7 @@ endif()
 # The snowman pack (a ctest fixture) and snowmen made from stacks of balls coming alive on
 # it at their own scale (tests/runtime/world/snowman_living_test.c).
 if(TARGET puppet-bake AND TARGET pp_character)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp/world)   # the pack's directory in a fresh build tree
   add_test(NAME runtime/world/bake_snowman
     COMMAND puppet-bake ${CMAKE_SOURCE_DIR}/content/snowman/snowman.bake.yaml
             -o ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack -j 2 -q)

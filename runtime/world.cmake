@@ -32,6 +32,8 @@ set(_scene_bad_cases
   yaw_out_of_range     "version: 1\nobjects:\n  p: {kind: prop, shape: sphere, radius: 0.1, position: [0, 1, 0], yaw: 720}\n"
   character_no_pack    "version: 1\ncharacters:\n  c: {state_machine: a.sm.yaml, position: [0, 0]}\n"
   character_3d_position "version: 1\ncharacters:\n  c: {pack: a.pack, state_machine: a.sm.yaml, position: [0, 0, 0]}\n"
+  snowman_no_sm        "version: 1\nsnowman: {pack: s.pack}\n"
+  snowman_one_object   "version: 1\nsnowman: {pack: s.pack, state_machine: a.sm.yaml, objects: 1}\n"
   bad_name             "version: 1\nboxes:\n  2nd: {min: [0, 0, 0], max: [1, 1, 1]}\n"
 )
 set(_scene_bad_files "")

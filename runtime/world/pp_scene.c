@@ -359,8 +359,36 @@ static int load_characters(loader *l, const yaml_node_t *map) {
     return 0;
 }
 
+/* snowman: {pack, state_machine, objects, wake}: the character a stack of balls becomes. */
+static int load_snowman(loader *l, const yaml_node_t *v) {
+    static const char *const keys[] = {"pack", "state_machine", "objects", "wake", "description"};
+    if (expect_kind(l, v, YAML_MAPPING_NODE, "snowman") < 0 || check_keys(l, v, "snowman", keys, COUNT(keys)) < 0)
+        return -1;
+    pp_scene_snowman *sn = &l->scene->snowman;
+    static const char *const required[] = {"pack", "state_machine"};
+    for (size_t i = 0; i < COUNT(required); ++i)
+        if (!map_get(l, v, required[i])) return errf(l, PP_ERR_SCHEMA, v, "snowman: missing key '%s'", required[i]);
+    if (get_string(l, map_get(l, v, "pack"), "snowman.pack", sn->pack, sizeof sn->pack) < 0) return -1;
+    if (get_string(l, map_get(l, v, "state_machine"), "snowman.state_machine", sn->state_machine,
+                   sizeof sn->state_machine) < 0)
+        return -1;
+    sn->objects = PP_SCENE_SNOWMAN_DEFAULT_OBJECTS;
+    sn->wake = PP_SCENE_SNOWMAN_DEFAULT_WAKE;
+    yaml_node_t *n = map_get(l, v, "objects");
+    if (n) {
+        float k = 0.0f;
+        if (get_number(l, n, "snowman.objects", 2.0, 4.0, &k) < 0) return -1;
+        if (k != floorf(k)) return errf(l, PP_ERR_SCHEMA, n, "snowman.objects: %g is not a whole number (2, 3 or 4)", (double)k);
+        sn->objects = (uint32_t)k;
+    }
+    if ((n = map_get(l, v, "wake")) && get_number(l, n, "snowman.wake", 0.0, 60.0, &sn->wake) < 0) return -1;
+    sn->present = true;
+    return 0;
+}
+
 static int load_document(loader *l) {
-    static const char *const keys[] = {"version", "name", "description", "floor", "boxes", "objects", "characters"};
+    static const char *const keys[] = {"version", "name", "description", "floor", "boxes", "objects", "characters",
+                                       "snowman"};
     yaml_node_t *root = yaml_document_get_root_node(&l->doc);
     if (!root) return errf(l, PP_ERR_SCHEMA, NULL, "empty scene: expected a map with 'version: 1'");
     if (expect_kind(l, root, YAML_MAPPING_NODE, "the scene") < 0 || check_keys(l, root, "scene", keys, COUNT(keys)) < 0)
@@ -396,6 +424,7 @@ static int load_document(loader *l) {
     if ((n = map_get(l, root, "boxes")) && load_boxes(l, n) < 0) return -1;
     if ((n = map_get(l, root, "objects")) && load_objects(l, n) < 0) return -1;
     if ((n = map_get(l, root, "characters")) && load_characters(l, n) < 0) return -1;
+    if ((n = map_get(l, root, "snowman")) && load_snowman(l, n) < 0) return -1;
     return 0;
 }
 

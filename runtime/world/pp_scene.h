@@ -36,6 +36,14 @@
  *   Character keys: pack and state_machine (paths, required, resolved against the scene
  *   file's directory by pp_scene_resolve_path), position [x, z] on the floor (required),
  *   yaw (degrees, default 0).
+ *   snowman:                            # optional: the character a stack of balls becomes
+ *     pack: ../../build/demo/snowman.pack        # required, the snowman pack (path as above)
+ *     state_machine: ../puppet/puppet.sm.yaml    # required
+ *     objects: 3                        # the stack that comes alive: 2, 3 (default) or 4
+ *                                       # objects (pp_world_find_stacks' snowman with at
+ *                                       # least this many: two balls and a head by default)
+ *     wake: 0.5                         # s the complete stack stands untouched, [0, 60]
+ *   (runtime/character/pp_snowmen.h spawns it: pp_snowman_from_stack's scale and place.)
  *   Coordinates are within [-10000, 10000].
  *
  * Errors ("file:line:col: error: ...", codes stable, like pp_sm and the bake manifest)
@@ -114,6 +122,16 @@ typedef struct pp_scene_character {
     float yaw;                 /* radians */
 } pp_scene_character;
 
+#define PP_SCENE_SNOWMAN_DEFAULT_OBJECTS 3u
+#define PP_SCENE_SNOWMAN_DEFAULT_WAKE 0.5f
+typedef struct pp_scene_snowman {
+    bool present;              /* the scene has a snowman key */
+    char pack[PP_SCENE_PATH_MAX];           /* as written (relative to the scene file) */
+    char state_machine[PP_SCENE_PATH_MAX];
+    uint32_t objects;          /* 2..4: the stack size that comes alive */
+    float wake;                /* s */
+} pp_scene_snowman;
+
 typedef struct pp_scene {
     pp_allocator allocator;
     char name[PP_SCENE_NAME_MAX];
@@ -124,6 +142,7 @@ typedef struct pp_scene {
     char box_names[PP_SCENE_MAX_BOXES][PP_SCENE_NAME_MAX];
     pp_scene_object objects[PP_SCENE_MAX_OBJECTS];
     pp_scene_character characters[PP_SCENE_MAX_CHARACTERS];
+    pp_scene_snowman snowman;
 } pp_scene;
 
 typedef struct pp_scene_desc {
@@ -143,7 +162,7 @@ int32_t pp_scene_find_object(const pp_scene *scene, const char *name);
 int32_t pp_scene_find_box(const pp_scene *scene, const char *name);
 int32_t pp_scene_find_character(const pp_scene *scene, const char *name);
 
-/* A path of the scene (pack, state_machine) joined to the scene's directory unless it
+/* A path of the scene (pack, state_machine, the snowman's) joined to the scene's directory unless it
  * is absolute. PP_ERR_LIMIT when it does not fit in cap (buf then holds ""). */
 pp_result pp_scene_resolve_path(const pp_scene *scene, const char *path, char *buf, size_t cap);
 

@@ -149,6 +149,10 @@ void pp_world_find_stacks(const pp_world *world, pp_world_stack *out, uint32_t c
  * held_by PP_WORLD_PHONE. The host calls begin on a touch down that the character's stick
  * did not take, move every frame while touching, end on the touch up. */
 #define PP_WORLD_PHONE PP_WORLD_MAX_CHARACTERS
+/* held_by of a ball that is a living snowman's body (runtime/character/pp_snowmen.h): not
+ * free (no query, stack, grab or step sees it), held by no character's slot (no one's
+ * `holding`); its host moves it with the snowman's pose. */
+#define PP_WORLD_BODY (PP_WORLD_MAX_CHARACTERS + 1)
 typedef struct pp_world_grab {
     int32_t object;            /* -1: holds nothing */
     pp_vec3 offset;            /* the object's centre in the phone's frame at the grab */

@@ -2,7 +2,7 @@
  *
  *   puppet-run PACK --sm SM.yaml --trace TRACE [--out FRAMES.jsonl] [--metrics]
  *              [--metrics-json PATH] [--dt SECONDS] [--bench N] [--quiet] [--motion]
- *              [--scene SCENE.yaml [--character NAME]] [--scale S]
+ *              [--scene SCENE.yaml [--character NAME] [--snowman-pack P] [--snowman-sm SM]] [--scale S]
  *   puppet-run --check PACK --sm SM.yaml [--dot GRAPH.dot]
  *
  * --check validates a machine against a pack without a trace: every loader warning
@@ -33,6 +33,7 @@
 #include "pp_character.h"
 #include "pp_motion.h"
 #include "pp_pack_write.h"
+#include "pp_snowmen.h"
 #include "pp_trace.h"
 
 #include <math.h>
@@ -112,6 +113,13 @@ static void usage(FILE *f) {
             "  --scene PATH         a scene (floor, boxes, objects): placement, stick contacts, world\n"
             "                       variables in the frames\n"
             "  --character NAME     which of the scene's characters (default: its first)\n"
+            "  --snowman-pack PATH  with a scene that has a snowman key: its pack instead of the scene's\n"
+            "  --snowman-sm PATH    ... and its state machine. A stack of balls the scene's snowman key\n"
+            "                       accepts comes alive (runtime/character/pp_snowmen.h); the touch drives\n"
+            "                       the character the phone points at first at the touch down; frames\n"
+            "                       gain \"snowmen\" (state, root, fitted joints, balls), the summary the\n"
+            "                       time from the first ball moved to the living snowman, its skate and\n"
+            "                       (--motion) its continuity against its clips' own at its size\n"
             "  --scale S            the character scaled by S against its pack (pp_character_desc.scale,\n"
             "                       0.05..20; e.g. a snowman of bottom radius r on the 0.35 m pack: r / 0.35)\n"
             "  --help, --version    this text; the version\n"
@@ -127,6 +135,60 @@ static void usage(FILE *f) {
 static pp_scene *g_scene;
 static int32_t g_scene_character = -1;
 static const pp_world *g_world_out;   /* the replay's world: its objects go in each frame */
+/* The scene's snowman (its snowman key, or --snowman-pack / --snowman-sm): stacks of balls
+ * come alive (runtime/character/pp_snowmen.h); their frames go in each frame. */
+static pp_pack *g_snow_pack;
+static pp_sm_def *g_snow_sm;
+static pp_character_def *g_snow_def;
+static pp_snowmen g_snow;
+static pp_character_frame g_snow_frames[PP_SNOWMEN_MAX];
+static bool g_snow_updated[PP_SNOWMEN_MAX];
+static pp_motion_check *g_snow_motion;   /* the first snowman's continuity (--motion) */
+
+static void write_vec3(strbuf *b, pp_vec3 v) {
+    sb_printf(b, "[");
+    sb_float(b, v.x); sb_printf(b, ","); sb_float(b, v.y); sb_printf(b, ","); sb_float(b, v.z);
+    sb_printf(b, "]");
+}
+
+/* "snowmen": each living snowman's state, root, scale, fitted joints and balls. */
+static void write_snowmen(strbuf *b) {
+    sb_printf(b, ",\"snowmen\":[");
+    for (uint32_t k = 0; k < g_snow.count; ++k) {
+        const pp_snowman_alive *a = &g_snow.alive[k];
+        const pp_character_frame *f = &g_snow_frames[k];
+        sb_printf(b, "%s{\"slot\":%u,\"born\":%.6f,\"scale\":", k ? "," : "", a->slot, a->born);
+        sb_float(b, a->placement.scale);
+        if (!g_snow_updated[k]) {   /* born this frame: not updated yet */
+            sb_printf(b, ",\"state\":null}");
+            continue;
+        }
+        sb_printf(b, ",\"state\":\"%s\",\"held\":%s,\"p\":[", f->state_name, f->held ? "true" : "false");
+        for (uint32_t i = 0; i < f->p_dim; ++i) { if (i) sb_printf(b, ","); sb_float(b, f->p[i]); }
+        sb_printf(b, "],\"requested_speed\":");
+        sb_float(b, f->requested_speed);
+        sb_printf(b, ",\"delivered_speed\":");
+        if (f->has_delivered_speed) sb_float(b, f->delivered_speed); else sb_printf(b, "null");
+        sb_printf(b, ",\"root\":{\"position\":");
+        write_vec3(b, f->root_position);
+        sb_printf(b, ",\"rotation\":[");
+        sb_float(b, f->root_rotation.x); sb_printf(b, ","); sb_float(b, f->root_rotation.y); sb_printf(b, ",");
+        sb_float(b, f->root_rotation.z); sb_printf(b, ","); sb_float(b, f->root_rotation.w);
+        sb_printf(b, "]},\"contacts\":[");
+        for (uint32_t q = 0; q < f->foot_count; ++q) sb_printf(b, "%s%d", q ? "," : "", f->foot_contact[q] ? 1 : 0);
+        sb_printf(b, "],\"feet\":[");
+        for (uint32_t q = 0; q < f->foot_count; ++q) { if (q) sb_printf(b, ","); write_vec3(b, f->foot_world_final[q]); }
+        sb_printf(b, "],\"joints\":[");
+        for (uint32_t j = 0; j < a->joint_count; ++j) { if (j) sb_printf(b, ","); write_vec3(b, pp_mat4_translation(&a->world[j])); }
+        sb_printf(b, "],\"balls\":[");
+        for (uint32_t i = 0; i < a->object_count; ++i) {
+            if (i) sb_printf(b, ",");
+            write_vec3(b, a->centres[i]);
+        }
+        sb_printf(b, "]}");
+    }
+    sb_printf(b, "]");
+}
 
 static void write_frame(strbuf *b, const pp_character_frame *f, const float *world_vars_or_null) {
     sb_printf(b, "{\"t\":%.6f,\"state\":\"%s\",\"held\":%s,\"fade\":", f->time, f->state_name, f->held ? "true" : "false");
@@ -185,6 +247,7 @@ static void write_frame(strbuf *b, const pp_character_frame *f, const float *wor
         }
         sb_printf(b, "]");
     }
+    if (g_snow_def && world_vars_or_null) write_snowmen(b);
     sb_printf(b, "}\n");
 }
 
@@ -194,6 +257,14 @@ typedef struct run_result {
     char states[512];        /* the state sequence, "locomotion>jump>..." */
     char world[1024];        /* with --scene: the objects at the end, the stacks */
     uint64_t frames, held_frames, loco_frames, contact_frames, moving_frames;
+    /* the scene's snowman: the first living one */
+    char snow_states[256];
+    double first_ball_time;  /* the first snowball held, rolled or thrown; -1 never */
+    double alive_time;       /* the first snowman came alive; -1 never */
+    float snow_scale;
+    uint32_t snow_count;
+    pp_metrics_summary snow_metrics;
+    uint64_t snow_held_frames;
 } run_result;
 
 /* Why a figure has no samples (NULL when it has some): what a reader needs to trust an
@@ -249,16 +320,66 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
     size_t slen = 0;
     pp_world_grab grab = {-1, {0, 0, 0}, {0, 0, 0, 1}, false};
     bool touch_prev = false;
+    out->first_ball_time = -1.0;
+    out->alive_time = -1.0;
+    pp_metrics snow_m;
+    pp_metrics_init(&snow_m, NULL);
+    size_t snow_slen = 0;
+    const bool snow = g_snow_def != NULL && g_scene != NULL;
+    if (snow && r == PP_OK) {
+        pp_snowmen_desc sd;
+        memset(&sd, 0, sizeof sd);
+        sd.def = g_snow_def;
+        sd.character = cd;   /* the stick's floor and boxes, the mapping */
+        sd.character.scale = 0.0f;
+        sd.first_slot = g_scene->character_count > slot + 1 ? g_scene->character_count : slot + 1;
+        sd.objects = g_scene->snowman.objects;
+        sd.wake = g_scene->snowman.wake;
+        r = pp_snowmen_init(&g_snow, &sd, &world, diag);
+    }
+    int32_t driven = -1;   /* the world slot the touch drives (-1: every character's stick decides) */
     for (uint64_t k = 0; k < steps && r == PP_OK; ++k) {
         pp_phone_sample s;
         pp_trace_sample_at(trace, t0 + (double)k * dt, &s);
+        /* focus at the touch down: the character the phone points at first takes the touch */
+        if (snow && s.touch && !touch_prev) driven = pp_snowmen_focus(&world, &s, pp_v3(0, 0, -1), 20.0f);
+        if (!s.touch) driven = -1;
+        pp_phone_sample sp = s;
+        if (driven >= 0 && driven != (int32_t)slot) sp.touch = false;
         pp_character_frame f;
-        r = pp_character_update(ch, &s, (float)dt, &f, NULL, diag);
+        r = pp_character_update(ch, &sp, (float)dt, &f, NULL, diag);
+        if (r != PP_OK) break;
+        bool stick_held = pp_character_stick(ch)->held;
+        for (uint32_t q = 0; snow && q < g_snow.count && r == PP_OK; ++q) {
+            pp_snowman_alive *a = &g_snow.alive[q];
+            pp_phone_sample sq = s;
+            if (driven >= 0 && driven != (int32_t)a->slot) sq.touch = false;
+            r = pp_character_update(a->character, &sq, (float)dt, &g_snow_frames[q], NULL, diag);
+            if (r != PP_OK) break;
+            if (pp_snowmen_follow(&g_snow, q, &g_snow_frames[q]) != PP_OK) {
+                r = pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "snowman %u: its pose does not fit", q);
+                break;
+            }
+            const pp_character_frame *g = &g_snow_frames[q];
+            stick_held = stick_held || pp_character_stick(a->character)->held;
+            if (q == 0) {
+                if (!g_snow_updated[0] || g->state_changed) {
+                    int n = snprintf(out->snow_states + snow_slen, sizeof out->snow_states - snow_slen, "%s%s",
+                                     snow_slen ? ">" : "", g->state_name);
+                    if (n > 0 && (size_t)n < sizeof out->snow_states - snow_slen) snow_slen += (size_t)n;
+                } else {
+                    pp_metrics_add(&snow_m, g, (float)dt);
+                }
+                if (g_snow_motion) pp_motion_check_add(g_snow_motion, g, (float)dt);
+                out->snow_held_frames += g->held;
+            }
+            g_snow_updated[q] = true;
+        }
         if (r != PP_OK) break;
         if (g_scene) {
-            /* the phone's own grab: a touch down the character's stick did not take grabs the
+            /* the phone's own grab: a touch down no character's stick took grabs the
              * object the phone points at; it follows the phone until the touch up */
-            if (s.touch && !touch_prev && !pp_character_stick(ch)->held)
+            if (s.touch && !touch_prev && !stick_held)
                 (void)pp_world_grab_begin(&world, s.position, s.orientation, pp_v3(0, 0, -1), 20.0f, &grab);
             if (s.touch && grab.object >= 0) pp_world_grab_move(&world, &grab, s.position, s.orientation);
             if (!s.touch && grab.object >= 0) pp_world_grab_end(&world, &grab);
@@ -281,10 +402,36 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             const pp_aabb bounds = pp_character_bounds(ch);
             pp_world_set_character_bounds(&world, slot, &bounds);
             pp_world_step(&world, (float)dt);   /* thrown objects fly, unsupported ones fall */
+            if (out->first_ball_time < 0.0)
+                for (uint32_t i = 0; i < world.object_count; ++i) {
+                    const pp_world_object *o = &world.objects[i];
+                    if (o->kind == PP_OBJECT_SNOWBALL && (o->held_by >= 0 || o->flying || o->rolled > 0.0f))
+                        out->first_ball_time = s.time - t0;
+                }
+            if (snow) {
+                int32_t born = -1;
+                pp_diag sd = {0};
+                r = pp_snowmen_watch(&g_snow, (float)dt, s.time - t0, s.position, &born, &sd);
+                if (r != PP_OK) { if (diag) *diag = sd; break; }
+                if (born >= 0) {
+                    g_snow_updated[born] = false;
+                    if (born == 0) {
+                        out->alive_time = s.time - t0;
+                        out->snow_scale = g_snow.alive[0].placement.scale;
+                    }
+                }
+                out->snow_count = g_snow.count;
+            }
         }
         if (frames_or_null) write_frame(frames_or_null, &f, g_scene ? pp_character_sm(ch)->vars : NULL);
     }
     if (r == PP_OK) r = pp_metrics_finish(&m, &out->metrics);
+    if (r == PP_OK && snow) r = pp_metrics_finish(&snow_m, &out->snow_metrics);
+    pp_metrics_free(&snow_m);
+    if (snow) {
+        pp_snowmen_free(&g_snow);
+        memset(g_snow_updated, 0, sizeof g_snow_updated);
+    }
     if (g_scene) {
         /* where the objects ended, and the stacks (a snowman: 2 or 3 balls and a head) */
         size_t wl = 0;
@@ -295,7 +442,8 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             n = snprintf(out->world + wl, sizeof out->world - wl, " %s (%.3f, %.3f, %.3f) r %.3f%s%s;",
                          i < g_scene->object_count ? g_scene->objects[i].name : "object",
                          (double)o->position.x, (double)o->position.y, (double)o->position.z, (double)o->radius,
-                         o->held_by >= 0 ? " held" : "", o->rests_on >= 0 ? " stacked" : "");
+                         o->held_by == PP_WORLD_BODY ? " a snowman's body" : o->held_by >= 0 ? " held" : "",
+                         o->rests_on >= 0 ? " stacked" : "");
             if (n > 0) wl += (size_t)n;
         }
         pp_world_stack stacks[4];
@@ -597,7 +745,7 @@ int main(int argc, char **argv) {
     bool metrics = false, quiet = false, motion_report = false, check_only = false;
     const char *dot_path = NULL;
     motion_limits limits = {0.0, 0.0, 0.0};
-    const char *scene_path = NULL, *character_name = NULL;
+    const char *scene_path = NULL, *character_name = NULL, *snow_pack_path = NULL, *snow_sm_path = NULL;
     pp_mapping out_mapping = PP_MAPPING_LOOKUP;
     double dt = 1.0 / 60.0;
     long bench_n = 0;
@@ -623,6 +771,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--out") && has_next) out_path = argv[++i];
         else if (!strcmp(a, "--scene") && has_next) scene_path = argv[++i];
         else if (!strcmp(a, "--character") && has_next) character_name = argv[++i];
+        else if (!strcmp(a, "--snowman-pack") && has_next) snow_pack_path = argv[++i];
+        else if (!strcmp(a, "--snowman-sm") && has_next) snow_sm_path = argv[++i];
         else if (!strcmp(a, "--metrics-json") && has_next) mjson = argv[++i];
         else if (!strcmp(a, "--mapping") && has_next) {
             const char *name = argv[++i];
@@ -658,7 +808,8 @@ int main(int argc, char **argv) {
             if (*e || bench_n < 1 || bench_n > 1000000) { fprintf(stderr, "puppet-run: --bench takes 1..1000000\n"); return 2; }
         } else if (a[0] == '-') {
             static const char *const valued[] = {"--sm", "--trace", "--out", "--metrics-json", "--mapping", "--dt",
-                                                 "--p-smoothing", "--bench", "--motion-limit", "--dot", "--scale"};
+                                                 "--p-smoothing", "--bench", "--motion-limit", "--dot", "--scale",
+                                                 "--snowman-pack", "--snowman-sm"};
             bool needs = false;
             for (size_t k = 0; k < sizeof valued / sizeof valued[0]; ++k) needs = needs || !strcmp(a, valued[k]);
             if (needs) fprintf(stderr, "puppet-run: option '%s' needs a value (see puppet-run --help)\n", a);
@@ -690,8 +841,9 @@ int main(int argc, char **argv) {
     pp_trace trace = {0};
     int rc = 1;
     strbuf frames = {0}, js = {0};
-    pp_motion_check motion;
+    pp_motion_check motion, snow_motion;
     memset(&motion, 0, sizeof motion);
+    memset(&snow_motion, 0, sizeof snow_motion);
     {
         /* outputs checked first: regular files or new ones, never one of the inputs */
         const char *ins[3] = {pack_path, sm_path, trace_path};
@@ -722,6 +874,38 @@ int main(int argc, char **argv) {
             g_scene_character = 0;
         }
     }
+    if ((snow_pack_path || snow_sm_path) && !(g_scene && g_scene->snowman.present)) {
+        pp_diag_set(&d, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "--snowman-pack and --snowman-sm need a --scene with a snowman key");
+        goto done;
+    }
+    if (g_scene && g_scene->snowman.present) {
+        /* the snowman the scene's stacks become: the scene's pack and machine unless overridden */
+        char sp[PP_SCENE_PATH_MAX], ss[PP_SCENE_PATH_MAX];
+        if (!snow_pack_path) {
+            if (pp_scene_resolve_path(g_scene, g_scene->snowman.pack, sp, sizeof sp) != PP_OK) {
+                pp_diag_set(&d, PP_ERR_LIMIT, scene_path, 0, 0, "snowman.pack: the path is too long");
+                goto done;
+            }
+            snow_pack_path = sp;
+        }
+        if (!snow_sm_path) {
+            if (pp_scene_resolve_path(g_scene, g_scene->snowman.state_machine, ss, sizeof ss) != PP_OK) {
+                pp_diag_set(&d, PP_ERR_LIMIT, scene_path, 0, 0, "snowman.state_machine: the path is too long");
+                goto done;
+            }
+            snow_sm_path = ss;
+        }
+        pp_sm_desc ssd;
+        memset(&ssd, 0, sizeof ssd);
+        ssd.on_warning = on_sm_warning;
+        ssd.user = &warn;
+        pp_character_def_desc sdd = {0};
+        sdd.pack_name = snow_pack_path;
+        if (pp_pack_load_file(snow_pack_path, NULL, &g_snow_pack, &d) != PP_OK ||
+            pp_sm_def_load_file(snow_sm_path, &ssd, &g_snow_sm, &d) != PP_OK ||
+            pp_character_def_create(g_snow_pack, g_snow_sm, &sdd, &g_snow_def, &d) != PP_OK)
+            goto done;
+    }
     pp_character_def_desc dd = {0};
     dd.pack_name = pack_path;
     if (pp_character_def_create(pack, sm, &dd, &def, &d) != PP_OK) goto done;
@@ -733,7 +917,14 @@ int main(int argc, char **argv) {
     run_result res[PP_MAPPING_COUNT_];
     const bool want_metrics = metrics || mjson;
     const bool want_motion = motion_report || limits.accel > 0.0 || limits.turn > 0.0 || limits.speed > 0.0;
-    pp_motion_reference mref;
+    pp_motion_reference mref, snow_mref;
+    if (want_motion && g_snow_def) {
+        if (pp_motion_reference_of_pack(g_snow_pack, (float)dt, NULL, &snow_mref, &d) != PP_OK) goto done;
+        if (pp_motion_check_init(&snow_motion, g_snow_def, NULL) != PP_OK) {
+            pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+            goto done;
+        }
+    }
     if (want_motion) {
         if (pp_motion_reference_of_pack(pack, (float)dt, NULL, &mref, &d) != PP_OK) goto done;
         if (g_scale > 0.0f) {   /* the clips' own at the character's size (--scale): lengths scale, turns do not */
@@ -745,11 +936,14 @@ int main(int argc, char **argv) {
             goto done;
         }
     }
-    for (int m = 0; m < PP_MAPPING_COUNT_; ++m)
+    for (int m = 0; m < PP_MAPPING_COUNT_; ++m) {
+        g_snow_motion = want_motion && m == 0 && g_snow_def ? &snow_motion : NULL;
         if ((m == 0 || want_metrics || m == (int)out_mapping) &&
             replay(def, &trace, dt, (pp_mapping)m, out_path && m == (int)out_mapping ? &frames : NULL,
                    want_motion && m == 0 ? &motion : NULL, &res[m], &d) != PP_OK)
             goto done;
+    }
+    g_snow_motion = NULL;
     if (frames.oom || js.oom) { pp_diag_set(&d, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory"); goto done; }
     if (mjson) {
         sb_printf(&js, "{\n");
@@ -765,6 +959,26 @@ int main(int argc, char **argv) {
         printf("%s: %u samples, %.2f s, dt %.4f s; states: %s\n", trace_path, trace.sample_count,
                pp_trace_end(&trace) - pp_trace_start(&trace), dt, res[0].states);
         if (g_scene) printf("  %s\n", res[0].world);
+        if (g_snow_def) {
+            const run_result *q = &res[0];
+            if (q->alive_time >= 0.0) {
+                printf("  snowman: alive at %.3f s, %.3f s after the first ball was rolled or moved (at %.3f s); scale %.4f; "
+                       "%u alive at the end; states: %s\n", q->alive_time,
+                       q->first_ball_time >= 0.0 ? q->alive_time - q->first_ball_time : 0.0,
+                       q->first_ball_time >= 0.0 ? q->first_ball_time : 0.0, (double)q->snow_scale, q->snow_count,
+                       q->snow_states[0] ? q->snow_states : "-");
+                const pp_metrics_summary *sm_ = &q->snow_metrics;
+                if (q->snow_held_frames && sm_->skate_samples)
+                    printf("  snowman: foot skate %.2f cm/s mean (p95 %.2f), after IK %.2f; speed error %s%.2f%% mean\n",
+                           sm_->foot_skate_mean_cm_s, sm_->foot_skate_p95_cm_s, sm_->final_skate_mean_cm_s,
+                           sm_->speed_samples ? "" : "n/a ", sm_->speed_samples ? sm_->speed_error_mean_pct : 0.0);
+                else
+                    printf("  snowman: foot skate n/a (%s)\n", q->snow_held_frames ? "no foot stayed on the ground" : "never held");
+            } else {
+                printf("  snowman: never came alive%s%s\n", g_snow.last_error.message[0] ? ": " : "",
+                       g_snow.last_error.message);
+            }
+        }
         if (want_metrics) {
             printf("  %-11s %11s %10s %8s %12s %11s %10s %10s %10s\n", "mapping", "skate mean", "skate p95", "skating",
                    "stance mean", "stance p95", "speed err", "speed err", "after IK");
@@ -806,6 +1020,20 @@ int main(int argc, char **argv) {
                     over, limits.accel, limits.turn, limits.speed);
             rc = 4;
         }
+        if (g_snow_def && res[0].alive_time >= 0.0) {
+            pp_motion_summary sms;
+            pp_motion_check_finish(&snow_motion, &sms);
+            /* the clips' own at the first snowman's size: lengths scale, turns do not */
+            snow_mref.joint_speed *= res[0].snow_scale;
+            snow_mref.joint_accel *= res[0].snow_scale;
+            if (!quiet) printf("  snowman (scale %.4f):\n", (double)res[0].snow_scale);
+            const int sover = motion_print(quiet ? NULL : stdout, g_snow_pack, g_snow_def, &snow_mref, &sms, &limits);
+            if (sover) {
+                fprintf(stderr, "puppet-run: motion: the snowman has %d figure(s) over the limits (accel %gx, turn %gx, "
+                                "speed %gx its clips' own at its size)\n", sover, limits.accel, limits.turn, limits.speed);
+                rc = 4;
+            }
+        }
     }
     if (rc == 0 && want_metrics && skate_na(&res[0]) && speed_na(&res[0])) {
         /* metrics asked for and nothing measured: a table of n/a is not a result */
@@ -815,11 +1043,15 @@ int main(int argc, char **argv) {
     }
 done:
     pp_motion_check_free(&motion);
+    pp_motion_check_free(&snow_motion);
     if (rc != 0 && rc != 4 && d.message[0]) fprintf(stderr, "puppet-run: %s\n", d.message);
     free(frames.p);
     free(js.p);
     pp_trace_free(&trace);
     pp_scene_destroy(g_scene);
+    pp_character_def_destroy(g_snow_def);
+    pp_sm_def_destroy(g_snow_sm);
+    pp_pack_destroy(g_snow_pack);
     pp_character_def_destroy(def);
     pp_sm_def_destroy(sm);
     pp_pack_destroy(pack);

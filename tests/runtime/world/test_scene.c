@@ -59,6 +59,28 @@ static void test_default_scene(void) {
     pp_scene_destroy(s);
 }
 
+static void test_snowman_key(void) {
+    static const char text[] = "version: 1\nsnowman: {pack: s.pack, state_machine: s.sm.yaml}\n";
+    static const char text2[] = "version: 1\nsnowman: {pack: s.pack, state_machine: s.sm.yaml, objects: 2, wake: 0}\n";
+    pp_scene *s = NULL;
+    pp_diag d = {0};
+    PP_CHECK_MSG(pp_scene_load_memory(text, sizeof text - 1, NULL, NULL, &s, &d) == PP_OK, "%s", d.message);
+    if (s) {
+        PP_CHECK(s->snowman.present);
+        PP_CHECK(strcmp(s->snowman.pack, "s.pack") == 0 && strcmp(s->snowman.state_machine, "s.sm.yaml") == 0);
+        PP_CHECK_EQ_INT(s->snowman.objects, PP_SCENE_SNOWMAN_DEFAULT_OBJECTS);
+        PP_CHECK_NEAR(s->snowman.wake, PP_SCENE_SNOWMAN_DEFAULT_WAKE, 0.0);
+        pp_scene_destroy(s);
+    }
+    s = NULL;
+    PP_CHECK_MSG(pp_scene_load_memory(text2, sizeof text2 - 1, NULL, NULL, &s, &d) == PP_OK, "%s", d.message);
+    if (s) {
+        PP_CHECK_EQ_INT(s->snowman.objects, 2);
+        PP_CHECK_NEAR(s->snowman.wake, 0.0, 0.0);
+        pp_scene_destroy(s);
+    }
+}
+
 static void test_defaults(void) {
     static const char text[] =
         "version: 1\n"
@@ -82,6 +104,7 @@ static void test_defaults(void) {
     PP_CHECK_NEAR(s->characters[0].position.y, 0.0, 0.0);
     PP_CHECK_NEAR(s->characters[0].position.z, -1.0, 0.0);
     PP_CHECK_NEAR(s->characters[0].yaw, -3.14159265358979 / 2.0, 1e-6);
+    PP_CHECK(!s->snowman.present);   /* no snowman key: nothing comes alive */
     char buf[64];
     PP_CHECK(pp_scene_resolve_path(s, "a.pack", buf, sizeof buf) == PP_OK && strcmp(buf, "a.pack") == 0);
     pp_scene_destroy(s);
@@ -158,6 +181,16 @@ static const bad_text bad[] = {
     {"empty path", "version: 1\ncharacters:\n  c: {pack: '', state_machine: a.sm.yaml, position: [0, 0]}\n",
      PP_ERR_SCHEMA, 3, 0, "''", "must not be empty"},
     {"yaml tag", "version: 1\nfloor: {y: !num 1}\n", PP_ERR_PARSE, 2, 0, "!num", "YAML tag"},
+    {"snowman without machine", "version: 1\nsnowman: {pack: s.pack}\n", PP_ERR_SCHEMA, 2, 0, "{pack",
+     "snowman: missing key 'state_machine'"},
+    {"snowman key typo", "version: 1\nsnowman: {pack: s.pack, state_machine: a.sm.yaml, wkae: 1}\n", PP_ERR_SCHEMA, 2, 0,
+     "wkae", "did you mean 'wake'"},
+    {"snowman of one object", "version: 1\nsnowman: {pack: s.pack, state_machine: a.sm.yaml, objects: 1}\n",
+     PP_ERR_SCHEMA, 2, 0, "1}", "snowman.objects = 1 is out of range [2, 4]"},
+    {"snowman half an object", "version: 1\nsnowman: {pack: s.pack, state_machine: a.sm.yaml, objects: 2.5}\n",
+     PP_ERR_SCHEMA, 2, 0, "2.5", "not a whole number"},
+    {"snowman wake negative", "version: 1\nsnowman:\n  pack: s.pack\n  state_machine: a.sm.yaml\n  wake: -1\n",
+     PP_ERR_SCHEMA, 5, 0, "-1", "snowman.wake = -1 is out of range [0, 60]"},
 };
 
 /* 1-based column of the first `at` on line `line` of text, 0 when absent. */
@@ -277,6 +310,7 @@ static void test_allocator(void) {
 int main(void) {
     PP_RUN(test_default_scene);
     PP_RUN(test_defaults);
+    PP_RUN(test_snowman_key);
     PP_RUN(test_errors);
     PP_RUN(test_limits);
     PP_RUN(test_schema_cases);
