@@ -38,3 +38,14 @@ if(TARGET puppet-bake AND TARGET puppet-run)
   set_tests_properties(runtime/world/snowman_scenarios PROPERTIES FIXTURES_REQUIRED snowman_pack
                        SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The snowman comes alive: a stack of three balls becomes a living snowman the phone drives
+# (tests/runtime/world/snowman_alive_test.sh; runtime/character/pp_snowmen.h).
+if(TARGET puppet-bake AND TARGET puppet-run AND TARGET test_puppet)
+  add_test(NAME runtime/world/snowman_alive
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/world/snowman_alive_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/world/snowman_alive)
+  set_tests_properties(runtime/world/snowman_alive PROPERTIES FIXTURES_REQUIRED "snowman_pack;character_puppet"
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

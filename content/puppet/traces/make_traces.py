@@ -283,9 +283,58 @@ def stack_trace(out):
         s = ramp(t, 5.7, 7.7, 0.0, 1.0)   # ball_head: grab at 5.5 s, carry, let go at 8 s
         return tuple(p_head[i] + d_head[i] * s for i in range(3)), q_head
 
+    touch = lambda t: (1.0 <= t < 3.5) or (5.5 <= t < 8.0)
     write_poses(os.path.join(out, "stack_three.trace"),
                 "stack three snowballs with the phone (stack.scene.yaml): body onto base, head onto body",
-                9.0, pose, lambda t: (1.0 <= t < 3.5) or (5.5 <= t < 8.0))
+                9.0, pose, touch)
+    snowman_trace(out, pose, touch, nlerp)
+
+
+def snowman_trace(out, stack_pose, stack_touch, nlerp):
+    """snowman.scene.yaml: the three balls stacked as in stack_three (0 - 9 s); let go at 8 s,
+    the stack stands its wake (0.5 s) and comes alive at (0, 0, 1.5), a reference snowman
+    (scale 1: legs 1.4 x the puppet's), facing the phone (-Z). The phone steps to (0, 1.68,
+    0) (the puppet's 1.2 m stance x 1.4), looking +Z at it, grabs it at 10.5 s and pulls it
+    along -Z: it walks towards the phone at 0.7 m/s (the puppet's 0.5 x 1.4), slows to
+    0.3 m/s and crouches (the phone 0.98 m lower: 0.7 x 1.4), stands up, walks at 0.84 m/s
+    and jumps (a flick up to a 0.49 m apex, 0.35 x 1.4), walks on, stops, is let go."""
+    k = 1.4
+    stand = STAND * k
+    p0 = (0.0, stand, 0.0)
+    sp = (Path(0.0).hold(11.5).to(0.5 * k, 12.5).hold(15.0).to(0.3, 16.0).hold(20.5).to(0.6 * k, 21.5).hold(25.5)
+          .to(0.0, 26.5).hold(29.0))
+    ht = Path(stand).hold(16.0).to(stand - 0.7 * k, 17.5).hold(19.0).to(stand, 20.5).hold(29.0)
+
+    def lift(t, t0=23.0, up=0.3, apex=0.35 * k, down=0.3):
+        if t < t0 or t > t0 + up + down:
+            return 0.0
+        if t < t0 + up:
+            u = (t - t0) / up
+            return apex * (1.0 - (1.0 - u) ** 2)
+        u = (t - t0 - up) / down
+        return apex * (1.0 - u * u)
+
+    n = int(round(29.0 * RATE)) + 1
+    zs, z, prev = [], 0.0, 10.2   # z of the phone from 10.2 s, integrated like write()
+    for i in range(n):
+        t = i / RATE
+        if t > 10.2:
+            z -= sp.at(t) * (t - prev)
+            prev = t
+        zs.append(z)
+    end, q_end = stack_pose(9.0)
+
+    def pose(t):
+        if t < 9.0:
+            return stack_pose(t)
+        if t < 10.2:   # step over to the snowman, turning to look at it
+            s = ramp(t, 9.0, 10.2, 0.0, 1.0)
+            return tuple(end[i] + (p0[i] - end[i]) * s for i in range(3)), nlerp(q_end, Q_FWD, s)
+        return (p0[0], ht.at(t) + lift(t), zs[int(round(t * RATE))]), Q_FWD
+
+    write_poses(os.path.join(out, "snowman_alive.trace"),
+                "build a snowman of three balls (snowman.scene.yaml), it comes alive; it walks, crouches, jumps",
+                29.0, pose, lambda t: stack_touch(t) or (10.5 <= t < 27.5))
 
 
 def sweep(out, levels, height=None):

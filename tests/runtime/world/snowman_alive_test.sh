@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# snowman_alive_test.sh PUPPET_RUN PUPPET_PACK SNOWMAN_PACK SRC WORK: the snowman comes alive
+# (issue 14, paper 4; runtime/character/pp_snowmen.h). content/puppet/traces/snowman_alive.trace
+# on content/scenes/snowman.scene.yaml (made by make_traces.py): the phone stacks three balls
+# (0.35 / 0.25 / 0.15 m), lets go at 8 s; the stack stands its wake (0.5 s) and comes alive as
+# a reference snowman (scale 1) where the base stood; the phone grabs it (the touch goes to
+# the character in focus: the puppet, 2.5 m aside, is never held) and it walks, crouches and
+# jumps. Checked: both characters' state sequences; the time from the first ball moved (1 s)
+# to the living snowman (7.5 s: alive at 8.5 s); its balls are the world's objects every
+# frame, on its body (the bottom ball at the pelvis, clear of the floor); the crouch as deep
+# as the scaled crouched_walk (height parameter 0.125 <= 0.2); its foot skate within the
+# speed sweep's at its size (the lookup's 2.10 cm/s mean at r 0.35, ctest -R snowman_sweep;
+# bound 2.5) and after foot IK under 0.5 cm/s; the motion limits of the snowman scenarios
+# (accel 3.5x, turn 4x, speed 6x the clips' own at its size) for both characters; the rerun
+# is bitwise identical; the trace is make_traces.py's.
+set -u
+run=${1:?puppet-run}; pack=${2:?puppet pack}; spack=${3:?snowman pack}; src=${4:?src}; work=${5:?work}
+[ -f "$pack" ] && [ -f "$spack" ] || { echo "SKIP: packs not baked"; exit 77; }
+mkdir -p "$work"
+pass=0; fail=0
+ok() { echo "ok   $*"; pass=$((pass + 1)); }
+bad() { echo "FAIL $*"; fail=$((fail + 1)); }
+sm="$src/content/puppet/puppet.sm.yaml"; t="$src/content/puppet/traces/snowman_alive.trace"
+scene="$src/content/scenes/snowman.scene.yaml"
+log=$("$run" "$pack" --sm "$sm" --trace "$t" --scene "$scene" --snowman-pack "$spack" --out "$work/a.jsonl" \
+          --motion-limit accel=3.5,turn=4,speed=6 2>&1)
+rc=$?
+printf '%s\n' "$log" | grep -E 'states:|snowman:' | sed 's/^/  /'
+[ $rc -eq 0 ] && ok "within the motion limits (both characters)" || { bad "puppet-run rc $rc"; printf '%s\n' "$log" | tail -20; }
+got=$(printf '%s\n' "$log" | sed -n 's/^.*trace: .*states: \([^ ]*\)$/\1/p' | head -1)
+[ "$got" = locomotion ] && ok "puppet: $got" || bad "puppet states '$got', expected locomotion"
+sgot=$(printf '%s\n' "$log" | sed -n 's/.*snowman: alive.*states: \([^ ]*\)$/\1/p' | head -1)
+[ "$sgot" = "locomotion>jump>locomotion" ] && ok "snowman: $sgot" || bad "snowman states '$sgot'"
+printf '%s\n' "$log" | grep -qF "snowman: alive at 8.500 s, 7.500 s after the first ball was rolled or moved (at 1.000 s); scale 1.0000" \
+  && ok "alive 7.5 s after the first ball moved, 0.5 s after the last let go" || bad "time to the living snowman"
+python3 - "$work/a.jsonl" <<'PY' && ok "frames: balls on the body, crouch, skate, the puppet never held" || bad "frames"
+import json, math, sys
+F = [json.loads(l) for l in open(sys.argv[1])]
+err = []
+S = [(f, f["snowmen"][0]) for f in F if f.get("snowmen") and f["snowmen"][0]["state"]]
+if len(S) < 1000: err.append("only %d snowman frames" % len(S))
+worst = 0.0
+for f, s in S:
+    for i in range(3):   # its balls are the world's objects, held as its body (held_by 9)
+        o = f["objects"][i]
+        worst = max(worst, max(abs(a - b) for a, b in zip(s["balls"][i], o[:3])))
+        if o[4] != 9: err.append("ball %d not its body at %.3f" % (i, f["t"])); break
+    if s["balls"][0][1] - 0.35 < 0.05 * 0.35: err.append("bottom ball on the floor at %.3f" % f["t"])
+    if not (s["balls"][0][1] < s["balls"][1][1] < s["balls"][2][1]): err.append("balls out of order at %.3f" % f["t"])
+if worst > 1e-5: err.append("balls off the world's objects by %g" % worst)
+crouch = min(s["p"][1] for f, s in S if s["p"] and s["state"] == "locomotion")
+print("  crouch %.3f, %d snowman frames, %d held, the snowman walked %.2f m" % (
+    crouch, len(S), sum(s["held"] for f, s in S), math.dist(S[0][1]["root"]["position"], S[-1][1]["root"]["position"])))
+if crouch > 0.2: err.append("shallow crouch %.3f" % crouch)
+if any(f["held"] for f in F): err.append("the puppet was held")
+if F[-1]["root"]["position"] != [-2.5, 0, 0]: err.append("the puppet moved")
+if err: print("  " + "; ".join(err[:5])); sys.exit(1)
+PY
+sk=$(printf '%s\n' "$log" | sed -n 's/.*snowman: foot skate \([0-9.]*\) cm\/s mean.*after IK \([0-9.]*\);.*/\1 \2/p')
+if [ -n "$sk" ] && python3 -c "import sys; a, b = map(float, '$sk'.split()); sys.exit(0 if a <= 2.5 and b <= 0.5 else 1)"; then
+  ok "snowman foot skate (mean, after IK) $sk cm/s within the sweep's"
+else bad "snowman foot skate '$sk'"; fi
+"$run" "$pack" --sm "$sm" --trace "$t" --scene "$scene" --snowman-pack "$spack" --out "$work/b.jsonl" -q >/dev/null 2>&1
+cmp -s "$work/a.jsonl" "$work/b.jsonl" && ok "rerun bitwise identical" || bad "rerun differs"
+if command -v python3 >/dev/null; then
+  mkdir -p "$work/gen" && python3 "$src/content/puppet/traces/make_traces.py" "$work/gen" >/dev/null 2>&1
+  cmp -s "$work/gen/snowman_alive.trace" "$t" && ok "snowman_alive.trace is make_traces.py's" || bad "trace differs from make_traces.py's"
+fi
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
