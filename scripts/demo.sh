@@ -74,6 +74,21 @@ if [ -x "$bin/puppet-view" ] && [ -f "$out/puppet.pack" ]; then
   "$bin/puppet-view" "$pack" --sm content/puppet/puppet.sm.yaml --trace "$demo" \
       "${video_args[@]}" --strip "$out/demo_strip.png" --size 640x360 --fps 30 \
       || echo "(puppet-view: no headless GL here; skipped)"
+  if [ -f "$out/snowman.pack" ]; then
+    # the snowman scenario (content/scenes/snowman.scene.yaml: its snowman key names
+    # build/demo/snowman.pack): three balls stacked by the phone come alive, walk, crouch, jump
+    sa=content/puppet/traces/snowman_alive.trace
+    step "puppet-run + puppet-view (headless): $sa (a snowman of three balls comes alive) -> $out/snowman.mp4"
+    "$bin/puppet-run" "$pack" --sm content/puppet/puppet.sm.yaml --trace "$sa" \
+        --scene content/scenes/snowman.scene.yaml --snowman-pack "$out/snowman.pack" \
+        --out "$out/snowman_alive.frames.jsonl" --motion
+    snow_video=()
+    if [ ${#video_args[@]} -gt 0 ]; then snow_video=(--video "$out/snowman.mp4"); fi
+    "$bin/puppet-view" "$pack" --sm content/puppet/puppet.sm.yaml --trace "$sa" \
+        --scene content/scenes/snowman.scene.yaml --snowman-pack "$out/snowman.pack" \
+        "${snow_video[@]}" --strip "$out/snowman_strip.png" --size 640x360 --fps 30 \
+        || echo "(puppet-view: no headless GL here; skipped)"
+  fi
   if [ -n "${DISPLAY:-}" ]; then view_desktop=yes; fi
 fi
 

@@ -57,7 +57,7 @@
 #include <unistd.h>
 
 typedef struct options {
-    const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip, *scene;
+    const char *pack, *sm, *trace, *clip, *blend, *frames, *video, *record, *strip, *scene, *snowman_pack;
     float p[3];
     uint32_t width, height, fps, frame_count;
     bool follow, bone_meshes, no_textures, no_hud, bench, quiet, headless, window, print_hud;
@@ -92,6 +92,27 @@ static void world_frame(const pp_phone_sample *s, bool character_holds, float dt
     draw->world_item_count = n < sizeof g_items / sizeof g_items[0] ? n : (uint32_t)(sizeof g_items / sizeof g_items[0]);
 }
 
+/* The puppet's sample (world slot 0): the touch goes to the character the phone points at
+ * first at the touch down (a living snowman takes it from the puppet, pp_view_world_route). */
+static pp_phone_sample puppet_sample(const pp_phone_sample *s) {
+    return g_have_world ? pp_view_world_route(&g_world, s, 0) : *s;
+}
+
+/* What the follow camera follows: the puppet's root, or the living snowman the phone drives
+ * (else the last one to come alive). */
+static pp_vec3 follow_root(pp_vec3 puppet_root) {
+#if defined(PP_VIEW_HAVE_SNOWMEN)
+    if (g_have_world && g_world.snow_def) {
+        int32_t pick = -1;
+        for (uint32_t k = 0; k < g_world.snowmen.count; ++k)
+            if (g_world.snow_updated[k] && (pick < 0 || g_world.driven == (int32_t)g_world.snowmen.alive[k].slot))
+                pick = (int32_t)k;
+        if (pick >= 0) return g_world.snow_frames[pick].root_position;
+    }
+#endif
+    return puppet_root;
+}
+
 static void usage(FILE *f) {
     fprintf(f,
             "usage: puppet-view PACK [--sm SM.yaml] [--trace TRACE] [--clip NAME | --blend NAME --p A,B]\n"
@@ -108,6 +129,9 @@ static void usage(FILE *f) {
             "  --trace TRACE      replay a phone trace (schemas/trace.md) instead of live input\n"
             "  --scene SCENE.yaml the world (content/scenes/): boxes and objects drawn, the one the phone\n"
             "                     points at outlined; a touch on an object grabs and moves it\n"
+            "                     (or the snowman a complete stack of balls becomes: the scene's snowman\n"
+            "                     key; --snowman-pack PATH instead of its pack)\n");
+    fprintf(f,
             "  --clip NAME        without --sm: play this clip (default: the first)\n"
             "  --blend NAME --p A,B  without --sm: play blend space NAME at parameters p\n"
             "  --frames DIR       headless: write DIR/frame_NNNNN.png\n"
@@ -240,6 +264,7 @@ static int parse_args(int argc, char **argv, options *o) {
         else if (!strcmp(a, "--no-textures")) o->no_textures = true;
         else if (!strcmp(a, "--no-hud")) o->no_hud = true;
         else if (!strcmp(a, "--scene")) { NEED_VALUE(); o->scene = v; }
+        else if (!strcmp(a, "--snowman-pack")) { NEED_VALUE(); o->snowman_pack = v; }
         else if (!strcmp(a, "--bench")) { o->bench = true; o->headless = true; }
         else if (!strcmp(a, "--quiet")) o->quiet = true;
         else if (!strcmp(a, "--window")) o->window = true;
@@ -477,7 +502,8 @@ static int run_headless(const options *o, pp_view_scene *scene) {
                 s.orientation = pp_view_logic_orientation(&logic);
                 s.touch = false;
             }
-            if (pp_view_scene_update(scene, &s, (float)step, &f, &d) != PP_OK) {
+            const pp_phone_sample sp = puppet_sample(&s);
+            if (pp_view_scene_update(scene, &sp, (float)step, &f, &d) != PP_OK) {
                 fprintf(stderr, "puppet-view: t = %.4f s: %s\n", ts, d.message);
                 goto done;
             }
@@ -486,7 +512,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         }
         double b = now_s();
         pp_view_camera cam;
-        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, k == 0);
+        if (o->follow) cam = pp_view_follow_camera(follow_root(f.root), &framing, &smooth, k == 0);
         else cam = pp_view_phone_camera(s.position, s.orientation, &framing);
         pp_view_hud h;
         /* Timings are not shown in files: the frames must not depend on the machine. */
@@ -995,7 +1021,8 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
                 free(text);
             }
             double a = now_s();
-            if (pp_view_scene_update(scene, &s, dt, &f, &d) != PP_OK) snprintf(msg, sizeof msg, "%s", d.message);
+            const pp_phone_sample sp = puppet_sample(&s);
+            if (pp_view_scene_update(scene, &sp, dt, &f, &d) != PP_OK) snprintf(msg, sizeof msg, "%s", d.message);
             else have_frame = true;
             if (have_frame) world_frame(&s, f.held, dt, NULL);
 #if defined(PP_VIEW_HAVE_PHONE)
@@ -1020,7 +1047,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         }
         if (!have_frame) continue;
         pp_view_camera cam;
-        if (o->follow) cam = pp_view_follow_camera(f.root, &framing, &smooth, false);
+        if (o->follow) cam = pp_view_follow_camera(follow_root(f.root), &framing, &smooth, false);
         else {
             /* the desktop phone starts at the character's scale already (ld.position) */
             cam.eye = logic.position;
@@ -1119,6 +1146,18 @@ int main(int argc, char **argv) {
         pp_view_world_init(&g_world, world_scene);
         g_have_world = true;
         sd.world = &g_world.world;
+        if (world_scene->character_count > 0) {   /* the puppet where the scene puts its first character */
+            sd.position = world_scene->characters[0].position;
+            sd.yaw = world_scene->characters[0].yaw;
+        }
+#if defined(PP_VIEW_HAVE_SNOWMEN)
+        /* the scene's snowman: complete stacks come alive (world slots from 1) */
+        if (pp_view_world_load_snowman(&g_world, o.snowman_pack, 1, &d) != PP_OK) {
+            fprintf(stderr, "puppet-view: %s\n", d.message);
+            pp_scene_destroy(world_scene);
+            return 1;
+        }
+#endif
     }
     if (pp_view_scene_create(&sd, &scene, &d) != PP_OK) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
@@ -1155,6 +1194,7 @@ int main(int argc, char **argv) {
 #endif
     }
     pp_view_scene_destroy(scene);
+    pp_view_world_free(&g_world);
     pp_scene_destroy(world_scene);
     return rc;
 }
