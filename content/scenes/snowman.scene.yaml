@@ -14,6 +14,11 @@ objects:
   ball_base: {kind: snowball, position: [0.0, 0.35, 1.5], radius: 0.35}
   ball_body: {kind: snowball, position: [1.0, 0.25, 1.0], radius: 0.25}
   ball_head: {kind: snowball, position: [-1.0, 0.15, 1.0], radius: 0.15}
+  # the second, smaller snowman: a ball the snowman rolls from 0.15 to 0.3 m, then two
+  # stacked on it by the phone
+  ball_roll: {kind: snowball, position: [0.0, 0.15, -7.5], radius: 0.15, growth: 0.1, max_radius: 0.3}
+  ball_body2: {kind: snowball, position: [1.2, 0.2, -10.5], radius: 0.2}
+  ball_head2: {kind: snowball, position: [-1.2, 0.12, -10.5], radius: 0.12}
 
 characters:
   puppet:

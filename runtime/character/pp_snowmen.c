@@ -171,5 +171,10 @@ int32_t pp_snowmen_focus(const pp_world *w, const pp_phone_sample *phone, pp_vec
         const float t = pp_ray_aabb(phone->position, dir, &w->character_bounds[i], max_distance);
         if (t >= 0.0f && t < best) best = t, slot = (int32_t)i;
     }
+    /* a free object in front of it: the touch is the phone's own grab */
+    pp_world_hit hit;
+    if (pp_world_ray_cast(w, phone->position, dir, max_distance, &hit) == PP_OK && hit.kind == PP_WORLD_HIT_OBJECT &&
+        (slot < 0 || hit.distance < best))
+        return PP_WORLD_PHONE;
     return slot;
 }

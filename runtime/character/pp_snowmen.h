@@ -19,8 +19,9 @@
  *     pp_snowman_place_balls' centres in the world: they are its body, drawn where the
  *     world says.
  *   Which character the phone drives: pp_snowmen_focus, the character whose bounds the
- *   phone's ray meets first at the touch down (hosts give the touch to that one only; -1:
- *   nothing in focus, every character's own stick decides, as with one character).
+ *   phone's ray meets first at the touch down (hosts give the touch to that one only; a
+ *   free object in front: to none, the phone grabs it; -1: nothing in focus, every
+ *   character's own stick decides, as with one character).
  *
  * Ownership: pp_snowmen is caller-owned; it borrows desc.def and the world (both must
  *   outlive it). Each spawn allocates the character and its pose buffers (desc.character
@@ -104,8 +105,9 @@ pp_result pp_snowmen_watch(pp_snowmen *s, float dt, double time, pp_vec3 face, i
 pp_result pp_snowmen_follow(pp_snowmen *s, uint32_t k, const pp_character_frame *f);
 
 /* The world slot of the character whose bounds the phone's ray (forward in the phone's
- * frame) meets first within max_distance; -1 when none (bounds containing the phone are
- * ignored, like the stick's). */
+ * frame) meets first within max_distance; PP_WORLD_PHONE when a free object is nearer
+ * (the touch is the phone's own grab: no character gets it); -1 when the ray meets
+ * neither (bounds containing the phone are ignored, like the stick's). */
 int32_t pp_snowmen_focus(const pp_world *world, const pp_phone_sample *phone, pp_vec3 forward, float max_distance);
 
 #ifdef __cplusplus

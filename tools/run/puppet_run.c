@@ -263,6 +263,10 @@ typedef struct run_result {
     double alive_time;       /* the first snowman came alive; -1 never */
     float snow_scale;
     uint32_t snow_count;
+    /* every snowman: its birth, scale and state sequence */
+    double born[PP_SNOWMEN_MAX];
+    float scales[PP_SNOWMEN_MAX];
+    char states_of[PP_SNOWMEN_MAX][128];
     pp_metrics_summary snow_metrics;
     uint64_t snow_held_frames;
 } run_result;
@@ -362,6 +366,11 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
             }
             const pp_character_frame *g = &g_snow_frames[q];
             stick_held = stick_held || pp_character_stick(a->character)->held;
+            if (!g_snow_updated[q] || g->state_changed) {
+                char *st = out->states_of[q];
+                const size_t used = strlen(st);
+                snprintf(st + used, sizeof out->states_of[q] - used, "%s%s", used ? ">" : "", g->state_name);
+            }
             if (q == 0) {
                 if (!g_snow_updated[0] || g->state_changed) {
                     int n = snprintf(out->snow_states + snow_slen, sizeof out->snow_states - snow_slen, "%s%s",
@@ -415,6 +424,8 @@ static pp_result replay(const pp_character_def *def, const pp_trace *trace, doub
                 if (r != PP_OK) { if (diag) *diag = sd; break; }
                 if (born >= 0) {
                     g_snow_updated[born] = false;
+                    out->born[born] = s.time - t0;
+                    out->scales[born] = g_snow.alive[born].placement.scale;
                     if (born == 0) {
                         out->alive_time = s.time - t0;
                         out->snow_scale = g_snow.alive[0].placement.scale;
@@ -967,6 +978,9 @@ int main(int argc, char **argv) {
                        q->first_ball_time >= 0.0 ? q->alive_time - q->first_ball_time : 0.0,
                        q->first_ball_time >= 0.0 ? q->first_ball_time : 0.0, (double)q->snow_scale, q->snow_count,
                        q->snow_states[0] ? q->snow_states : "-");
+                for (uint32_t k = 1; k < q->snow_count && k < PP_SNOWMEN_MAX; ++k)
+                    printf("  snowman %u: alive at %.3f s, scale %.4f; states: %s\n", k + 1, q->born[k],
+                           (double)q->scales[k], q->states_of[k][0] ? q->states_of[k] : "-");
                 const pp_metrics_summary *sm_ = &q->snow_metrics;
                 if (q->snow_held_frames && sm_->skate_samples)
                     printf("  snowman: foot skate %.2f cm/s mean (p95 %.2f), after IK %.2f; speed error %s%.2f%% mean\n",

@@ -297,13 +297,22 @@ def snowman_trace(out, stack_pose, stack_touch, nlerp):
     0) (the puppet's 1.2 m stance x 1.4), looking +Z at it, grabs it at 10.5 s and pulls it
     along -Z: it walks towards the phone at 0.7 m/s (the puppet's 0.5 x 1.4), slows to
     0.3 m/s and crouches (the phone 0.98 m lower: 0.7 x 1.4), stands up, walks at 0.84 m/s
-    and jumps (a flick up to a 0.49 m apex, 0.35 x 1.4), walks on, stops, is let go."""
+    and jumps (a flick up to a 0.49 m apex, 0.35 x 1.4), walks on and stops by ball_roll
+    (r 0.15 at z -7.5). It builds a second, smaller snowman: crouched again, it walks into
+    that ball at 0.35 m/s and rolls it (the puppet's machine: roll) from 0.15 to its 0.3 m
+    bound, stands up, steps 1.5 m aside (+X) and is let go at 40.5 s. The phone then stacks
+    ball_body2 (r 0.2) and ball_head2 (r 0.12) on the rolled ball where it stopped
+    (measured: (0, -9.025); a put-down within its radius is centred on it), as in
+    stack_three; let go at 49 s, the stack comes alive 0.5 s later at scale 0.3 / 0.35."""
     k = 1.4
+    END = 51.0
     stand = STAND * k
     p0 = (0.0, stand, 0.0)
     sp = (Path(0.0).hold(11.5).to(0.5 * k, 12.5).hold(15.0).to(0.3, 16.0).hold(20.5).to(0.6 * k, 21.5).hold(25.5)
-          .to(0.0, 26.5).hold(29.0))
-    ht = Path(stand).hold(16.0).to(stand - 0.7 * k, 17.5).hold(19.0).to(stand, 20.5).hold(29.0)
+          .to(0.0, 26.5).hold(28.5).to(0.35, 29.5).hold(34.0).to(0.0, 35.0).hold(END))
+    ht = (Path(stand).hold(16.0).to(stand - 0.7 * k, 17.5).hold(19.0).to(stand, 20.5).hold(27.0)
+          .to(stand - 0.7 * k, 28.5).hold(35.0).to(stand, 36.5).hold(END))
+    side = Path(0.0).hold(37.0).to(1.5, 40.0).hold(END)
 
     def lift(t, t0=23.0, up=0.3, apex=0.35 * k, down=0.3):
         if t < t0 or t > t0 + up + down:
@@ -314,7 +323,7 @@ def snowman_trace(out, stack_pose, stack_touch, nlerp):
         u = (t - t0 - up) / down
         return apex * (1.0 - u * u)
 
-    n = int(round(29.0 * RATE)) + 1
+    n = int(round(END * RATE)) + 1
     zs, z, prev = [], 0.0, 10.2   # z of the phone from 10.2 s, integrated like write()
     for i in range(n):
         t = i / RATE
@@ -324,17 +333,50 @@ def snowman_trace(out, stack_pose, stack_touch, nlerp):
         zs.append(z)
     end, q_end = stack_pose(9.0)
 
+    def drive(t):
+        return (p0[0] + side.at(t), ht.at(t) + lift(t), zs[int(round(t * RATE))])
+
+    # the second snowman's balls, stacked by the phone on the rolled ball
+    rolled, r_rolled = (0.0, 0.3, -9.025), 0.3
+    body2, r_body2 = (1.2, 0.2, -10.5), 0.2
+    head2, r_head2 = (-1.2, 0.12, -10.5), 0.12
+    p_body2, p_head2 = (1.2, 1.2, -12.0), (-1.2, 1.2, -12.0)
+    q_body2 = look_at([body2[i] - p_body2[i] for i in range(3)])
+    q_head2 = look_at([head2[i] - p_head2[i] for i in range(3)])
+    top = rolled[1] + r_rolled
+    d_body2 = [(rolled[0], top + r_body2 + 0.1, rolled[2])[i] - body2[i] for i in range(3)]
+    top += 2.0 * r_body2
+    d_head2 = [(rolled[0], top + r_head2 + 0.1, rolled[2])[i] - head2[i] for i in range(3)]
+    let_go = drive(41.0)
+
+    def mix(a, b, u):
+        return tuple(a[i] + (b[i] - a[i]) * u for i in range(3))
+
     def pose(t):
         if t < 9.0:
             return stack_pose(t)
         if t < 10.2:   # step over to the snowman, turning to look at it
-            s = ramp(t, 9.0, 10.2, 0.0, 1.0)
-            return tuple(end[i] + (p0[i] - end[i]) * s for i in range(3)), nlerp(q_end, Q_FWD, s)
-        return (p0[0], ht.at(t) + lift(t), zs[int(round(t * RATE))]), Q_FWD
+            u = ramp(t, 9.0, 10.2, 0.0, 1.0)
+            return mix(end, p0, u), nlerp(q_end, Q_FWD, u)
+        if t < 41.0:
+            return drive(t), Q_FWD
+        if t < 42.0:   # over to ball_body2, not touching
+            u = ramp(t, 41.0, 42.0, 0.0, 1.0)
+            return mix(let_go, p_body2, u), nlerp(Q_FWD, q_body2, u)
+        if t < 45.0:   # grab at 42.2 s, carry 42.4 -> 44.4 s, let go at 44.7 s
+            u = ramp(t, 42.4, 44.4, 0.0, 1.0)
+            return tuple(p_body2[i] + d_body2[i] * u for i in range(3)), q_body2
+        if t < 46.0:
+            u = ramp(t, 45.0, 46.0, 0.0, 1.0)
+            start = tuple(p_body2[i] + d_body2[i] for i in range(3))
+            return mix(start, p_head2, u), nlerp(q_body2, q_head2, u)
+        u = ramp(t, 46.7, 48.7, 0.0, 1.0)   # grab at 46.5 s, carry, let go at 49 s
+        return tuple(p_head2[i] + d_head2[i] * u for i in range(3)), q_head2
 
     write_poses(os.path.join(out, "snowman_alive.trace"),
-                "build a snowman of three balls (snowman.scene.yaml), it comes alive; it walks, crouches, jumps",
-                29.0, pose, lambda t: stack_touch(t) or (10.5 <= t < 27.5))
+                "build a snowman of three balls (snowman.scene.yaml), it comes alive; it walks, crouches, jumps, "
+                "rolls a ball for a second snowman, which the phone completes",
+                END, pose, lambda t: stack_touch(t) or (10.5 <= t < 40.5) or (42.2 <= t < 44.7) or (46.5 <= t < 49.0))
 
 
 def sweep(out, levels, height=None):
