@@ -12,6 +12,9 @@
 #define REACH_FRACTION 0.9f
 #define IK_PASSES 4
 
+/* The character's scale against its pack (pp_logic_frame.scale; 0 read as 1). */
+static float scale_of(const pp_logic_frame *f) { return f->scale > 0.0f ? f->scale : 1.0f; }
+
 static float smooth01(float x) {
     x = pp_clampf(x, 0.0f, 1.0f);
     return x * x * (3.0f - 2.0f * x);
@@ -82,7 +85,8 @@ static pp_result enter(void *vs, const void *vp, pp_logic_frame *f) {
     s->goal_yaw = (fabsf(to.x) + fabsf(to.z) > 1e-6f) ? atan2f(to.x, to.z) : f->yaw;
     const pp_vec3 fw = forward_of(s->goal_yaw), lf = left_of(s->goal_yaw);
     const pp_vec3 g = grab_point(o, pp_v3_sub(o->position, pp_v3_scale(fw, 1.0f)));
-    s->goal_root = pp_v3_sub(pp_v3_sub(g, pp_v3_scale(fw, p->reach_forward)), pp_v3_scale(lf, lateral));
+    /* the params' lengths are the pack's: a character at another size scales them */
+    s->goal_root = pp_v3_sub(pp_v3_sub(g, pp_v3_scale(fw, p->reach_forward * scale_of(f))), pp_v3_scale(lf, lateral));
     s->goal_root.y = f->root.y;
     s->grab_point = g;
     s->error = pp_v3_len(pp_v3_sub(joint_pos(f, p->arms[s->side].hand), g));
@@ -108,7 +112,7 @@ static void find_posture(const pp_pick_up_params *p, const pp_logic_frame *f, co
     const float reach = REACH_FRACTION * (pp_v3_len(pp_v3_sub(joint_pos(f, arm->fore), sh)) +
                                           pp_v3_len(pp_v3_sub(joint_pos(f, arm->hand), joint_pos(f, arm->fore))));
     const pp_vec3 axis = pp_v3_normalize(pp_v3_cross(pp_v3(0, 1, 0), forward_of(f->yaw)));
-    const float max_drop = p->pelvis >= 0 ? p->max_drop : 0.0f;
+    const float max_drop = p->pelvis >= 0 ? p->max_drop * scale_of(f) : 0.0f;
     const float max_bend = p->max_bend_deg * (PP_PI / 180.0f);
     *out_bend = 0.0f;
     *out_drop = 0.0f;
@@ -186,7 +190,8 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     if (p->pelvis >= 0 && s->drop > 0.0f) {
         const int32_t pp_ = f->skeleton->parents[p->pelvis];
         const pp_quat pr = pp_ >= 0 ? pp_logic_world_rotation(f, pp_) : pp_quat_axis_angle(up, f->yaw);
-        const pp_vec3 d = pp_quat_rotate(pp_quat_conjugate(pr), pp_v3(0.0f, -w * s->drop, 0.0f));
+        /* world metres to the pack's units of the local translation */
+        const pp_vec3 d = pp_quat_rotate(pp_quat_conjugate(pr), pp_v3(0.0f, -w * s->drop / scale_of(f), 0.0f));
         f->local[p->pelvis].translation = pp_v3_add(f->local[p->pelvis].translation, d);
     }
     if (s->bend > 0.0f) {
@@ -219,7 +224,7 @@ static pp_result update(void *vs, const void *vp, pp_logic_frame *f) {
     s->error = pp_v3_len(pp_v3_sub(hand, g));
     /* 4. grasp, then the object goes with the hand */
     const pp_quat hand_rot = pp_logic_world_rotation(f, arm->hand);
-    if (!s->grasped && w >= 1.0f && s->error <= p->grasp_tolerance &&
+    if (!s->grasped && w >= 1.0f && s->error <= p->grasp_tolerance * scale_of(f) &&
         pp_world_attach(f->world, s->object, (int32_t)f->world_slot, arm->hand, hand, hand_rot) == PP_OK)
         s->grasped = true;
     if (s->grasped) pp_world_follow(f->world, s->object, hand, hand_rot);

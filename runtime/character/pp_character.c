@@ -633,6 +633,7 @@ static void logic_frame(pp_character *ch, uint32_t state, float dt, pp_logic_fra
     lf->model = ch->world;
     lf->root = ch->root;
     lf->yaw = ch->yaw;
+    lf->scale = ch->scale;
     lf->world = NULL;
     lf->world_slot = ch->world_slot;
     lf->dt = dt;

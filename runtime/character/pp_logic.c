@@ -58,15 +58,16 @@ pp_result pp_logic_leg_of(const pp_skeleton *sk, int32_t foot, pp_leg *out) {
     return PP_OK;
 }
 
-pp_mat4 pp_logic_root_matrix(pp_vec3 root, float yaw) {
+pp_mat4 pp_logic_root_matrix(pp_vec3 root, float yaw, float scale) {
     pp_transform t = pp_transform_identity();
     t.translation = root;
     t.rotation = pp_quat_axis_angle(pp_v3(0, 1, 0), yaw);
+    if (scale > 0.0f) t.scale = pp_v3(scale, scale, scale);
     return pp_mat4_from_transform(&t);
 }
 
 pp_result pp_logic_pose_to_world(pp_logic_frame *f) {
-    const pp_mat4 root = pp_logic_root_matrix(f->root, f->yaw);
+    const pp_mat4 root = pp_logic_root_matrix(f->root, f->yaw, f->scale);
     pp_local_to_model_job job = {f->skeleton, f->local, f->model, f->skeleton->joint_count, &root};
     return pp_local_to_model_run(&job);
 }

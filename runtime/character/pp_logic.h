@@ -46,6 +46,7 @@ typedef struct pp_logic_frame {
     pp_mat4 *model;            /* [joint_count] out: world-space matrices of the output pose */
     pp_vec3 root;              /* in/out: the character's root on the ground */
     float yaw;                 /* in/out: radians about +Y, 0 faces +Z */
+    float scale;               /* the character's uniform scale against its pack (1 = its size) */
     pp_world *world;           /* may be NULL (logics that need it fail with INVALID_ARGUMENT) */
     uint32_t world_slot;       /* this character's slot in world */
     float dt;                  /* s, > 0 (0 for enter) */
@@ -72,9 +73,11 @@ typedef struct pp_leg { int32_t thigh, shin, foot; } pp_leg;
 pp_result pp_logic_find_arm(const pp_skeleton *skeleton, bool left, pp_arm *out);
 pp_result pp_logic_leg_of(const pp_skeleton *skeleton, int32_t foot, pp_leg *out);
 
-/* Root transform of a placement (T(root) * R_y(yaw)) and the world-space matrices of
- * frame->local under it (pp_local_to_model). */
-pp_mat4 pp_logic_root_matrix(pp_vec3 root, float yaw);
+/* Root transform of a placement (T(root) * R_y(yaw) * S(scale), scale <= 0 read as 1) and
+ * the world-space matrices of frame->local under it (pp_local_to_model, frame->scale: the
+ * same placement as the character's output pose, so IK targets in world metres hold for a
+ * character played at another size than its pack). */
+pp_mat4 pp_logic_root_matrix(pp_vec3 root, float yaw, float scale);
 pp_result pp_logic_pose_to_world(pp_logic_frame *frame);
 /* World rotation of joint j in frame->local under the placement (uniform scale). */
 pp_quat pp_logic_world_rotation(const pp_logic_frame *frame, int32_t joint);

@@ -33,6 +33,7 @@ static pp_pack *g_pack;
 static pp_sm_def *g_sm;
 static pp_character_def *g_def;
 static float g_loco_accel;     /* the locomotion's own largest joint acceleration, m/s^2 */
+static float g_scale = 1.0f;   /* the character's scale (pp_character_desc.scale); the phone's path scales with it */
 
 static float ramp(float t, float t0, float t1, float a, float b) {
     if (t <= t0) return a;
@@ -49,7 +50,7 @@ static pp_phone_sample phone_at(float t, float release_t, float swing_t) {
     memset(&s, 0, sizeof s);
     s.time = t;
     const float x = t > swing_t ? 3.0f * (t - swing_t) : 0.0f;
-    s.position = pp_v3(x, ramp(t, 1.0f, 2.0f, STAND, STAND - 0.6f), -1.0f);
+    s.position = pp_v3_scale(pp_v3(x, ramp(t, 1.0f, 2.0f, STAND, STAND - 0.6f), -1.0f), g_scale);
     s.orientation = (pp_quat){0.0f, 1.0f, 0.0f, 0.0f};
     s.touch = t >= 0.5f && t < release_t;
     return s;
@@ -98,6 +99,7 @@ static void run(pp_world *w, uint32_t obj, float duration, float release_t, floa
     pp_world_fill_stick_desc(w, &cd.stick);
     cd.world = w;
     cd.world_slot = 0;
+    cd.scale = g_scale == 1.0f ? 0.0f : g_scale;
     pp_character *ch = NULL;
     pp_diag d = {0};
     PP_CHECK_MSG(pp_character_create(g_def, &cd, &ch, &d) == PP_OK, "%s", d.message);
@@ -205,6 +207,43 @@ static void test_directions_and_heights(void) {
            "(locomotion's own %.1f, ratio %.2f); slowest grasp %.2f s after the start\n",
            grasps, (double)(worst * 1000.0f), (double)worst_accel, (double)g_loco_accel,
            (double)(worst_accel / g_loco_accel), (double)slowest);
+}
+
+/* A character played at another size than its pack (pp_character_desc.scale: a snowman of
+ * another size) picks things up too: the logics' world pose carries the scale
+ * (pp_logic_root_matrix), so the hands reach the grab point. The puppet at 0.8 and 1.4,
+ * the whole scene (phone path, ball, its distance and radius) scaled with it, 8 bearings
+ * at the floor; the acceleration bound is the locomotion's own at that size. */
+static void test_scaled_grasps(void) {
+    static const float scales[2] = {0.8f, 1.4f};
+    for (int si = 0; si < 2; ++si) {
+        g_scale = scales[si];
+        const float r = 0.06f * g_scale, dist = 0.35f * g_scale;
+        float worst = 0.0f, worst_accel = 0.0f;
+        int grasps = 0;
+        for (int k = 0; k < 8; ++k) {
+            const float a = (float)k * PP_PI / 4.0f;
+            pp_world w;
+            pp_world_init(&w, NULL);
+            const uint32_t obj = add_ball(&w, pp_v3(dist * sinf(a), r, dist * cosf(a)), r, PP_OBJECT_PROP);
+            run_out o;
+            run(&w, obj, 4.0f, 100.0f, 100.0f, &o);
+            PP_CHECK_MSG(o.grasped && strcmp(o.states, "locomotion>pick_up>carry") == 0,
+                         "scale %.1f, bearing %d: %s", (double)g_scale, k * 45, o.states);
+            PP_CHECK_MSG(o.error < 0.01f * g_scale, "scale %.1f, bearing %d: hand %.4f m from the grab point",
+                         (double)g_scale, k * 45, (double)o.error);
+            PP_CHECK_MSG(o.accel <= g_loco_accel * g_scale, "scale %.1f, bearing %d: joint acceleration %.1f > %.1f (joint %u at %.3f s, %s)",
+                         (double)g_scale, k * 45, (double)o.accel, (double)(g_loco_accel * g_scale), o.accel_joint,
+                         (double)o.accel_time, o.states);
+            grasps += o.grasped;
+            worst = fmaxf(worst, o.error);
+            worst_accel = fmaxf(worst_accel, o.accel);
+        }
+        printf("  scale %.1f: %d of 8 grasps, hand to grab point worst %.4f mm, largest joint acceleration %.1f m/s^2 "
+               "(the locomotion's own at this size %.1f)\n", (double)g_scale, grasps, (double)(worst * 1000.0f),
+               (double)worst_accel, (double)(g_loco_accel * g_scale));
+    }
+    g_scale = 1.0f;
 }
 
 /* Let go still: put down on the floor where the hand is; swung: thrown (flies, lands on
@@ -423,6 +462,7 @@ int main(void) {
     if (pp_character_def_create(g_pack, g_sm, NULL, &g_def, &d) != PP_OK) { printf("%s\n", d.message); return 1; }
     PP_RUN(test_locomotion_reference);
     PP_RUN(test_directions_and_heights);
+    PP_RUN(test_scaled_grasps);
     PP_RUN(test_release);
     PP_RUN(test_give_up);
     PP_RUN(test_determinism);
