@@ -85,6 +85,7 @@ static pp_result spawn(pp_snowmen *s, const pp_world_stack *st, double time, pp_
         pp_world_object *o = &w->objects[st->objects[i]];
         a->objects[i] = st->objects[i];
         a->centres[i] = o->position;
+        a->stacked[i] = o->position;
         o->held_by = PP_WORLD_BODY;   /* its body now: no longer a free object */
         o->rests_on = -1;
         o->flying = false;
@@ -151,8 +152,13 @@ pp_result pp_snowmen_follow(pp_snowmen *s, uint32_t k, const pp_character_frame 
     r = pp_local_to_model_run(&l2m);
     if (r == PP_OK) r = pp_snowman_place_balls(&a->binding, a->world, a->joint_count, a->centres, PP_SNOWMAN_MAX_BALLS);
     if (r != PP_OK) return r;
+    if (!a->followed) a->first_time = f->time, a->followed = true;
+    /* standing up: from the stack to the body over the rise time (smooth step) */
+    const float x = pp_clampf((float)(f->time - a->first_time) / PP_SNOWMEN_RISE_TIME, 0.0f, 1.0f);
+    const float w = x * x * (3.0f - 2.0f * x);
     for (uint32_t i = 0; i < a->object_count; ++i) {
         pp_world_object *o = &s->world->objects[a->objects[i]];
+        if (w < 1.0f) a->centres[i] = pp_v3_lerp(a->stacked[i], a->centres[i], w);
         o->position = a->centres[i];
         o->rotation = f->root_rotation;
     }

@@ -17,7 +17,9 @@
  *   - after each of its updates, pp_snowmen_follow poses it (pp_snowman_pose_run: the
  *     fitted local pose; pp_local_to_model with the root's T*R*S) and puts its balls at
  *     pp_snowman_place_balls' centres in the world: they are its body, drawn where the
- *     world says.
+ *     world says. It stands up as it comes alive: over its first PP_SNOWMEN_RISE_TIME the
+ *     balls go from where they were stacked to their places on the body (a smooth step),
+ *     instead of jumping up by the legs' length in one frame.
  *   Which character the phone drives: pp_snowmen_focus, the character whose bounds the
  *   phone's ray meets first at the touch down (hosts give the touch to that one only; a
  *   free object in front: to none, the phone grabs it; -1: nothing in focus, every
@@ -52,6 +54,7 @@ extern "C" {
 #endif
 
 #define PP_SNOWMEN_MAX 4
+#define PP_SNOWMEN_RISE_TIME 0.5f   /* s from the stack to the body at birth */
 
 typedef struct pp_snowmen_desc {
     const pp_character_def *def;     /* the snowman pack + machine (borrowed) */
@@ -71,6 +74,9 @@ typedef struct pp_snowman_alive {
     uint32_t object_count;           /* its balls (and head), bottom first */
     uint32_t objects[PP_SNOWMAN_MAX_BALLS];
     double born;                     /* host time it came alive */
+    pp_vec3 stacked[PP_SNOWMAN_MAX_BALLS];   /* the ball centres at birth */
+    double first_time;               /* its first frame's time (the rise starts there) */
+    bool followed;
     /* the last pp_snowmen_follow: fitted local pose, world matrices, ball centres */
     uint32_t joint_count;
     pp_transform *local;

@@ -11,7 +11,8 @@
 # both snowmen; the time from the first ball moved (1 s) to the living snowman (7.5 s:
 # alive at 8.5 s) and the second's birth (49.5 s, 0.5 s after its head); their balls are
 # the world's objects every frame, on their bodies (the bottom ball at the pelvis, clear of
-# the floor); the crouch as deep as the scaled crouched_walk (height parameter 0.125 <=
+# the floor once it has stood up: over 0.5 s the balls rise from the stack to the body, at
+# most 2 cm a frame); the crouch as deep as the scaled crouched_walk (height parameter 0.125 <=
 # 0.2); the rolled ball at its 0.3 m bound; the first snowman's foot skate within the speed
 # sweep's at its size (the lookup's 2.10 cm/s mean at r 0.35, ctest -R snowman_sweep,
 # +20%: bound 2.5; measured 2.13, baseline 4.20) and after foot IK under 0.75 cm/s
@@ -52,9 +53,15 @@ for f, s in S:
         o = f["objects"][i]
         worst = max(worst, max(abs(a - b) for a, b in zip(s["balls"][i], o[:3])))
         if o[4] != 9: err.append("ball %d not its body at %.3f" % (i, f["t"])); break
-    if s["balls"][0][1] - 0.35 < 0.05 * 0.35: err.append("bottom ball on the floor at %.3f" % f["t"])
+    if f["t"] - s["born"] > 0.55 and s["balls"][0][1] - 0.35 < 0.05 * 0.35:
+        err.append("bottom ball on the floor at %.3f" % f["t"])
     if not (s["balls"][0][1] < s["balls"][1][1] < s["balls"][2][1]): err.append("balls out of order at %.3f" % f["t"])
 if worst > 1e-5: err.append("balls off the world's objects by %g" % worst)
+# it stands up as it comes alive: the bottom ball rises smoothly (no frame jumps the legs' length)
+step = max(math.dist(a[1]["balls"][0], b[1]["balls"][0]) for a, b in zip(S, S[1:]) if b[0]["t"] - b[1]["born"] < 0.6)
+rise = S[40][1]["balls"][0][1] - 0.35
+print("  standing up: the bottom ball rises %.3f m, at most %.4f m per frame" % (rise, step))
+if step > 0.02 or rise < 0.2: err.append("the rise: %.4f m in a frame, %.3f m in all" % (step, rise))
 crouch = min(s["p"][1] for f, s in S if s["p"] and s["state"] == "locomotion")
 print("  crouch %.3f, %d snowman frames, %d held, the snowman walked %.2f m" % (
     crouch, len(S), sum(s["held"] for f, s in S), math.dist(S[0][1]["root"]["position"], S[-1][1]["root"]["position"])))
