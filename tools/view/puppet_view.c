@@ -119,6 +119,7 @@ static void usage(FILE *f) {
             "                   [--frames DIR] [--video FILE.mp4] [--size WxH] [--fps N] [--frame-count N]\n"
             "                   [--camera phone|follow] [--bone-meshes] [--no-textures] [--no-hud] [--record PATH]\n"
             "                   [--strip FILE.png] [--bench] [--window] [--print-hud] [--quiet] [--scene SCENE.yaml]\n"
+            "                   [--snowman-pack PACK]\n"
             "       puppet-view PACK --sm SM.yaml --phone [--listen ADDR[:PORT]] [--cert PEM --key PEM]\n"
             "                   [--controllers N] [--web DIR] [--site DIR] [--phone-seconds S] [--phone-frames F]\n"
             "                   [--phone-stats F] [--no-qr] [--record PATH]\n"
