@@ -85,6 +85,17 @@ if [ -n "$sk" ] && python3 -c "import sys; a, b = map(float, '$sk'.split()); sys
 else bad "snowman foot skate '$sk'"; fi
 "$run" "$pack" --sm "$sm" --trace "$t" --scene "$scene" --snowman-pack "$spack" --out "$work/b.jsonl" -q >/dev/null 2>&1
 cmp -s "$work/a.jsonl" "$work/b.jsonl" && ok "rerun bitwise identical" || bad "rerun differs"
+# bad inputs: a snowman pack without a scene that has the key; a missing pack; a bad key
+if out=$("$run" "$pack" --sm "$sm" --trace "$t" --scene "$src/content/scenes/stack.scene.yaml" --snowman-pack "$spack" -q 2>&1); then
+  bad "--snowman-pack accepted without a snowman key"
+else case "$out" in *"need a --scene with a snowman key"*) ok "--snowman-pack needs the key";; *) bad "$out";; esac; fi
+if out=$("$run" "$pack" --sm "$sm" --trace "$t" --scene "$scene" --snowman-pack "$work/none.pack" -q 2>&1); then
+  bad "a missing snowman pack accepted"
+else case "$out" in *"none.pack"*) ok "a missing snowman pack: $out";; *) bad "$out";; esac; fi
+printf 'version: 1\nsnowman: {pack: s.pack, state_machine: a.sm.yaml, objects: 5}\n' > "$work/bad.scene.yaml"
+if out=$("$run" "$pack" --sm "$sm" --trace "$t" --scene "$work/bad.scene.yaml" -q 2>&1); then
+  bad "objects: 5 accepted"
+else case "$out" in *"bad.scene.yaml:2:"*"snowman.objects = 5 is out of range [2, 4]"*) ok "bad key: $out";; *) bad "$out";; esac; fi
 if command -v python3 >/dev/null; then
   mkdir -p "$work/gen" && python3 "$src/content/puppet/traces/make_traces.py" "$work/gen" >/dev/null 2>&1
   cmp -s "$work/gen/snowman_alive.trace" "$t" && ok "snowman_alive.trace is make_traces.py's" || bad "trace differs from make_traces.py's"
