@@ -14,6 +14,7 @@ endif()
 # The snowman pack (a ctest fixture) and snowmen made from stacks of balls coming alive on
 # it at their own scale (tests/runtime/world/snowman_living_test.c).
 if(TARGET puppet-bake AND TARGET pp_character)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp/world)   # the pack's directory in a fresh build tree
   add_test(NAME runtime/world/bake_snowman
     COMMAND puppet-bake ${CMAKE_SOURCE_DIR}/content/snowman/snowman.bake.yaml
             -o ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack -j 2 -q)
@@ -36,4 +37,15 @@ if(TARGET puppet-bake AND TARGET puppet-run)
             ${CMAKE_BINARY_DIR}/test-tmp/world/snowman_scenarios)
   set_tests_properties(runtime/world/snowman_scenarios PROPERTIES FIXTURES_REQUIRED snowman_pack
                        SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
+# The snowman comes alive: a stack of three balls becomes a living snowman the phone drives
+# (tests/runtime/world/snowman_alive_test.sh; runtime/character/pp_snowmen.h).
+if(TARGET puppet-bake AND TARGET puppet-run AND TARGET test_puppet)
+  add_test(NAME runtime/world/snowman_alive
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/runtime/world/snowman_alive_test.sh $<TARGET_FILE:puppet-run>
+            ${CMAKE_BINARY_DIR}/test-tmp/character/puppet.pack ${CMAKE_BINARY_DIR}/test-tmp/world/snowman.pack
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/world/snowman_alive)
+  set_tests_properties(runtime/world/snowman_alive PROPERTIES FIXTURES_REQUIRED "snowman_pack;character_puppet"
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
