@@ -60,6 +60,7 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/view/pp_view_shaders.h
 add_library(pp_view_core STATIC
   ${CMAKE_SOURCE_DIR}/tools/view/pp_view_scene.c
   ${CMAKE_SOURCE_DIR}/tools/view/pp_view_render.c
+  ${CMAKE_SOURCE_DIR}/tools/view/pp_view_snowball.c
   ${CMAKE_BINARY_DIR}/generated/view/pp_view_shaders.h)
 target_include_directories(pp_view_core PUBLIC ${CMAKE_SOURCE_DIR}/tools/view)
 target_include_directories(pp_view_core PRIVATE ${CMAKE_BINARY_DIR}/generated/view)
@@ -117,6 +118,13 @@ if(TARGET puppet-bake AND TARGET pp_character)
   add_test(NAME tools/view/render-character COMMAND test_view_render ${_view_tmp}/puppet.pack
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(tools/view/render-character PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
+  # The snowballs as the baked OpenSubdiv LODs (issue 14): LOD choice, decode, shaded frame.
+  add_executable(test_view_snowball ${CMAKE_SOURCE_DIR}/tests/tools/view/test_view_snowball.c)
+  target_link_libraries(test_view_snowball PRIVATE pp_view_core pp_testsupport)
+  add_test(NAME tools/view/snowball COMMAND test_view_snowball ${_view_tmp}/puppet.pack
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools/view/snowball PROPERTIES TIMEOUT 120
     FIXTURES_REQUIRED view_puppet ENVIRONMENT "${_view_env}")
   # The command on the full state machine (lift, drop, ragdoll, get up), headless.
   add_test(NAME tools/view/cli-character

@@ -121,7 +121,12 @@ struct pp_view_renderer {
     GLuint flat_vao, flat_vbo;
     flat_vertex *flat;            /* scratch for lines, text, inset */
     uint32_t flat_count, flat_cap;
+    const pp_view_snowball *snowball;   /* borrowed; NULL: wireframe balls */
 };
+
+void pp_view_renderer_set_snowball(pp_view_renderer *r, const pp_view_snowball *sb) {
+    r->snowball = sb && sb->lod_count > 0 ? sb : NULL;
+}
 
 static GLuint compile(GLenum type, const char *src, pp_diag *diag, const char *what) {
     GLuint s = glCreateShader(type);
@@ -517,13 +522,64 @@ static void push_line(pp_view_renderer *r, const pp_mat4 *m, pp_vec3 a, pp_vec3 
     flat_push(r, wa.x, wa.y, wa.z, c);
     flat_push(r, wb.x, wb.y, wb.z, c);
 }
-static void draw_world_items(pp_view_renderer *r, const pp_mat4 *vp, const pp_view_draw *draw) {
+/* A baked snowball LOD as lit triangles (model: unit sphere -> world, with the ball's
+ * rotation and radius): Lambert from a fixed sun plus ambient, per vertex on the CPU. */
+static void draw_snowball_mesh(pp_view_renderer *r, const pp_mat4 *vp, const pp_mat4 *model, const pp_mesh *m,
+                               const uint8_t base[4]) {
+    const pp_vec3 sun = pp_v3_normalize(pp_v3(0.35f, 0.85f, 0.40f));
+    for (uint32_t t = 0; t + 2 < m->index_count; t += 3) {
+        if (r->flat_count + 3 > r->flat_cap) flat_draw(r, GL_TRIANGLES, vp);
+        for (uint32_t c = 0; c < 3; ++c) {
+            const uint32_t v = m->indices[t + c];
+            if (v >= m->vertex_count) continue;
+            const float *p = &m->positions[(size_t)v * 3];
+            const float *nn = m->normals ? &m->normals[(size_t)v * 3] : p;
+            const pp_vec3 wp = pp_mat4_point(model, pp_v3(p[0], p[1], p[2]));
+            const pp_vec3 wn = pp_v3_normalize(pp_v3_sub(pp_mat4_point(model, pp_v3(nn[0], nn[1], nn[2])),
+                                                         pp_mat4_point(model, pp_v3(0, 0, 0))));
+            const float lit = 0.35f + 0.65f * fmaxf(0.0f, pp_v3_dot(wn, sun));
+            uint8_t col[4] = {0, 0, 0, 255};
+            for (int k = 0; k < 3; ++k) col[k] = (uint8_t)pp_clampf((float)base[k] * lit, 0.0f, 255.0f);
+            flat_push(r, wp.x, wp.y, wp.z, col);
+        }
+        if (r->flat_count % 3 != 0) r->flat_count -= r->flat_count % 3;   /* a bad index drops its triangle */
+    }
+    flat_draw(r, GL_TRIANGLES, vp);
+}
+
+static void draw_world_items(pp_view_renderer *r, const pp_view_camera *cam, const pp_mat4 *vp,
+                             const pp_view_draw *draw) {
     static const uint8_t box_c[4] = {150, 150, 160, 255}, snow_c[4] = {245, 248, 255, 255},
                          prop_c[4] = {200, 140, 80, 255}, focus_c[4] = {255, 217, 51, 255};
+    const pp_vec3 fwd = pp_quat_rotate(pp_quat_normalize(cam->orientation), pp_v3(0, 0, -1));
+    const float fov = cam->fov_y > 0.0f ? cam->fov_y : PP_PI / 3.0f;
+    const float px_per_m_at_1 = 0.5f * (float)r->height / tanf(0.5f * fov);
+    for (uint32_t i = 0; i < draw->world_item_count; ++i) {
+        const pp_view_world_item *it = &draw->world_items[i];
+        const bool baked = r->snowball && it->kind == PP_VIEW_ITEM_SPHERE && it->object_kind == PP_OBJECT_SNOWBALL;
+        uint32_t lod = PP_VIEW_SNOWBALL_NONE;
+        if (baked) {
+            const float depth = pp_v3_dot(pp_v3_sub(pp_mat4_translation(&it->model), cam->eye), fwd);
+            const float radius_px = depth > PP_VIEW_NEAR ? it->half_extents.x * px_per_m_at_1 / depth : 1e9f;
+            lod = pp_view_snowball_lod(radius_px, r->snowball->lod_count);
+            draw_snowball_mesh(r, vp, &it->model, &r->snowball->lods[lod], snow_c);
+        }
+        if (draw->out_item_lods) draw->out_item_lods[i] = lod;
+    }
     for (int pass = 0; pass < 2; ++pass) {   /* the focus item last, thicker */
         for (uint32_t i = 0; i < draw->world_item_count; ++i) {
             const pp_view_world_item *it = &draw->world_items[i];
             if (it->focus != (pass == 1)) continue;
+            /* a baked ball: only the focus outline (its rings just outside the mesh) */
+            const bool baked = r->snowball && it->kind == PP_VIEW_ITEM_SPHERE && it->object_kind == PP_OBJECT_SNOWBALL;
+            if (baked && !it->focus) continue;
+            pp_mat4 ring = it->model;
+            if (baked)
+                for (int k = 0; k < 12; ++k)
+                    if (k % 4 != 3) ring.m[k] *= 1.03f;
+            const pp_view_world_item shown = {it->kind, ring, it->half_extents, it->object, it->focus, it->held,
+                                              it->object_kind};
+            it = &shown;
             const uint8_t *c = it->focus ? focus_c
                                : it->kind == PP_VIEW_ITEM_BOX ? box_c
                                : it->object_kind == PP_OBJECT_SNOWBALL ? snow_c : prop_c;
@@ -604,7 +660,7 @@ void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const 
         glDisable(GL_POLYGON_OFFSET_FILL);
     }
 
-    if (draw->world_items && draw->world_item_count > 0) draw_world_items(r, &vp, draw);
+    if (draw->world_items && draw->world_item_count > 0) draw_world_items(r, cam, &vp, draw);
 
     /* where the labels of the phone and the stick's end go (drawn with the HUD) */
     bool label_phone = false, label_end = false;

@@ -26,6 +26,7 @@
 #include "pp_math.h"
 #include "pp_mesh.h"
 #include "pp_view_scene.h"
+#include "pp_view_snowball.h"
 #include "pp_view_world.h"
 
 #ifdef __cplusplus
@@ -84,7 +85,18 @@ typedef struct pp_view_draw {
      * in focus (what the phone points at or holds) thicker and yellow; NULL = none */
     const struct pp_view_world_item *world_items;
     uint32_t world_item_count;
+    /* out: the snowball LOD drawn for each world item (PP_VIEW_SNOWBALL_NONE: not drawn as
+     * a baked LOD); at least world_item_count entries, NULL = not wanted */
+    uint32_t *out_item_lods;
 } pp_view_draw;
+
+#define PP_VIEW_SNOWBALL_NONE 0xFFFFFFFFu
+
+/* The baked snowball LODs (pp_view_snowball_load) the snowballs of the world are drawn
+ * with: each a lit (Lambert, CPU-shaded) mesh scaled to the ball and rotated with it, the
+ * LOD by its projected radius (pp_view_snowball_lod), the focus one outlined as before.
+ * NULL or lod_count 0: wireframes. Borrowed: it must outlive its use. */
+void pp_view_renderer_set_snowball(pp_view_renderer *r, const pp_view_snowball *snowball_or_null);
 
 void pp_view_render_frame(pp_view_renderer *r, const pp_view_camera *cam, const pp_view_scene_frame *frame,
                           const pp_view_draw *draw);

@@ -80,6 +80,7 @@ static double now_s(void) {
 /* --scene: the world (tools/view/pp_view_world.h) and its draw list */
 static pp_view_world g_world;
 static bool g_have_world;
+static pp_view_snowball g_snowball;   /* --scene: the baked snowball LODs, lod_count 0: wireframes */
 static pp_view_world_item g_items[PP_WORLD_MAX_OBJECTS + PP_SCENE_MAX_BOXES];
 
 /* After the character's update: focus, the phone's grab, the world's step; the items to draw. */
@@ -419,6 +420,7 @@ static int run_headless(const options *o, pp_view_scene *scene) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
         goto done;
     }
+    pp_view_renderer_set_snowball(ren, &g_snowball);
     pixels = (uint8_t *)malloc((size_t)o->width * o->height * 4);
     if (!pixels) {
         fprintf(stderr, "puppet-view: out of memory\n");
@@ -899,6 +901,7 @@ static int run_desktop(const options *o, pp_view_scene *scene) {
         fprintf(stderr, "puppet-view: %s\n", d.message);
         goto done;
     }
+    pp_view_renderer_set_snowball(ren, &g_snowball);
     pp_view_logic logic;
     pp_view_logic_desc ld;
     memset(&ld, 0, sizeof ld);
@@ -1176,6 +1179,19 @@ int main(int argc, char **argv) {
         }
         fputs(pp_view_scene_sm_warnings(scene), stderr);   /* "file:l:c: warning: ..." lines */
     }
+    if (g_have_world) {
+        /* the snowballs' baked LODs: the character's pack, else the snowman's */
+        pp_diag sd2 = {0};
+        pp_result sr = pp_view_snowball_load(pp_view_scene_pack(scene), &g_snowball, &sd2);
+#if defined(PP_VIEW_HAVE_SNOWMEN)
+        if (sr == PP_OK && g_snowball.lod_count == 0 && g_world.snow_pack)
+            sr = pp_view_snowball_load(g_world.snow_pack, &g_snowball, &sd2);
+#endif
+        if (sr != PP_OK)
+            fprintf(stderr, "puppet-view: warning: snowball LODs: %s; drawing the balls as wireframes\n", sd2.message);
+        else if (g_snowball.lod_count == 0)
+            fprintf(stderr, "puppet-view: warning: no pack with snowball LODs loaded; drawing the balls as wireframes\n");
+    }
     int rc;
 #if defined(PP_VIEW_HAVE_PHONE)
     if (o.phone && o.headless) rc = run_phone_headless(&o, scene);
@@ -1195,6 +1211,7 @@ int main(int argc, char **argv) {
         rc = 1;
 #endif
     }
+    pp_view_snowball_free(&g_snowball);
     pp_view_scene_destroy(scene);
     pp_view_world_free(&g_world);
     pp_scene_destroy(world_scene);
