@@ -15,8 +15,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#define W 192
-#define H 144
+#define W 320
+#define H 240
 
 static const char *g_pack;
 
@@ -151,9 +151,11 @@ static void test_rendered_balls(void) {
     PP_CHECK_MSG(pp_view_snowball_load(pp_view_scene_pack(scene), &sb, &d) == PP_OK, "%s", d.message);
     if (sb.lod_count < 2) { PP_CHECK_MSG(0, "need 2+ LODs, have %u", sb.lod_count); goto done; }
     {
-        const pp_view_camera cam = pp_view_camera_look_at(pp_v3(0, 1.0f, 2.0f), pp_v3(0, 0.5f, -2.0f), PP_PI / 3.0f);
-        const pp_vec3 near_c = pp_v3(0.0f, 0.45f, -0.8f), far_c = pp_v3(2.4f, 0.45f, -14.0f);
-        pp_view_world_item items[2] = {ball(near_c, 0.45f, 0.8f, false), ball(far_c, 0.45f, 2.1f, false)};
+        /* from below, so the sky is behind both balls: the near one ~79 px in radius (LOD 0),
+         * the far one ~7 px (the coarsest) */
+        const pp_vec3 near_c = pp_v3(0.0f, 1.1f, 1.4f), far_c = pp_v3(3.0f, 6.0f, -14.0f);
+        const pp_view_camera cam = pp_view_camera_look_at(pp_v3(0, 0.3f, 2.6f), near_c, PP_PI / 3.0f);
+        pp_view_world_item items[2] = {ball(near_c, 0.55f, 0.8f, false), ball(far_c, 0.55f, 2.1f, false)};
         uint32_t lods[2] = {123, 123};
         pp_view_draw draw;
         memset(&draw, 0, sizeof draw);
@@ -183,17 +185,22 @@ static void test_rendered_balls(void) {
         float cx = 0, cy = 0;
         PP_CHECK(pp_view_project(&vp, near_c, W, H, &cx, &cy));
         const pp_vec3 fwd = pp_quat_rotate(cam.orientation, pp_v3(0, 0, -1));
-        const float depth = pp_v3_dot(pp_v3_sub(near_c, cam.eye), fwd);
-        const float rpx = 0.45f * 0.5f * (float)H / tanf(PP_PI / 6.0f) / depth;
+        const float px_at_1m = 0.5f * (float)H / tanf(PP_PI / 6.0f);
+        const float rpx = 0.55f * px_at_1m / pp_v3_dot(pp_v3_sub(near_c, cam.eye), fwd);
+        const float far_rpx = 0.55f * px_at_1m / pp_v3_dot(pp_v3_sub(far_c, cam.eye), fwd);
+        float fx = 0, fy = 0;
+        PP_CHECK(pp_view_project(&vp, far_c, W, H, &fx, &fy));
         const disc_stats s = disc(shaded, bg, cx, cy, rpx), w = disc(wire, bg, cx, cy, rpx),
-                         f = disc(focus, bg, cx, cy, rpx);
-        printf("near ball: r %.1f px, LOD %u; far ball LOD %u; shaded %d/%d px changed (wire %d), luma top %.1f "
+                         f = disc(focus, bg, cx, cy, rpx), far = disc(shaded, bg, fx, fy, far_rpx);
+        printf("near ball: r %.1f px, LOD %u; far ball: r %.1f px, LOD %u, %d/%d px changed; shaded %d/%d px changed (wire %d), luma top %.1f "
                "bottom %.1f; focus yellow %d px (unfocused %d)\n",
-               (double)rpx, lods[0], lods[1], s.changed, s.pixels, w.changed, s.top_luma, s.bottom_luma, f.yellow,
+               (double)rpx, lods[0], (double)far_rpx, lods[1], far.changed, far.pixels, s.changed, s.pixels, w.changed, s.top_luma, s.bottom_luma, f.yellow,
                s.yellow);
         PP_CHECK(lods[0] < sb.lod_count && lods[1] < sb.lod_count);
         PP_CHECK_MSG(lods[0] < lods[1], "near LOD %u, far LOD %u", lods[0], lods[1]);
         PP_CHECK_EQ_INT(lods[0], pp_view_snowball_lod(rpx, sb.lod_count));
+        PP_CHECK_EQ_INT(lods[1], pp_view_snowball_lod(far_rpx, sb.lod_count));
+        PP_CHECK_MSG(far.changed > 0.8 * far.pixels, "far ball: %d of %d", far.changed, far.pixels);
         PP_CHECK_MSG(s.pixels > 500 && s.changed > 0.95 * s.pixels, "shaded: %d of %d", s.changed, s.pixels);
         PP_CHECK_MSG(w.changed < 0.5 * w.pixels, "wireframe fills %d of %d", w.changed, w.pixels);
         PP_CHECK_MSG(s.top_luma > s.bottom_luma + 25.0, "lit top %.1f, bottom %.1f", s.top_luma, s.bottom_luma);
