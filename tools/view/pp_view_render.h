@@ -81,8 +81,9 @@ typedef struct pp_view_draw {
     const uint8_t *qr;
     uint32_t qr_width;
     const char *qr_caption;    /* one line under it (the URL); NULL = none */
-    /* --scene: the boxes and objects (pp_view_world_items), drawn as wireframes, the one
-     * in focus (what the phone points at or holds) thicker and yellow; NULL = none */
+    /* --scene: the boxes and objects (pp_view_world_items), drawn as wireframes (the
+     * snowballs as their baked LODs when pp_view_renderer_set_snowball gave them), the one
+     * in focus (what the phone points at or holds) outlined thicker and yellow; NULL = none */
     const struct pp_view_world_item *world_items;
     uint32_t world_item_count;
     /* out: the snowball LOD drawn for each world item (PP_VIEW_SNOWBALL_NONE: not drawn as
