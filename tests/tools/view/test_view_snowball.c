@@ -80,6 +80,8 @@ static void test_lods_decoded(void) {
             rmax = fmaxf(rmax, r);
         }
         PP_CHECK_MSG(rmin > 0.85f && rmax < 1.05f, "LOD %u radius %.3f..%.3f", k, (double)rmin, (double)rmax);
+        printf("LOD %u: %u vertices, %u triangles, radius %.3f..%.3f\n", k, m->vertex_count, m->index_count / 3,
+               (double)rmin, (double)rmax);
     }
     /* a pack without the section's LODs: none (the fixture-like empty load) */
     pp_view_snowball none;
