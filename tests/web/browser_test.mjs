@@ -84,13 +84,20 @@ console.log(`serving ${base}`);
 // grey floors and a pale sky) inside the page's projected box of the joints, widened by
 // 50% (the mesh reaches past the joints), against outside it.
 async function puppetPixels(page, file) {
+  // the pose held while the screenshot and the box are taken (the puppet may be walking:
+  // under a sanitizer build's load a screenshot takes long enough for it to leave its box);
+  // two frames drawn after the freeze so that the screen shows the held pose
+  await page.evaluate(() => window.ppPage.freeze(true));
+  const f0 = await page.evaluate(() => window.ppPage.state().frames);
+  await page.waitForFunction((f) => window.ppPage.state().frames >= f + 2, f0, { timeout: 30000 });
   // the statistics without the overlay (its buttons are saturated too), the file with it
   await page.evaluate(() => { document.getElementById('overlay').style.visibility = 'hidden'; });
   const png = await page.screenshot();
-  await page.evaluate(() => { document.getElementById('overlay').style.visibility = ''; });
-  await page.screenshot({ path: file });
   const { box, rect } = await page.evaluate(() => ({ box: window.ppPage.state().box,
     rect: (() => { const r = document.getElementById('view').getBoundingClientRect(); return { x: r.x, y: r.y, w: r.width, h: r.height }; })() }));
+  await page.evaluate(() => { document.getElementById('overlay').style.visibility = ''; });
+  await page.screenshot({ path: file });
+  await page.evaluate(() => window.ppPage.freeze(false));
   const img = decodePng(png);
   if (!box) return { inside: 0, outside: 0, area: 0, img };
   const sx = img.width / (await page.evaluate(() => innerWidth));

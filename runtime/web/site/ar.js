@@ -29,7 +29,7 @@
                sensors: $('sensors'), recentre: $('recentre'), canvas: $('view'), overlay: $('overlay') };
   const REST = [0, 1.2, -1];          // the 3DoF phone (schemas/phone.md, web/phone/phone.js)
   const SKY = [0.70, 0.80, 0.90];
-  const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false,
+  const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false, frozen: false,
                  place: null, states: [], frameMs: [], log: [], timing: {} };
   window.ppPage = {
     state: () => ({ mode: page.mode, why: page.why, frames: page.frames, steps: page.steps, error: page.error,
@@ -41,6 +41,9 @@
                     frameMs: page.frameMs.slice(-240), box: page.box, timing: page.timing,
                     root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
     log: () => page.log,
+    // tests: stop stepping (the frame keeps being drawn), so that a screenshot and the
+    // projected box of the joints show the same pose
+    freeze: (on) => { page.frozen = !!on; },
     // tests: a fresh character at the puppet's origin, an empty log (the placement stays)
     reset: () => {
       if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
@@ -374,6 +377,7 @@
       acc += last < 0 ? DT : Math.min(0.25, (now - last) / 1000);
       last = now;
       let cam = null;
+      if (page.frozen) acc = 0;
       while (acc >= DT - 1e-9) {
         acc -= DT;
         if (page.mode === 'replay') {
@@ -538,7 +542,9 @@
       const P = page.place, ry = qaxis(0, 1, 0, -P.yaw);
       const rp = rotate(ry, [vpos[0] - P.x, vpos[1] - P.y, vpos[2] - P.z]), rr = qmul(ry, vrot);
       const t = time / 1000;
-      if (xr.last >= 0 && t > xr.last) {
+      if (page.frozen) {
+        // tests: the pose is held, the phone's clock goes on without steps
+      } else if (xr.last >= 0 && t > xr.last) {
         const dt = Math.min(0.1, Math.max(1 / 240, t - xr.last));
         xr.t += dt;
         step(xr.t, rp, rr, dt);
