@@ -47,8 +47,11 @@ if(PP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where ../shared lives (tests that use third-party data skip when absent).
-get_filename_component(PP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+# Where ../shared lives (tests that use third-party data skip when absent); a worktree
+# elsewhere passes -DPP_SHARED_DIR=/path/to/shared.
+if(NOT PP_SHARED_DIR)
+  get_filename_component(PP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+endif()
 set(PP_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 
 enable_testing()
