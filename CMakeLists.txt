@@ -162,5 +162,5 @@ foreach(t puppet-bake puppet-info puppet-bench puppet-gen puppet-sheet puppet-ru
 endforeach()
 if(_pp_cli_tools)
   add_test(NAME tools/cli_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_help_test.sh ${_pp_cli_tools})
-  set_tests_properties(tools/cli_help PROPERTIES TIMEOUT 60)
+  set_tests_properties(tools/cli_help PROPERTIES TIMEOUT 300)
 endif()

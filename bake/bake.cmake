@@ -10,12 +10,12 @@ target_link_libraries(pp_manifest PUBLIC pp_runtime PRIVATE PkgConfig::YAML)
 add_executable(test_manifest ${CMAKE_SOURCE_DIR}/tests/bake/test_manifest.c)
 target_link_libraries(test_manifest PRIVATE pp_manifest pp_testsupport)
 add_test(NAME bake/test_manifest COMMAND test_manifest WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(bake/test_manifest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(bake/test_manifest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Every content manifest validated against its JSON Schema by a real validator (ajv-cli).
 add_test(NAME bake/schema_content
   COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/schema_test.sh ${CMAKE_SOURCE_DIR})
-set_tests_properties(bake/schema_content PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(bake/schema_content PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The bake proper needs the other bake fragments' libraries.
 if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)

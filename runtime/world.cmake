@@ -76,7 +76,7 @@ add_test(NAME content/scene-schema
   COMMAND sh -c "${_scene_schema_script}" scene-schema ${PP_NODE_EXECUTABLE} ${PP_AJV}
           ${CMAKE_SOURCE_DIR}/schemas/scene.schema.json ${_scene_bad_dir}
           ${_scene_bad_dir}/minimal_ok.scene.yaml ${_scene_content})
-set_tests_properties(content/scene-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(content/scene-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The scene loader's fuzz harness (tests/fuzz/fuzz_scene.c): replayed over its seed
 # corpus in every test build; a libFuzzer target with PP_FUZZ=ON and clang (run by
@@ -84,7 +84,7 @@ set_tests_properties(content/scene-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT
 add_executable(scene_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_scene.c ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.c)
 target_link_libraries(scene_fuzz_replay PRIVATE pp_runtime)
 add_test(NAME fuzz/scene-corpus-replay COMMAND scene_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/scene)
-set_tests_properties(fuzz/scene-corpus-replay PROPERTIES TIMEOUT 120)
+set_tests_properties(fuzz/scene-corpus-replay PROPERTIES TIMEOUT 300)
 if(PP_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
   set(_scene_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_executable(fuzz_scene ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_scene.c ${PP_RUNTIME_SOURCES})

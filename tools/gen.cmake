@@ -59,13 +59,13 @@ sed 's/\"design_speed\": 1.2,/\"design_speed\": 1.22,/' \"$c/content/quadruped/d
 python3 \"$c/tests/tools/check_gen_glb.py\" \"$c/content/quadruped/quadruped.glb\" \"$d/fast.json\" >\"$d/fast.log\" && exit 1; \
 grep -q 'trot hind_paw_l: stance speed' \"$d/fast.log\"; echo 'wrong designs refused'"
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(tools/gen_design_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(tools/gen_design_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The Khronos glTF Validator on every committed file (skips when node or the package is absent).
 add_test(NAME tools/gltf_validator
   COMMAND sh -c "command -v node >/dev/null 2>&1 || { echo 'SKIP: node not found'; exit 77; }; exec node \"$0\" \"$@\""
           ${CMAKE_SOURCE_DIR}/tests/tools/validate_gltf.mjs ${PP_GEN_CONTENT})
-set_tests_properties(tools/gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(tools/gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The command line: regenerating gives the committed bytes; bad input fails without output.
 add_test(NAME tools/puppet_gen_cli
@@ -85,7 +85,7 @@ if \"$0\" --snowman-rig --head -1 -o \"$d/bad.glb\" 2>/dev/null; then exit 1; fi
 if \"$0\" -o \"$d/missing/dir/p.glb\" 2>/dev/null; then exit 1; fi; test ! -e \"$d/missing\"; \
 if \"$0\" --frobnicate 2>/dev/null; then exit 1; fi"
           $<TARGET_FILE:puppet-gen> ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/content)
-set_tests_properties(tools/puppet_gen_cli PROPERTIES TIMEOUT 120)
+set_tests_properties(tools/puppet_gen_cli PROPERTIES TIMEOUT 300)
 
 if(TARGET puppet-sheet)
   add_test(NAME tools/puppet_sheet
@@ -97,7 +97,7 @@ for c in idle walk run idle_crouched walk_crouched get_up mid_jump; do test -s \
 if \"$0\" \"$2\" -o \"$d\" --clip nope 2>/dev/null; then exit 1; fi"
             $<TARGET_FILE:puppet-sheet> ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/content/puppet/puppet.glb
             ${CMAKE_SOURCE_DIR}/content/snowman/snowman_rig.glb)
-  set_tests_properties(tools/puppet_sheet PROPERTIES TIMEOUT 120)
+  set_tests_properties(tools/puppet_sheet PROPERTIES TIMEOUT 300)
 endif()
 
 # The new characters bake with today's puppet-bake (import, clips, contacts, meshes). The

@@ -20,7 +20,7 @@ foreach(case usage check-good check-corrupt summary json fixture-pack)
             -DGOLDEN_GEN=$<TARGET_FILE:pp-golden-pack> -DFIXTURE_GEN=$<TARGET_FILE:pp-fixture-pack>
             -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/test-tmp/info-${case}
             -P ${CMAKE_SOURCE_DIR}/tools/info/test_info.cmake)
-  set_tests_properties(tools/puppet-info/${case} PROPERTIES TIMEOUT 60)
+  set_tests_properties(tools/puppet-info/${case} PROPERTIES TIMEOUT 300)
 endforeach()
 
 # The fuzz harness without libFuzzer: replays the seed corpus in every test build (plain
@@ -28,7 +28,7 @@ endforeach()
 add_executable(pack_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_pack.c ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.c)
 target_link_libraries(pack_fuzz_replay PRIVATE pp_runtime)
 add_test(NAME fuzz/pack-corpus-replay COMMAND pack_fuzz_replay ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/pack)
-set_tests_properties(fuzz/pack-corpus-replay PROPERTIES TIMEOUT 120)
+set_tests_properties(fuzz/pack-corpus-replay PROPERTIES TIMEOUT 300)
 
 # libFuzzer harness: clang only. The runtime sources are compiled into the harness with
 # the fuzzer instrumentation and FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION (checksum

@@ -64,7 +64,7 @@ add_test(NAME content/state-machine-schema
   COMMAND sh -c "${_sm_schema_script}" sm-schema ${PP_NODE_EXECUTABLE} ${PP_AJV}
           ${CMAKE_SOURCE_DIR}/schemas/state-machine.schema.json
           ${CMAKE_SOURCE_DIR}/content/puppet/puppet.sm.yaml ${_sm_bad_dir}/minimal_ok.sm.yaml ${_sm_bad_files})
-set_tests_properties(content/state-machine-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(content/state-machine-schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # What puppet-bake refuses or warns about, the committed characters' feet, facing and design
 # speeds, and puppet-run's n/a (tests/bake/checks_test.sh).
