@@ -246,6 +246,69 @@ static pp_result bind_loco(pp_character_def *def, const char *pack_name, uint32_
     return PP_OK;
 }
 
+/* Joint roles for the legs: the pack's (META roles:), else guessed from the names. */
+static void leg_roles(const pp_character_def *def, uint8_t *roles) {
+    uint64_t msize = 0;
+    const char *meta = (const char *)pp_pack_section(def->pack, PP_SECTION_META, &msize);
+    pp_diag md = {0};
+    if (!meta || pp_roles_from_meta(meta, (size_t)msize, def->skeleton->joint_count, roles, &md) != PP_OK)
+        pp_roles_guess(def->skeleton, roles);
+}
+
+static bool leg_lengths_ok(float thigh, float shin) {
+    const float leg = thigh + shin;
+    return thigh > 1e-4f * leg + 1e-6f && shin > 1e-4f * leg + 1e-6f && fminf(thigh, shin) > 0.2f * fmaxf(thigh, shin);
+}
+
+/* Foot f's chain (root first) and its leg: the foot's parent and grandparent when they
+ * make a leg; otherwise, when no shin is above the foot (an IK-target foot), the thigh >
+ * shin pair (roles) whose knee stands over the foot in the rest pose (rm: model space),
+ * not taken by another foot, the foot's rest position as the end of the shin. */
+static void find_leg(pp_character_def *def, uint32_t f, const pp_mat4 *rm, const uint8_t *roles) {
+    const pp_skeleton *sk = def->skeleton;
+    uint32_t len = 0;
+    for (int32_t j = (int32_t)def->feet[f]; j >= 0 && len < FOOT_CHAIN_MAX; j = sk->parents[j]) ++len;
+    def->foot_chain_len[f] = len;
+    int32_t j = (int32_t)def->feet[f];
+    for (uint32_t i = len; i-- > 0; j = sk->parents[j]) def->foot_chain[f][i] = (uint16_t)j;
+    def->leg_ok[f] = def->foot_detached[f] = false;
+    if (len >= FOOT_CHAIN_MAX) return;
+    const pp_vec3 foot = pp_mat4_translation(&rm[def->feet[f]]);
+    if (len >= 3) {
+        const uint16_t hip = def->foot_chain[f][len - 3], knee = def->foot_chain[f][len - 2];
+        const float thigh = pp_v3_len(pp_v3_sub(pp_mat4_translation(&rm[knee]), pp_mat4_translation(&rm[hip])));
+        const float shin = pp_v3_len(pp_v3_sub(foot, pp_mat4_translation(&rm[knee])));
+        def->leg_hip[f] = hip;
+        def->leg_knee[f] = knee;
+        def->leg_length[f] = thigh + shin;
+        def->leg_ok[f] = leg_lengths_ok(thigh, shin);
+    }
+    bool shin_above = false;
+    for (uint32_t i = 0; i + 1 < len; ++i) shin_above = shin_above || roles[def->foot_chain[f][i]] == PP_ROLE_SHIN;
+    if (def->leg_ok[f] || shin_above) return;
+    float best = INFINITY;
+    for (uint32_t k = 0; k < sk->joint_count; ++k) {
+        const int32_t p = sk->parents[k];
+        if (roles[k] != PP_ROLE_SHIN || p < 0 || roles[p] != PP_ROLE_THIGH) continue;
+        bool taken = false;
+        for (uint32_t g = 0; g < f; ++g) taken = taken || (def->leg_ok[g] && def->leg_knee[g] == k);
+        if (taken) continue;
+        const pp_vec3 kp = pp_mat4_translation(&rm[k]), hp = pp_mat4_translation(&rm[p]);
+        const float thigh = pp_v3_len(pp_v3_sub(kp, hp)), shin = pp_v3_len(pp_v3_sub(foot, kp));
+        const float across = hypotf(kp.x - foot.x, kp.z - foot.z);
+        /* the knee over the foot: above it, less than 0.8 of the shin away across
+         * (Quaternius' rest pose bends the knee 0.57 of the shin forward) */
+        if (!(kp.y > foot.y) || !(across < 0.8f * shin) || !leg_lengths_ok(thigh, shin)) continue;
+        if (across < best) {
+            best = across;
+            def->leg_hip[f] = (uint16_t)p;
+            def->leg_knee[f] = (uint16_t)k;
+            def->leg_length[f] = thigh + shin;
+            def->leg_ok[f] = def->foot_detached[f] = true;
+        }
+    }
+}
+
 pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
                                   const pp_character_def_desc *desc_or_null,
                                   pp_character_def **out_def, pp_diag *diag) {
@@ -357,31 +420,22 @@ pp_result pp_character_def_create(const pp_pack *pack, const pp_sm_def *sm,
                     def->feet[def->foot_count++] = j;
             }
         }
-    for (uint32_t f = 0; f < def->foot_count; ++f) {
-        uint32_t len = 0;
-        for (int32_t j = (int32_t)def->feet[f]; j >= 0 && len < FOOT_CHAIN_MAX; j = sk->parents[j]) ++len;
-        def->foot_chain_len[f] = len;
-        int32_t j = (int32_t)def->feet[f];
-        for (uint32_t i = len; i-- > 0; j = sk->parents[j]) def->foot_chain[f][i] = (uint16_t)j;
-        /* a leg: foot <- knee <- hip, measured in the rest pose's model space */
-        def->leg_ok[f] = false;
-        if (len >= 3 && len < FOOT_CHAIN_MAX) {
-            pp_vec3 pos[FOOT_CHAIN_MAX];
-            pp_quat rot = pp_quat_identity();
-            pp_vec3 scl = pp_v3(1, 1, 1), p = pp_v3(0, 0, 0);
-            for (uint32_t i = 0; i < len; ++i) {
-                const pp_transform *t = &sk->rest[def->foot_chain[f][i]];
-                p = pp_v3_add(p, pp_quat_rotate(rot, pp_v3_mul(scl, t->translation)));
-                rot = pp_quat_mul(rot, t->rotation);
-                scl = pp_v3_mul(scl, t->scale);
-                pos[i] = p;
-            }
-            float thigh = pp_v3_len(pp_v3_sub(pos[len - 2], pos[len - 3]));
-            float shin = pp_v3_len(pp_v3_sub(pos[len - 1], pos[len - 2]));
-            def->leg_length[f] = thigh + shin;
-            def->leg_ok[f] = thigh > 1e-4f * def->leg_length[f] + 1e-6f && shin > 1e-4f * def->leg_length[f] + 1e-6f &&
-                             fminf(thigh, shin) > 0.2f * fmaxf(thigh, shin);
+    {
+        /* the rest pose in model space and the joint roles: the legs of detached feet */
+        pp_mat4 *rm = (pp_mat4 *)pp_alloc(&a, sizeof(pp_mat4) * sk->joint_count, 64);
+        uint8_t *roles = (uint8_t *)pp_alloc(&a, sk->joint_count ? sk->joint_count : 1u, 16);
+        if (!rm || !roles) {
+            if (rm) pp_free(&a, rm);
+            if (roles) pp_free(&a, roles);
+            r = pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory");
+            goto fail;
         }
+        pp_local_to_model_job rjob = {sk, sk->rest, rm, sk->joint_count, NULL};
+        pp_local_to_model_run(&rjob);
+        leg_roles(def, roles);
+        for (uint32_t f = 0; f < def->foot_count; ++f) find_leg(def, f, rm, roles);
+        pp_free(&a, roles);
+        pp_free(&a, rm);
     }
     /* rest pose in model space: bounds and the pelvis height */
     {
@@ -860,6 +914,14 @@ static void inert_apply(pp_character *ch, float t) {
  * skinned pose and frame.world are the IK'd pose; frame.foot_world stays the animation's
  * (the mapping comparisons), frame.foot_world_final is the output. */
 #define FOOT_RELEASE 0.15f
+/* A joint's world rotation: the root's and the local rotations down to it (uniform scale). */
+static pp_quat world_rotation(const pp_character *ch, const pp_transform *rt, uint32_t joint) {
+    uint32_t path[FOOT_CHAIN_MAX], n = 0;
+    for (int32_t j = (int32_t)joint; j >= 0 && n < FOOT_CHAIN_MAX; j = ch->def->skeleton->parents[j]) path[n++] = (uint32_t)j;
+    pp_quat g = rt->rotation;
+    while (n-- > 0) g = pp_quat_mul(g, ch->local[path[n]].rotation);
+    return g;
+}
 static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform *rt, const pp_mat4 *root_m, float dt) {
     const pp_character_def *def = ch->def;
     const pp_skeleton *sk = def->skeleton;
@@ -910,34 +972,45 @@ static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform 
             target = pp_v3_add(anim, pp_v3_scale(ch->foot_release_offset[k], x / len));
         }
         if (pp_v3_len(pp_v3_sub(target, anim)) < 1e-5f) continue;
-        /* world rotations along the chain (uniform scale: rotations compose as quaternions) */
-        const uint32_t len = def->foot_chain_len[k];
-        const uint16_t *chain = def->foot_chain[k];
-        pp_quat g = rt->rotation, g_hip_parent = rt->rotation, g_hip = g, g_knee = g, g_foot = g;
-        for (uint32_t i = 0; i < len; ++i) {
-            g = pp_quat_mul(g, ch->local[chain[i]].rotation);
-            if (i == len - 4) g_hip_parent = g;
-            if (i == len - 3) g_hip = g;
-            if (i == len - 2) g_knee = g;
-            if (i == len - 1) g_foot = g;
-        }
-        const uint32_t hip = chain[len - 3], knee = chain[len - 2], foot = chain[len - 1];
+        /* world rotations of the leg (uniform scale: rotations compose as quaternions) */
+        const uint32_t hip = def->leg_hip[k], knee = def->leg_knee[k], foot = def->feet[k];
+        const bool detached = def->foot_detached[k];
+        const int32_t hip_parent = sk->parents[hip];
+        const pp_quat g_hip_parent = hip_parent >= 0 ? world_rotation(ch, rt, (uint32_t)hip_parent) : rt->rotation;
+        const pp_quat g_hip = pp_quat_mul(g_hip_parent, ch->local[hip].rotation);
+        const pp_quat g_knee = pp_quat_mul(g_hip, ch->local[knee].rotation);
+        const pp_quat g_foot = detached ? world_rotation(ch, rt, foot) : pp_quat_mul(g_knee, ch->local[foot].rotation);
+        pp_quat foot_scratch = ch->local[foot].rotation;
         pp_vec3 fwd = pp_quat_rotate(rt->rotation, pp_v3(0, 0, 1));
         float reach_err = 0.0f;
+        /* a detached foot is not the knee's child: the IK bends the leg to the foot's
+         * point and the foot is moved below (keep_end_rotation off, its rotation kept) */
         pp_ik_two_bone_job ik = {pp_mat4_translation(&ch->world[hip]), pp_mat4_translation(&ch->world[knee]),
-                                 anim, g_hip, g_knee, g_foot, g_hip_parent, target, fwd, 0.995f, true,
-                                 &ch->local[hip].rotation, &ch->local[knee].rotation, &ch->local[foot].rotation};
+                                 anim, g_hip, g_knee, g_foot, g_hip_parent, target, fwd, 0.995f, !detached,
+                                 &ch->local[hip].rotation, &ch->local[knee].rotation,
+                                 detached ? &foot_scratch : &ch->local[foot].rotation};
         if (pp_ik_two_bone(&ik, &reach_err) != PP_OK) continue;
         changed = true;
-        if (reach_err > 0.0f && f->foot_contact[k]) {
-            /* slide the lock to the reachable point along the line from the hip */
+        pp_vec3 reached = target;
+        if (reach_err > 0.0f) {
+            /* the reachable point along the line from the hip; a planted foot's lock slides there */
             pp_vec3 hp = ik.a, d = pp_v3_sub(target, hp);
             float l = pp_v3_len(d);
             if (l > 0.0f) {
-                pp_vec3 reach = pp_v3_add(hp, pp_v3_scale(d, (l - reach_err) / l));
-                ch->foot_lock[k].x = reach.x;
-                ch->foot_lock[k].z = reach.z;
+                reached = pp_v3_add(hp, pp_v3_scale(d, (l - reach_err) / l));
+                if (f->foot_contact[k]) {
+                    ch->foot_lock[k].x = reached.x;
+                    ch->foot_lock[k].z = reached.z;
+                }
             }
+        }
+        if (detached) {
+            /* the foot itself goes to the end of the bent leg: its local translation in its
+             * parent's frame (the parent is not in the leg: its world matrix stands) */
+            const int32_t fp = sk->parents[foot];
+            pp_mat4 inv;
+            if (pp_mat4_inverse(fp >= 0 ? &ch->world[fp] : root_m, &inv))
+                ch->local[foot].translation = pp_mat4_point(&inv, reached);
         }
     }
     if (!changed) return;
@@ -948,11 +1021,12 @@ static void foot_ik(pp_character *ch, pp_character_frame *f, const pp_transform 
     uint32_t first = n;
     for (uint32_t k = 0; k < def->foot_count; ++k)
         if (def->leg_ok[k]) {
-            uint32_t hip = def->foot_chain[k][def->foot_chain_len[k] - 3];
-            if (hip < n) {
-                dirty[hip] = 1;
-                if (hip < first) first = hip;
-            }
+            const uint32_t roots[2] = {def->leg_hip[k], def->feet[k]};
+            for (uint32_t i = 0; i < (def->foot_detached[k] ? 2u : 1u); ++i)
+                if (roots[i] < n) {
+                    dirty[roots[i]] = 1;
+                    if (roots[i] < first) first = roots[i];
+                }
         }
     for (uint32_t j = first; j < n; ++j) {
         const int32_t p = sk->parents[j];

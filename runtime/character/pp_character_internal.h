@@ -81,9 +81,14 @@ struct pp_character_def {
     /* each foot's chain, root first (stride matching blends only these joints) */
     uint16_t foot_chain[PP_CHARACTER_MAX_FEET][FOOT_CHAIN_MAX];
     uint32_t foot_chain_len[PP_CHARACTER_MAX_FEET];
-    /* foot IK: the foot's parent (knee) and grandparent (hip) form a leg with bones of
-     * non-zero length; false for rigs whose feet are IK targets parented elsewhere */
+    /* foot IK: the leg's hip (thigh) and knee (shin) joints, bones of non-zero length.
+     * Usually the foot's grandparent and parent; for rigs whose feet are IK targets
+     * parented elsewhere (Quaternius: Foot.L under Root, UpperLeg.L > LowerLeg.L under
+     * the body) the leg is the thigh > shin pair whose knee stands over the foot in the
+     * rest pose, foot_detached set: the IK bends that leg and moves the foot itself. */
     bool leg_ok[PP_CHARACTER_MAX_FEET];
+    bool foot_detached[PP_CHARACTER_MAX_FEET];
+    uint16_t leg_hip[PP_CHARACTER_MAX_FEET], leg_knee[PP_CHARACTER_MAX_FEET];
     float leg_length[PP_CHARACTER_MAX_FEET];
     pp_aabb local_bounds;                /* around the root, rest pose, symmetric in x/z */
     int32_t ragdoll_state;               /* first ragdoll state (its params configure the physics), -1 */

@@ -8,8 +8,10 @@
 # animation, cm/s; lookup / baseline / thresholds):
 #   KayKit Knight   0.4-2.5 m/s   4.00 / 28.40 (7.1x) / 5.16 (1.29x); after foot IK 0.49 / 23.72 / 0.64
 #   KayKit medium   0.4-2.5 m/s   3.44 / 24.74 (7.2x) / 3.98 (1.16x); after foot IK 0.48 / 19.90 / 0.62
-#   Quaternius      0.8-3.8 m/s   8.17 / 24.17 (3.0x) / 12.67 (1.55x); no leg chain for the IK
-#   RobotExpressive 1.5-5.8 m/s  15.40 / 16.32 (1.06x) / 36.25 (2.35x); no leg chain for the IK
+#   Quaternius      0.8-3.8 m/s   8.17 / 24.17 (3.0x) / 12.67 (1.55x); after foot IK 2.87 / 13.39 / 5.76
+#   RobotExpressive 1.5-5.8 m/s  15.40 / 16.32 (1.06x) / 36.25 (2.35x); after foot IK 6.20 / 2.99 / 17.89
+# (Quaternius and RobotExpressive have IK-target feet: Foot.L under the root, the leg
+# UpperLeg.L > LowerLeg.L under the body; the foot IK bends that leg and moves the foot)
 # The Knight carries the target (5x against the baseline, better than
 # thresholds) and its delivered speed, the median per hold, must be within 4% of the
 # requested one (measured within 0.7%). The other bounds sit under the figures with a
@@ -73,9 +75,9 @@ if [[ -f $data/kaykit-rig-medium/mannequin/manny_med_mod.gltf ]]; then
 fi
 if [[ -f $data/quaternius-character/Character.glb ]]; then
   sweep quaternius quaternius.bake.yaml 0.8,1.8,2.8,3.8
-  check quaternius "look * 2.5 <= base; look * 1.35 <= thr"
+  check quaternius "look * 2.5 <= base; look * 1.35 <= thr; fl < 0.5 * look"
 fi
 if [[ -f $data/robot-expressive/RobotExpressive.glb ]]; then
   sweep robot robot.bake.yaml 1.5,3,4.5,5.8
-  check robot "look <= base; look * 2.0 <= thr; mono == 1.0; m['lookup']['speed_error_mean_pct'] < m['thresholds']['speed_error_mean_pct']"
+  check robot "look <= base; look * 2.0 <= thr; mono == 1.0; fl < 0.6 * look; m['lookup']['speed_error_mean_pct'] < m['thresholds']['speed_error_mean_pct']"
 fi
