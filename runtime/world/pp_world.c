@@ -197,6 +197,37 @@ pp_result pp_world_throw(pp_world *w, uint32_t object, pp_vec3 velocity) {
 }
 
 #define GRAVITY 9.81f
+#define WALL_RESTITUTION 0.3f   /* the share of the speed into a box side that comes back */
+
+/* Keeps object o out of the static boxes' sides and undersides: when it overlaps a box
+ * (its bounding box against the box) and its bottom was not above the box's top at
+ * `before` (landing on a top is rest_height's), it is pushed out along the axis of least
+ * penetration (x, z, or down when it came from below) and its velocity along that axis
+ * turns back with WALL_RESTITUTION. Returns whether it touched a box. */
+static bool push_out_of_boxes(const pp_world *w, pp_world_object *o, pp_vec3 before) {
+    const float hy = half_height(o);
+    const float hx = o->shape == PP_SHAPE_SPHERE ? o->radius : fmaxf(o->half_extents.x, o->half_extents.z);
+    bool hit = false;
+    for (uint32_t b = 0; b < w->box_count; ++b) {
+        const pp_aabb *a = &w->boxes[b];
+        const pp_vec3 p = o->position;
+        if (p.x + hx <= a->min.x || p.x - hx >= a->max.x || p.z + hx <= a->min.z || p.z - hx >= a->max.z ||
+            p.y + hy <= a->min.y || p.y - hy >= a->max.y)
+            continue;
+        if (before.y - hy >= a->max.y - 1e-4f) continue;   /* coming down onto its top */
+        const float px0 = p.x + hx - a->min.x, px1 = a->max.x - (p.x - hx);
+        const float pz0 = p.z + hx - a->min.z, pz1 = a->max.z - (p.z - hx);
+        const float pdown = before.y + hy <= a->min.y + 1e-4f ? p.y + hy - a->min.y : INFINITY;
+        float m = fminf(fminf(px0, px1), fminf(fminf(pz0, pz1), pdown));
+        if (m == px0) { o->position.x -= px0; if (o->velocity.x > 0.0f) o->velocity.x *= -WALL_RESTITUTION; }
+        else if (m == px1) { o->position.x += px1; if (o->velocity.x < 0.0f) o->velocity.x *= -WALL_RESTITUTION; }
+        else if (m == pz0) { o->position.z -= pz0; if (o->velocity.z > 0.0f) o->velocity.z *= -WALL_RESTITUTION; }
+        else if (m == pz1) { o->position.z += pz1; if (o->velocity.z < 0.0f) o->velocity.z *= -WALL_RESTITUTION; }
+        else { o->position.y -= pdown; if (o->velocity.y > 0.0f) o->velocity.y *= -WALL_RESTITUTION; }
+        hit = true;
+    }
+    return hit;
+}
 
 void pp_world_step(pp_world *w, float dt) {
     assert(w);
@@ -219,6 +250,7 @@ void pp_world_step(pp_world *w, float dt) {
         const pp_vec3 before = o->position;
         o->velocity.y -= GRAVITY * dt;
         o->position = pp_v3_add(o->position, pp_v3_scale(o->velocity, dt));
+        push_out_of_boxes(w, o, before);    /* a throw into a box's side bounces off it */
         /* landed when its bottom passes its support's top (searched from where it was) */
         pp_vec3 now = o->position;
         o->position = pp_v3(now.x, fmaxf(before.y, now.y), now.z);
@@ -294,7 +326,12 @@ pp_result pp_world_roll(pp_world *w, uint32_t object, pp_vec3 disp) {
     o->rotation = pp_quat_normalize(pp_quat_mul(pp_quat_axis_angle(axis, angle), o->rotation));
     o->radius = r1;
     o->half_extents = pp_v3(r1, r1, r1);
+    const pp_vec3 before = o->position;
     o->position = pp_v3(o->position.x + disp.x, w->floor_y + r1, o->position.z + disp.z);
+    /* a ball rolled into a box stops at its side */
+    const pp_vec3 v0 = o->velocity;
+    push_out_of_boxes(w, o, pp_v3(before.x, w->floor_y + r1, before.z));
+    o->velocity = v0;
     o->rolled += d;
     return PP_OK;
 }

@@ -112,8 +112,9 @@ void pp_world_follow(pp_world *world, uint32_t object, pp_vec3 joint_position, p
  * there, balanced). */
 void pp_world_put_down(pp_world *world, uint32_t object);
 /* Lets go with a velocity (a throw): it flies (gravity 9.81 m/s^2, no drag, no spin)
- * until pp_world_step lands it on its support (as pp_world_put_down; walls of boxes are
- * not hit on the way). PP_ERR_INVALID_ARGUMENT for a bad index or a non-finite velocity. */
+ * until pp_world_step lands it on its support (as pp_world_put_down); the sides and
+ * undersides of boxes stop it (it bounces back with 0.3 of the speed into the side, and
+ * never passes through). PP_ERR_INVALID_ARGUMENT for a bad index or a non-finite velocity. */
 pp_result pp_world_throw(pp_world *world, uint32_t object, pp_vec3 velocity);
 /* Advances what moves by itself: thrown objects fly and land; an object whose support
  * went away (held, thrown, rolled from under it) falls. dt > 0. The host calls it once per
@@ -176,6 +177,7 @@ void pp_world_grab_end(pp_world *world, pp_world_grab *grab);
  *   No slipping: the rotation angle is the integral of ds / r(s), in closed form
  *   2 (r1 - r0) / growth while it grows, plus the distance / max_radius once capped; the
  *   axis is up x direction. The centre rises with the radius (resting on the floor).
+ *   A box's side stops the ball (it is pushed out of the box: it never goes through).
  * PP_ERR_INVALID_ARGUMENT for a bad index, a prop, a held ball or a non-finite input. */
 pp_result pp_world_roll(pp_world *world, uint32_t object, pp_vec3 displacement);
 /* Sets the stick's floor_y, boxes and box_count to the world's (the rest untouched). */

@@ -496,6 +496,36 @@ static void test_grab(void) {
     pp_scene_destroy(s);
 }
 
+/* Thrown at the table's side (x = 1, top 0.75) from (0, 0.3, 0) with (4, 1, 0) m/s: the ball
+ * (r 0.2) reaches x 0.8 at t = 0.2 s, at height 0.3 + 0.2 - 0.196 = 0.304 (under the top):
+ * it bounces back with 0.3 of its speed (1.2 m/s) and lands on the floor in front of the
+ * table, never inside it; rolled into the side it stops there. */
+static void test_walls(void) {
+    pp_scene *s = load();
+    if (!s) return;
+    pp_world w;
+    pp_world_init(&w, s);
+    w.objects[0].position = pp_v3(0.0f, 0.3f, 0.0f);
+    PP_CHECK_EQ_INT(pp_world_throw(&w, 0, pp_v3(4.0f, 1.0f, 0.0f)), PP_OK);
+    float max_x = -1e9f;
+    int steps = 0;
+    while (w.objects[0].flying && steps < 6000) {
+        pp_world_step(&w, 1.0f / 600.0f);
+        if (w.objects[0].position.x > max_x) max_x = w.objects[0].position.x;
+        ++steps;
+    }
+    printf("  thrown at the table's side: farthest centre x %.4f (the side at 1, r 0.2), landed at x %.4f y %.4f, "
+           "vx after %.3f\n", (double)max_x, (double)w.objects[0].position.x, (double)w.objects[0].position.y,
+           (double)w.objects[0].velocity.x);
+    PP_CHECK(max_x <= 0.8f + 1e-4f);
+    PP_CHECK(!w.objects[0].flying && fabsf(w.objects[0].position.y - 0.2f) < 1e-6f && w.objects[0].position.x < 0.8f);
+    /* rolled 1 m towards the table from x 0: it stops with its surface on the side */
+    w.objects[0].position = pp_v3(0.0f, 0.2f, 0.0f);
+    PP_CHECK_EQ_INT(pp_world_roll(&w, 0, pp_v3(1.0f, 0.0f, 0.0f)), PP_OK);
+    PP_CHECK(w.objects[0].position.x + w.objects[0].radius <= 1.0f + 1e-5f);
+    pp_scene_destroy(s);
+}
+
 int main(void) {
     PP_RUN(test_init);
     PP_RUN(test_nearest);
@@ -506,5 +536,6 @@ int main(void) {
     PP_RUN(test_add_object);
     PP_RUN(test_roll);
     PP_RUN(test_grab);
+    PP_RUN(test_walls);
     return pp_test_finish();
 }
