@@ -118,6 +118,7 @@ set(PP_WEB_EXPORTS _malloc _free _pp_web_create _pp_web_destroy _pp_web_error _p
     _pp_web_pointing _pp_web_size_scale _pp_web_load_meshes _pp_web_mesh_count _pp_web_mesh_vertex_count
     _pp_web_mesh_index_count _pp_web_mesh_positions _pp_web_mesh_normals _pp_web_mesh_uvs _pp_web_mesh_joints
     _pp_web_mesh_weights _pp_web_mesh_colors _pp_web_mesh_indices _pp_web_mesh_rigid_joint _pp_web_mesh_texture
+    _pp_web_texture_count _pp_web_texture_png _pp_web_texture_png_size _pp_web_texture_width _pp_web_texture_height
     _pp_web_metrics_enable _pp_web_metrics)
 string(REPLACE ";" "," _exports "${PP_WEB_EXPORTS}")
 set(_site ${CMAKE_BINARY_DIR}/site)

@@ -482,6 +482,66 @@ MESH_FIELD(rigid_joint, int32_t, m->rigid_joint, -1)
 MESH_FIELD(texture, int32_t, m->texture, -1)
 #undef MESH_FIELD
 
+/* ---- textures (TEXR) ------------------------------------------------------------------ */
+
+/* The section's bytes and its record count (0 when absent or not version 1). */
+static uint32_t texr(const pp_web *w, const uint8_t **bytes, uint64_t *size) {
+    *bytes = NULL;
+    *size = 0;
+    if (!w || !w->pack) return 0;
+    const uint8_t *b = (const uint8_t *)pp_pack_section(w->pack, PP_SECTION_TEXTURE, size);
+    if (!b || *size < 8 || pp_rd_u32le(b) != 1u) return 0;
+    *bytes = b;
+    const uint32_t n = pp_rd_u32le(b + 4);
+    return n > 4096u ? 4096u : n;
+}
+/* Record i: its header at *hdr and PNG bytes at *png (size *n); false when it does not fit. */
+static bool texr_record(const pp_web *w, uint32_t i, const uint8_t **hdr, const uint8_t **png, uint32_t *n) {
+    const uint8_t *b;
+    uint64_t size;
+    const uint32_t count = texr(w, &b, &size);
+    if (i >= count) return false;
+    uint64_t off = 8;
+    for (uint32_t k = 0;; ++k) {
+        if (size - off < 16) return false;
+        const uint32_t len = pp_rd_u32le(b + off + 12);
+        if ((uint64_t)len > size - off - 16) return false;
+        if (k == i) {
+            *hdr = b + off;
+            *png = b + off + 16;
+            *n = len;
+            return true;
+        }
+        off += 16 + (((uint64_t)len + 3u) & ~(uint64_t)3u);
+        if (off > size) return false;
+    }
+}
+uint32_t pp_web_texture_count(const pp_web *w) {
+    const uint8_t *b;
+    uint64_t size;
+    return texr(w, &b, &size);
+}
+const uint8_t *pp_web_texture_png(const pp_web *w, uint32_t i) {
+    const uint8_t *h, *p;
+    uint32_t n;
+    return texr_record(w, i, &h, &p, &n) ? p : NULL;
+}
+uint32_t pp_web_texture_png_size(const pp_web *w, uint32_t i) {
+    const uint8_t *h, *p;
+    uint32_t n;
+    return texr_record(w, i, &h, &p, &n) ? n : 0u;
+}
+uint32_t pp_web_texture_width(const pp_web *w, uint32_t i) {
+    const uint8_t *h, *p;
+    uint32_t n;
+    return texr_record(w, i, &h, &p, &n) ? pp_rd_u32le(h) : 0u;
+}
+uint32_t pp_web_texture_height(const pp_web *w, uint32_t i) {
+    const uint8_t *h, *p;
+    uint32_t n;
+    return texr_record(w, i, &h, &p, &n) ? pp_rd_u32le(h + 4) : 0u;
+}
+
 /* ---- metrics ------------------------------------------------------------------------- */
 
 void pp_web_metrics_enable(pp_web *w, int on) {

@@ -139,6 +139,19 @@ const uint32_t *pp_web_mesh_indices(const pp_web *w, uint32_t mesh);  /* [indice
 int32_t pp_web_mesh_rigid_joint(const pp_web *w, uint32_t mesh);      /* -1: skinned */
 int32_t pp_web_mesh_texture(const pp_web *w, uint32_t mesh);          /* -1: none */
 
+/* The pack's base-colour textures (TEXR section, bake/pp_bake.h: u32 version 1, u32 count,
+ * per texture u32 width, height, channels, png_size, the PNG bytes padded to 4), for the
+ * page to decode with the browser's own PNG decoder (createImageBitmap). The section is
+ * untrusted: count is 0 without a section or with a header this build does not read;
+ * a record that does not fit in the section (and every later one) has png_size 0 and a
+ * NULL png. width/height are what the record says: the page checks the decoded image
+ * against them. index < pp_web_texture_count, else 0 / NULL. */
+uint32_t pp_web_texture_count(const pp_web *w);
+const uint8_t *pp_web_texture_png(const pp_web *w, uint32_t texture);
+uint32_t pp_web_texture_png_size(const pp_web *w, uint32_t texture);
+uint32_t pp_web_texture_width(const pp_web *w, uint32_t texture);
+uint32_t pp_web_texture_height(const pp_web *w, uint32_t texture);
+
 #ifdef __cplusplus
 }
 #endif

@@ -54,6 +54,16 @@ if(TARGET puppet-run)
             --run $<TARGET_FILE:puppet-run-nophysics> --trace ${CMAKE_SOURCE_DIR}/content/puppet/traces/jump_valid.trace
             --work ${CMAKE_BINARY_DIR}/test-tmp/web-browser)
   set_tests_properties(web/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE LABELS "browser;serial")
+  # the pack's textures on the page (the Knight from ../shared/data, baked here): drawn, and
+  # a bad texture record warned about and drawn in the flat colour
+  if(TARGET puppet-bake)
+    add_test(NAME web/textures
+      COMMAND ${PP_NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/web/textures_test.mjs
+              --bake $<TARGET_FILE:puppet-bake> --manifest ${CMAKE_SOURCE_DIR}/tests/bake/data/knight.bake.yaml
+              --sm ${CMAKE_SOURCE_DIR}/content/puppet/traces/locomotion_only.sm.yaml --site ${PP_WEB_BUILD_DIR}/site
+              --work ${CMAKE_BINARY_DIR}/test-tmp/web-textures)
+    set_tests_properties(web/textures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE LABELS "browser;serial")
+  endif()
   if(TEST runtime/character/bake_puppet)
     set_tests_properties(web/replay web/api PROPERTIES FIXTURES_REQUIRED character_puppet)
   endif()

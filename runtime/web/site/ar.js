@@ -30,7 +30,7 @@
   const REST = [0, 1.2, -1];          // the 3DoF phone (schemas/phone.md, web/phone/phone.js)
   const SKY = [0.70, 0.80, 0.90];
   const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false, frozen: false,
-                 place: null, states: [], frameMs: [], log: [], timing: {} };
+                 place: null, states: [], frameMs: [], log: [], timing: {}, textures: 0, warnings: [] };
   window.ppPage = {
     state: () => ({ mode: page.mode, why: page.why, frames: page.frames, steps: page.steps, error: page.error,
                     state: W ? str(M._pp_web_state_name(W)) : '', held: W ? !!M._pp_web_held(W) : false,
@@ -39,6 +39,7 @@
                     time: W ? M._pp_web_time(W) : 0, states: page.states.slice(), placed: page.placed,
                     place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length,
                     frameMs: page.frameMs.slice(-240), box: page.box, timing: page.timing,
+                    textures: page.textures, warnings: page.warnings.slice(),
                     root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
     log: () => page.log,
     // tests: stop stepping (the frame keeps being drawn), so that a screenshot and the
@@ -99,7 +100,7 @@
   const str = (p) => M.UTF8ToString(p);
 
   // ---- loading ----
-  let M = null, W = 0, gl = null, R = null, meshes = [];
+  let M = null, W = 0, gl = null, R = null, meshes = [], textures = [];
   async function bytes(url) {
     let r;
     try { r = await fetch(url); } catch (e) { throw new Error(`${url}: cannot fetch (${e.message})`); }
@@ -173,9 +174,43 @@
     R.parents = [];
     for (let j = 0; j < n; ++j) R.parents.push(M._pp_web_joint_parent(W, j));
   }
+  // The pack's base-colour textures (TEXR), PNG-decoded by the browser off the first frame's
+  // path: until one arrives its meshes are drawn in their flat colour. A texture that does
+  // not fit in its section, does not decode or decodes to other dimensions than its record
+  // says is left out with a warning (page.warnings), as puppet-view does.
+  function loadTextures() {
+    const n = M._pp_web_texture_count(W);
+    for (let t = 0; t < n; ++t) {
+      const ptr = M._pp_web_texture_png(W, t), size = M._pp_web_texture_png_size(W, t);
+      const w = M._pp_web_texture_width(W, t), h = M._pp_web_texture_height(W, t);
+      if (!ptr || !size) { page.warnings.push(`texture ${t}: its record does not fit in the TEXR section: flat colour`); continue; }
+      const png = new Blob([M.HEAPU8.slice(ptr, ptr + size)], { type: 'image/png' });
+      createImageBitmap(png, { imageOrientation: 'none', premultiplyAlpha: 'none', colorSpaceConversion: 'none' })
+        .then((img) => {
+          if (img.width !== w || img.height !== h)
+            throw new Error(`decodes to ${img.width} x ${img.height}, its record says ${w} x ${h}`);
+          const tex = gl.createTexture();
+          gl.activeTexture(gl.TEXTURE1);
+          gl.bindTexture(gl.TEXTURE_2D, tex);
+          gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+          gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, img);
+          gl.generateMipmap(gl.TEXTURE_2D);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.REPEAT);
+          gl.bindTexture(gl.TEXTURE_2D, null);
+          gl.activeTexture(gl.TEXTURE0);
+          textures[t] = tex;
+          page.textures++;
+        })
+        .catch((e) => page.warnings.push(`texture ${t}: ${e.message}: flat colour`));
+    }
+  }
   function uploadMesh(i) {
     const nv = M._pp_web_mesh_vertex_count(W, i), ni = M._pp_web_mesh_index_count(W, i);
-    const g = { vao: gl.createVertexArray(), count: ni, ibo: gl.createBuffer(), rigid: M._pp_web_mesh_rigid_joint(W, i) };
+    const g = { vao: gl.createVertexArray(), count: ni, ibo: gl.createBuffer(), rigid: M._pp_web_mesh_rigid_joint(W, i),
+                texture: M._pp_web_mesh_texture(W, i) };
     gl.bindVertexArray(g.vao);
     const attr = (loc, ptr, comps, type, heap, norm, integer) => {
       if (!ptr) { gl.disableVertexAttribArray(loc); return false; }
@@ -210,12 +245,18 @@
     gl.uniform4fv(s.u.u_flat, flat);
     gl.uniform1i(s.u.u_skin, 0);
     gl.uniform1i(s.u.u_tex, 1);
-    gl.uniform1i(s.u.u_has_tex, 0);
     gl.activeTexture(gl.TEXTURE0);
     gl.bindTexture(gl.TEXTURE_2D, R.skinTex);
     for (const g of meshes) {
       gl.bindVertexArray(g.vao);
-      if (!g.colors) gl.vertexAttrib4f(2, 0.85, 0.72, 0.55, 1.0); // the material beige (no textures here)
+      // glTF base colour = texture * vertex colour: white under a texture, the material
+      // beige on an untextured mesh without colours (puppet-view's rule)
+      const tex = g.uvs && g.texture >= 0 ? textures[g.texture] : null;
+      gl.uniform1i(s.u.u_has_tex, tex ? 1 : 0);
+      gl.activeTexture(gl.TEXTURE1);
+      gl.bindTexture(gl.TEXTURE_2D, tex);
+      gl.activeTexture(gl.TEXTURE0);
+      if (!g.colors) { if (tex) gl.vertexAttrib4f(2, 1, 1, 1, 1); else gl.vertexAttrib4f(2, 0.85, 0.72, 0.55, 1.0); }
       if (!g.normals) gl.vertexAttrib3f(1, 0, 1, 0);
       if (!g.uvs) gl.vertexAttrib2f(5, 0, 0);
       if (!g.skinned) { gl.vertexAttribI4ui(3, g.rigid >= 0 ? g.rigid : 0, 0, 0, 0); gl.vertexAttrib4f(4, 1, 0, 0, 0); }
@@ -617,6 +658,7 @@
     if (trace) load('trace', trace, traceUrl);
     if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
     createRenderer();
+    loadTextures();
     page.timing.renderer = performance.now();
     await chooseMode();
     requestAnimationFrame(screenFrame);
