@@ -56,6 +56,10 @@
  * the default state (cause PP_SM_CAUSE_UNEXPECTED) instead of guessing. The world
  * variables (object_distance, object_bearing, object_height, object_size, object_kind,
  * holding, box_contact) are written by pp_world_context_write (runtime/world/pp_world.h).
+ * Lengths and speeds (stick_speed, stick_height, vertical_velocity, ground_distance,
+ * object_distance, object_height, object_size) are in the pack's units: a character
+ * played at another scale (pp_character_desc.scale, a snowman's size) has them divided by
+ * its scale, so one machine serves every size (the character's lookup does the same).
  *
  * Errors (compiler-grade: "file:line:col: error: ...", codes stable)
  *   PP_ERR_PARSE     YAML syntax, expression syntax

@@ -1102,6 +1102,16 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
     pp_world_context wc;         /* no world: nothing near (see pp_world.h) */
     pp_world_character_context(ch->world_ref, ch->world_ref ? (int32_t)ch->world_slot : -1, ch->root, ch->yaw, &sc.bounds, &wc);
     pp_world_context_write(&wc, v);
+    if (ch->scale != 1.0f) {
+        /* the machine's lengths and speeds are the pack's (as the lookup's): a character at
+         * another size reads them divided by its scale, so the puppet's machine crouches,
+         * lifts and picks up a big snowman at the same proportions */
+        static const pp_sm_var lengths[] = {PP_SM_VAR_STICK_SPEED, PP_SM_VAR_STICK_HEIGHT, PP_SM_VAR_VERTICAL_VELOCITY,
+                                            PP_SM_VAR_GROUND_DISTANCE, PP_SM_VAR_OBJECT_DISTANCE,
+                                            PP_SM_VAR_OBJECT_HEIGHT, PP_SM_VAR_OBJECT_SIZE};
+        for (size_t i = 0; i < sizeof lengths / sizeof lengths[0]; ++i)
+            if (!(lengths[i] == PP_SM_VAR_OBJECT_DISTANCE && v[lengths[i]] >= PP_WORLD_FAR)) v[lengths[i]] /= ch->scale;
+    }
     double t1 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_STICK] += t1 - t0;
     /* 3. state machine */

@@ -211,12 +211,15 @@ static void test_directions_and_heights(void) {
 
 /* A character played at another size than its pack (pp_character_desc.scale: a snowman of
  * another size) picks things up too: the logics' world pose carries the scale
- * (pp_logic_root_matrix), so the hands reach the grab point. The puppet at 0.8 and 1.4,
- * the whole scene (phone path, ball, its distance and radius) scaled with it, 8 bearings
- * at the floor; the acceleration bound is the locomotion's own at that size. */
+ * (pp_logic_root_matrix), so the hands reach the grab point, and the machine's lengths
+ * are the pack's (pp_sm.h: a scaled character reads them divided by its scale). The puppet
+ * at 0.5, 0.8, 1.4 and 2, the whole scene (phone path, ball, its distance and radius)
+ * scaled with it, 8 bearings at the floor; the acceleration bound is the locomotion's own
+ * at that size. (With the machine's lengths in metres, 2 failed: the phone lowered to
+ * 1.2 m stays above crouch_height 0.9 m, so the puppet never crouched to pick up.) */
 static void test_scaled_grasps(void) {
-    static const float scales[2] = {0.8f, 1.4f};
-    for (int si = 0; si < 2; ++si) {
+    static const float scales[4] = {0.5f, 0.8f, 1.4f, 2.0f};
+    for (int si = 0; si < 4; ++si) {
         g_scale = scales[si];
         const float r = 0.06f * g_scale, dist = 0.35f * g_scale;
         float worst = 0.0f, worst_accel = 0.0f;
