@@ -53,13 +53,19 @@ set(CMAKE_CXX_FLAGS_RELEASE "${PP_WEB_OPT} -DNDEBUG")
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
+# Draco and libyaml run once, at load: built for size. The browser compiles a module's
+# functions lazily, on their first call, on the main thread, so that the first mesh decode
+# pays for compiling the decoder: at -O3 (inlined, unrolled) that was most of the 0.4 s
+# between the pack's arrival and its meshes (tests/web/first_frame.mjs).
+set(PP_WEB_DEPS_OPT "-Os" CACHE STRING "emcc optimisation flags of Draco's decoder and libyaml (load-time code)")
+separate_arguments(_deps_opt UNIX_COMMAND "${PP_WEB_DEPS_OPT}")
 # libyaml 0.2.5 from Debian's source package (third-party: its own warnings are not ours).
 file(GLOB PP_YAML_SOURCES ${PP_YAML_SOURCE_DIR}/src/*.c)
 add_library(pp_yaml STATIC ${PP_YAML_SOURCES})
 target_include_directories(pp_yaml PUBLIC ${PP_YAML_SOURCE_DIR}/include)
 target_compile_definitions(pp_yaml PUBLIC YAML_DECLARE_STATIC
   PRIVATE YAML_VERSION_MAJOR=0 YAML_VERSION_MINOR=2 YAML_VERSION_PATCH=5 YAML_VERSION_STRING="0.2.5")
-target_compile_options(pp_yaml PRIVATE -w)
+target_compile_options(pp_yaml PRIVATE -w ${_deps_opt})
 
 # Draco 1.5.5's decoder (third-party, its warnings are not ours): the mesh, point-cloud and
 # attribute decoders, entropy and bit coders, core, metadata; features as Debian's build
@@ -79,13 +85,14 @@ configure_file(${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h.in
                ${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h COPYONLY)
 add_library(pp_draco_lib STATIC ${PP_DRACO_SOURCES})
 target_include_directories(pp_draco_lib PUBLIC ${PP_DRACO_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/draco-features)
-target_compile_options(pp_draco_lib PRIVATE -w)
+target_compile_options(pp_draco_lib PRIVATE -w ${_deps_opt})
 # the runtime's shim. emscripten builds without exception catching (smaller, faster): Draco
 # reports errors through its Status, not exceptions; what is left is std::bad_alloc, which
 # here aborts the module (the page then shows "the WebAssembly module aborted") instead of
 # becoming PP_ERR_OUT_OF_MEMORY as natively.
 add_library(pp_web_draco STATIC ${PP_SOURCE_DIR}/runtime/draco/pp_draco.cc)
 target_include_directories(pp_web_draco PRIVATE ${PP_SOURCE_DIR}/runtime ${PP_SOURCE_DIR}/runtime/draco)
+target_compile_options(pp_web_draco PRIVATE ${_deps_opt})
 target_link_libraries(pp_web_draco PUBLIC pp_draco_lib)
 
 set(PP_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes

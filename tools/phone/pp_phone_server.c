@@ -552,6 +552,9 @@ pp_result pp_phone_server_create(const pp_phone_server_desc *desc, pp_phone_serv
     info.alpn = "http/1.1"; /* WebSocket upgrades the classic way on every browser */
     info.ssl_cert_filepath = s->cert;
     info.ssl_private_key_filepath = s->key;
+    /* a file is sent a buffer per writable callback: lws's default 4 kB took 125 rounds of
+     * the caller's service loop for the page's 0.5 MB module (0.3 s in the browser) */
+    info.pt_serv_buf_size = 64 * 1024;
     info.user = s;
     s->ctx = lws_create_context(&info);
     if (!s->ctx) {

@@ -31,6 +31,9 @@
   const SKY = [0.70, 0.80, 0.90];
   const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false, frozen: false,
                  place: null, states: [], frameMs: [], log: [], timing: {} };
+  // the loading phases, milliseconds after navigation start (tests/web/first_frame.mjs)
+  const mark = (k) => { if (!(k in page.timing)) { page.timing[k] = performance.now(); performance.mark(`pp:${k}`); } };
+  mark('script');
   window.ppPage = {
     state: () => ({ mode: page.mode, why: page.why, frames: page.frames, steps: page.steps, error: page.error,
                     state: W ? str(M._pp_web_state_name(W)) : '', held: W ? !!M._pp_web_held(W) : false,
@@ -117,19 +120,37 @@
   }
 
   // ---- WebGL2 renderer (the viewer's: tools/view/pp_view_render.c) ----
-  function program(vs, fs, what) {
-    const sh = (type, src) => {
-      const s = gl.createShader(type);
-      gl.shaderSource(s, src);
-      gl.compileShader(s);
-      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(`WebGL2: ${what} shader does not compile: ${gl.getShaderInfoLog(s)}`);
-      return s;
+  // Started at once (startGL), while the module compiles and the content downloads: the
+  // context, its drawing buffer at the canvas's size (no reallocation at the first frame),
+  // the viewer's shaders compiled and linked in the GPU process. Their status is read only
+  // when the renderer is built, after the meshes are decoded (program): the compiles run
+  // meanwhile (KHR_parallel_shader_compile says so; Chrome's GPU process does it anyway).
+  let glEarly = null;
+  function startGL() {
+    const c = ui.canvas, dpr = window.devicePixelRatio || 1;
+    c.width = Math.max(1, Math.round(c.clientWidth * dpr));
+    c.height = Math.max(1, Math.round(c.clientHeight * dpr));
+    gl = c.getContext('webgl2', { alpha: true, antialias: true, xrCompatible: true, preserveDrawingBuffer: true });
+    if (!gl) return;
+    gl.getExtension('KHR_parallel_shader_compile');
+    const compile = (vs, fs) => {
+      const sh = (type, src) => { const o = gl.createShader(type); gl.shaderSource(o, src); gl.compileShader(o); return o; };
+      const p = gl.createProgram(), v = sh(gl.VERTEX_SHADER, vs), f = sh(gl.FRAGMENT_SHADER, fs);
+      gl.attachShader(p, v);
+      gl.attachShader(p, f);
+      gl.linkProgram(p);
+      return { p, v, f };
     };
-    const p = gl.createProgram();
-    gl.attachShader(p, sh(gl.VERTEX_SHADER, vs));
-    gl.attachShader(p, sh(gl.FRAGMENT_SHADER, fs));
-    gl.linkProgram(p);
-    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(`WebGL2: ${what} program does not link: ${gl.getProgramInfoLog(p)}`);
+    glEarly = { skin: compile(PP_SHADERS.skin_vs, PP_SHADERS.skin_fs), ground: compile(PP_SHADERS.ground_vs, PP_SHADERS.ground_fs),
+                flat: compile(PP_SHADERS.flat_vs, PP_SHADERS.flat_fs) };
+  }
+  function program(c, what) {
+    const p = c.p;
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+      for (const s of [c.v, c.f])
+        if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(`WebGL2: ${what} shader does not compile: ${gl.getShaderInfoLog(s)}`);
+      throw new Error(`WebGL2: ${what} program does not link: ${gl.getProgramInfoLog(p)}`);
+    }
     const u = {};
     for (let i = 0, n = gl.getProgramParameter(p, gl.ACTIVE_UNIFORMS); i < n; ++i) {
       const name = gl.getActiveUniform(p, i).name.replace(/\[0\]$/, '');
@@ -138,11 +159,9 @@
     return { p, u };
   }
   function createRenderer() {
-    gl = ui.canvas.getContext('webgl2', { alpha: true, antialias: true, xrCompatible: true, preserveDrawingBuffer: true });
     if (!gl) throw new Error('this browser has no WebGL2: the puppet cannot be drawn');
-    R = { skin: program(PP_SHADERS.skin_vs, PP_SHADERS.skin_fs, 'skinning'),
-          ground: program(PP_SHADERS.ground_vs, PP_SHADERS.ground_fs, 'ground'),
-          flat: program(PP_SHADERS.flat_vs, PP_SHADERS.flat_fs, 'overlay') };
+    R = { skin: program(glEarly.skin, 'skinning'), ground: program(glEarly.ground, 'ground'), flat: program(glEarly.flat, 'overlay') };
+    mark('programs');
     const n = M._pp_web_joint_count(W);
     if (4 * n > gl.getParameter(gl.MAX_TEXTURE_SIZE)) throw new Error(`${n} joints: more than this GPU's skinning texture holds`);
     R.joints = n;
@@ -372,6 +391,7 @@
   let acc = 0, last = -1, replayK = 0, screenLoop = true;
   function screenFrame(now) {
     if (!screenLoop || page.error) return;
+    mark('frame_start');
     try {
       const t0 = performance.now();
       acc += last < 0 ? DT : Math.min(0.25, (now - last) / 1000);
@@ -399,8 +419,10 @@
         const ph = page.mode === 'magic' ? magicPhone() : desktopCamera();
         cam = phoneCamera(ph.pos, ph.rot);
       }
+      mark('frame_stepped');
       uploadSkin();
       drawScreen(cam);
+      mark('frame_drawn');
       frameDone(t0);
     } catch (e) { showError(e.message); return; }
     requestAnimationFrame(screenFrame);
@@ -576,16 +598,17 @@
   };
 
   // ---- start ----
-  async function chooseMode() {
+  // Why there is no AR ('' when there is), asked at once (the answer comes while loading).
+  async function noArReason() {
+    if (!window.isSecureContext) return 'not a secure context (open the https:// URL): no WebXR and no motion sensors';
+    if (!navigator.xr) return 'this browser has no WebXR';
+    let ok = false;
+    try { ok = await navigator.xr.isSessionSupported('immersive-ar'); } catch (e) { ok = false; }
+    return ok ? '' : 'this browser has no WebXR AR (immersive-ar)';
+  }
+  async function chooseMode(noAr) {
     if (traceUrl) { setMode('replay', 'a recorded phone trace drives the character (?trace=)'); return; }
-    let reason;
-    if (!window.isSecureContext) reason = 'not a secure context (open the https:// URL): no WebXR and no motion sensors';
-    else if (!navigator.xr) reason = 'this browser has no WebXR';
-    else {
-      let ok = false;
-      try { ok = await navigator.xr.isSessionSupported('immersive-ar'); } catch (e) { ok = false; }
-      reason = ok ? '' : 'this browser has no WebXR AR (immersive-ar)';
-    }
+    const reason = await noAr;
     if (!reason && !forceMode) {
       ui.start.classList.add('show');
       setMode('desktop', 'WebXR AR is available: tap "Start AR" and point the phone at the floor (until then: desktop controls)');
@@ -604,21 +627,30 @@
     } else listenOrientation(why);
   }
   async function main() {
-    const [mod, pack, sm, trace] = await Promise.all([
-      createPpWeb(), bytes(packUrl), bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null)]);
+    const loading = Promise.all([
+      createPpWeb().then((m) => { mark('module'); return m; }), bytes(packUrl).then((b) => { mark('pack_fetched'); return b; }),
+      bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null)]);
+    loading.catch(() => {}); // reported by the await below
+    const noAr = traceUrl ? Promise.resolve('') : noArReason();
+    startGL();
+    mark('gl');
+    const [mod, pack, sm, trace] = await loading;
     M = mod;
     page.timing.fetched = performance.now(); // module compiled, content fetched
     W = M._pp_web_create();
     if (!W) throw new Error('out of memory');
     load('pack', pack, packUrl);
+    mark('pack');
     if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
     page.timing.meshes = performance.now();
     load('sm', sm, smUrl);
     if (trace) load('trace', trace, traceUrl);
     if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
+    mark('character');
     createRenderer();
     page.timing.renderer = performance.now();
-    await chooseMode();
+    await chooseMode(noAr);
+    mark('mode');
     requestAnimationFrame(screenFrame);
   }
   main().catch((e) => {
