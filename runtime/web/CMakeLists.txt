@@ -53,19 +53,18 @@ set(CMAKE_CXX_FLAGS_RELEASE "${PP_WEB_OPT} -DNDEBUG")
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-# Draco and libyaml run once, at load: built for size. The browser compiles a module's
-# functions lazily, on their first call, on the main thread, so that the first mesh decode
-# pays for compiling the decoder: at -O3 (inlined, unrolled) that was most of the 0.4 s
-# between the pack's arrival and its meshes (tests/web/first_frame.mjs).
-set(PP_WEB_DEPS_OPT "-Os" CACHE STRING "emcc optimisation flags of Draco's decoder and libyaml (load-time code)")
-separate_arguments(_deps_opt UNIX_COMMAND "${PP_WEB_DEPS_OPT}")
+# Draco and libyaml at the module's flags too: the browser compiles a module's functions
+# lazily, on their first call, and -Os (less inlined) meant 516 functions compiled between
+# the pack's load and the character's against 244 at -O3 (-O3 -flto: 215), measured with
+# tests/web/first_frame.mjs --trace-file: the page decodes the meshes in a worker instead
+# (site/mesh_worker.js), where the decoder's compile costs the main thread nothing.
 # libyaml 0.2.5 from Debian's source package (third-party: its own warnings are not ours).
 file(GLOB PP_YAML_SOURCES ${PP_YAML_SOURCE_DIR}/src/*.c)
 add_library(pp_yaml STATIC ${PP_YAML_SOURCES})
 target_include_directories(pp_yaml PUBLIC ${PP_YAML_SOURCE_DIR}/include)
 target_compile_definitions(pp_yaml PUBLIC YAML_DECLARE_STATIC
   PRIVATE YAML_VERSION_MAJOR=0 YAML_VERSION_MINOR=2 YAML_VERSION_PATCH=5 YAML_VERSION_STRING="0.2.5")
-target_compile_options(pp_yaml PRIVATE -w ${_deps_opt})
+target_compile_options(pp_yaml PRIVATE -w)
 
 # Draco 1.5.5's decoder (third-party, its warnings are not ours): the mesh, point-cloud and
 # attribute decoders, entropy and bit coders, core, metadata; features as Debian's build
@@ -85,14 +84,13 @@ configure_file(${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h.in
                ${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h COPYONLY)
 add_library(pp_draco_lib STATIC ${PP_DRACO_SOURCES})
 target_include_directories(pp_draco_lib PUBLIC ${PP_DRACO_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/draco-features)
-target_compile_options(pp_draco_lib PRIVATE -w ${_deps_opt})
+target_compile_options(pp_draco_lib PRIVATE -w)
 # the runtime's shim. emscripten builds without exception catching (smaller, faster): Draco
 # reports errors through its Status, not exceptions; what is left is std::bad_alloc, which
 # here aborts the module (the page then shows "the WebAssembly module aborted") instead of
 # becoming PP_ERR_OUT_OF_MEMORY as natively.
 add_library(pp_web_draco STATIC ${PP_SOURCE_DIR}/runtime/draco/pp_draco.cc)
 target_include_directories(pp_web_draco PRIVATE ${PP_SOURCE_DIR}/runtime ${PP_SOURCE_DIR}/runtime/draco)
-target_compile_options(pp_web_draco PRIVATE ${_deps_opt})
 target_link_libraries(pp_web_draco PUBLIC pp_draco_lib)
 
 set(PP_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
@@ -122,7 +120,7 @@ set(PP_WEB_EXPORTS _malloc _free _pp_web_create _pp_web_destroy _pp_web_error _p
     _pp_web_joint_parent _pp_web_joint_positions _pp_web_world_matrices _pp_web_skinning_matrices _pp_web_time
     _pp_web_state_name _pp_web_state_logic _pp_web_state_changed _pp_web_held _pp_web_p_dim _pp_web_p _pp_web_requested_speed
     _pp_web_delivered_speed _pp_web_speed_factor _pp_web_root _pp_web_shadow_count _pp_web_shadows _pp_web_stick
-    _pp_web_pointing _pp_web_size_scale _pp_web_load_meshes _pp_web_mesh_count _pp_web_mesh_vertex_count
+    _pp_web_pointing _pp_web_size_scale _pp_web_set_size_scale _pp_web_load_meshes _pp_web_mesh_count _pp_web_mesh_vertex_count
     _pp_web_mesh_index_count _pp_web_mesh_positions _pp_web_mesh_normals _pp_web_mesh_uvs _pp_web_mesh_joints
     _pp_web_mesh_weights _pp_web_mesh_colors _pp_web_mesh_indices _pp_web_mesh_rigid_joint _pp_web_mesh_texture
     _pp_web_metrics_enable _pp_web_metrics)
@@ -133,7 +131,7 @@ set_target_properties(pp_web PROPERTIES SUFFIX ".js" RUNTIME_OUTPUT_DIRECTORY ${
 # from node (require). Node 20's fetch cannot read file:// URLs: node callers pass the
 # module's bytes as options.wasmBinary (tests/web/pp_web_node.mjs).
 separate_arguments(_web_opt UNIX_COMMAND "${PP_WEB_OPT}")
-target_link_options(pp_web PRIVATE ${_web_opt} -sMODULARIZE=1 -sEXPORT_NAME=createPpWeb -sENVIRONMENT=web,node
+target_link_options(pp_web PRIVATE ${_web_opt} -sMODULARIZE=1 -sEXPORT_NAME=createPpWeb -sENVIRONMENT=web,worker,node
   -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=${_exports}
   "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8")
 
@@ -142,6 +140,7 @@ set(_site_files "")
 foreach(pair "${PP_SOURCE_DIR}/content/puppet/puppet.sm.yaml|puppet.sm.yaml"
              "${CMAKE_CURRENT_SOURCE_DIR}/site/index.html|index.html"
              "${CMAKE_CURRENT_SOURCE_DIR}/site/ar.js|ar.js"
+             "${CMAKE_CURRENT_SOURCE_DIR}/site/mesh_worker.js|mesh_worker.js"
              "${PP_SOURCE_DIR}/content/puppet/traces/demo.trace|demo.trace")
   string(REPLACE "|" ";" pair "${pair}")
   list(GET pair 0 _from)

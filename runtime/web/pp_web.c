@@ -365,6 +365,18 @@ int pp_web_pointing(const pp_web *w) { return w && w->has_frame && w->pointing; 
 const float *pp_web_stick(const pp_web *w) { return w ? w->stick : NULL; }
 float pp_web_size_scale(const pp_web *w) { return w && w->size_scale > 0.0f ? w->size_scale : 1.0f; }
 
+int pp_web_set_size_scale(pp_web *w, float scale) {
+    if (!w) return PP_ERR_INVALID_ARGUMENT;
+    memset(&w->diag, 0, sizeof w->diag);
+    if (!w->pack) return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "load a pack first"));
+    if (!isfinite(scale) || scale < 0.05f || scale > 50.0f)
+        return fail(w, pp_diag_set(&w->diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "size scale %g: not in [0.05, 50]",
+                                   (double)scale));
+    w->size_scale = scale;
+    if (w->def && w->ch) choose_shadow_joints(w);
+    return ok(w);
+}
+
 /* ---- meshes ------------------------------------------------------------------------ */
 
 #if defined(PP_WEB_HAVE_DRACO)

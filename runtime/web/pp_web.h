@@ -111,6 +111,11 @@ int pp_web_pointing(const pp_web *w);
 /* Character height (the meshes skinned to the rest pose) over the puppet's 1.015 m; 1
  * before pp_web_load_meshes (the viewer's framing scale: outline width, shadow sizes). */
 float pp_web_size_scale(const pp_web *w);
+/* For a page that decodes the meshes in another context (the page's worker, on the same
+ * pack): that context's pp_web_size_scale, so that this one frames and shadows the same
+ * way without decoding them (a pack must be loaded). Finite, 0.05 to 50, else
+ * PP_ERR_INVALID_ARGUMENT; it holds until the next pp_web_load_meshes or call. */
+int pp_web_set_size_scale(pp_web *w, float scale);
 
 /* Metrics (off by default: the accumulator grows with every step, a test's tool, not the
  * page's). On: every step of a character but its first is added to puppet-run's

@@ -114,7 +114,15 @@ check(parentsOk && M.UTF8ToString(M._pp_web_joint_name(w.w, 0)).length > 0 && M.
   check(Math.abs(scale - 1) < 0.05, `the puppet's size scale is 1 (its 1.015 m bind pose): ${scale.toFixed(3)}`);
   m2.loadPack(pack);
   check(M._pp_web_mesh_count(m2.w) === 0, 'loading a pack again drops the decoded meshes');
+  // the page's worker decodes the meshes in its own context and hands the scale over
+  check(M._pp_web_set_size_scale(m2.w, NaN) === PP.INVALID_ARGUMENT && M._pp_web_set_size_scale(m2.w, 0) === PP.INVALID_ARGUMENT &&
+        M._pp_web_set_size_scale(m2.w, 51) === PP.INVALID_ARGUMENT && /size scale/.test(m2.error()),
+        'size scale: NaN, 0 and 51 refused', m2.error());
+  check(M._pp_web_set_size_scale(m2.w, 2.5) === 0 && Math.abs(M._pp_web_size_scale(m2.w) - 2.5) < 1e-6, 'size scale handed over (2.5)');
   m2.destroy();
+  const m3 = new PpWeb(M);
+  check(M._pp_web_set_size_scale(m3.w, 1) === PP.INVALID_ARGUMENT && /load a pack/.test(m3.error()), 'size scale before a pack: refused');
+  m3.destroy();
 }
 w.destroy();
 console.log(`${pass} passed, ${fail} failed`);

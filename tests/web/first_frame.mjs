@@ -64,7 +64,7 @@ try {
                      'disabled-by-default-v8.compile', 'toplevel', 'loading', 'netlog', 'cc', 'viz'] });
     try {
       await page.goto(`${base}index.html`);
-      await page.waitForFunction(() => window.ppPage && window.ppPage.state().frames > 0, null, { timeout: 30000 });
+      await page.waitForFunction(() => window.ppPage && (window.ppPage.state().frames > 0 || window.ppPage.state().error), null, { timeout: 30000 });
       const r = await page.evaluate(() => {
         const s = window.ppPage.state();
         const res = performance.getEntriesByType('resource').map((e) => ({ name: e.name.replace(/^.*\//, ''),
@@ -82,6 +82,29 @@ try {
   await browser.close();
   child.kill('SIGTERM');
   await exited;
+}
+// The traced load: the main thread's lazy WebAssembly compiles (V8 compiles a function on
+// its first call) and its waits for the GPU process, per phase of the page.
+if (args['trace-file'] && fs.existsSync(args['trace-file'])) {
+  const t = JSON.parse(fs.readFileSync(args['trace-file'], 'utf8')), ev = t.traceEvents || t;
+  const marks = ev.filter((e) => typeof e.name === 'string' && e.name.startsWith('pp:')).sort((a, b) => a.ts - b.ts);
+  const main = marks.length ? ev.filter((e) => e.pid === marks[0].pid && e.tid === marks[0].tid && e.ph === 'X') : [];
+  const phase = (ts) => { let k = 'before pp:script'; for (const m of marks) if (m.ts <= ts) k = `after ${m.name}`; return k; };
+  const rows = new Map();
+  for (const e of main) {
+    const kind = e.name === 'wasm.CompileLazy' ? 'lazy wasm compiles' : /^(CommandBufferProxyImpl::WaitForGetOffset|GpuChannelHost::CreateViewCommandBuffer)$/.test(e.name) ? 'GPU waits' : '';
+    if (!kind) continue;
+    const k = `${phase(e.ts)}: ${kind}`, r = rows.get(k) || [0, 0];
+    r[0]++; r[1] += e.dur / 1000; rows.set(k, r);
+  }
+  const first = marks.find((m) => m.name === 'pp:frame_drawn'), until = first ? first.ts : Infinity;
+  const sum = (name, pred) => ev.filter((e) => e.name === name && e.ph === 'X' && e.ts < until && pred(e)).reduce((a, e) => a + e.dur / 1000, 0);
+  const pid = marks.length ? marks[0].pid : -1;
+  console.log(`traced load: until the first frame, the renderer's background optimising compiles (TurboFan tier-up) took ` +
+              `${sum('wasm.TopTierCompilation', (e) => e.pid === pid).toFixed(0)} ms of CPU, the worker's lazy compiles ` +
+              `${sum('wasm.CompileLazy', (e) => e.pid === pid && e.tid !== marks[0].tid).toFixed(0)} ms`);
+  console.log(`traced load (${args['trace-file']}): main thread`);
+  for (const [k, r] of rows) console.log(`  ${k.padEnd(44)} ${String(r[0]).padStart(4)} x, ${r[1].toFixed(0)} ms`);
 }
 const median = (v) => { const s = v.filter(Number.isFinite).sort((a, b) => a - b); return s.length ? s[s.length >> 1] : NaN; };
 if (loads.length) {

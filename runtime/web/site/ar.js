@@ -30,7 +30,7 @@
   const REST = [0, 1.2, -1];          // the 3DoF phone (schemas/phone.md, web/phone/phone.js)
   const SKY = [0.70, 0.80, 0.90];
   const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false, frozen: false,
-                 place: null, states: [], frameMs: [], log: [], timing: {} };
+                 place: null, states: [], frameMs: [], log: [], timing: {}, meshesFrom: '' };
   // the loading phases, milliseconds after navigation start (tests/web/first_frame.mjs)
   const mark = (k) => { if (!(k in page.timing)) { page.timing[k] = performance.now(); performance.mark(`pp:${k}`); } };
   mark('script');
@@ -40,7 +40,7 @@
                     pointing: W ? !!M._pp_web_pointing(W) : false,
                     requested: W ? M._pp_web_requested_speed(W) : 0, delivered: W ? M._pp_web_delivered_speed(W) : NaN,
                     time: W ? M._pp_web_time(W) : 0, states: page.states.slice(), placed: page.placed,
-                    place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length,
+                    place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length, meshesFrom: page.meshesFrom,
                     frameMs: page.frameMs.slice(-240), box: page.box, timing: page.timing,
                     root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
     log: () => page.log,
@@ -102,7 +102,40 @@
   const str = (p) => M.UTF8ToString(p);
 
   // ---- loading ----
+  // The module is compiled once, as its bytes arrive, and instantiated here and in the
+  // mesh worker (mesh_worker.js): V8 compiles a module's functions lazily, on their first
+  // call, so that the worker's mesh decode also compiles the decoder off this thread.
   let M = null, W = 0, gl = null, R = null, meshes = [];
+  function compileModule() {
+    const url = 'pp_web.wasm', get = () => fetch(url, { credentials: 'same-origin' });
+    const viaBytes = () => get().then((r) => {
+      if (!r.ok) throw new Error(`${url}: HTTP ${r.status} ${r.statusText}`);
+      return r.arrayBuffer();
+    }).then((b) => WebAssembly.compile(b));
+    // compileStreaming needs the server's application/wasm; without it, the bytes
+    return typeof WebAssembly.compileStreaming === 'function' ? WebAssembly.compileStreaming(get()).catch(viaBytes) : viaBytes();
+  }
+  const instantiate = (module) => new Promise((resolve, reject) => {
+    createPpWeb({ instantiateWasm(imports, receive) {
+      module.then((m) => WebAssembly.instantiate(m, imports).then((inst) => receive(inst, m))).catch(reject);
+      return {};
+    } }).then(resolve, reject);
+  });
+  // The worker decoding the meshes: resolves { meshes, sizeScale }, { error }, or null when
+  // there is no worker (then the meshes are decoded here, as before).
+  function startMeshWorker() {
+    let worker = window.ppMeshWorker; // index.html starts it
+    if (worker === undefined) {
+      try { worker = typeof Worker === 'function' ? new Worker('mesh_worker.js') : null; } catch (e) { worker = null; }
+    }
+    if (!worker || worker.ppFailed) return { post: () => false, result: Promise.resolve(null) };
+    const result = new Promise((resolve) => {
+      worker.onmessage = (e) => { resolve(e.data); worker.terminate(); };
+      worker.onerror = (e) => { e.preventDefault(); resolve(null); worker.terminate(); };
+    });
+    return { post: (module, pack) => { try { worker.postMessage({ module, pack }); } catch (e) { worker.terminate(); return false; } return true; },
+             result };
+  }
   async function bytes(url) {
     let r;
     try { r = await fetch(url); } catch (e) { throw new Error(`${url}: cannot fetch (${e.message})`); }
@@ -187,37 +220,43 @@
     gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 16, 12);
     R.flatData = new ArrayBuffer(16 * 2 * 64);
     gl.bindVertexArray(null);
-    // the pack's meshes, decoded by the runtime's Draco decoder inside the module
-    for (let i = 0, nm = M._pp_web_mesh_count(W); i < nm; ++i) meshes.push(uploadMesh(i));
     R.parents = [];
     for (let j = 0; j < n; ++j) R.parents.push(M._pp_web_joint_parent(W, j));
   }
-  function uploadMesh(i) {
-    const nv = M._pp_web_mesh_vertex_count(W, i), ni = M._pp_web_mesh_index_count(W, i);
-    const g = { vao: gl.createVertexArray(), count: ni, ibo: gl.createBuffer(), rigid: M._pp_web_mesh_rigid_joint(W, i) };
+  // One decoded mesh, { nv, ni, rigid, positions, normals, colors, uvs, joints, weights,
+  // indices } (typed arrays or null): from the worker, or views of this module's heap.
+  function heapMesh(i) {
+    const nv = M._pp_web_mesh_vertex_count(W, i), view = (Type, ptr, n) => (ptr ? new Type(M.HEAPU8.buffer, ptr, n) : null);
+    return { nv, ni: M._pp_web_mesh_index_count(W, i), rigid: M._pp_web_mesh_rigid_joint(W, i),
+      positions: view(Float32Array, M._pp_web_mesh_positions(W, i), 3 * nv), normals: view(Float32Array, M._pp_web_mesh_normals(W, i), 3 * nv),
+      colors: view(Uint8Array, M._pp_web_mesh_colors(W, i), 4 * nv), uvs: view(Float32Array, M._pp_web_mesh_uvs(W, i), 2 * nv),
+      joints: view(Uint16Array, M._pp_web_mesh_joints(W, i), 4 * nv), weights: view(Float32Array, M._pp_web_mesh_weights(W, i), 4 * nv),
+      indices: view(Uint32Array, M._pp_web_mesh_indices(W, i), M._pp_web_mesh_index_count(W, i)) };
+  }
+  function uploadMesh(m) {
+    const g = { vao: gl.createVertexArray(), count: m.ni, ibo: gl.createBuffer(), rigid: m.rigid };
     gl.bindVertexArray(g.vao);
-    const attr = (loc, ptr, comps, type, heap, norm, integer) => {
-      if (!ptr) { gl.disableVertexAttribArray(loc); return false; }
+    const attr = (loc, data, comps, type, norm, integer) => {
+      if (!data) { gl.disableVertexAttribArray(loc); return false; }
       const b = gl.createBuffer();
       gl.bindBuffer(gl.ARRAY_BUFFER, b);
-      gl.bufferData(gl.ARRAY_BUFFER, new heap.constructor(heap.buffer, ptr, nv * comps), gl.STATIC_DRAW);
+      gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
       gl.enableVertexAttribArray(loc);
       if (integer) gl.vertexAttribIPointer(loc, comps, type, 0, 0);
       else gl.vertexAttribPointer(loc, comps, type, norm, 0, 0);
       return true;
     };
-    attr(0, M._pp_web_mesh_positions(W, i), 3, gl.FLOAT, M.HEAPF32, false, false);
-    g.normals = attr(1, M._pp_web_mesh_normals(W, i), 3, gl.FLOAT, M.HEAPF32, false, false);
-    g.colors = attr(2, M._pp_web_mesh_colors(W, i), 4, gl.UNSIGNED_BYTE, M.HEAPU8, true, false);
-    g.uvs = attr(5, M._pp_web_mesh_uvs(W, i), 2, gl.FLOAT, M.HEAPF32, false, false);
-    const jp = M._pp_web_mesh_joints(W, i), wp = M._pp_web_mesh_weights(W, i);
-    g.skinned = !!(jp && wp);
+    attr(0, m.positions, 3, gl.FLOAT, false, false);
+    g.normals = attr(1, m.normals, 3, gl.FLOAT, false, false);
+    g.colors = attr(2, m.colors, 4, gl.UNSIGNED_BYTE, true, false);
+    g.uvs = attr(5, m.uvs, 2, gl.FLOAT, false, false);
+    g.skinned = !!(m.joints && m.weights);
     if (g.skinned) {
-      attr(3, jp, 4, gl.UNSIGNED_SHORT, M.HEAPU16, false, true);
-      attr(4, wp, 4, gl.FLOAT, M.HEAPF32, false, false);
+      attr(3, m.joints, 4, gl.UNSIGNED_SHORT, false, true);
+      attr(4, m.weights, 4, gl.FLOAT, false, false);
     } else { gl.disableVertexAttribArray(3); gl.disableVertexAttribArray(4); }
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, g.ibo);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(M.HEAPU32.buffer, M._pp_web_mesh_indices(W, i), ni), gl.STATIC_DRAW);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, m.indices, gl.STATIC_DRAW);
     gl.bindVertexArray(null);
     return g;
   }
@@ -627,28 +666,45 @@
     } else listenOrientation(why);
   }
   async function main() {
+    const module = compileModule(), worker = startMeshWorker();
     const loading = Promise.all([
-      createPpWeb().then((m) => { mark('module'); return m; }), bytes(packUrl).then((b) => { mark('pack_fetched'); return b; }),
-      bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null)]);
+      instantiate(module).then((m) => { mark('module'); return m; }), bytes(packUrl).then((b) => { mark('pack_fetched'); return b; }),
+      bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null), module]);
     loading.catch(() => {}); // reported by the await below
     const noAr = traceUrl ? Promise.resolve('') : noArReason();
+    const [mod, pack, sm, trace, wasmModule] = await loading;
+    M = mod;
+    mark('fetched'); // module compiled, content fetched
+    const inWorker = worker.post(wasmModule, pack);
+    // the message reaches the worker only once this thread returns to its event loop
+    // (measured: not before the renderer's wait otherwise), so return to it once
+    if (inWorker) await new Promise((r) => setTimeout(r, 0));
+    // the context's creation waits for the GPU process: after the worker has its work
     startGL();
     mark('gl');
-    const [mod, pack, sm, trace] = await loading;
-    M = mod;
-    page.timing.fetched = performance.now(); // module compiled, content fetched
     W = M._pp_web_create();
     if (!W) throw new Error('out of memory');
     load('pack', pack, packUrl);
     mark('pack');
-    if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
-    page.timing.meshes = performance.now();
     load('sm', sm, smUrl);
     if (trace) load('trace', trace, traceUrl);
     if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
     mark('character');
     createRenderer();
-    page.timing.renderer = performance.now();
+    mark('renderer');
+    // the pack's meshes, decoded by the runtime's Draco decoder (in the worker, else here)
+    const decoded = inWorker ? await worker.result : null;
+    if (decoded && decoded.error) throw new Error(`${packUrl}: ${decoded.error}`);
+    if (decoded) {
+      if (M._pp_web_set_size_scale(W, decoded.sizeScale) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
+      page.meshesFrom = 'worker';
+      for (const m of decoded.meshes) meshes.push(uploadMesh(m));
+    } else {
+      if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
+      page.meshesFrom = 'main thread';
+      for (let i = 0, nm = M._pp_web_mesh_count(W); i < nm; ++i) meshes.push(uploadMesh(heapMesh(i)));
+    }
+    mark('meshes');
     await chooseMode(noAr);
     mark('mode');
     requestAnimationFrame(screenFrame);
