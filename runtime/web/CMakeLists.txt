@@ -58,13 +58,16 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 # the pack's load and the character's against 244 at -O3 (-O3 -flto: 215), measured with
 # tests/web/first_frame.mjs --trace-file: the page decodes the meshes in a worker instead
 # (site/mesh_worker.js), where the decoder's compile costs the main thread nothing.
+# PP_WEB_DEPS_OPT adds flags for those two (after the module's: "-Os" to compare).
+set(PP_WEB_DEPS_OPT "" CACHE STRING "extra emcc flags of Draco's decoder and libyaml (load-time code)")
+separate_arguments(_deps_opt UNIX_COMMAND "${PP_WEB_DEPS_OPT}")
 # libyaml 0.2.5 from Debian's source package (third-party: its own warnings are not ours).
 file(GLOB PP_YAML_SOURCES ${PP_YAML_SOURCE_DIR}/src/*.c)
 add_library(pp_yaml STATIC ${PP_YAML_SOURCES})
 target_include_directories(pp_yaml PUBLIC ${PP_YAML_SOURCE_DIR}/include)
 target_compile_definitions(pp_yaml PUBLIC YAML_DECLARE_STATIC
   PRIVATE YAML_VERSION_MAJOR=0 YAML_VERSION_MINOR=2 YAML_VERSION_PATCH=5 YAML_VERSION_STRING="0.2.5")
-target_compile_options(pp_yaml PRIVATE -w)
+target_compile_options(pp_yaml PRIVATE -w ${_deps_opt})
 
 # Draco 1.5.5's decoder (third-party, its warnings are not ours): the mesh, point-cloud and
 # attribute decoders, entropy and bit coders, core, metadata; features as Debian's build
@@ -84,7 +87,7 @@ configure_file(${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h.in
                ${CMAKE_BINARY_DIR}/draco-features/draco/draco_features.h COPYONLY)
 add_library(pp_draco_lib STATIC ${PP_DRACO_SOURCES})
 target_include_directories(pp_draco_lib PUBLIC ${PP_DRACO_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/draco-features)
-target_compile_options(pp_draco_lib PRIVATE -w)
+target_compile_options(pp_draco_lib PRIVATE -w ${_deps_opt})
 # the runtime's shim. emscripten builds without exception catching (smaller, faster): Draco
 # reports errors through its Status, not exceptions; what is left is std::bad_alloc, which
 # here aborts the module (the page then shows "the WebAssembly module aborted") instead of

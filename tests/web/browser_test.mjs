@@ -408,7 +408,7 @@ clearTimeout(killer);
 
 // download size: what the page fetches, gzip-compressed
 {
-  const files = ['index.html', 'ar.js', 'pp_shaders.js', 'pp_web.js', 'pp_web.wasm', 'puppet.pack', 'puppet.sm.yaml'];
+  const files = ['index.html', 'ar.js', 'mesh_worker.js', 'pp_shaders.js', 'pp_web.js', 'pp_web.wasm', 'puppet.pack', 'puppet.sm.yaml'];
   let raw = 0, gz = 0;
   for (const f of files) { const b = fs.readFileSync(path.join(args.site, f)); raw += b.length; gz += zlib.gzipSync(b, { level: 9 }).length; }
   figures.download_bytes = raw; figures.download_gzip_bytes = gz;

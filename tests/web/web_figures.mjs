@@ -1,7 +1,9 @@
 // web_figures.mjs: the browser figures of the README's web section, measured in one run
 // (`make bench-web` runs it after bench_web.mjs):
 //   - download: the page, its scripts, the WASM module, the pack and the machine, gzipped;
-//   - first frame after navigation start in headless chromium (the magic-window page);
+//   - first frame after navigation start in headless chromium (the magic-window page): the
+//     median of 7 cold loads with the page's phases (tests/web/first_frame.mjs), the load
+//     average at the time (the machine's two cores are shared);
 //   - frame time of the page in headless chromium (SwiftShader WebGL2, 800x450, the demo
 //     trace replayed, each frame waited for by a pixel read back) against puppet-view's
 //     headless frame (EGL + llvmpipe, same size, same trace, --bench: update + render +
@@ -27,6 +29,13 @@ const bt = spawnSync(process.execPath, [path.join(here, 'browser_test.mjs'), '--
 if (bt.status === 77) { console.log(bt.stdout.trim()); process.exit(77); }
 if (!fs.existsSync(figFile)) { console.log(bt.stdout, bt.stderr); process.exit(1); }
 const f = JSON.parse(fs.readFileSync(figFile, 'utf8'));
+const loadavg = () => fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
+const ffJson = path.join(args.work, 'first_frame.json'), ffLoad0 = loadavg();
+const ff = spawnSync(process.execPath, [path.join(here, 'first_frame.mjs'), '--view', args.view, '--site', args.site, '--sm', args.sm,
+  '--work', path.join(args.work, 'first-frame'), '--loads', '7', '--json', ffJson], { encoding: 'utf8', timeout: 600000 });
+const ffLoad1 = loadavg();
+if (ff.status !== 0 || !fs.existsSync(ffJson)) { console.log(ff.stdout, ff.stderr); process.exit(1); }
+const ffr = JSON.parse(fs.readFileSync(ffJson, 'utf8'));
 const pv = spawnSync(args.view, [pack, '--sm', args.sm, '--trace', path.join(root, 'content/puppet/traces/demo.trace'),
   '--size', '800x450', '--frame-count', '240', '--bench'], { encoding: 'utf8', timeout: 600000,
   env: { ...process.env, LIBGL_ALWAYS_SOFTWARE: '1' } });
@@ -34,12 +43,14 @@ const fps = /frames per second: ([\d.]+) \(update \+ render \+ readback\)/.exec(
 const viewMs = fps ? 1000 / Number(fps[1]) : NaN;
 const row = (a, b) => console.log(`| ${a} | ${b} |`);
 console.log('| what | figure |\n| --- | --- |');
-row('download (index.html, ar.js, pp_shaders.js, pp_web.js, pp_web.wasm, puppet.pack, puppet.sm.yaml)',
+row('download (index.html, ar.js, mesh_worker.js, pp_shaders.js, pp_web.js, pp_web.wasm, puppet.pack, puppet.sm.yaml)',
     `${(f.download_bytes / 1024).toFixed(0)} kB, ${(f.download_gzip_bytes / 1024).toFixed(0)} kB gzipped (target < 1536 kB)`);
-const ft = f.first_frame_timing || {};
-row('first frame after navigation start, headless chromium', `${f.first_frame_ms.toFixed(0)} ms (target < 1000 ms): ` +
-    `module compiled + content fetched at ${(ft.fetched || 0).toFixed(0)} ms, pack + meshes decoded at ` +
-    `${(ft.meshes || 0).toFixed(0)} ms, shaders + buffers at ${(ft.renderer || 0).toFixed(0)} ms`);
+const ft = ffr.timing || {};
+row('first frame after navigation start, headless chromium (median of 7 cold loads)',
+    `${ffr.first_frame_ms.toFixed(0)} ms (min ${ffr.min.toFixed(0)}, max ${ffr.max.toFixed(0)}; target < 1000 ms) at load average ` +
+    `${ffLoad0} -> ${ffLoad1}: module compiled + content fetched at ${(ft.fetched || 0).toFixed(0)} ms, pack + machine + ` +
+    `character at ${(ft.character || 0).toFixed(0)} ms, shaders linked at ${(ft.renderer || 0).toFixed(0)} ms, meshes from the ` +
+    `worker at ${(ft.meshes || 0).toFixed(0)} ms; the browser test's one load: ${f.first_frame_ms.toFixed(0)} ms`);
 row('frame at 800x450, headless chromium (SwiftShader) / puppet-view (llvmpipe)',
     `${f.frame_ms_median_800x450.toFixed(1)} ms / ${viewMs.toFixed(1)} ms = ${(f.frame_ms_median_800x450 / viewMs).toFixed(2)}x`);
 if (f.ar_delivered)

@@ -154,15 +154,16 @@
 
   // ---- WebGL2 renderer (the viewer's: tools/view/pp_view_render.c) ----
   // Started at once (startGL), while the module compiles and the content downloads: the
-  // context, its drawing buffer at the canvas's size (no reallocation at the first frame),
-  // the viewer's shaders compiled and linked in the GPU process. Their status is read only
+  // context (index.html creates it even earlier, right after the canvas), its drawing
+  // buffer at the canvas's size (no reallocation at the first frame), the viewer's shaders
+  // compiled and linked in the GPU process. Their status is read only
   // when the renderer is built, after the meshes are decoded (program): the compiles run
   // meanwhile (KHR_parallel_shader_compile says so; Chrome's GPU process does it anyway).
   let glEarly = null;
   function startGL() {
     const c = ui.canvas, dpr = window.devicePixelRatio || 1;
-    c.width = Math.max(1, Math.round(c.clientWidth * dpr));
-    c.height = Math.max(1, Math.round(c.clientHeight * dpr));
+    const w = Math.max(1, Math.round(c.clientWidth * dpr)), h = Math.max(1, Math.round(c.clientHeight * dpr));
+    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
     gl = c.getContext('webgl2', { alpha: true, antialias: true, xrCompatible: true, preserveDrawingBuffer: true });
     if (!gl) return;
     gl.getExtension('KHR_parallel_shader_compile');
@@ -672,6 +673,8 @@
       bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null), module]);
     loading.catch(() => {}); // reported by the await below
     const noAr = traceUrl ? Promise.resolve('') : noArReason();
+    startGL(); // the context index.html created, the shaders compiling while the rest loads
+    mark('gl');
     const [mod, pack, sm, trace, wasmModule] = await loading;
     M = mod;
     mark('fetched'); // module compiled, content fetched
@@ -679,9 +682,6 @@
     // the message reaches the worker only once this thread returns to its event loop
     // (measured: not before the renderer's wait otherwise), so return to it once
     if (inWorker) await new Promise((r) => setTimeout(r, 0));
-    // the context's creation waits for the GPU process: after the worker has its work
-    startGL();
-    mark('gl');
     W = M._pp_web_create();
     if (!W) throw new Error('out of memory');
     load('pack', pack, packUrl);
