@@ -121,8 +121,8 @@
       return {};
     } }).then(resolve, reject);
   });
-  // The worker decoding the meshes: resolves { meshes, sizeScale }, { error }, or null when
-  // there is no worker (then the meshes are decoded here, as before).
+  // The worker decoding the meshes: resolves { meshes, sizeScale }, { error }, { failed }
+  // or null when there is no worker (then the meshes are decoded here, as before).
   function startMeshWorker() {
     let worker = window.ppMeshWorker; // index.html starts it
     if (worker === undefined) {
@@ -156,9 +156,9 @@
   // Started at once (startGL), while the module compiles and the content downloads: the
   // context (index.html creates it even earlier, right after the canvas), its drawing
   // buffer at the canvas's size (no reallocation at the first frame), the viewer's shaders
-  // compiled and linked in the GPU process. Their status is read only
-  // when the renderer is built, after the meshes are decoded (program): the compiles run
-  // meanwhile (KHR_parallel_shader_compile says so; Chrome's GPU process does it anyway).
+  // compiled and linked in the GPU process. Their status is read only when the renderer is
+  // built, after the character (program): the compiles run meanwhile
+  // (KHR_parallel_shader_compile says so; Chrome's GPU process does it anyway).
   let glEarly = null;
   function startGL() {
     const c = ui.canvas, dpr = window.devicePixelRatio || 1;
@@ -693,7 +693,8 @@
     createRenderer();
     mark('renderer');
     // the pack's meshes, decoded by the runtime's Draco decoder (in the worker, else here)
-    const decoded = inWorker ? await worker.result : null;
+    let decoded = inWorker ? await worker.result : null;
+    if (decoded && decoded.failed) { console.warn(decoded.failed); decoded = null; } // then here
     if (decoded && decoded.error) throw new Error(`${packUrl}: ${decoded.error}`);
     if (decoded) {
       if (M._pp_web_set_size_scale(W, decoded.sizeScale) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);

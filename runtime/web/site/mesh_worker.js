@@ -4,8 +4,9 @@
 // the pack's bytes); this worker instantiates the same runtime (pp_web.js), loads the pack
 // and decodes its meshes with pp_web_load_meshes (the runtime's Draco decoder and its
 // checks, as on the main thread), and posts back { meshes, sizeScale } with each mesh's
-// arrays copied out of its heap (transferred, not copied again), or { error } with the
-// runtime's message. Meanwhile the main thread loads the state machine, creates the
+// arrays copied out of its heap (transferred, not copied again), { error } with the
+// runtime's message, or { failed } when the worker itself could not run (the page then
+// decodes on its own thread). Meanwhile the main thread loads the state machine, creates the
 // character and builds the renderer: the decode (and the browser's lazy compile of the
 // decoder) no longer comes before them. One message, then the page terminates it.
 'use strict';
@@ -26,6 +27,7 @@ onmessage = async (e) => {
     M.HEAPU8.set(pack, p);
     const rc = M._pp_web_load_pack(W, p, pack.length);
     M._free(p);
+    // the runtime's refusal is the page's error; anything else (below) lets the page decode
     if (rc !== 0 || M._pp_web_load_meshes(W) !== 0) { postMessage({ error: M.UTF8ToString(M._pp_web_error(W)) }); return; }
     const meshes = [], transfer = [];
     const copy = (Type, ptr, n) => {
@@ -47,6 +49,6 @@ onmessage = async (e) => {
     }
     postMessage({ meshes, sizeScale: M._pp_web_size_scale(W) }, transfer);
   } catch (err) {
-    postMessage({ error: `mesh worker: ${err && err.message ? err.message : err}` });
+    postMessage({ failed: `mesh worker: ${err && err.message ? err.message : err}` });
   }
 };
