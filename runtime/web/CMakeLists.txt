@@ -14,9 +14,10 @@
 # the npm draco3d decoder would have meant a second decoder with its own checks in JS.
 # Only the decoder's 50 files are built (no encoder, no I/O, no transcoder).
 #
-# Output: build-web/site/ (pp_web.js + pp_web.wasm, the page index.html + ar.js, the
-# viewer's shaders as pp_shaders.js (tools/view/shaders, "#version 300 es"), the default
-# state machine, the pack when PP_WEB_PACK names one): everything a static server needs.
+# Output: build-web/site/ (pp_web.js + pp_web.wasm, the page index.html + ar.js +
+# mesh_worker.js, the viewer's shaders as pp_shaders.js (tools/view/shaders, "#version 300
+# es"), the default state machine, the pack when PP_WEB_PACK names one): everything a
+# static server needs.
 cmake_minimum_required(VERSION 3.20)
 project(puppetphone_web C CXX)
 
