@@ -30,14 +30,17 @@
   const REST = [0, 1.2, -1];          // the 3DoF phone (schemas/phone.md, web/phone/phone.js)
   const SKY = [0.70, 0.80, 0.90];
   const page = { mode: 'loading', why: '', frames: 0, steps: 0, error: '', firstFrameMs: -1, placed: false, frozen: false,
-                 place: null, states: [], frameMs: [], log: [], timing: {}, textures: 0, warnings: [] };
+                 place: null, states: [], frameMs: [], log: [], timing: {}, meshesFrom: '', textures: 0, warnings: [] };
+  // the loading phases, milliseconds after navigation start (tests/web/first_frame.mjs)
+  const mark = (k) => { if (!(k in page.timing)) { page.timing[k] = performance.now(); performance.mark(`pp:${k}`); } };
+  mark('script');
   window.ppPage = {
     state: () => ({ mode: page.mode, why: page.why, frames: page.frames, steps: page.steps, error: page.error,
                     state: W ? str(M._pp_web_state_name(W)) : '', held: W ? !!M._pp_web_held(W) : false,
                     pointing: W ? !!M._pp_web_pointing(W) : false,
                     requested: W ? M._pp_web_requested_speed(W) : 0, delivered: W ? M._pp_web_delivered_speed(W) : NaN,
                     time: W ? M._pp_web_time(W) : 0, states: page.states.slice(), placed: page.placed,
-                    place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length,
+                    place: page.place, firstFrameMs: page.firstFrameMs, meshes: meshes.length, meshesFrom: page.meshesFrom,
                     frameMs: page.frameMs.slice(-240), box: page.box, timing: page.timing,
                     textures: page.textures, warnings: page.warnings.slice(),
                     root: W ? Array.from(new Float32Array(M.HEAPF32.buffer, M._pp_web_root(W), 3)) : null }),
@@ -100,7 +103,40 @@
   const str = (p) => M.UTF8ToString(p);
 
   // ---- loading ----
+  // The module is compiled once, as its bytes arrive, and instantiated here and in the
+  // mesh worker (mesh_worker.js): V8 compiles a module's functions lazily, on their first
+  // call, so that the worker's mesh decode also compiles the decoder off this thread.
   let M = null, W = 0, gl = null, R = null, meshes = [], textures = [];
+  function compileModule() {
+    const url = 'pp_web.wasm', get = () => fetch(url, { credentials: 'same-origin' });
+    const viaBytes = () => get().then((r) => {
+      if (!r.ok) throw new Error(`${url}: HTTP ${r.status} ${r.statusText}`);
+      return r.arrayBuffer();
+    }).then((b) => WebAssembly.compile(b));
+    // compileStreaming needs the server's application/wasm; without it, the bytes
+    return typeof WebAssembly.compileStreaming === 'function' ? WebAssembly.compileStreaming(get()).catch(viaBytes) : viaBytes();
+  }
+  const instantiate = (module) => new Promise((resolve, reject) => {
+    createPpWeb({ instantiateWasm(imports, receive) {
+      module.then((m) => WebAssembly.instantiate(m, imports).then((inst) => receive(inst, m))).catch(reject);
+      return {};
+    } }).then(resolve, reject);
+  });
+  // The worker decoding the meshes: resolves { meshes, sizeScale }, { error }, { failed }
+  // or null when there is no worker (then the meshes are decoded here, as before).
+  function startMeshWorker() {
+    let worker = window.ppMeshWorker; // index.html starts it
+    if (worker === undefined) {
+      try { worker = typeof Worker === 'function' ? new Worker('mesh_worker.js') : null; } catch (e) { worker = null; }
+    }
+    if (!worker || worker.ppFailed) return { post: () => false, result: Promise.resolve(null) };
+    const result = new Promise((resolve) => {
+      worker.onmessage = (e) => { resolve(e.data); worker.terminate(); };
+      worker.onerror = (e) => { e.preventDefault(); resolve(null); worker.terminate(); };
+    });
+    return { post: (module, pack) => { try { worker.postMessage({ module, pack }); } catch (e) { worker.terminate(); return false; } return true; },
+             result };
+  }
   async function bytes(url) {
     let r;
     try { r = await fetch(url); } catch (e) { throw new Error(`${url}: cannot fetch (${e.message})`); }
@@ -118,19 +154,38 @@
   }
 
   // ---- WebGL2 renderer (the viewer's: tools/view/pp_view_render.c) ----
-  function program(vs, fs, what) {
-    const sh = (type, src) => {
-      const s = gl.createShader(type);
-      gl.shaderSource(s, src);
-      gl.compileShader(s);
-      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(`WebGL2: ${what} shader does not compile: ${gl.getShaderInfoLog(s)}`);
-      return s;
+  // Started at once (startGL), while the module compiles and the content downloads: the
+  // context (index.html creates it even earlier, right after the canvas), its drawing
+  // buffer at the canvas's size (no reallocation at the first frame), the viewer's shaders
+  // compiled and linked in the GPU process. Their status is read only when the renderer is
+  // built, after the character (program): the compiles run meanwhile
+  // (KHR_parallel_shader_compile says so; Chrome's GPU process does it anyway).
+  let glEarly = null;
+  function startGL() {
+    const c = ui.canvas, dpr = window.devicePixelRatio || 1;
+    const w = Math.max(1, Math.round(c.clientWidth * dpr)), h = Math.max(1, Math.round(c.clientHeight * dpr));
+    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+    gl = c.getContext('webgl2', { alpha: true, antialias: true, xrCompatible: true, preserveDrawingBuffer: true });
+    if (!gl) return;
+    gl.getExtension('KHR_parallel_shader_compile');
+    const compile = (vs, fs) => {
+      const sh = (type, src) => { const o = gl.createShader(type); gl.shaderSource(o, src); gl.compileShader(o); return o; };
+      const p = gl.createProgram(), v = sh(gl.VERTEX_SHADER, vs), f = sh(gl.FRAGMENT_SHADER, fs);
+      gl.attachShader(p, v);
+      gl.attachShader(p, f);
+      gl.linkProgram(p);
+      return { p, v, f };
     };
-    const p = gl.createProgram();
-    gl.attachShader(p, sh(gl.VERTEX_SHADER, vs));
-    gl.attachShader(p, sh(gl.FRAGMENT_SHADER, fs));
-    gl.linkProgram(p);
-    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(`WebGL2: ${what} program does not link: ${gl.getProgramInfoLog(p)}`);
+    glEarly = { skin: compile(PP_SHADERS.skin_vs, PP_SHADERS.skin_fs), ground: compile(PP_SHADERS.ground_vs, PP_SHADERS.ground_fs),
+                flat: compile(PP_SHADERS.flat_vs, PP_SHADERS.flat_fs) };
+  }
+  function program(c, what) {
+    const p = c.p;
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+      for (const s of [c.v, c.f])
+        if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(`WebGL2: ${what} shader does not compile: ${gl.getShaderInfoLog(s)}`);
+      throw new Error(`WebGL2: ${what} program does not link: ${gl.getProgramInfoLog(p)}`);
+    }
     const u = {};
     for (let i = 0, n = gl.getProgramParameter(p, gl.ACTIVE_UNIFORMS); i < n; ++i) {
       const name = gl.getActiveUniform(p, i).name.replace(/\[0\]$/, '');
@@ -139,11 +194,9 @@
     return { p, u };
   }
   function createRenderer() {
-    gl = ui.canvas.getContext('webgl2', { alpha: true, antialias: true, xrCompatible: true, preserveDrawingBuffer: true });
     if (!gl) throw new Error('this browser has no WebGL2: the puppet cannot be drawn');
-    R = { skin: program(PP_SHADERS.skin_vs, PP_SHADERS.skin_fs, 'skinning'),
-          ground: program(PP_SHADERS.ground_vs, PP_SHADERS.ground_fs, 'ground'),
-          flat: program(PP_SHADERS.flat_vs, PP_SHADERS.flat_fs, 'overlay') };
+    R = { skin: program(glEarly.skin, 'skinning'), ground: program(glEarly.ground, 'ground'), flat: program(glEarly.flat, 'overlay') };
+    mark('programs');
     const n = M._pp_web_joint_count(W);
     if (4 * n > gl.getParameter(gl.MAX_TEXTURE_SIZE)) throw new Error(`${n} joints: more than this GPU's skinning texture holds`);
     R.joints = n;
@@ -169,8 +222,6 @@
     gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 16, 12);
     R.flatData = new ArrayBuffer(16 * 2 * 64);
     gl.bindVertexArray(null);
-    // the pack's meshes, decoded by the runtime's Draco decoder inside the module
-    for (let i = 0, nm = M._pp_web_mesh_count(W); i < nm; ++i) meshes.push(uploadMesh(i));
     R.parents = [];
     for (let j = 0; j < n; ++j) R.parents.push(M._pp_web_joint_parent(W, j));
   }
@@ -207,33 +258,40 @@
         .catch((e) => page.warnings.push(`texture ${t}: ${e.message}: flat colour`));
     }
   }
-  function uploadMesh(i) {
-    const nv = M._pp_web_mesh_vertex_count(W, i), ni = M._pp_web_mesh_index_count(W, i);
-    const g = { vao: gl.createVertexArray(), count: ni, ibo: gl.createBuffer(), rigid: M._pp_web_mesh_rigid_joint(W, i),
-                texture: M._pp_web_mesh_texture(W, i) };
+  // One decoded mesh, { nv, ni, rigid, positions, normals, colors, uvs, joints, weights,
+  // indices } (typed arrays or null): from the worker, or views of this module's heap.
+  function heapMesh(i) {
+    const nv = M._pp_web_mesh_vertex_count(W, i), view = (Type, ptr, n) => (ptr ? new Type(M.HEAPU8.buffer, ptr, n) : null);
+    return { nv, ni: M._pp_web_mesh_index_count(W, i), rigid: M._pp_web_mesh_rigid_joint(W, i), texture: M._pp_web_mesh_texture(W, i),
+      positions: view(Float32Array, M._pp_web_mesh_positions(W, i), 3 * nv), normals: view(Float32Array, M._pp_web_mesh_normals(W, i), 3 * nv),
+      colors: view(Uint8Array, M._pp_web_mesh_colors(W, i), 4 * nv), uvs: view(Float32Array, M._pp_web_mesh_uvs(W, i), 2 * nv),
+      joints: view(Uint16Array, M._pp_web_mesh_joints(W, i), 4 * nv), weights: view(Float32Array, M._pp_web_mesh_weights(W, i), 4 * nv),
+      indices: view(Uint32Array, M._pp_web_mesh_indices(W, i), M._pp_web_mesh_index_count(W, i)) };
+  }
+  function uploadMesh(m) {
+    const g = { vao: gl.createVertexArray(), count: m.ni, ibo: gl.createBuffer(), rigid: m.rigid, texture: m.texture };
     gl.bindVertexArray(g.vao);
-    const attr = (loc, ptr, comps, type, heap, norm, integer) => {
-      if (!ptr) { gl.disableVertexAttribArray(loc); return false; }
+    const attr = (loc, data, comps, type, norm, integer) => {
+      if (!data) { gl.disableVertexAttribArray(loc); return false; }
       const b = gl.createBuffer();
       gl.bindBuffer(gl.ARRAY_BUFFER, b);
-      gl.bufferData(gl.ARRAY_BUFFER, new heap.constructor(heap.buffer, ptr, nv * comps), gl.STATIC_DRAW);
+      gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
       gl.enableVertexAttribArray(loc);
       if (integer) gl.vertexAttribIPointer(loc, comps, type, 0, 0);
       else gl.vertexAttribPointer(loc, comps, type, norm, 0, 0);
       return true;
     };
-    attr(0, M._pp_web_mesh_positions(W, i), 3, gl.FLOAT, M.HEAPF32, false, false);
-    g.normals = attr(1, M._pp_web_mesh_normals(W, i), 3, gl.FLOAT, M.HEAPF32, false, false);
-    g.colors = attr(2, M._pp_web_mesh_colors(W, i), 4, gl.UNSIGNED_BYTE, M.HEAPU8, true, false);
-    g.uvs = attr(5, M._pp_web_mesh_uvs(W, i), 2, gl.FLOAT, M.HEAPF32, false, false);
-    const jp = M._pp_web_mesh_joints(W, i), wp = M._pp_web_mesh_weights(W, i);
-    g.skinned = !!(jp && wp);
+    attr(0, m.positions, 3, gl.FLOAT, false, false);
+    g.normals = attr(1, m.normals, 3, gl.FLOAT, false, false);
+    g.colors = attr(2, m.colors, 4, gl.UNSIGNED_BYTE, true, false);
+    g.uvs = attr(5, m.uvs, 2, gl.FLOAT, false, false);
+    g.skinned = !!(m.joints && m.weights);
     if (g.skinned) {
-      attr(3, jp, 4, gl.UNSIGNED_SHORT, M.HEAPU16, false, true);
-      attr(4, wp, 4, gl.FLOAT, M.HEAPF32, false, false);
+      attr(3, m.joints, 4, gl.UNSIGNED_SHORT, false, true);
+      attr(4, m.weights, 4, gl.FLOAT, false, false);
     } else { gl.disableVertexAttribArray(3); gl.disableVertexAttribArray(4); }
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, g.ibo);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(M.HEAPU32.buffer, M._pp_web_mesh_indices(W, i), ni), gl.STATIC_DRAW);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, m.indices, gl.STATIC_DRAW);
     gl.bindVertexArray(null);
     return g;
   }
@@ -413,6 +471,7 @@
   let acc = 0, last = -1, replayK = 0, screenLoop = true;
   function screenFrame(now) {
     if (!screenLoop || page.error) return;
+    mark('frame_start');
     try {
       const t0 = performance.now();
       acc += last < 0 ? DT : Math.min(0.25, (now - last) / 1000);
@@ -440,8 +499,10 @@
         const ph = page.mode === 'magic' ? magicPhone() : desktopCamera();
         cam = phoneCamera(ph.pos, ph.rot);
       }
+      mark('frame_stepped');
       uploadSkin();
       drawScreen(cam);
+      mark('frame_drawn');
       frameDone(t0);
     } catch (e) { showError(e.message); return; }
     requestAnimationFrame(screenFrame);
@@ -617,16 +678,17 @@
   };
 
   // ---- start ----
-  async function chooseMode() {
+  // Why there is no AR ('' when there is), asked at once (the answer comes while loading).
+  async function noArReason() {
+    if (!window.isSecureContext) return 'not a secure context (open the https:// URL): no WebXR and no motion sensors';
+    if (!navigator.xr) return 'this browser has no WebXR';
+    let ok = false;
+    try { ok = await navigator.xr.isSessionSupported('immersive-ar'); } catch (e) { ok = false; }
+    return ok ? '' : 'this browser has no WebXR AR (immersive-ar)';
+  }
+  async function chooseMode(noAr) {
     if (traceUrl) { setMode('replay', 'a recorded phone trace drives the character (?trace=)'); return; }
-    let reason;
-    if (!window.isSecureContext) reason = 'not a secure context (open the https:// URL): no WebXR and no motion sensors';
-    else if (!navigator.xr) reason = 'this browser has no WebXR';
-    else {
-      let ok = false;
-      try { ok = await navigator.xr.isSessionSupported('immersive-ar'); } catch (e) { ok = false; }
-      reason = ok ? '' : 'this browser has no WebXR AR (immersive-ar)';
-    }
+    const reason = await noAr;
     if (!reason && !forceMode) {
       ui.start.classList.add('show');
       setMode('desktop', 'WebXR AR is available: tap "Start AR" and point the phone at the floor (until then: desktop controls)');
@@ -645,22 +707,48 @@
     } else listenOrientation(why);
   }
   async function main() {
-    const [mod, pack, sm, trace] = await Promise.all([
-      createPpWeb(), bytes(packUrl), bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null)]);
+    const module = compileModule(), worker = startMeshWorker();
+    const loading = Promise.all([
+      instantiate(module).then((m) => { mark('module'); return m; }), bytes(packUrl).then((b) => { mark('pack_fetched'); return b; }),
+      bytes(smUrl), traceUrl ? bytes(traceUrl) : Promise.resolve(null), module]);
+    loading.catch(() => {}); // reported by the await below
+    const noAr = traceUrl ? Promise.resolve('') : noArReason();
+    startGL(); // the context index.html created, the shaders compiling while the rest loads
+    mark('gl');
+    const [mod, pack, sm, trace, wasmModule] = await loading;
     M = mod;
-    page.timing.fetched = performance.now(); // module compiled, content fetched
+    mark('fetched'); // module compiled, content fetched
+    const inWorker = worker.post(wasmModule, pack);
+    // the message reaches the worker only once this thread returns to its event loop
+    // (measured: not before the renderer's wait otherwise), so return to it once
+    if (inWorker) await new Promise((r) => setTimeout(r, 0));
     W = M._pp_web_create();
     if (!W) throw new Error('out of memory');
     load('pack', pack, packUrl);
-    if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
-    page.timing.meshes = performance.now();
+    mark('pack');
     load('sm', sm, smUrl);
     if (trace) load('trace', trace, traceUrl);
     if (M._pp_web_create_character(W, 0, 0, 0) !== 0) throw new Error(str(M._pp_web_error(W)));
+    mark('character');
     createRenderer();
     loadTextures();
-    page.timing.renderer = performance.now();
-    await chooseMode();
+    mark('renderer');
+    // the pack's meshes, decoded by the runtime's Draco decoder (in the worker, else here)
+    let decoded = inWorker ? await worker.result : null;
+    if (decoded && decoded.failed) { console.warn(decoded.failed); decoded = null; } // then here
+    if (decoded && decoded.error) throw new Error(`${packUrl}: ${decoded.error}`);
+    if (decoded) {
+      if (M._pp_web_set_size_scale(W, decoded.sizeScale) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
+      page.meshesFrom = 'worker';
+      for (const m of decoded.meshes) meshes.push(uploadMesh(m));
+    } else {
+      if (M._pp_web_load_meshes(W) !== 0) throw new Error(`${packUrl}: ${str(M._pp_web_error(W))}`);
+      page.meshesFrom = 'main thread';
+      for (let i = 0, nm = M._pp_web_mesh_count(W); i < nm; ++i) meshes.push(uploadMesh(heapMesh(i)));
+    }
+    mark('meshes');
+    await chooseMode(noAr);
+    mark('mode');
     requestAnimationFrame(screenFrame);
   }
   main().catch((e) => {
