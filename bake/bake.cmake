@@ -55,6 +55,10 @@ if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   target_link_libraries(test_pose_characters PRIVATE pp_bake pp_testsupport)
   add_test(NAME bake/test_pose_characters COMMAND test_pose_characters WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(bake/test_pose_characters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  add_executable(test_clip_source ${CMAKE_SOURCE_DIR}/tests/bake/test_clip_source.c)
+  target_link_libraries(test_clip_source PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_clip_source COMMAND test_clip_source WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_clip_source PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
   add_test(NAME bake/bake_cli
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/bake_cli_test.sh $<TARGET_FILE:puppet-bake>

@@ -431,6 +431,14 @@ static int cmp_float_asc(const void *a, const void *b) {
 #define DETECT_MAX_FRAMES 4096u
 #define DETECT_MAX_LEAVES 64u
 
+/* Frames of a clip per 1/30 s (>= 1): clips stored at the source's own rate (24, 48, 60 Hz)
+ * weigh by their time, not by how many frames they store. */
+static uint32_t frames_per_30hz(const pp_clip *cl) {
+    if (cl->frame_count < 2 || !(cl->duration > 0.0f)) return 1u;
+    double k = floor((double)(cl->frame_count - 1) / ((double)cl->duration * 30.0) + 0.5);
+    return k < 1.0 ? 1u : k > 64.0 ? 64u : (uint32_t)k;
+}
+
 pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, uint32_t clip_count,
                                   const uint8_t *deform_or_null, const int32_t *hint_or_null, uint32_t hint_count,
                                   pp_feet_report *out, pp_diag *diag) {
@@ -438,10 +446,10 @@ pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, u
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "detect feet: NULL argument");
     memset(out, 0, sizeof *out);
     const uint32_t jc = sk->joint_count;
-    /* frames to look at: every frame of the clips, evenly thinned past DETECT_MAX_FRAMES */
+    /* frames to look at: every clip at about 30 Hz (frames_per_30hz), evenly thinned past DETECT_MAX_FRAMES */
     uint64_t total = 0;
     for (uint32_t c = 0; c < clip_count; ++c)
-        if (clips[c].joint_count == jc && clips[c].frames) total += clips[c].frame_count;
+        if (clips[c].joint_count == jc && clips[c].frames) total += clips[c].frame_count / frames_per_30hz(&clips[c]) + 1;
     const uint32_t step = total > DETECT_MAX_FRAMES ? (uint32_t)((total + DETECT_MAX_FRAMES - 1) / DETECT_MAX_FRAMES) : 1u;
     const uint32_t cap = total ? (uint32_t)(total / step + clip_count + 1) : 1u;
     pp_allocator al = pp_allocator_resolve(NULL);
@@ -475,7 +483,8 @@ pp_result pp_analysis_detect_feet(const pp_skeleton *sk, const pp_clip *clips, u
     for (uint32_t c = 0; r == PP_OK && c < clip_count; ++c) {
         const pp_clip *cl = &clips[c];
         if (cl->joint_count != jc || !cl->frames) continue;
-        for (uint32_t f = 0; f < cl->frame_count && nfr < cap; f += step) {
+        const uint32_t stride = step * frames_per_30hz(cl);
+        for (uint32_t f = 0; f < cl->frame_count && nfr < cap; f += stride) {
             pp_local_to_model_job job = {sk, cl->frames + (size_t)f * jc, model, jc, NULL};
             if (pp_local_to_model_run(&job) != PP_OK) continue;
             float ry = cl->root_motion && (cl->flags & PP_CLIP_ROOT_MOTION) ? cl->root_motion[f].position.y : 0.0f;

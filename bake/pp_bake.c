@@ -743,7 +743,8 @@ pp_result pp_bake_import_manifest_cancel(const pp_manifest *m, const volatile si
     pp_imported *imp = NULL;
     pp_import_desc idesc;
     memset(&idesc, 0, sizeof idesc);
-    idesc.frame_rate = m->frame_rate;
+    idesc.frame_rate = m->frame_rate_given ? m->frame_rate : 0.0f;
+    idesc.clip_tolerance = m->clip_tolerance;
     idesc.unit_scale = m->unit_scale;
     idesc.root_joint = m->root_joint;
     idesc.skip_meshes = !m->meshes.enabled;

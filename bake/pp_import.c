@@ -2,8 +2,11 @@
  *
  * Pipeline of a clip: find the animation (exact name, else the unique "Armature|Name"
  * suffix match) -> map target joints to source nodes by name (or the joint map) ->
- * resample every joint at frame_rate (glTF samplers evaluated with their own
- * interpolation, BVH frames interpolated) -> quaternion hemisphere continuity ->
+ * take every joint at the clip's rate (glTF samplers evaluated with their own
+ * interpolation, BVH frames interpolated): the source's own key rate when its keys are
+ * uniform, raised by integer multiples until the runtime's sampling of the frames is
+ * within clip_tolerance of the source curves in model space (or the fixed frame_rate
+ * when one is given) -> quaternion hemisphere continuity ->
  * optional root-motion extraction -> loop detection (last frame := first frame).
  *
  * Conventions used here: model space is the glTF scene's world space (transforms of
@@ -23,12 +26,16 @@ typedef struct clip_store {
     char *name;
     pp_transform *frames;
     pp_root_sample *root_motion;
+    float source_rate;           /* the rate the frames were taken at, Hz */
+    float fit_error;             /* max model-space joint error vs the source curves, m */
 } clip_store;
 
 typedef struct import_impl {
     char *path;
     int is_bvh;
     float frame_rate;
+    int fixed_rate;              /* frame_rate given: resample at it, no search */
+    float clip_tolerance;        /* m: max model-space error of clip frames vs the source */
     float unit_scale;            /* applied to the character source */
     int16_t *parents;
     pp_transform *rest;
@@ -737,6 +744,8 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc_or_nu
     if (!(desc.frame_rate >= 0.0f) || desc.frame_rate > 1000.0f || !isfinite(desc.frame_rate))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, path, 0, 0, "frame rate %g is out of range (0 = 30, max 1000)",
                            (double)desc.frame_rate);
+    if (!(desc.clip_tolerance >= 0.0f) || !isfinite(desc.clip_tolerance))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, path, 0, 0, "clip tolerance must be finite and >= 0");
     if (!(desc.unit_scale >= 0.0f) || !isfinite(desc.unit_scale))
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, path, 0, 0, "unit scale must be >= 0");
     pp_imported *imp = (pp_imported *)calloc(1, sizeof *imp);
@@ -748,7 +757,9 @@ pp_result pp_import_character(const char *path, const pp_import_desc *desc_or_nu
     }
     imp->impl_ = im;
     imp->root_joint = imp->left_foot = imp->right_foot = imp->left_hand = imp->right_hand = -1;
+    im->fixed_rate = desc.frame_rate > 0.0f;
     im->frame_rate = desc.frame_rate > 0.0f ? desc.frame_rate : 30.0f;
+    im->clip_tolerance = desc.clip_tolerance > 0.0f ? desc.clip_tolerance : PP_IMPORT_DEFAULT_CLIP_TOLERANCE;
     im->unit_scale = 1.0f;
     im->path = dup_str(path);
     pp_result r = im->path ? PP_OK : oom(diag, path);
@@ -970,7 +981,146 @@ typedef struct clip_build {
     float duration;
     pp_transform *frames;
     float t_begin;               /* seconds from the source's first key where frame 0 is */
+    float rate;                  /* frames per second the clip was taken at */
+    float fit_error;             /* max model-space joint error of the runtime's sampling vs the source, m */
 } clip_build;
+
+static uint32_t frame_count_for(float duration, float rate);
+static pp_result check_clip_size(pp_imported *imp, const pp_import_clip_desc *d, const char *src, float duration,
+                                 float rate, uint32_t joint_count, pp_diag *diag);
+
+/* The target's local pose at source time t (seconds from the clip's first key), for the
+ * frame builder and its error measurement. */
+typedef void (*clip_eval_fn)(void *ctx, float t, pp_transform *out);
+
+/* Max model-space joint distance between the source curves and what the runtime samples
+ * (pp_sample_run: frames lerped / nlerped) at PP_IMPORT_FIT_SUBSTEPS - 1 points inside
+ * every frame interval (frames themselves are the source's values). */
+#define PP_IMPORT_FIT_SUBSTEPS 8
+static pp_result clip_fit_error(const import_impl *im, uint32_t jc, const clip_build *cb, clip_eval_fn eval,
+                                void *ctx, const float *jumps, uint32_t jump_count, float *out_err) {
+    *out_err = 0.0f;
+    if (cb->frame_count < 2) return PP_OK;
+    pp_transform *truth = (pp_transform *)malloc((size_t)jc * 2 * sizeof(pp_transform));
+    pp_mat4 *ma = (pp_mat4 *)malloc((size_t)jc * 2 * sizeof(pp_mat4));
+    if (!truth || !ma) {
+        free(truth);
+        free(ma);
+        return PP_ERR_OUT_OF_MEMORY;
+    }
+    pp_transform *samp = truth + jc;
+    pp_mat4 *mb = ma + jc;
+    pp_clip c;
+    memset(&c, 0, sizeof c);
+    c.duration = cb->duration;
+    c.frame_count = cb->frame_count;
+    c.joint_count = jc;
+    c.frames = cb->frames;
+    float worst = 0.0f;
+    const uint32_t n = cb->frame_count;
+    for (uint32_t f = 0; f + 1 < n; ++f) {
+        /* a STEP key that jumps inside (frame f, frame f + 1]: the frames ramp over this
+         * one interval (uniform frames cannot hold a discontinuity); not measured */
+        const double ta = (double)cb->duration * f / (n - 1), tb = (double)cb->duration * (f + 1) / (n - 1);
+        int ramp = 0;
+        for (uint32_t q = 0; q < jump_count && !ramp; ++q)
+            ramp = (double)jumps[q] > ta + 1e-6 && (double)jumps[q] <= tb + 1e-6;
+        if (ramp) continue;
+        for (uint32_t k = 1; k < PP_IMPORT_FIT_SUBSTEPS; ++k) {
+            double u = ((double)f + (double)k / PP_IMPORT_FIT_SUBSTEPS) / (double)(n - 1);
+            eval(ctx, cb->t_begin + (float)(u * (double)cb->duration), truth);
+            pp_sample_job job = {&c, (float)u, samp, jc};
+            if (pp_sample_run(&job) != PP_OK) continue;
+            fk(im->parents, truth, jc, ma);
+            fk(im->parents, samp, jc, mb);
+            for (uint32_t j = 0; j < jc; ++j) {
+                float dx = ma[j].m[12] - mb[j].m[12], dy = ma[j].m[13] - mb[j].m[13], dz = ma[j].m[14] - mb[j].m[14];
+                float e = sqrtf(dx * dx + dy * dy + dz * dz);
+                if (e > worst) worst = e;
+            }
+        }
+    }
+    free(truth);
+    free(ma);
+    *out_err = worst;
+    return PP_OK;
+}
+
+/* Frames of a clip, faithful to its source: at the source's own rate when its keys are
+ * uniform over the range (base_rate = 1 / key step, so every frame is a source key),
+ * else starting at base_rate = the manifest's frame_rate; the model-space error of the
+ * runtime's sampling against the source curves is measured between frames and the rate
+ * raised (an integer multiple of base_rate, so source keys stay frames) until it is
+ * within tol, refused past PP_IMPORT_MAX_FIT_RATE or the clip size limits. */
+#define PP_IMPORT_MAX_FIT_RATE 480.0f
+static pp_result build_clip_frames(pp_imported *imp, import_impl *im, const pp_import_clip_desc *d, const char *src,
+                                   float base_rate, float tol, clip_eval_fn eval, void *ctx, const float *jumps,
+                                   uint32_t jump_count, clip_build *cb, pp_diag *diag) {
+    const uint32_t jc = imp->skeleton.joint_count;
+    const char *nm = d->name ? d->name : d->animation ? d->animation : "";
+    float best = 0.0f, best_rate = base_rate;
+    for (uint32_t mult = 1;; ++mult) {
+        float rate = base_rate * (float)mult;
+        pp_result r;
+        if ((r = check_clip_size(imp, d, src, cb->duration, rate, jc, diag))) {
+            if (mult == 1) return r;
+            break;
+        }
+        if (mult > 1 && rate > PP_IMPORT_MAX_FIT_RATE) break;
+        free(cb->frames);
+        cb->frame_count = frame_count_for(cb->duration, rate);
+        cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
+        if (!cb->frames) return oom(diag, src);
+        for (uint32_t f = 0; f < cb->frame_count; ++f) {
+            double u = cb->frame_count > 1 ? (double)f / (double)(cb->frame_count - 1) : 0.0;
+            eval(ctx, cb->t_begin + (float)(u * (double)cb->duration), cb->frames + (size_t)f * jc);
+        }
+        float err = 0.0f;
+        if (clip_fit_error(im, jc, cb, eval, ctx, jumps, jump_count, &err) != PP_OK) return oom(diag, src);
+        cb->rate = rate;
+        cb->fit_error = err;
+        if (err <= tol) return PP_OK;
+        if (im->fixed_rate) {
+            warn(imp, src, "clip '%s': at frame_rate %g Hz the frames differ from the source curves by %.3g mm in "
+                 "model space, more than clip_tolerance %.3g mm (leave frame_rate out to keep the source's keys)",
+                 nm, (double)rate, (double)err * 1e3, (double)tol * 1e3);
+            return PP_OK;
+        }
+        if (mult == 1 || err < best) {
+            best = err;
+            best_rate = rate;
+        }
+    }
+    free(cb->frames);
+    cb->frames = NULL;
+    imp->error_part = PP_IMPORT_PART_RANGE;
+    return pp_diag_set(diag, PP_ERR_LIMIT, src, 0, 0,
+                       "clip '%s': sampled at up to %g Hz the runtime's frames still differ from the source curves "
+                       "by %.3g mm in model space (best %.3g mm at %g Hz), more than the clip tolerance %.3g mm: "
+                       "the source is not reproducible within the limits (raise clip_tolerance or simplify the curves)",
+                       nm, (double)(cb->rate), (double)cb->fit_error * 1e3, (double)best * 1e3, (double)best_rate,
+                       (double)tol * 1e3);
+}
+
+/* Uniform key step of keys[0..count) over [t0, t0 + dur]: the step when the keys inside
+ * the range are evenly spaced (within 0.1% of a step) and the range starts and ends on
+ * keys; 0 otherwise. */
+static float uniform_step(const float *keys, uint32_t count, float t0, float dur) {
+    if (!(dur > 0.0f)) return 0.0f;
+    const float t1 = t0 + dur;
+    uint32_t a = 0;
+    while (a < count && keys[a] < t0 - 1e-4f) ++a;
+    uint32_t b = a;
+    while (b < count && keys[b] <= t1 + 1e-4f) ++b;
+    if (b - a < 2) return 0.0f;
+    double step = (double)(keys[b - 1] - keys[a]) / (double)(b - a - 1);
+    if (!(step > 1e-4)) return 0.0f;
+    double eps = step * 1e-3;
+    if (fabs((double)keys[a] - t0) > eps || fabs((double)keys[b - 1] - t1) > eps) return 0.0f;
+    for (uint32_t i = a; i < b; ++i)
+        if (fabs((double)keys[i] - ((double)keys[a] + step * (double)(i - a))) > eps) return 0.0f;
+    return (float)step;
+}
 
 static const char *mapped_name(const pp_import_clip_desc *d, const char *target) {
     if (d->joint_map)
@@ -1239,6 +1389,54 @@ static pp_transform eval_chain(const pp_gltf *g, const pp_gltf_animation *a, con
     return x;
 }
 
+typedef struct gltf_eval_ctx {
+    const import_impl *im;
+    const pp_gltf *g;
+    const pp_gltf_animation *a;
+    const int32_t *chan, *src_node;
+    const pp_transform *src_rest;
+    uint32_t jc;
+    int same_file;
+    float scale;
+} gltf_eval_ctx;
+
+/* The target pose at t seconds from the clip's first key: the source's samplers evaluated
+ * with their own interpolation, mapped onto the target's joints. */
+static void gltf_eval_frame(void *ctxp, float t_rel, pp_transform *out) {
+    const gltf_eval_ctx *ec = (const gltf_eval_ctx *)ctxp;
+    const import_impl *im = ec->im;
+    const pp_gltf *g = ec->g;
+    const pp_gltf_animation *a = ec->a;
+    const int32_t *chan = ec->chan, *src_node = ec->src_node;
+    const pp_transform *src_rest = ec->src_rest;
+    const int same_file = ec->same_file;
+    const float scale = ec->scale;
+    const uint32_t jc = ec->jc;
+    const float t = a->start + t_rel;
+    for (uint32_t j = 0; j < jc; ++j) {
+        if (src_node[j] < 0) {
+            out[j] = im->rest[j];
+            continue;
+        }
+        if (same_file) {
+            pp_transform l = eval_node(g, a, chan, src_node[j], t, 1);
+            l.translation = pp_v3_scale(l.translation, scale);
+            out[j] = xf_compose(&im->pre[j], &l);
+            continue;
+        }
+        int32_t stop = im->parents[j] >= 0 ? src_node[im->parents[j]] : -1;
+        pp_transform s = eval_chain(g, a, chan, src_node[j], stop, t, 1);
+        const pp_transform *sr = &src_rest[j], *tr = &im->rest[j];
+        pp_transform o;
+        o.rotation = pp_quat_normalize(pp_quat_mul(tr->rotation, pp_quat_mul(pp_quat_conjugate(sr->rotation), s.rotation)));
+        o.translation = pp_v3_add(tr->translation, pp_v3_scale(pp_v3_sub(s.translation, sr->translation), scale));
+        o.scale = pp_v3(tr->scale.x * (sr->scale.x != 0.0f ? s.scale.x / sr->scale.x : 1.0f),
+                        tr->scale.y * (sr->scale.y != 0.0f ? s.scale.y / sr->scale.y : 1.0f),
+                        tr->scale.z * (sr->scale.z != 0.0f ? s.scale.z / sr->scale.z : 1.0f));
+        out[j] = o;
+    }
+}
+
 static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf *g, int same_file, const char *src,
                                 const pp_import_clip_desc *d, float scale, clip_build *cb, pp_diag *diag) {
     anim_view view;
@@ -1288,40 +1486,43 @@ static pp_result clip_from_gltf(pp_imported *imp, import_impl *im, const pp_gltf
     }
     float t_begin = 0.0f, duration = a->end - a->start;
     if ((r = clip_range(imp, d, duration, key_times, key_count, 0.0f, src, &t_begin, &duration, diag))) goto done;
-    if ((r = check_clip_size(imp, d, src, duration, im->frame_rate, jc, diag))) goto done;
-    cb->frame_count = frame_count_for(duration, im->frame_rate);
-    cb->t_begin = t_begin;
-    cb->duration = cb->frame_count > 1 ? duration : 0.0f;
-    cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
-    if (!cb->frames) {
-        r = oom(diag, src);
-        goto done;
-    }
-    for (uint32_t f = 0; f < cb->frame_count; ++f) {
-        float t = a->start + t_begin + (cb->frame_count > 1 ? duration * (float)f / (float)(cb->frame_count - 1) : 0.0f);
-        pp_transform *out = cb->frames + (size_t)f * jc;
-        for (uint32_t j = 0; j < jc; ++j) {
-            if (src_node[j] < 0) {
-                out[j] = im->rest[j];
-                continue;
-            }
-            if (same_file) {
-                pp_transform l = eval_node(g, a, chan, src_node[j], t, 1);
-                l.translation = pp_v3_scale(l.translation, scale);
-                out[j] = xf_compose(&im->pre[j], &l);
-                continue;
-            }
-            int32_t stop = im->parents[j] >= 0 ? src_node[im->parents[j]] : -1;
-            pp_transform s = eval_chain(g, a, chan, src_node[j], stop, t, 1);
-            const pp_transform *sr = &src_rest[j], *tr = &im->rest[j];
-            pp_transform o;
-            o.rotation = pp_quat_normalize(pp_quat_mul(tr->rotation, pp_quat_mul(pp_quat_conjugate(sr->rotation), s.rotation)));
-            o.translation = pp_v3_add(tr->translation, pp_v3_scale(pp_v3_sub(s.translation, sr->translation), scale));
-            o.scale = pp_v3(tr->scale.x * (sr->scale.x != 0.0f ? s.scale.x / sr->scale.x : 1.0f),
-                            tr->scale.y * (sr->scale.y != 0.0f ? s.scale.y / sr->scale.y : 1.0f),
-                            tr->scale.z * (sr->scale.z != 0.0f ? s.scale.z / sr->scale.z : 1.0f));
-            out[j] = o;
+    {
+        gltf_eval_ctx ec = {im, g, a, chan, src_node, src_rest, jc, same_file, scale};
+        float step = uniform_step(key_times, key_count, t_begin, duration);
+        cb->t_begin = t_begin;
+        cb->duration = duration > 0.0f ? duration : 0.0f;
+        /* STEP keys where the value changes, in seconds from the clip's first key */
+        uint32_t jn = 0;
+        float *jumps = NULL;
+        size_t jcap = 0;
+        for (uint32_t c = 0; c < a->channel_count; ++c) {
+            if (a->channels[c].node < 0 || a->channels[c].sampler >= a->sampler_count) continue;
+            const pp_gltf_sampler *sm = &a->samplers[a->channels[c].sampler];
+            if (sm->interpolation == PP_GLTF_STEP) jcap += sm->key_count;
         }
+        if (jcap) jumps = (float *)malloc(jcap * sizeof(float));
+        if (jcap && !jumps) {
+            r = oom(diag, src);
+            goto done;
+        }
+        for (uint32_t c = 0; c < a->channel_count; ++c) {
+            if (a->channels[c].node < 0 || a->channels[c].sampler >= a->sampler_count) continue;
+            const pp_gltf_sampler *sm = &a->samplers[a->channels[c].sampler];
+            if (sm->interpolation != PP_GLTF_STEP) continue;
+            for (uint32_t k = 1; k < sm->key_count; ++k) {
+                const float *v0 = sm->values + (size_t)(k - 1) * sm->components, *v1 = v0 + sm->components;
+                int same = 1;
+                for (uint32_t q = 0; q < sm->components; ++q) same &= v0[q] == v1[q];
+                if (!same) jumps[jn++] = sm->times[k] - a->start - t_begin;
+            }
+        }
+        r = build_clip_frames(imp, im, d, src, step > 0.0f && !im->fixed_rate ? 1.0f / step : im->frame_rate, im->clip_tolerance,
+                              gltf_eval_frame, &ec, jumps, jn, cb, diag);
+        free(jumps);
+        if (!r && cb->frame_count < 2) cb->duration = 0.0f;
+        if (!r && jn)
+            warn(imp, src, "animation '%s': %u STEP keys jump; frames hold each value exactly and ramp over the "
+                 "one frame (%.4g s) before each jump", a->name, jn, cb->frame_count > 1 ? (double)cb->duration / (cb->frame_count - 1) : 0.0);
     }
 done:
     free(chan);
@@ -1336,6 +1537,81 @@ static int has_position(const pp_bvh_joint *j) {
     for (uint32_t k = 0; k < j->channel_count; ++k)
         if (j->channels[k] <= PP_BVH_ZPOSITION) return 1;
     return 0;
+}
+
+typedef struct bvh_eval_ctx {
+    const import_impl *im;
+    const pp_bvh *b;
+    const int32_t *src_joint;
+    const float *tscale;
+    pp_quat *src_world, *dst_world;
+    const pp_quat *rest_world;
+    uint32_t jc;
+    int same_file;
+    float scale;
+} bvh_eval_ctx;
+
+/* The target pose at t seconds from the take's first frame: BVH frames slerped, mapped
+ * onto the target's joints. */
+static void bvh_eval_frame(void *ctxp, float t, pp_transform *out) {
+    bvh_eval_ctx *ec = (bvh_eval_ctx *)ctxp;
+    const import_impl *im = ec->im;
+    const pp_bvh *b = ec->b;
+    const int32_t *src_joint = ec->src_joint;
+    const float *tscale = ec->tscale;
+    pp_quat *src_world = ec->src_world, *dst_world = ec->dst_world;
+    const pp_quat *rest_world = ec->rest_world;
+    const uint32_t jc = ec->jc;
+    const int same_file = ec->same_file;
+    const float scale = ec->scale;
+    float u = t / b->frame_time;
+    uint32_t i0 = (uint32_t)floorf(u);
+    if (i0 >= b->frame_count - 1) i0 = b->frame_count > 1 ? b->frame_count - 2 : 0;
+    uint32_t i1 = b->frame_count > 1 ? i0 + 1 : 0;
+    float w = pp_clampf(u - (float)i0, 0.0f, 1.0f);
+    for (uint32_t j = 0; j < jc; ++j) {
+        if (src_joint[j] < 0) {
+            out[j] = im->rest[j];
+            continue;
+        }
+        pp_transform x0, x1;
+        pp_bvh_local(b, i0, (uint32_t)src_joint[j], &x0);
+        pp_bvh_local(b, i1, (uint32_t)src_joint[j], &x1);
+        pp_transform s;
+        s.rotation = quat_slerp(x0.rotation, x1.rotation, w);
+        s.translation = pp_v3_lerp(x0.translation, x1.translation, w);
+        s.scale = pp_v3(1, 1, 1);
+        const pp_bvh_joint *bj = &b->joints[src_joint[j]];
+        if (same_file) {
+            s.translation = pp_v3_scale(s.translation, scale);
+            out[j] = s;
+        } else {
+            out[j] = im->rest[j];
+            if (has_position(bj)) out[j].translation = pp_v3_scale(s.translation, tscale[j]);
+        }
+    }
+    if (same_file) return;
+    /* Rotations by world-space deltas: the BVH rest pose has no rotations, so a source
+     * joint's world rotation is its turn away from the rest pose; the target joint turns
+     * its own rest world rotation by the same amount. Needs rest poses that agree as
+     * poses (T-pose onto T-pose), not joint frames that agree. */
+    for (uint32_t k = 0; k < b->joint_count; ++k) {
+        pp_transform x0, x1;
+        pp_bvh_local(b, i0, k, &x0);
+        pp_bvh_local(b, i1, k, &x1);
+        pp_quat q = quat_slerp(x0.rotation, x1.rotation, w);
+        src_world[k] = b->joints[k].parent >= 0 ? pp_quat_mul(src_world[b->joints[k].parent], q) : q;
+    }
+    for (uint32_t j = 0; j < jc; ++j) {
+        int16_t p = im->parents[j];
+        pp_quat parent = p >= 0 ? dst_world[p] : pp_quat_identity();
+        if (src_joint[j] < 0) { /* unmapped: the rest pose, exactly */
+            dst_world[j] = pp_quat_mul(parent, im->rest[j].rotation);
+            continue;
+        }
+        dst_world[j] = pp_quat_normalize(pp_quat_mul(src_world[src_joint[j]], rest_world[j]));
+        out[j].rotation = pp_quat_normalize(pp_quat_mul(pp_quat_conjugate(parent), dst_world[j]));
+    }
 }
 
 static pp_result clip_from_bvh(pp_imported *imp, import_impl *im, const pp_bvh *b, int same_file, const char *src,
@@ -1393,66 +1669,15 @@ static pp_result clip_from_bvh(pp_imported *imp, import_impl *im, const pp_bvh *
     float t_begin = 0.0f, duration = (float)(b->frame_count - 1) * b->frame_time;
     if ((r = clip_range(imp, d, duration, NULL, b->frame_count, b->frame_time, src, &t_begin, &duration, diag)))
         goto done;
-    if ((r = check_clip_size(imp, d, src, duration, im->frame_rate, jc, diag))) goto done;
-    cb->frame_count = frame_count_for(duration, im->frame_rate);
-    cb->t_begin = t_begin;
-    cb->duration = cb->frame_count > 1 ? duration : 0.0f;
-    cb->frames = (pp_transform *)malloc((size_t)cb->frame_count * jc * sizeof(pp_transform));
-    if (!cb->frames) {
-        r = oom(diag, src);
-        goto done;
-    }
-    for (uint32_t f = 0; f < cb->frame_count; ++f) {
-        float t = t_begin + (cb->frame_count > 1 ? duration * (float)f / (float)(cb->frame_count - 1) : 0.0f);
-        float u = t / b->frame_time;
-        uint32_t i0 = (uint32_t)floorf(u);
-        if (i0 >= b->frame_count - 1) i0 = b->frame_count > 1 ? b->frame_count - 2 : 0;
-        uint32_t i1 = b->frame_count > 1 ? i0 + 1 : 0;
-        float w = pp_clampf(u - (float)i0, 0.0f, 1.0f);
-        pp_transform *out = cb->frames + (size_t)f * jc;
-        for (uint32_t j = 0; j < jc; ++j) {
-            if (src_joint[j] < 0) {
-                out[j] = im->rest[j];
-                continue;
-            }
-            pp_transform x0, x1;
-            pp_bvh_local(b, i0, (uint32_t)src_joint[j], &x0);
-            pp_bvh_local(b, i1, (uint32_t)src_joint[j], &x1);
-            pp_transform s;
-            s.rotation = quat_slerp(x0.rotation, x1.rotation, w);
-            s.translation = pp_v3_lerp(x0.translation, x1.translation, w);
-            s.scale = pp_v3(1, 1, 1);
-            const pp_bvh_joint *bj = &b->joints[src_joint[j]];
-            if (same_file) {
-                s.translation = pp_v3_scale(s.translation, scale);
-                out[j] = s;
-            } else {
-                out[j] = im->rest[j];
-                if (has_position(bj)) out[j].translation = pp_v3_scale(s.translation, tscale[j]);
-            }
-        }
-        if (same_file) continue;
-        /* Rotations by world-space deltas: the BVH rest pose has no rotations, so a source
-         * joint's world rotation is its turn away from the rest pose; the target joint turns
-         * its own rest world rotation by the same amount. Needs rest poses that agree as
-         * poses (T-pose onto T-pose), not joint frames that agree. */
-        for (uint32_t k = 0; k < b->joint_count; ++k) {
-            pp_transform x0, x1;
-            pp_bvh_local(b, i0, k, &x0);
-            pp_bvh_local(b, i1, k, &x1);
-            pp_quat q = quat_slerp(x0.rotation, x1.rotation, w);
-            src_world[k] = b->joints[k].parent >= 0 ? pp_quat_mul(src_world[b->joints[k].parent], q) : q;
-        }
-        for (uint32_t j = 0; j < jc; ++j) {
-            int16_t p = im->parents[j];
-            pp_quat parent = p >= 0 ? dst_world[p] : pp_quat_identity();
-            if (src_joint[j] < 0) { /* unmapped: the rest pose, exactly */
-                dst_world[j] = pp_quat_mul(parent, im->rest[j].rotation);
-                continue;
-            }
-            dst_world[j] = pp_quat_normalize(pp_quat_mul(src_world[src_joint[j]], rest_world[j]));
-            out[j].rotation = pp_quat_normalize(pp_quat_mul(pp_quat_conjugate(parent), dst_world[j]));
-        }
+    {
+        bvh_eval_ctx ec = {im, b, src_joint, tscale, src_world, dst_world, rest_world, jc, same_file, scale};
+        double fr = (double)b->frame_time, k0 = (double)t_begin / fr, k1 = (double)duration / fr;
+        int aligned = fr > 0.0 && fabs(k0 - floor(k0 + 0.5)) < 1e-3 && fabs(k1 - floor(k1 + 0.5)) < 1e-3;
+        cb->t_begin = t_begin;
+        cb->duration = duration > 0.0f ? duration : 0.0f;
+        r = build_clip_frames(imp, im, d, src, aligned && !im->fixed_rate ? 1.0f / b->frame_time : im->frame_rate, im->clip_tolerance,
+                              bvh_eval_frame, &ec, NULL, 0, cb, diag);
+        if (!r && cb->frame_count < 2) cb->duration = 0.0f;
     }
 done:
     free(src_joint);
@@ -1663,7 +1888,7 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
         if (strcmp(imp->clips[i].name, clip_name) == 0)
             return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, src, 0, 0, "clip '%s' imported twice", clip_name);
     const uint32_t jc = imp->skeleton.joint_count;
-    clip_build cb = {0, 0.0f, NULL, 0.0f};
+    clip_build cb = {0, 0.0f, NULL, 0.0f, 0.0f, 0.0f};
     pp_root_sample *rm = NULL;
     pp_result r = PP_OK;
     if (bvh) {
@@ -1767,6 +1992,8 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
     st->name = name;
     st->frames = cb.frames;
     st->root_motion = rm;
+    st->source_rate = cb.rate;
+    st->fit_error = cb.fit_error;
     pp_clip *c = &imp->clips[imp->clip_count++];
     memset(c, 0, sizeof *c);
     c->name = name;
@@ -1779,5 +2006,13 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *d, pp_diag
     c->speed = speed;
     c->frames = cb.frames;
     c->root_motion = rm;
+    return PP_OK;
+}
+
+pp_result pp_import_clip_fit(const pp_imported *imp, uint32_t clip, float *out_rate, float *out_error) {
+    if (!imp || clip >= imp->clip_count || !imp->impl_) return PP_ERR_INVALID_ARGUMENT;
+    const import_impl *im = (const import_impl *)imp->impl_;
+    if (out_rate) *out_rate = im->stores[clip].source_rate;
+    if (out_error) *out_error = im->stores[clip].fit_error;
     return PP_OK;
 }

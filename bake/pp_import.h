@@ -31,7 +31,8 @@
  * imp->textures.
  *
  * Clips. frame i at time start + i * duration / (frame_count - 1) with frame_count =
- * round(duration * frame_rate) + 1 (duration = last key - first key over the animation's
+ * round(duration * rate) + 1, rate = the fixed frame_rate, or the faithful rate (the
+ * source's own key rate, raised until within clip_tolerance; see pp_import_desc) (duration = last key - first key over the animation's
  * channels, or the trimmed part: start_time..end_time or first_frame..last_frame; only
  * that part is resampled, and loop detection and root motion see only that part).
  * An animation is chosen by name, by index, or as the merge of several (see
@@ -102,12 +103,22 @@ extern "C" {
 /* What one clip may ask for, checked before its frames are allocated (PP_ERR_LIMIT, the
  * message names the limit and the value): its time range at most 600 s, at most 36000
  * resampled frames (600 s at 60 Hz), frames x joints at most 2^22 transforms (168 MB). */
+#define PP_IMPORT_DEFAULT_CLIP_TOLERANCE 0.0005f
 #define PP_IMPORT_MAX_CLIP_SECONDS 600.0f
 #define PP_IMPORT_MAX_CLIP_FRAMES 36000u
 #define PP_IMPORT_MAX_CLIP_TRANSFORMS (1u << 22)
 
 typedef struct pp_import_desc {
-    float frame_rate;            /* resampling rate, Hz; 0 = 30 */
+    float frame_rate;            /* Hz: > 0 resample every clip at this rate (the error against the
+                                  * source is measured and warned when above clip_tolerance);
+                                  * 0 = faithful: uniform source keys (glTF samplers sharing one
+                                  * step, BVH frames) kept at the source's own rate, other sources
+                                  * from 30 Hz; the rate raised by integer multiples until the
+                                  * error is within clip_tolerance, refused past 480 Hz */
+    float clip_tolerance;        /* m; 0 = PP_IMPORT_DEFAULT_CLIP_TOLERANCE (0.5 mm): max model-space
+                                  * joint distance between the runtime's sampling of the frames
+                                  * (lerp / nlerp) and the source curves, measured at 7 points
+                                  * inside every frame interval */
     float unit_scale;            /* multiply source lengths; 0 = auto: glTF 1 (metres) unless the
                                   * skeleton is > 20 units tall (then 0.01, warned); BVH guessed
                                   * from the figure's height (pp_bvh_guess_unit_scale) */
@@ -178,6 +189,10 @@ pp_result pp_import_clip(pp_imported *imp, const pp_import_clip_desc *desc, pp_d
  * "clip 'wlak' not found; animations are Idle, Walking_A, ..."). Writes a comma list of
  * whole names (unnamed ones as "#3 (unnamed)"); a list too long for out ends with
  * "and N more" instead of a cut name. */
+/* How clip i was taken: its frame rate (Hz; the source's own for uniform keys) and the max
+ * model-space joint error (m) of the runtime's sampling against the source curves,
+ * measured between frames. */
+pp_result pp_import_clip_fit(const pp_imported *imp, uint32_t clip, float *out_rate, float *out_error);
 pp_result pp_import_list_animations(const char *path, char *out, size_t out_size, pp_diag *diag);
 
 /* One animation of a source file, as puppet-bake --inspect lists it. */

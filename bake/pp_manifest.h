@@ -205,6 +205,9 @@ typedef struct pp_manifest {
     pp_manifest_pos forward_pos;
     float unit_scale;             /* 0 = auto */
     float frame_rate;             /* Hz; default 30 */
+    int frame_rate_given;         /* the manifest names frame_rate: clips resampled at it; absent:
+                                   * the bake keeps the source's keys (see pp_import_desc) */
+    float clip_tolerance;         /* m; 0 = default 0.0005: clip frames vs the source, model space */
     pp_manifest_analysis analysis;
     uint32_t clip_count;
     pp_manifest_clip *clips;

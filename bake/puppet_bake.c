@@ -380,6 +380,16 @@ int main(int argc, char **argv) {
         printf("puppet-bake: character: %u feet (%s, %s); walks %s in the source (%s)%s\n", rig.foot_count,
                used ? feet : "none", rig.feet_named ? "named" : "detected", pp_facing_name(rig.forward_found),
                rig.forward_source, rig.yaw_applied != 0.0f ? ", turned to +z" : "");
+        /* faithful clips: each clip's rate and the model-space error the import measured */
+        float worst = 0.0f;
+        printf("puppet-bake: clips:");
+        for (uint32_t i = 0; i < imp->clip_count; ++i) {
+            float rate = 0.0f, err = 0.0f;
+            if (pp_import_clip_fit(imp, i, &rate, &err) != PP_OK) continue;
+            if (err > worst) worst = err;
+            printf("%s %s %.4g Hz (%.3f mm)", i ? "," : "", imp->clips[i].name, (double)rate, (double)err * 1e3);
+        }
+        printf("; max %.3f mm from the source curves in model space\n", (double)worst * 1e3);
         printf("puppet-bake: wrote %s (%zu bytes: %u clips, %u blend spaces, %u meshes) in %.2f s "
                "(import %.2f, analysis %.2f, probes %.2f, meshes %.2f, write %.2f)\n",
                pack_path, result.pack_size, result.clip_count, result.space_count, result.mesh_count,

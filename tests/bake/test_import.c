@@ -114,8 +114,6 @@ static int32_t ref_anim(const pp_gltf *g, const char *name) {
     return -1;
 }
 
-static uint32_t expected_frames(float duration, float rate) { return (uint32_t)floor(duration * rate + 0.5) + 1; }
-
 /* Max distance between the imported clip's FK joint positions and the source file's
  * node-tree positions over frames 0 .. n-2 (the last frame of a loop is set to the first). */
 static double fk_error(const pp_imported *imp, const pp_clip *clip, const char *src, const char *anim, int *ok) {
@@ -281,8 +279,9 @@ static void test_fixture_unit_scale(void) {
     const char *path = fixture("cubic_rig.gltf");
     pp_imported *a = NULL, *b = NULL;
     pp_diag d = {0};
-    PP_CHECK(pp_import_character(path, NULL, &a, &d) == PP_OK);
-    PP_CHECK(pp_import_character(path, &(pp_import_desc){.unit_scale = 0.01f}, &b, &d) == PP_OK);
+    /* a fixed rate: the faithful rate depends on the size of the motion (the tolerance is in metres) */
+    PP_CHECK(pp_import_character(path, &(pp_import_desc){.frame_rate = 30}, &a, &d) == PP_OK);
+    PP_CHECK(pp_import_character(path, &(pp_import_desc){.frame_rate = 30, .unit_scale = 0.01f}, &b, &d) == PP_OK);
     if (!a || !b) {
         pp_import_destroy(a);
         pp_import_destroy(b);
@@ -643,7 +642,12 @@ static void check_clips(pp_imported *imp, const char *path, const char *const *a
         if (ai < 0) continue;
         float dur = g->animations[ai].end - g->animations[ai].start;
         PP_CHECK_MSG(pp_clip_validate(c, imp->skeleton.joint_count, &d) == PP_OK, "%s", d.message);
-        PP_CHECK_EQ_INT(c->frame_count, expected_frames(dur, 30.0f));
+        /* uniform sources: the source's keys are frames (the faithful rate is a multiple of the key rate) */
+        uint32_t keys = 0;
+        for (uint32_t sm = 0; sm < g->animations[ai].sampler_count; ++sm)
+            if (g->animations[ai].samplers[sm].key_count > keys + 1) keys = g->animations[ai].samplers[sm].key_count - 1;
+        PP_CHECK_MSG(keys > 0 && c->frame_count > 1 && (c->frame_count - 1) % keys == 0,
+                     "%s: %u frames for %u source intervals", anims[i], c->frame_count, keys);
         PP_CHECK_NEAR(c->duration, dur, 1e-6);
         PP_CHECK_MSG(c->flags & PP_CLIP_LOOP, "%s: loop not detected", anims[i]);
         PP_CHECK(memcmp(c->frames, c->frames + (size_t)(c->frame_count - 1) * c->joint_count,

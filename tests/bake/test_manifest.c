@@ -82,6 +82,7 @@ static void test_full_manifest(void) {
     PP_CHECK(strcmp(m->root_joint, "hips") == 0);
     PP_CHECK(strcmp(m->left_foot, "foot_l") == 0 && strcmp(m->right_foot, "foot_r") == 0);
     PP_CHECK_NEAR(m->frame_rate, 60.0, 0);
+    PP_CHECK_EQ_INT(m->frame_rate_given, 1);
     PP_CHECK_NEAR(m->analysis.contact_height, 0.3, 1e-6);
     PP_CHECK_NEAR(m->analysis.contact_speed, 0.4, 1e-6);
     PP_CHECK_NEAR(m->analysis.min_contact, 0.1, 1e-6);
@@ -128,6 +129,15 @@ static void test_defaults(void) {
     PP_CHECK_MSG(r == PP_OK, "%s", d.message);
     if (!m) return;
     PP_CHECK_NEAR(m->frame_rate, 30.0, 0);
+    PP_CHECK_EQ_INT(m->frame_rate_given, 0); /* absent: the bake keeps the source's keys */
+    PP_CHECK_NEAR(m->clip_tolerance, 0.0, 0);  /* absent: the import's default, 0.5 mm */
+    {
+        pp_manifest *m2 = NULL;
+        r = load_text("character: {source: a.glb}\nclip_tolerance: 0.001\nclips: {walk: {}}\n", &m2, &d);
+        PP_CHECK_MSG(r == PP_OK, "%s", d.message);
+        if (m2) PP_CHECK_NEAR(m2->clip_tolerance, 0.001, 1e-9);
+        pp_manifest_destroy(m2);
+    }
     PP_CHECK(strcmp(m->clips[0].animation, "walk") == 0); /* defaults to the clip name */
     PP_CHECK(m->root_joint == NULL && m->left_foot == NULL);
     PP_CHECK(m->snowball.enabled == 0 && m->blend_space_count == 0);
@@ -263,6 +273,10 @@ static void test_errors(void) {
                  "must be a finite number");
     expect_error("character: {source: a.glb}\nframe_rate: 0\nclips: {idle: Idle}\n", PP_ERR_SCHEMA, 2, 13,
                  "must be in [1, 1000]");
+    expect_error("character: {source: a.glb}\nclip_tolerance: 0\nclips: {idle: Idle}\n", PP_ERR_SCHEMA, 2, 17,
+                 "clip_tolerance");
+    expect_error("character: {source: a.glb}\nclip_tolerance: 1\nclips: {idle: Idle}\n", PP_ERR_SCHEMA, 2, 17,
+                 "clip_tolerance");
     expect_error("version: 2\ncharacter: {source: a.glb}\nclips: {idle: Idle}\n", PP_ERR_VERSION, 1, 10,
                  "manifest version 2");
     snprintf(buf, sizeof buf, "%sblend_spaces:\n  loco:\n    axes: [{name: v, kind: measured}]\n"

@@ -33,6 +33,27 @@ def main():
     if r.returncode == 0: print("ok   --check accepts the baked pack")
     else: print("FAIL --check on a good pack:", r.returncode, r.stderr); fails += 1
 
+    # --source: every clip against the glTF it was baked from (faithful clips, issue 15)
+    glb = os.path.abspath(os.path.join(src, "content/puppet/puppet.glb"))
+    r = subprocess.run([info, "--check", "--source", glb, pack], capture_output=True, text=True)
+    if r.returncode == 0 and "max model-space error against" in r.stdout and "clip walk" in r.stdout:
+        print("ok   --check --source: " + r.stdout.strip().splitlines()[-2].strip())
+    else: print("FAIL --check --source on the baked pack:", r.returncode, r.stdout[-600:], r.stderr); fails += 1
+    # the same puppet resampled at a fixed 8 Hz: the frames no longer follow the source
+    coarse = os.path.join(work, "coarse.bake.yaml")
+    text = open(manifest).read().replace("source: puppet.glb", "source: " + glb).replace("frame_rate: 30", "frame_rate: 8")
+    open(coarse, "w").write(text)
+    cpack = os.path.join(work, "coarse.pack")
+    r = subprocess.run([bake, coarse, "-o", cpack, "-q", "--allow", "all"], capture_output=True, text=True)
+    if r.returncode != 0:
+        r = subprocess.run([bake, coarse, "-o", cpack, "-q"], capture_output=True, text=True)
+    if r.returncode != 0:
+        print("FAIL bake at 8 Hz:", r.stderr[-600:]); fails += 1
+    else:
+        r = subprocess.run([info, "--check", "--source", glb, cpack], capture_output=True, text=True)
+        if r.returncode == 1 and "mm away from animation" in r.stderr:
+            print("ok   --check --source rejects clips resampled at 8 Hz:", r.stderr.strip().splitlines()[-1])
+        else: print("FAIL --check --source on an 8 Hz pack: rc", r.returncode, r.stderr); fails += 1
     r = subprocess.run([info, pack], capture_output=True, text=True)
     if r.returncode == 0 and "nodal linear, sync contacts" in r.stdout:
         print("ok   the summary names the table's nodal functions and sync mode")
@@ -73,7 +94,7 @@ def main():
     r = subprocess.run([info, bad], capture_output=True, text=True)
     if r.returncode == 0: print("ok   the tampered pack still loads (the loader checks bytes, --check checks content)")
     else: print("FAIL tampered pack does not load:", r.stderr); fails += 1
-    print("%d passed, %d failed" % (4 - fails, fails))
+    print("%d passed, %d failed" % (6 - fails, fails))
     return 1 if fails else 0
 
 sys.exit(main())

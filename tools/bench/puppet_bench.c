@@ -3,6 +3,7 @@
  *
  *   puppet-bench                                  fixture skeletons (41, 67 joints) x 1/3/4 clips
  *   puppet-bench PACK --clips a,b,c [--weights 0.2,0.5,0.3]
+ *   puppet-bench PACK --clips a,b,c --source FILE.glb   + max model-space error vs the source
  *   puppet-bench --iterations N --mode fused|reference --quiet [PACK --clips ...]
  *                                                 fixed work for valgrind --tool=callgrind
  *   puppet-bench --smoke                          tiny run + self-checks (ctest)
@@ -16,6 +17,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "fixtures.h"
 #include "pp_pack.h"
+#ifdef PP_BENCH_SOURCE_FIT
+#include "pp_source_fit.h"
+#endif
 #include "pp_pack_write.h"
 #include "pp_pose.h"
 
@@ -290,7 +294,8 @@ static int pack_config(config *c, const pp_pack *pack, const char *clips, const 
 
 static void usage(FILE *o) {
     fprintf(o,
-            "usage: puppet-bench [PACK --clips a,b,c [--weights 0.2,0.5,0.3]] [--batches N] [--batch-size N]\n"
+            "usage: puppet-bench [PACK --clips a,b,c [--weights 0.2,0.5,0.3] [--source FILE.glb]]\n"
+            "                    [--batches N] [--batch-size N]\n"
             "                    [--iterations N [--mode fused|reference] [--joints N] [--layers N]]\n"
             "                    [--quiet] [--smoke]\n"
             "       puppet-bench --help | --version\n"
@@ -298,6 +303,8 @@ static void usage(FILE *o) {
             "  (no PACK)            fixture skeletons of 41 and 67 joints with 1, 3 and 4 clips\n"
             "  PACK --clips LIST    a baked pack; LIST names its clips (comma separated)\n"
             "  --weights LIST       blend weights, one per clip (default: equal)\n"
+            "  --source FILE.glb    with PACK: each clip's max model-space error against the glTF it was\n"
+            "                       baked from (tinygltf's evaluation at and between the source keys)\n"
             "  --batches N          batches per figure (default 201); --batch-size N updates (default 200)\n"
             "  --iterations N       run N updates of one configuration and exit (for callgrind);\n"
             "                       without PACK: the 41-joint fixture with 3 clips (--joints/--layers change it)\n"
@@ -339,6 +346,40 @@ done:
     return ok;
 }
 
+/* --source: the max model-space error of the selected clips against the glTF they came
+ * from (pp_source_fit: tinygltf's evaluation at and between the source keys). */
+static int source_error(const config *c, const pp_pack *pack, const char *source) {
+#ifdef PP_BENCH_SOURCE_FIT
+    pp_source *src = NULL;
+    pp_diag d = {0};
+    if (pp_source_open(source, &src, &d) != PP_OK) {
+        fprintf(stderr, "puppet-bench: --source: %s\n", d.message);
+        return 0;
+    }
+    const pp_skeleton *sk = pp_pack_skeleton(pack);
+    double worst = 0.0;
+    for (uint32_t i = 0; i < c->layer_count; ++i) {
+        pp_source_fit fit;
+        if (pp_source_fit_clip(src, sk, c->layers[i].clip, NULL, &fit, &d) != PP_OK) {
+            printf("  %-16s not compared: %s\n", c->layers[i].clip->name, d.message);
+            continue;
+        }
+        printf("  %-16s vs source '%s': max %.4f mm in model space (joint %s; loop seam %.3f mm)\n",
+               c->layers[i].clip->name, fit.animation, fit.max_error * 1e3, sk->joint_names[fit.worst_joint],
+               fit.seam_error * 1e3);
+        if (fit.max_error > worst) worst = fit.max_error;
+    }
+    printf("max model-space error against %s: %.4f mm\n", source, worst * 1e3);
+    pp_source_close(src);
+    return 1;
+#else
+    (void)c;
+    (void)pack;
+    fprintf(stderr, "puppet-bench: --source %s: built without the bake's import (pp_import)\n", source);
+    return 0;
+#endif
+}
+
 static int parse_u32(const char *s, uint32_t *out) {
     char *end = NULL;
     errno = 0;
@@ -349,7 +390,7 @@ static int parse_u32(const char *s, uint32_t *out) {
 }
 
 int main(int argc, char **argv) {
-    const char *pack_path = NULL, *clips = NULL, *weights = NULL, *mode = "fused";
+    const char *pack_path = NULL, *clips = NULL, *weights = NULL, *mode = "fused", *source = NULL;
     uint32_t iterations = 0, batches = 201, batch_size = 200, joints = 41, layers = 3;
     int quiet = 0, smoke = 0;
     for (int i = 1; i < argc; ++i) {
@@ -361,9 +402,10 @@ int main(int argc, char **argv) {
         if (!strcmp(a, "--smoke")) { smoke = 1; continue; }
         int takes = !strcmp(a, "--clips") || !strcmp(a, "--weights") || !strcmp(a, "--iterations") ||
                     !strcmp(a, "--mode") || !strcmp(a, "--batches") || !strcmp(a, "--batch-size") ||
-                    !strcmp(a, "--joints") || !strcmp(a, "--layers");
+                    !strcmp(a, "--joints") || !strcmp(a, "--layers") || !strcmp(a, "--source");
         if (takes && !v) { fprintf(stderr, "puppet-bench: option '%s' needs a value (see puppet-bench --help)\n", a); return 2; }
         if (!strcmp(a, "--clips")) { clips = v; ++i; }
+        else if (!strcmp(a, "--source")) { source = v; ++i; }
         else if (!strcmp(a, "--weights")) { weights = v; ++i; }
         else if (!strcmp(a, "--mode")) { mode = v; ++i; }
         else if (!strcmp(a, "--iterations") || !strcmp(a, "--batches") || !strcmp(a, "--batch-size") ||
@@ -396,7 +438,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "puppet-bench: %s: --clips is required with a pack\n", pack_path);
         return 2;
     }
-    if (!pack_path && (clips || weights)) {
+    if (!pack_path && (clips || weights || source)) {
         fprintf(stderr, "puppet-bench: --clips/--weights need a PACK argument\n");
         return 2;
     }
@@ -455,7 +497,14 @@ int main(int argc, char **argv) {
             printf("\nclip data of these %u clips: %.1f KB for %.2f s of animation = %.1f KB per second "
                    "(uniform float frames)\n",
                    pc.layer_count, bytes / 1024.0, seconds, seconds > 0.0 ? bytes / 1024.0 / seconds : 0.0);
+            printf("clip decoding: none (the runtime samples the stored float frames; 0 instructions, 0 bytes of cache)\n");
+            for (uint32_t i = 0; i < pc.layer_count; ++i) {
+                const pp_clip *clip = pc.layers[i].clip;
+                printf("  %-16s %4u frames at %6.2f Hz\n", clip->name, clip->frame_count,
+                       clip->duration > 0.0f ? (double)(clip->frame_count - 1) / (double)clip->duration : 0.0);
+            }
         }
+        if (source) sane &= source_error(&pc, pack, source);
         pp_pack_destroy(pack);
     } else {
         const uint32_t sizes[2] = {41, 67}, counts[3] = {1, 3, 4};

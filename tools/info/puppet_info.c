@@ -3,6 +3,8 @@
  *   puppet-info PACK            summary: sections, joints, clips, blend spaces
  *   puppet-info --json PACK     the same summary as JSON (stdout)
  *   puppet-info --check PACK    validate; exit 0 and "PACK: ok", or exit 1 with the message on stderr
+ *   puppet-info --check --source FILE.glb PACK
+ *                               also: every clip against the source's curves (pp_source_fit)
  *
  * Exit codes: 0 success, 1 the pack is invalid or unreadable, 2 usage error.
  */
@@ -11,6 +13,8 @@
 #include "pp_pose.h"
 #ifdef PP_HAVE_BAKE_CHECK
 #include "pp_bake.h"
+#include "pp_import.h"
+#include "pp_source_fit.h"
 #endif
 
 #include <math.h>
@@ -22,7 +26,7 @@
 static void usage(FILE *f) {
     fprintf(f,
             "usage: " TOOL " [--json] [--quiet] PACK\n"
-            "       " TOOL " --check [--quiet] PACK\n"
+            "       " TOOL " --check [--quiet] [--source FILE.glb] PACK\n"
             "       " TOOL " --help | --version\n"
             "\n"
             "Prints a summary of a baked PuppetPhone pack (format v%u): its sections with sizes and\n"
@@ -31,6 +35,9 @@ static void usage(FILE *f) {
             "\n"
             "  --check     validate the pack (every field, index and checksum); exit 1 with the\n"
             "              problem on stderr when it is invalid\n"
+            "  --source F  --check: compare every clip with the glTF source F it was baked from\n"
+            "              (tinygltf's evaluation of the curves at and between the source keys, joint\n"
+            "              positions in model space); fails when a clip is more than 0.5 mm away\n"
             "  --json      print the summary as JSON\n"
             "  --quiet     --check: print nothing on success\n"
             "  --help      this text\n"
@@ -54,6 +61,49 @@ static const check_hook check_hooks[] = {
 #endif
     NULL,
 };
+
+/* --source: each clip against the animation of the source it came from (matched by
+ * duration, the best fitting one); prints one line per clip; 0 when one is off by more
+ * than the default clip tolerance. */
+static int check_source(const pp_pack *pk, const char *source, int quiet, pp_diag *diag) {
+#ifdef PP_HAVE_BAKE_CHECK
+    pp_source *src = NULL;
+    if (pp_source_open(source, &src, diag) != PP_OK) return 0;
+    const pp_skeleton *sk = pp_pack_skeleton(pk);
+    int ok = 1;
+    double worst = 0.0;
+    for (uint32_t i = 0; i < pp_pack_clip_count(pk); ++i) {
+        const pp_clip *c = pp_pack_clip(pk, i);
+        pp_source_fit fit;
+        pp_diag d = {0};
+        if (pp_source_fit_clip(src, sk, c, NULL, &fit, &d) != PP_OK) {
+            if (!quiet) printf("  clip %-16s not compared: %s\n", c->name, d.message);
+            continue;
+        }
+        if (fit.max_error > worst) worst = fit.max_error;
+        if (!quiet)
+            printf("  clip %-16s vs '%s': max %.4f mm from the source curves (joint %s, t = %.3f s; %u keys, %u times;"
+                   " loop seam %.3f mm)\n",
+                   c->name, fit.animation, fit.max_error * 1e3, sk->joint_names[fit.worst_joint],
+                   (double)fit.worst_time, fit.keys, fit.times, fit.seam_error * 1e3);
+        if (fit.max_error > (double)PP_IMPORT_DEFAULT_CLIP_TOLERANCE && ok) {
+            ok = 0;
+            pp_diag_set(diag, PP_ERR_CORRUPT, NULL, 0, 0,
+                        "clip '%s' is %.4f mm away from animation '%s' of %s (joint %s, t = %.3f s), more than %.2f mm",
+                        c->name, fit.max_error * 1e3, fit.animation, source, sk->joint_names[fit.worst_joint],
+                        (double)fit.worst_time, (double)PP_IMPORT_DEFAULT_CLIP_TOLERANCE * 1e3);
+        }
+    }
+    if (!quiet) printf("  max model-space error against %s: %.4f mm\n", source, worst * 1e3);
+    pp_source_close(src);
+    return ok;
+#else
+    (void)pk;
+    (void)quiet;
+    pp_diag_set(diag, PP_ERR_UNSUPPORTED, NULL, 0, 0, "--source %s: this puppet-info is built without the bake", source);
+    return 0;
+#endif
+}
 
 static int run_checks(const pp_pack *pack, const char *path, pp_diag *diag) {
     for (size_t i = 0; i < sizeof check_hooks / sizeof check_hooks[0]; ++i)
@@ -243,7 +293,7 @@ static void print_json(const pp_pack *pk, const char *path, size_t file_size) {
 
 int main(int argc, char **argv) {
     int check = 0, json = 0, quiet = 0;
-    const char *path = NULL;
+    const char *path = NULL, *source = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -254,6 +304,12 @@ int main(int argc, char **argv) {
             return 0;
         } else if (strcmp(a, "--check") == 0) {
             check = 1;
+        } else if (strcmp(a, "--source") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, TOOL ": --source needs a FILE (the glTF the pack was baked from)\n");
+                return 2;
+            }
+            source = argv[++i];
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
@@ -273,6 +329,10 @@ int main(int argc, char **argv) {
         usage(stderr);
         return 2;
     }
+    if (source && !check) {
+        fprintf(stderr, TOOL ": --source goes with --check\n");
+        return 2;
+    }
     if (check && json) {
         fprintf(stderr, TOOL ": --check and --json do not combine\n");
         return 2;
@@ -285,6 +345,7 @@ int main(int argc, char **argv) {
     }
     if (check) {
         int ok = run_checks(pk, path, &diag);
+        if (ok && source) ok = check_source(pk, source, quiet, &diag);
         pp_pack_destroy(pk);
         if (!ok) {
             fprintf(stderr, TOOL ": %s\n", diag.message);
