@@ -78,6 +78,11 @@ void pp_analysis_guess_feet(const pp_skeleton *sk, int32_t *out_left, int32_t *o
     }
 }
 
+static int cmp_float_asc(const void *a, const void *b) {
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
 /* Trajectory of one foot: positions (y) and horizontal velocity (x, z) per cycle sample. */
 static pp_result foot_contacts(const pp_analysis_desc *d, const pp_clip *clip, const pp_mat4 *model_all,
                                uint32_t foot, uint32_t n, int loop, float dt, float *scratch,
@@ -126,14 +131,29 @@ static pp_result foot_contacts(const pp_analysis_desc *d, const pp_clip *clip, c
         if (h[i] > hmax) hmax = h[i];
     }
     float hthr = hmin + d->contact_height * (hmax - hmin);
-    /* stance velocity: median over the low frames */
+    /* stance velocity: median over the lowest samples, the bottom fifth of the contact
+     * band (at least a twentieth of the cycle). Over the whole band a foot that lifts high
+     * and stands briefly (a run with a flight phase: the Quaternius run stands 0.08 s of
+     * each 0.35 s step) counts its swing through the band as stance, and the contacts
+     * come out around the plant instead of on it. */
+    float hstance = hmin + 0.2f * d->contact_height * (hmax - hmin);
     uint32_t low = 0;
     for (uint32_t i = 0; i < n; ++i)
-        if (h[i] <= hthr) tmp[low++] = vx[i];
+        if (h[i] <= hstance) ++low;
+    const uint32_t least = n / 20u > 3u ? n / 20u : (n < 3u ? n : 3u);
+    if (low < least) {
+        for (uint32_t i = 0; i < n; ++i) tmp[i] = h[i];
+        qsort(tmp, n, sizeof *tmp, cmp_float_asc);
+        hstance = tmp[least - 1];
+    }
+    if (hstance > hthr) hstance = hthr;
+    low = 0;
+    for (uint32_t i = 0; i < n; ++i)
+        if (h[i] <= hstance) tmp[low++] = vx[i];
     float svx = pp_median(tmp, low);
     low = 0;
     for (uint32_t i = 0; i < n; ++i)
-        if (h[i] <= hthr) tmp[low++] = vz[i];
+        if (h[i] <= hstance) tmp[low++] = vz[i];
     float svz = pp_median(tmp, low);
     float smin = INFINITY, smax = 0.0f, abs_max = 0.0f;
     for (uint32_t i = 0; i < n; ++i) {
@@ -167,8 +187,101 @@ static pp_result foot_contacts(const pp_analysis_desc *d, const pp_clip *clip, c
     return PP_OK;
 }
 
+/* The analysis looks at a clip on a fixed time grid, PP_ANALYSIS_RATE samples a second
+ * (at least PP_ANALYSIS_MIN_SAMPLES a cycle), sampled as the runtime samples it, never at
+ * its stored frames: thresholds taken over "the low frames", the shortest contact in
+ * frames, and the contact interval ending at its last contact frame all depend on which
+ * frames exist, so the same motion stored at 24, 30 or 48 Hz got different contacts and a
+ * different measured speed (the Quaternius run: 2.49, 4.96 and 3.03 m/s). On the grid the
+ * contacts and the speed depend on the motion only. Returns the grid's frame count, 0 to
+ * analyse the clip as stored (fewer than 3 frames, no duration). */
+static uint32_t analysis_grid_frames(const pp_clip *clip) {
+    if (clip->frame_count < 3 || !(clip->duration > 0.0f) || !isfinite(clip->duration)) return 0;
+    double n = ceil((double)clip->duration * PP_ANALYSIS_RATE - 1e-3); /* 0.8 s at 30 Hz: 24, not 25 */
+    if (n < (double)PP_ANALYSIS_MIN_SAMPLES) n = (double)PP_ANALYSIS_MIN_SAMPLES;
+    if (n > (double)PP_ANALYSIS_MAX_SAMPLES) n = (double)PP_ANALYSIS_MAX_SAMPLES;
+    return (uint32_t)n + 1u;
+}
+
+/* The clip resampled on the analysis grid into caller-freed frames (and root motion). */
+static pp_result analysis_grid(const pp_analysis_desc *d, const pp_clip *clip, uint32_t frames, pp_clip *out,
+                               pp_transform **out_frames, pp_root_sample **out_root, pp_diag *diag) {
+    const uint32_t jc = clip->joint_count;
+    size_t fbytes;
+    if (!pp_size_mul((size_t)frames * jc, sizeof(pp_transform), &fbytes))
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "clip '%s' too large to analyse",
+                           clip->name ? clip->name : "?");
+    pp_transform *f = (pp_transform *)pp_alloc(&d->allocator, fbytes, 16);
+    pp_root_sample *root = NULL;
+    if (f && clip->root_motion) root = (pp_root_sample *)pp_alloc(&d->allocator, sizeof *root * frames, 16);
+    if (!f || (clip->root_motion && !root)) {
+        pp_free(&d->allocator, f);
+        pp_free(&d->allocator, root);
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory analysing '%s'",
+                           clip->name ? clip->name : "?");
+    }
+    for (uint32_t k = 0; k < frames; ++k) {
+        /* the last sample is ratio 1: a loop's first pose again, a one-shot's last */
+        const float ratio = k + 1 == frames ? 1.0f : (float)((double)k / (double)(frames - 1));
+        pp_sample_job job = {clip, ratio, f + (size_t)k * jc, jc};
+        if (pp_sample_run(&job) != PP_OK) {
+            pp_free(&d->allocator, f);
+            pp_free(&d->allocator, root);
+            return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "clip '%s': sampling failed",
+                               clip->name ? clip->name : "?");
+        }
+        if (root) root[k] = pp_clip_root_at(clip, ratio);
+    }
+    *out = *clip;
+    out->frame_count = frames;
+    out->frames = f;
+    out->root_motion = root;
+    *out_frames = f;
+    *out_root = root;
+    return PP_OK;
+}
+
+static pp_result analysis_run_stored(const pp_analysis_desc *desc, const pp_clip *clip, pp_clip_analysis *out,
+                                     pp_diag *diag);
+
 pp_result pp_analysis_run(const pp_analysis_desc *desc, const pp_clip *clip, pp_clip_analysis *out,
                           pp_diag *diag) {
+    if (!desc || !desc->skeleton || !clip || !out)
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "analysis: NULL argument");
+    const uint32_t frames = clip->joint_count == desc->skeleton->joint_count && clip->frames
+                                ? analysis_grid_frames(clip) : 0u;
+    if (!frames) return analysis_run_stored(desc, clip, out, diag);
+    pp_analysis_desc d = *desc;
+    d.allocator = pp_allocator_resolve(&desc->allocator);
+    pp_clip grid;
+    pp_transform *gf = NULL;
+    pp_root_sample *gr = NULL;
+    pp_result r = analysis_grid(&d, clip, frames, &grid, &gf, &gr, diag);
+    if (r != PP_OK) return r;
+    r = analysis_run_stored(&d, &grid, out, diag);
+    pp_free(&d.allocator, gf);
+    pp_free(&d.allocator, gr);
+    if (r != PP_OK) return r;
+    /* the speed: measured on the clip as stored, the frames the runtime plays (the grid's
+     * contacts are in the clip's normalized time, which the grid shares) */
+    pp_clip tmp = *clip;
+    pp_analysis_apply(out, &tmp);
+    pp_measurement m;
+    memset(&m, 0, sizeof m);
+    pp_diag md = {0};
+    r = pp_probe_measure_clip(desc->skeleton, &tmp, desc->feet, desc->foot_count, &m, &md);
+    if (r != PP_OK)
+        return pp_diag_set(diag, r, NULL, 0, 0, "clip '%s': speed measurement failed: %s",
+                           clip->name ? clip->name : "?", md.message);
+    out->speed = m.ground_speed;
+    out->root_speed = m.root_speed;
+    out->foot_speed = m.foot_speed;
+    out->method = m.method;
+    return PP_OK;
+}
+
+static pp_result analysis_run_stored(const pp_analysis_desc *desc, const pp_clip *clip, pp_clip_analysis *out,
+                                     pp_diag *diag) {
     if (!desc || !desc->skeleton || !clip || !out)
         return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "analysis: NULL argument");
     const pp_skeleton *sk = desc->skeleton;
@@ -423,10 +536,6 @@ pp_result pp_analysis_joint_lows(const pp_skeleton *sk, const pp_clip *clips, ui
     return PP_OK;
 }
 
-static int cmp_float_asc(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
-}
 
 #define DETECT_MAX_FRAMES 4096u
 #define DETECT_MAX_LEAVES 64u

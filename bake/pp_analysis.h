@@ -2,6 +2,12 @@
  * up to PP_MAX_FEET: bipeds, quadrupeds), the sync marker (the first foot's plant), the clip's
  * measured ground speed, and the choice of the feet themselves (pp_analysis_detect_feet).
  *
+ * Time grid. The clip is analysed as the runtime samples it on a fixed grid of
+ * PP_ANALYSIS_RATE samples a second, never on its stored frames, so that the same motion
+ * stored at 24, 48 or 96 Hz (faithful clips keep the source's rate) gets the same contacts,
+ * sync marker and speed (within float rounding); the speed itself is measured on the clip
+ * as stored.
+ *
  * Contacts. Each foot's trajectory is computed through the runtime's local-to-model job
  * and the clip's root motion (so travelling clips are analysed in world space and in-place
  * clips in the root's frame; either way a planted foot is low and moves at constant
@@ -9,8 +15,9 @@
  * own range:
  *     height <= h_min + contact_height * (h_max - h_min)
  *     |horizontal velocity - stance velocity| <= contact_speed * (s_max - s_min)
- * where the stance velocity is the foot's median horizontal velocity over its low frames
- * (0 for root motion, -speed for in-place clips). Gaps and runs shorter than min_contact
+ * where the stance velocity is the foot's median horizontal velocity over its lowest
+ * samples, the bottom fifth of that height band (0 for root motion, -speed for in-place
+ * clips). Gaps and runs shorter than min_contact
  * (fraction of the cycle) are closed / dropped. A foot that hardly moves (height range
  * < 1 cm and speed < 0.1 m/s) is planted for the whole clip. Looping clips wrap: an
  * interval crossing the seam has start > end (pp_clip.h).
@@ -48,6 +55,16 @@ extern "C" {
 #define PP_ANALYSIS_DEFAULT_CONTACT_HEIGHT 0.25f
 #define PP_ANALYSIS_DEFAULT_CONTACT_SPEED 0.35f
 #define PP_ANALYSIS_DEFAULT_MIN_CONTACT 0.05f
+/* The time grid the analysis samples a clip on, whatever rate it is stored at (Hz; samples
+ * per cycle at least / at most): contacts, sync marker and speed depend on the motion,
+ * not on the storage rate. */
+/* 30 Hz: the rate every clip was stored and analysed at before faithful clips, which the
+ * contact thresholds were tuned on (the committed puppet, stored at 30 Hz, bakes as before);
+ * a finer grid labels the touch-down samples between two stored frames as contact (120 Hz:
+ * the puppet's walk plants 0.02 of a cycle early and its lookup skates 1.85 cm/s, not 1.44). */
+#define PP_ANALYSIS_RATE 30.0
+#define PP_ANALYSIS_MIN_SAMPLES 16u
+#define PP_ANALYSIS_MAX_SAMPLES 20000u
 
 typedef struct pp_analysis_desc {
     const pp_skeleton *skeleton;
