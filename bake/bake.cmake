@@ -21,6 +21,7 @@ set_tests_properties(bake/schema_content PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   add_library(pp_bake STATIC
     ${CMAKE_SOURCE_DIR}/bake/pp_analysis.c
+    ${CMAKE_SOURCE_DIR}/bake/pp_clip_compress.c
     ${CMAKE_SOURCE_DIR}/bake/pp_check.c
     ${CMAKE_SOURCE_DIR}/bake/pp_rig.c
     ${CMAKE_SOURCE_DIR}/bake/pp_report.c

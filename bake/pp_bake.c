@@ -1,6 +1,7 @@
 /* pp_bake.c: the in-memory bake pipeline (see pp_bake.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "pp_bake.h"
+#include "pp_clip_compact.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -38,8 +39,47 @@ static void probe_progress(void *user, uint32_t done, uint32_t total) {
     p->desc->progress(p->desc->progress_user, p->stage, done, total);
 }
 
+/* Compact clips first, so that the analysis and the probes measure the frames the runtime
+ * will decode and play. A clip with no encoding within tolerance stays floats. */
+static pp_result compact_clips(const pp_bake_desc *d, pp_bake_result *r, pp_diag *diag) {
+    const uint32_t n = d->clip_count ? d->clip_count : 1u;
+    r->compact = (pp_clip_compress_stats *)calloc(n, sizeof *r->compact);
+    r->compact_blobs_ = (uint8_t **)calloc(n, sizeof *r->compact_blobs_);
+    r->compact_sizes_ = (size_t *)calloc(n, sizeof *r->compact_sizes_);
+    r->compact_frames_ = (pp_transform **)calloc(n, sizeof *r->compact_frames_);
+    if (!r->compact || !r->compact_blobs_ || !r->compact_sizes_ || !r->compact_frames_)
+        return pp_diag_set(diag, PP_ERR_OUT_OF_MEMORY, NULL, 0, 0, "out of memory (compact clips)");
+    pp_clip_compress_desc cd;
+    memset(&cd, 0, sizeof cd);
+    cd.skeleton = d->skeleton;
+    cd.tolerance = d->clip_compact_tolerance;
+    for (uint32_t i = 0; i < d->clip_count; ++i) {
+        const pp_clip *c = &d->clips[i];
+        uint8_t *blob = NULL;
+        size_t size = 0;
+        pp_diag cdg = {0};
+        if (pp_clip_compress(&cd, c, &blob, &size, &r->compact[i], &cdg) != PP_OK) continue;
+        pp_transform *f = (pp_transform *)malloc((size_t)c->frame_count * c->joint_count * sizeof(pp_transform));
+        if (!f || pp_clip_compact_decode(blob, size, c->frame_count, c->joint_count, NULL, f, &cdg) != PP_OK) {
+            free(f);
+            pp_clip_compress_free(&cd, blob);
+            memset(&r->compact[i], 0, sizeof r->compact[i]);
+            continue;
+        }
+        r->compact_blobs_[i] = blob;
+        r->compact_sizes_[i] = size;
+        r->compact_frames_[i] = f;
+    }
+    return PP_OK;
+}
+
 void pp_bake_result_free(pp_bake_result *r) {
     if (!r) return;
+    for (uint32_t i = 0; r->compact_blobs_ && i < r->clip_count; ++i) pp_free(NULL, r->compact_blobs_[i]);
+    for (uint32_t i = 0; r->compact_frames_ && i < r->clip_count; ++i) free(r->compact_frames_[i]);
+    free(r->compact_blobs_);
+    free(r->compact_sizes_);
+    free(r->compact_frames_);
     for (uint32_t i = 0; i < r->space_count && r->spaces; ++i) {
         pp_bake_space *s = &r->spaces[i];
         free(s->points);
@@ -50,6 +90,7 @@ void pp_bake_result_free(pp_bake_result *r) {
     free(r->spaces);
     free(r->clips);
     free(r->analyses);
+    free(r->compact);
     free(r->mesh_info);
     pp_pack_writer_destroy((pp_pack_writer *)r->writer_);
     memset(r, 0, sizeof *r);
@@ -393,8 +434,11 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     for (uint32_t guard = 0; top >= 0 && (uint32_t)top < d->skeleton->joint_count &&
                              d->skeleton->parents[top] >= 0 && guard < PP_MAX_JOINTS; ++guard)
         top = d->skeleton->parents[top];
+    if (d->clip_compact_tolerance > 0.0f) res = compact_clips(d, r, diag);
     for (uint32_t i = 0; i < d->clip_count && res == PP_OK; ++i) {
+        const pp_transform *frames = r->compact && r->compact_frames_[i] ? r->compact_frames_[i] : d->clips[i].frames;
         r->clips[i] = d->clips[i];
+        r->clips[i].frames = frames;
         if (!(r->clips[i].flags & PP_CLIP_ROOT_MOTION) && top >= 0) r->clips[i].root_joint = (uint32_t)top;
         res = pp_analysis_run(&ad, &r->clips[i], &r->analyses[i], diag);
         if (res == PP_OK) pp_analysis_apply(&r->analyses[i], &r->clips[i]);
@@ -415,6 +459,9 @@ pp_result pp_bake_run(const pp_bake_desc *d, pp_bake_result *out, pp_diag *diag)
     if (res == PP_OK) res = pp_pack_writer_set_skeleton(w, d->skeleton, diag);
     for (uint32_t i = 0; i < r->clip_count && res == PP_OK; ++i)
         res = pp_pack_writer_add_clip(w, &r->clips[i], NULL, diag);
+    for (uint32_t i = 0; r->compact && i < r->clip_count && res == PP_OK; ++i)
+        if (r->compact_blobs_[i])
+            res = pp_pack_writer_set_clip_compact(w, i, r->compact_blobs_[i], r->compact_sizes_[i], diag);
     for (uint32_t i = 0; i < r->space_count && res == PP_OK; ++i)
         res = pp_pack_writer_add_blendspace(w, &r->spaces[i].view, NULL, diag);
     if (res == PP_OK) res = add_lookup_sections(w, r, diag);
@@ -833,6 +880,7 @@ void pp_bake_desc_from_manifest(const pp_manifest *m, const pp_imported *imp, co
     memcpy(bd->feet, rig->feet, sizeof bd->feet);
     bd->forward_found = pp_facing_name(rig->forward_found);
     bd->analysis = m->analysis;
+    bd->clip_compact_tolerance = m->clip_compact_tolerance;
     bd->blend_spaces = m->blend_spaces;
     bd->blend_space_count = m->blend_space_count;
     bd->meshes = imp->meshes;

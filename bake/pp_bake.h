@@ -49,6 +49,7 @@
 #include "pp_image.h"
 #include "pp_manifest.h"
 #include "pp_analysis.h"
+#include "pp_clip_compress.h"
 #include "pp_probe.h"
 
 #ifdef __cplusplus
@@ -77,6 +78,7 @@ typedef struct pp_bake_desc {
     const char *manifest_path;                  /* META provenance; NULL = "(none)" */
     uint32_t threads;                           /* 0 = 1 */
     uint32_t probe_samples;                     /* per cycle; 0 = pp_probe default */
+    float clip_compact_tolerance;               /* m; > 0: clips stored compact (CLPQ) within it */
     void (*progress)(void *user, const char *stage, uint32_t done, uint32_t total);
     void *progress_user;
     const volatile sig_atomic_t *cancel_or_null;/* stop flag read in the long loops (probes,
@@ -107,6 +109,12 @@ typedef struct pp_bake_timings {
 typedef struct pp_bake_result {
     pp_clip *clips;                             /* [clip_count] analysed copies */
     pp_clip_analysis *analyses;                 /* [clip_count] (contacts point here) */
+    pp_clip_compress_stats *compact;            /* [clip_count] when compact (bytes 0: kept as floats);
+                                                 * clips[] then hold the decoded frames, which the
+                                                 * analysis and the probes measured */
+    uint8_t **compact_blobs_;                   /* [clip_count] private */
+    size_t *compact_sizes_;
+    pp_transform **compact_frames_;
     uint32_t clip_count;
     pp_bake_space *spaces;                      /* [space_count] */
     uint32_t space_count;

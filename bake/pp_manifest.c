@@ -1085,7 +1085,7 @@ static int parse_snowball(ctx *c, const yaml_node_t *n) {
 }
 
 static int parse_root(ctx *c, const yaml_node_t *root) {
-    static const char *const keys[] = {"version", "character", "frame_rate", "clip_tolerance", "analysis", "clips",
+    static const char *const keys[] = {"version", "character", "frame_rate", "clip_tolerance", "clip_compact_tolerance", "analysis", "clips",
                                        "blend_spaces", "meshes", "snowball", NULL};
     c->path[0] = '\0';
     if (!check_map(c, root, keys, "the manifest")) return 0;
@@ -1111,6 +1111,11 @@ static int parse_root(ctx *c, const yaml_node_t *root) {
     if ((v = find_key(c, root, "clip_tolerance", NULL))) {
         size_t m2 = path_push(c, "clip_tolerance");
         if (!get_float_range(c, v, "clip_tolerance", 1e-6, 0.1, 0, &c->m->clip_tolerance)) return 0;
+        path_pop(c, m2);
+    }
+    if ((v = find_key(c, root, "clip_compact_tolerance", NULL))) {
+        size_t m2 = path_push(c, "clip_compact_tolerance");
+        if (!get_float_range(c, v, "clip_compact_tolerance", 1e-6, 0.1, 0, &c->m->clip_compact_tolerance)) return 0;
         path_pop(c, m2);
     }
     if ((v = find_key(c, root, "analysis", NULL)) && !parse_analysis(c, v)) return 0;

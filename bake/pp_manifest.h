@@ -208,6 +208,9 @@ typedef struct pp_manifest {
     int frame_rate_given;         /* the manifest names frame_rate: clips resampled at it; absent:
                                    * the bake keeps the source's keys (see pp_import_desc) */
     float clip_tolerance;         /* m; 0 = default 0.0005: clip frames vs the source, model space */
+    float clip_compact_tolerance; /* m; 0 (absent) = clips stored as floats (format 1); > 0: compact
+                                   * clips (CLPQ, pack format 2) within it in model space, joints and
+                                   * virtual points 0.1 m away (bake/pp_clip_compress.h); 0.0005 suits */
     pp_manifest_analysis analysis;
     uint32_t clip_count;
     pp_manifest_clip *clips;

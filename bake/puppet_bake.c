@@ -390,6 +390,25 @@ int main(int argc, char **argv) {
             printf("%s %s %.4g Hz (%.3f mm)", i ? "," : "", imp->clips[i].name, (double)rate, (double)err * 1e3);
         }
         printf("; max %.3f mm from the source curves in model space\n", (double)worst * 1e3);
+        if (result.compact) {
+            /* compact clips: bytes against floats and the model-space error the encoder measured */
+            size_t cb = 0, fb = 0;
+            float cworst = 0.0f;
+            printf("puppet-bake: compact clips (tolerance %.3g mm):", (double)m->clip_compact_tolerance * 1e3);
+            for (uint32_t i = 0; i < result.clip_count; ++i) {
+                const pp_clip_compress_stats *cs = &result.compact[i];
+                if (!cs->bytes) {
+                    printf("%s %s floats (nothing within tolerance)", i ? "," : "", result.clips[i].name);
+                    continue;
+                }
+                cb += cs->bytes;
+                fb += cs->float_bytes;
+                if (cs->max_error > cworst) cworst = cs->max_error;
+                printf("%s %s %zu B (stride %u, %.1f bits, %.3f mm)", i ? "," : "", result.clips[i].name, cs->bytes,
+                       cs->stride, (double)cs->mean_bits, (double)cs->max_error * 1e3);
+            }
+            printf("; %zu bytes for %zu as floats, max %.3f mm\n", cb, fb, (double)cworst * 1e3);
+        }
         printf("puppet-bake: wrote %s (%zu bytes: %u clips, %u blend spaces, %u meshes) in %.2f s "
                "(import %.2f, analysis %.2f, probes %.2f, meshes %.2f, write %.2f)\n",
                pack_path, result.pack_size, result.clip_count, result.space_count, result.mesh_count,

@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "pp_pack.h"
+#include "pp_clip_compact.h"
 #include "pp_crc32c.h"
 
 #include <math.h>
@@ -63,6 +64,8 @@ struct pp_pack {
     pp_pack_section_info *sections;
     const char *strings;
     uint32_t strings_size;
+    uint32_t format_version;
+    pp_transform *decoded;  /* compact clips' frames (format 2), one allocation, or NULL */
 };
 
 /* ---- bounded readers (host is little-endian once the endian tag matched) ---- */
@@ -166,7 +169,8 @@ static bool check_transform(const pp_transform *t, char *what, size_t what_size)
 }
 
 /* ---- header + section table ---- */
-static pp_result check_header(const ctx *c, const uint8_t *b, size_t size, uint32_t *out_count) {
+static pp_result check_header(const ctx *c, const uint8_t *b, size_t size, uint32_t *out_count,
+                              uint32_t *out_version) {
     size_t m = size < 8 ? size : 8;
     if (memcmp(b, pack_magic, m) != 0) {
         if (m >= 4 && memcmp(b, pack_magic, 4) == 0)
@@ -178,9 +182,9 @@ static pp_result check_header(const ctx *c, const uint8_t *b, size_t size, uint3
         return fail(c, PP_ERR_TRUNCATED, "truncated pack: %zu bytes, the header alone is %u", size,
                     HEADER_SIZE);
     uint32_t version = pp_rd_u32le(b + 8);
-    if (version != PP_PACK_FORMAT_VERSION)
-        return fail(c, PP_ERR_VERSION, "pack format %u, runtime expects %u: re-bake", version,
-                    PP_PACK_FORMAT_VERSION);
+    if (version < PP_PACK_FORMAT_VERSION_MIN || version > PP_PACK_FORMAT_VERSION)
+        return fail(c, PP_ERR_VERSION, "pack format %u, runtime expects %u..%u: re-bake", version,
+                    PP_PACK_FORMAT_VERSION_MIN, PP_PACK_FORMAT_VERSION);
     uint32_t tag = rd32(b + 12);
     if (tag != ENDIAN_TAG) {
         const uint16_t one = 1;
@@ -232,13 +236,14 @@ static pp_result check_header(const ctx *c, const uint8_t *b, size_t size, uint3
     (void)computed;
 #endif
     *out_count = count;
+    *out_version = version;
     return PP_OK;
 }
 
 /* Validates the table entries (placement, flags, checksums) into infos[]. */
 static pp_result check_sections(const ctx *c, const uint8_t *b, size_t size, uint32_t count,
                                 pp_pack_section_info *infos, span *strs, span *skel, span *clip,
-                                span *bspc) {
+                                span *bspc, span *clpq, uint32_t version) {
     size_t prev_end = HEADER_SIZE + (size_t)count * ENTRY_SIZE;
     char tn[5];
     for (uint32_t i = 0; i < count; ++i) {
@@ -279,6 +284,7 @@ static pp_result check_sections(const ctx *c, const uint8_t *b, size_t size, uin
         else if (s->type == PP_SECTION_SKELETON) slot = skel;
         else if (s->type == PP_SECTION_CLIPS) slot = clip;
         else if (s->type == PP_SECTION_BLENDSPACE) slot = bspc;
+        else if (s->type == PP_SECTION_CLIPS_COMPACT && version >= 2u) slot = clpq;
         else if (s->flags & PP_PACK_SECTION_REQUIRED)
             return fail(c, PP_ERR_UNSUPPORTED,
                         "section %s is required but unknown to this runtime (%s): update the runtime", tn,
@@ -454,10 +460,14 @@ static pp_result parse_clips(const ctx *c, pp_pack *pk, const span *sec) {
             return fail(c, PP_ERR_CORRUPT, "clip '%s': sync_phase %g must be in [0,1)", nm, (double)cl->sync_phase);
         if (!isfinite(cl->speed) || cl->speed < 0.0f)
             return fail(c, PP_ERR_CORRUPT, "clip '%s': speed %g must be finite and >= 0", nm, (double)cl->speed);
-        if (!array_in(size, frames_off, (uint64_t)cl->frame_count * joints, 40, 16, data_min))
-            return fail(c, PP_ERR_CORRUPT, "clip '%s': frames (%u x %u) at offset %llu outside section CLIP", nm,
-                        cl->frame_count, joints, (unsigned long long)frames_off);
-        cl->frames = (const pp_transform *)(const void *)(p + frames_off);
+        if (frames_off == 0 && pk->format_version >= 2u) {
+            cl->frames = NULL; /* compact: decoded from CLPQ (decode_compact) */
+        } else {
+            if (!array_in(size, frames_off, (uint64_t)cl->frame_count * joints, 40, 16, data_min))
+                return fail(c, PP_ERR_CORRUPT, "clip '%s': frames (%u x %u) at offset %llu outside section CLIP",
+                            nm, cl->frame_count, joints, (unsigned long long)frames_off);
+            cl->frames = (const pp_transform *)(const void *)(p + frames_off);
+        }
         cl->root_motion = NULL;
         if (root_off != 0) {
             if (!array_in(size, root_off, cl->frame_count, 16, 16, data_min))
@@ -480,7 +490,7 @@ static pp_result parse_clips(const ctx *c, pp_pack *pk, const span *sec) {
             cl->contacts = (const pp_contact *)(const void *)(p + contacts_off);
         }
         /* contents */
-        for (uint32_t f = 0; f < cl->frame_count; ++f)
+        for (uint32_t f = 0; cl->frames && f < cl->frame_count; ++f)
             for (uint32_t j = 0; j < joints; ++j)
                 if (!check_transform(&cl->frames[(size_t)f * joints + j], what, sizeof what))
                     return fail(c, PP_ERR_CORRUPT, "clip '%s': frame %u joint %u ('%s'): %s", nm, f, j,
@@ -569,20 +579,89 @@ static pp_result parse_blendspaces(const ctx *c, pp_pack *pk, const span *sec) {
 }
 
 /* The whole load over bytes that stay alive; on success *out owns `owned` (if any). */
+/* CLPQ (format 2): head {u32 version, u32 clip_count, u32[2] 0}, then clip_count entries
+ * {u64 offset, u64 size} (0, 0: the clip's frames are in CLIP), each blob at a multiple of 16
+ * after the entries and the previous blob. Every clip whose CLIP frames_offset is 0 must
+ * have a blob, and only those. The blobs decode into one allocation the pack holds. */
+static pp_result decode_compact(const ctx *c, pp_pack *pk, const span *sec) {
+    uint32_t pending = 0;
+    uint64_t transforms = 0;
+    for (uint32_t i = 0; i < pk->clip_count; ++i)
+        if (!pk->clips[i].frames) {
+            ++pending;
+            transforms += (uint64_t)pk->clips[i].frame_count * pk->skeleton.joint_count;
+        }
+    if (!sec->present) {
+        if (pending) return fail(c, PP_ERR_CORRUPT, "%u clips have no frames and the pack has no section CLPQ", pending);
+        return PP_OK;
+    }
+    const uint8_t *p = sec->p;
+    const size_t size = sec->size;
+    if (size < TABLE_HEAD) return fail(c, PP_ERR_CORRUPT, "section CLPQ: %zu bytes, too small", size);
+    if (rd32(p) != PP_CLPQ_VERSION)
+        return fail(c, PP_ERR_VERSION, "section CLPQ version %u, runtime reads %u: re-bake", rd32(p), PP_CLPQ_VERSION);
+    if (rd32(p + 4) != pk->clip_count)
+        return fail(c, PP_ERR_CORRUPT, "section CLPQ: %u clips, section CLIP has %u", rd32(p + 4), pk->clip_count);
+    if (rd32(p + 8) != 0 || rd32(p + 12) != 0)
+        return fail(c, PP_ERR_CORRUPT, "section CLPQ: reserved fields are not zero");
+    if ((uint64_t)pk->clip_count * 16u > size - TABLE_HEAD)
+        return fail(c, PP_ERR_CORRUPT, "section CLPQ: %u entries do not fit in %zu bytes", pk->clip_count, size);
+    if (transforms > PP_PACK_MAX_DECODED_TRANSFORMS)
+        return fail(c, PP_ERR_LIMIT, "section CLPQ: compact clips decode to %llu joint transforms, limit %u",
+                    (unsigned long long)transforms, PP_PACK_MAX_DECODED_TRANSFORMS);
+    if (transforms) {
+        pk->decoded = (pp_transform *)pk->allocator.alloc((size_t)transforms * sizeof(pp_transform), 16,
+                                                         pk->allocator.user);
+        if (!pk->decoded)
+            return fail(c, PP_ERR_OUT_OF_MEMORY, "out of memory (%llu bytes for the compact clips' frames)",
+                        (unsigned long long)transforms * sizeof(pp_transform));
+    }
+    uint64_t prev_end = TABLE_HEAD + (uint64_t)pk->clip_count * 16u;
+    size_t used = 0;
+    const uint32_t joints = pk->skeleton.joint_count;
+    char what[96];
+    for (uint32_t i = 0; i < pk->clip_count; ++i) {
+        pp_clip *cl = &pk->clips[i];
+        const uint64_t off = rd64(p + TABLE_HEAD + 16u * i), len = rd64(p + TABLE_HEAD + 16u * i + 8);
+        if (cl->frames) {
+            if (off != 0 || len != 0)
+                return fail(c, PP_ERR_CORRUPT, "clip '%s': frames in CLIP and a compact blob in CLPQ", cl->name);
+            continue;
+        }
+        if (off % 16u != 0 || off < prev_end || off > size || len > (uint64_t)size - off || len == 0)
+            return fail(c, PP_ERR_CORRUPT, "clip '%s': compact blob at %llu (%llu bytes) outside section CLPQ",
+                        cl->name, (unsigned long long)off, (unsigned long long)len);
+        prev_end = off + len;
+        pp_transform *frames = pk->decoded + used;
+        pp_diag d = {0};
+        pp_result r = pp_clip_compact_decode(p + off, (size_t)len, cl->frame_count, joints, pk->joint_names, frames,
+                                             &d);
+        if (r != PP_OK) return fail(c, r, "clip '%s': %s", cl->name, d.message);
+        for (uint32_t f = 0; f < cl->frame_count; ++f)
+            for (uint32_t j = 0; j < joints; ++j)
+                if (!check_transform(&frames[(size_t)f * joints + j], what, sizeof what))
+                    return fail(c, PP_ERR_CORRUPT, "clip '%s': compact frame %u joint %u ('%s'): %s", cl->name, f, j,
+                                pk->joint_names[j], what);
+        cl->frames = frames;
+        used += (size_t)cl->frame_count * joints;
+    }
+    return PP_OK;
+}
+
 static pp_result load(const ctx *c, const uint8_t *b, size_t size, const pp_pack_desc *desc, ownership own,
                       void *owned, size_t owned_size, pp_pack **out) {
     *out = NULL;
     if (((uintptr_t)b & 7u) != 0)
         return fail(c, PP_ERR_INVALID_ARGUMENT, "pack bytes must be 8-byte aligned (address ends in 0x%x)",
                     (unsigned)((uintptr_t)b & 63u));
-    uint32_t count = 0;
-    pp_result r = check_header(c, b, size, &count);
+    uint32_t count = 0, version = 0;
+    pp_result r = check_header(c, b, size, &count, &version);
     if (r != PP_OK) return r;
     /* Sections are checked into a stack table first so that no allocation happens for
      * packs that fail the cheap checks. */
     pp_pack_section_info infos[PP_PACK_MAX_SECTIONS];
-    span strs = {0}, skel = {0}, clip = {0}, bspc = {0};
-    r = check_sections(c, b, size, count, infos, &strs, &skel, &clip, &bspc);
+    span strs = {0}, skel = {0}, clip = {0}, bspc = {0}, clpq = {0};
+    r = check_sections(c, b, size, count, infos, &strs, &skel, &clip, &bspc, &clpq, version);
     if (r != PP_OK) return r;
     uint32_t joints = 0, clips = 0, bss = 0;
     r = read_counts(c, &skel, &clip, &bspc, &joints, &clips, &bss);
@@ -609,12 +688,15 @@ static pp_result load(const ctx *c, const uint8_t *b, size_t size, const pp_pack
     pk->blendspaces = bss ? (pp_blendspace *)(void *)(block + off_bs) : NULL;
     pk->blendspace_count = bss;
     pk->joint_names = (const char **)(void *)(block + off_names);
+    pk->format_version = version;
 
     r = check_strings(c, pk, &strs);
     if (r == PP_OK) r = parse_skeleton(c, pk, &skel);
     if (r == PP_OK) r = parse_clips(c, pk, &clip);
+    if (r == PP_OK) r = decode_compact(c, pk, &clpq);
     if (r == PP_OK) r = parse_blendspaces(c, pk, &bspc);
     if (r != PP_OK) {
+        if (pk->decoded) al.free(pk->decoded, al.user);
         al.free(block, al.user);
         return r;
     }
@@ -719,6 +801,7 @@ void pp_pack_destroy(pp_pack *pack) {
     ownership own = pack->own;
     void *owned = pack->owned;
     size_t owned_size = pack->owned_size;
+    if (pack->decoded) al.free(pack->decoded, al.user);
     al.free(pack, al.user);
     if (own == OWN_HEAP) al.free(owned, al.user);
 #if PP_PACK_HAVE_MMAP
@@ -749,6 +832,7 @@ int32_t pp_pack_find_blendspace(const pp_pack *pack, const char *name) {
         if (strcmp(pack->blendspaces[i].name, name) == 0) return (int32_t)i;
     return -1;
 }
+uint32_t pp_pack_format_version(const pp_pack *pack) { return pack->format_version; }
 uint32_t pp_pack_section_count(const pp_pack *pack) { return pack->section_count; }
 const pp_pack_section_info *pp_pack_section_info_at(const pp_pack *pack, uint32_t index) {
     return index < pack->section_count ? &pack->sections[index] : NULL;

@@ -38,7 +38,10 @@
 extern "C" {
 #endif
 
-#define PP_PACK_FORMAT_VERSION 1u
+/* Format 2 (issue 15) adds compact clips (section CLPQ, REQUIRED); the writer writes 2 only
+ * when a clip is compact, so packs without them stay format 1. The reader reads 1 and 2. */
+#define PP_PACK_FORMAT_VERSION 2u
+#define PP_PACK_FORMAT_VERSION_MIN 1u
 
 /* Section type tags: four ASCII characters, stored little-endian (first char first). */
 #define PP_FOURCC(a, b, c, d) \
@@ -47,6 +50,12 @@ extern "C" {
 #define PP_SECTION_SKELETON   PP_FOURCC('S', 'K', 'E', 'L')
 #define PP_SECTION_CLIPS      PP_FOURCC('C', 'L', 'I', 'P')
 #define PP_SECTION_BLENDSPACE PP_FOURCC('B', 'S', 'P', 'C')
+/* compact clips (format 2): the frames of the CLIP entries whose frames_offset is 0,
+ * quantised (pp_clip_compact.h), decoded once at load into frames the pack holds */
+#define PP_SECTION_CLIPS_COMPACT PP_FOURCC('C', 'L', 'P', 'Q')
+#define PP_CLPQ_VERSION 1u
+/* decoded compact frames of one pack, at most (transforms; 40 bytes each) */
+#define PP_PACK_MAX_DECODED_TRANSFORMS (1u << 23)
 /* Reserved for later modules (parsed by their own modules through pp_pack_section): */
 #define PP_SECTION_LOOKUP     PP_FOURCC('L', 'O', 'O', 'K')  /* IDW probe tables + dense grids */
 #define PP_SECTION_BORDER     PP_FOURCC('B', 'O', 'R', 'D')  /* border mesh of feasible input */
@@ -113,6 +122,9 @@ const void *pp_pack_section(const pp_pack *pack, uint32_t type, uint64_t *out_si
 /* A string from the STRS section by offset, NULL when out of range (offsets are
  * validated at load, so NULL means a caller bug). */
 const char *pp_pack_string(const pp_pack *pack, uint32_t offset);
+/* The format version in the pack's header (1 or 2). */
+uint32_t pp_pack_format_version(const pp_pack *pack);
+
 /* Printable name of a section tag ("CLIP"); buf must hold 5 bytes. */
 const char *pp_section_type_name(uint32_t type, char buf[5]);
 

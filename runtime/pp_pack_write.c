@@ -36,6 +36,8 @@ typedef struct wclip {
     pp_transform *frames;
     pp_root_sample *root;
     pp_contact *contacts;
+    uint8_t *compact;         /* CLPQ blob (pp_clip_compact.h) or NULL: frames as floats */
+    size_t compact_size;
 } wclip;
 
 typedef struct wbs {
@@ -154,6 +156,7 @@ void pp_pack_writer_destroy(pp_pack_writer *w) {
         wfree(w, w->clips[i].frames);
         wfree(w, w->clips[i].root);
         wfree(w, w->clips[i].contacts);
+        wfree(w, w->clips[i].compact);
     }
     for (uint32_t i = 0; i < w->bs_count; ++i) wfree(w, w->bss[i].words);
     for (uint32_t i = 0; i < w->sec_count; ++i) wfree(w, w->secs[i].bytes);
@@ -392,14 +395,59 @@ static void put_skel(const pp_pack_writer *w, uint8_t *p) {
 }
 
 /* Computes (fill == NULL) or writes the CLIP section; returns its size. */
+pp_result pp_pack_writer_set_clip_compact(pp_pack_writer *w, uint32_t index, const void *blob, size_t size,
+                                          pp_diag *diag) {
+    if (!w || index >= w->clip_count || (!blob && size) || (blob && !size))
+        return pp_diag_set(diag, PP_ERR_INVALID_ARGUMENT, NULL, 0, 0, "pack writer: bad compact clip %u", index);
+    wclip *c = &w->clips[index];
+    uint8_t *copy = NULL;
+    if (blob) {
+        pp_result r = dup_array(w, blob, size, 1, (void **)&copy, diag);
+        if (r != PP_OK) return r;
+    }
+    wfree(w, c->compact);
+    c->compact = copy;
+    c->compact_size = size;
+    return PP_OK;
+}
+
+static bool any_compact(const pp_pack_writer *w) {
+    for (uint32_t i = 0; i < w->clip_count; ++i)
+        if (w->clips[i].compact) return true;
+    return false;
+}
+
+/* CLPQ: head, one {offset, size} entry per clip, the blobs at multiples of 16. */
+static size_t put_clpq(const pp_pack_writer *w, uint8_t *p) {
+    size_t cur = TABLE_HEAD + (size_t)w->clip_count * 16u;
+    if (p) {
+        pp_wr_u32le(p, PP_CLPQ_VERSION);
+        pp_wr_u32le(p + 4, w->clip_count);
+    }
+    for (uint32_t i = 0; i < w->clip_count; ++i) {
+        const wclip *c = &w->clips[i];
+        if (!c->compact) continue;
+        size_t off = pp_align_up(cur, 16);
+        cur = off + c->compact_size;
+        if (!p) continue;
+        pp_wr_u64le(p + TABLE_HEAD + 16u * i, off);
+        pp_wr_u64le(p + TABLE_HEAD + 16u * i + 8, c->compact_size);
+        memcpy(p + off, c->compact, c->compact_size);
+    }
+    return cur;
+}
+
 static size_t put_clips(const pp_pack_writer *w, uint8_t *p) {
     size_t cur = TABLE_HEAD + (size_t)w->clip_count * CLIP_ENTRY_SIZE;
     if (p) pp_wr_u32le(p, w->clip_count);
     for (uint32_t i = 0; i < w->clip_count; ++i) {
         const wclip *c = &w->clips[i];
         size_t keys = (size_t)c->meta.frame_count * c->meta.joint_count;
-        size_t frames_off = pp_align_up(cur, 16);
-        cur = frames_off + keys * 40u;
+        size_t frames_off = 0;
+        if (!c->compact) {
+            frames_off = pp_align_up(cur, 16);
+            cur = frames_off + keys * 40u;
+        }
         size_t root_off = 0, contacts_off = 0;
         if (c->root) {
             root_off = pp_align_up(cur, 16);
@@ -423,7 +471,7 @@ static size_t put_clips(const pp_pack_writer *w, uint8_t *p) {
         pp_wr_u64le(e + 40, root_off);
         pp_wr_u64le(e + 48, contacts_off);
         pp_wr_u32le(e + 56, c->meta.contact_count);
-        wr_floats(p + frames_off, &c->frames[0].rotation.x, keys * 10u);
+        if (!c->compact) wr_floats(p + frames_off, &c->frames[0].rotation.x, keys * 10u);
         if (c->root) wr_floats(p + root_off, &c->root[0].position.x, (size_t)c->meta.frame_count * 4u);
         for (uint32_t k = 0; k < c->meta.contact_count; ++k) {
             pp_wr_u32le(p + contacts_off + 12u * k, c->contacts[k].joint);
@@ -464,7 +512,12 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     w->out = NULL;
     w->out_size = 0;
 
-    const uint32_t count = 4u + w->sec_count;
+    /* compact clips: section CLPQ after BSPC, REQUIRED, and format 2; otherwise format 1 */
+    const bool compact = any_compact(w);
+    const uint32_t fixed = compact ? 5u : 4u;
+    if (fixed + w->sec_count > PP_PACK_MAX_SECTIONS)
+        return pp_diag_set(diag, PP_ERR_LIMIT, NULL, 0, 0, "pack writer: more than %u sections", PP_PACK_MAX_SECTIONS);
+    const uint32_t count = fixed + w->sec_count;
     size_t sizes[PP_PACK_MAX_SECTIONS], offs[PP_PACK_MAX_SECTIONS];
     uint32_t types[PP_PACK_MAX_SECTIONS], flags[PP_PACK_MAX_SECTIONS];
     sizes[0] = w->strs_size; types[0] = PP_SECTION_STRINGS;
@@ -472,10 +525,15 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     sizes[2] = put_clips(w, NULL); types[2] = PP_SECTION_CLIPS;
     sizes[3] = put_bspc(w, NULL); types[3] = PP_SECTION_BLENDSPACE;
     for (uint32_t i = 0; i < 4; ++i) flags[i] = 0;
+    if (compact) {
+        sizes[4] = put_clpq(w, NULL);
+        types[4] = PP_SECTION_CLIPS_COMPACT;
+        flags[4] = PP_PACK_SECTION_REQUIRED;
+    }
     for (uint32_t i = 0; i < w->sec_count; ++i) {
-        sizes[4 + i] = w->secs[i].size;
-        types[4 + i] = w->secs[i].type;
-        flags[4 + i] = w->secs[i].flags;
+        sizes[fixed + i] = w->secs[i].size;
+        types[fixed + i] = w->secs[i].type;
+        flags[fixed + i] = w->secs[i].flags;
     }
     size_t cur = HEADER_SIZE + (size_t)count * ENTRY_SIZE;
     for (uint32_t i = 0; i < count; ++i) {
@@ -490,7 +548,7 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     memset(b, 0, total);
     static const uint8_t magic[8] = {'P', 'P', 'A', 'K', 0x0D, 0x0A, 0x1A, 0x0A};
     memcpy(b, magic, 8);
-    pp_wr_u32le(b + 8, PP_PACK_FORMAT_VERSION);
+    pp_wr_u32le(b + 8, compact ? PP_PACK_FORMAT_VERSION : PP_PACK_FORMAT_VERSION_MIN);
     pp_wr_u32le(b + 12, 0x0A0B0C0Du);
     wrf(b + 16, 370.5f);
     pp_wr_u32le(b + 20, HEADER_SIZE);
@@ -501,8 +559,9 @@ pp_result pp_pack_writer_finish(pp_pack_writer *w, const void **out_bytes, size_
     put_skel(w, b + offs[1]);
     put_clips(w, b + offs[2]);
     put_bspc(w, b + offs[3]);
+    if (compact) put_clpq(w, b + offs[4]);
     for (uint32_t i = 0; i < w->sec_count; ++i)
-        if (w->secs[i].size) memcpy(b + offs[4 + i], w->secs[i].bytes, w->secs[i].size);
+        if (w->secs[i].size) memcpy(b + offs[fixed + i], w->secs[i].bytes, w->secs[i].size);
     for (uint32_t i = 0; i < count; ++i) {
         uint8_t *e = b + HEADER_SIZE + (size_t)i * ENTRY_SIZE;
         pp_wr_u32le(e, types[i]);

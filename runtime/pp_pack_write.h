@@ -66,6 +66,12 @@ pp_result pp_pack_writer_set_skeleton(pp_pack_writer *writer, const pp_skeleton 
 pp_result pp_pack_writer_add_clip(pp_pack_writer *writer, const pp_clip *clip, uint32_t *out_index_or_null,
                                   pp_diag *diag);
 
+/* Stores clip index's frames as a compact blob (pp_clip_compact.h; the bake's
+ * bake/pp_clip_compress.c makes it) in section CLPQ instead of floats in CLIP; the pack is
+ * then format 2. blob NULL (size 0) goes back to floats. The blob is copied. */
+pp_result pp_pack_writer_set_clip_compact(pp_pack_writer *writer, uint32_t index, const void *blob, size_t size,
+                                          pp_diag *diag);
+
 /* Appends a blend space (its clips[] are clip indices of this pack). */
 pp_result pp_pack_writer_add_blendspace(pp_pack_writer *writer, const pp_blendspace *blendspace,
                                         uint32_t *out_index_or_null, pp_diag *diag);

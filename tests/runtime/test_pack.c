@@ -1,4 +1,4 @@
-/* test_pack.c: the pack writer and loader (format v1).
+/* test_pack.c: the pack writer and loader (format v1, and v2's compact clips, CLPQ).
  *
  * Round trip field by field; determinism; every header field and table field corrupted
  * in turn; truncation at every byte; every byte flipped; content errors (NaN, parents,
@@ -16,6 +16,8 @@
 #include "../golden/pack_v1_gen.h"
 
 #include <dirent.h>
+#include <stdio.h>
+#include <math.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -278,7 +280,9 @@ static void test_header_fields(void) {
         {"magic byte 3", 3, 1, 'X', PP_ERR_BAD_MAGIC},
         {"magic CR (text-mode copy)", 4, 1, 0x0A, PP_ERR_BAD_MAGIC},
         {"magic byte 7", 7, 1, 0x0D, PP_ERR_BAD_MAGIC},
-        {"version 2", 8, 4, 2, PP_ERR_VERSION},
+        {"version 3", 8, 4, 3, PP_ERR_VERSION},
+        {"version 0", 8, 4, 0, PP_ERR_VERSION},
+        {"version 2 (a format-1 pack is a valid format 2)", 8, 4, 2, PP_OK},
         {"version 0", 8, 4, 0, PP_ERR_VERSION},
         {"endian tag swapped", 12, 4, 0x0D0C0B0Au, PP_ERR_ENDIAN},
         {"endian tag garbage", 12, 4, 0x12345678u, PP_ERR_ENDIAN},
@@ -315,10 +319,10 @@ static void test_header_fields(void) {
     }
     /* the messages users see */
     uint8_t *b = copy_bytes(g, n, 0);
-    put32(b + 8, 2);
+    put32(b + 8, 3);
     pp_diag diag = {0};
     load_bytes(b, n, &diag);
-    PP_CHECK_MSG(strstr(diag.message, "pack format 2, runtime expects 1: re-bake") != NULL, "%s", diag.message);
+    PP_CHECK_MSG(strstr(diag.message, "pack format 3, runtime expects 1..2: re-bake") != NULL, "%s", diag.message);
     memcpy(b, g, n);
     b[5] = 0x0D; /* "\r\r" as a text-mode conversion could make it */
     load_bytes(b, n, &diag);
@@ -860,6 +864,316 @@ static void test_atomic_write(void) {
     free(g);
 }
 
+
+/* ---- format 2: compact clips (CLPQ) ---- */
+
+/* A hand-made compact blob (pp_clip_compact.h) for a clip of `frames` frames of `joints`
+ * joints at stride `stride`: every track constant except joint 1's rotation (bits, 4
+ * components, or 3 with w rebuilt) and joint 0's translation (12 bits). */
+typedef struct blob_spec { uint32_t frames, joints, stride, rot_bits; int w_rebuilt; } blob_spec;
+
+static const float k_rot_min[4] = {-0.5f, -0.5f, -0.5f, 0.5f}, k_rot_ext[4] = {1.0f, 1.0f, 1.0f, 0.5f};
+static const float k_tr_min[3] = {-1.0f, 0.0f, -1.0f}, k_tr_ext[3] = {2.0f, 1.0f, 2.0f};
+
+static uint32_t rot_q(uint32_t key, uint32_t c, uint32_t bits) { return (key * 37u + c * 11u + 3u) % (1u << bits); }
+static uint32_t tr_q(uint32_t key, uint32_t c) { return (key * 97u + c * 13u) % 4096u; }
+
+static size_t make_blob(const blob_spec *b, uint8_t *out, size_t cap) {
+    const uint32_t keys = (b->frames - 1) / b->stride + 1, tracks = 3 * b->joints;
+    const uint32_t rm = b->w_rebuilt ? 3u : 4u;
+    size_t P = (16 + tracks + 3) & ~(size_t)3;
+    size_t floats = 0;
+    for (uint32_t t = 0; t < tracks; ++t) {
+        if (t == 3) floats += 2 * rm;            /* joint 1 rotation */
+        else if (t == 1) floats += 6;            /* joint 0 translation */
+        else floats += t % 3 == 0 ? 4 : 3;
+    }
+    const uint64_t bits = (uint64_t)keys * (rm * b->rot_bits + 3u * 12u);
+    const size_t size = P + floats * 4 + (size_t)((bits + 7) / 8);
+    if (size > cap) return 0;
+    memset(out, 0, size);
+    put32(out, b->stride);
+    put32(out + 4, keys);
+    put32(out + 8, b->joints);
+    for (uint32_t t = 0; t < tracks; ++t)
+        out[16 + t] = t == 3 ? (uint8_t)(b->rot_bits | (b->w_rebuilt ? 0x20u : 0u)) : t == 1 ? 12u : 0u;
+    size_t at = P;
+    for (uint32_t t = 0; t < tracks; ++t) {
+        float v[8];
+        uint32_t n;
+        if (t == 3) {
+            for (uint32_t c = 0; c < rm; ++c) { v[c] = k_rot_min[c]; v[rm + c] = k_rot_ext[c]; }
+            n = 2 * rm;
+        } else if (t == 1) {
+            for (uint32_t c = 0; c < 3; ++c) { v[c] = k_tr_min[c]; v[3 + c] = k_tr_ext[c]; }
+            n = 6;
+        } else if (t % 3 == 0) {
+            v[0] = 0.0f; v[1] = 0.0f; v[2] = 0.0f; v[3] = 1.0f; n = 4;
+        } else if (t % 3 == 1) {
+            v[0] = 0.1f * (float)(t / 3); v[1] = 0.25f; v[2] = 0.0f; n = 3;
+        } else {
+            v[0] = 1.0f; v[1] = 1.0f; v[2] = 1.0f; n = 3;
+        }
+        memcpy(out + at, v, 4 * n);
+        at += 4 * n;
+    }
+    uint64_t pos = 0;
+    for (uint32_t k = 0; k < keys; ++k) {
+        /* track order: joint 0 translation (t = 1) comes before joint 1 rotation (t = 3) */
+        for (uint32_t c = 0; c < 3; ++c)
+            for (uint32_t i = 0; i < 12; ++i, ++pos)
+                if ((tr_q(k, c) >> i) & 1u) out[at + (pos >> 3)] |= (uint8_t)(1u << (pos & 7u));
+        for (uint32_t c = 0; c < rm; ++c)
+            for (uint32_t i = 0; i < b->rot_bits; ++i, ++pos)
+                if ((rot_q(k, c, b->rot_bits) >> i) & 1u) out[at + (pos >> 3)] |= (uint8_t)(1u << (pos & 7u));
+    }
+    return size;
+}
+
+/* What the decoder must produce at key k: joint 1's rotation and joint 0's translation. */
+static pp_quat expect_rot(const blob_spec *b, uint32_t k) {
+    const uint32_t rm = b->w_rebuilt ? 3u : 4u;
+    const float scale = 1.0f / (float)((1u << b->rot_bits) - 1u);
+    float v[4];
+    for (uint32_t c = 0; c < rm; ++c) v[c] = k_rot_min[c] + k_rot_ext[c] * ((float)rot_q(k, c, b->rot_bits) * scale);
+    if (rm == 3) {
+        float w2 = 1.0f - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        v[3] = w2 > 0.0f ? sqrtf(w2) : 0.0f;
+    }
+    float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+    return (pp_quat){v[0] / len, v[1] / len, v[2] / len, v[3] / len};
+}
+
+static const blob_spec k_walk_blob = {5, 4, 2, 8, 0}; /* golden walk: 5 frames, keys 0, 2, 4 */
+static const blob_spec k_jump_blob = {3, 4, 1, 10, 1}; /* golden jump: 3 frames, every frame a key */
+
+/* The golden pack with walk and jump compact: format 2. */
+static uint8_t *compact_bytes(size_t *out_size) {
+    pp_pack_writer *w = NULL;
+    pp_diag diag = {0};
+    *out_size = 0;
+    if (golden_pack_v1_writer(NULL, &w, &diag) != PP_OK) return NULL;
+    uint8_t blob[512];
+    size_t n = make_blob(&k_walk_blob, blob, sizeof blob);
+    PP_CHECK(n > 0);
+    PP_CHECK_EQ_INT(pp_pack_writer_set_clip_compact(w, 1, blob, n, &diag), PP_OK);
+    n = make_blob(&k_jump_blob, blob, sizeof blob);
+    PP_CHECK(n > 0);
+    PP_CHECK_EQ_INT(pp_pack_writer_set_clip_compact(w, 2, blob, n, &diag), PP_OK);
+    const void *bytes = NULL;
+    size_t size = 0;
+    pp_result r = pp_pack_writer_finish(w, &bytes, &size, &diag);
+    PP_CHECK_MSG(r == PP_OK, "finish: %s", diag.message);
+    uint8_t *copy = r == PP_OK ? copy_bytes(bytes, size, 64) : NULL;
+    pp_pack_writer_destroy(w);
+    *out_size = size;
+    return copy;
+}
+
+static void test_compact_round_trip(void) {
+    size_t n = 0, gn = 0;
+    uint8_t *b = compact_bytes(&n), *g = golden_bytes(&gn);
+    if (!b || !g) { free(b); free(g); return; }
+    PP_CHECK_EQ_INT((int)get32(b + 8), 2);
+    PP_CHECK_EQ_INT((int)get32(g + 8), 1); /* no compact clip: still format 1 */
+    PP_CHECK_MSG(n < gn, "compact pack %zu bytes, floats %zu", n, gn);
+    pp_pack *pk = NULL, *gk = NULL;
+    pp_diag diag = {0};
+    PP_CHECK_EQ_INT(pp_pack_load_memory(b, n, NULL, &pk, &diag), PP_OK);
+    PP_CHECK_EQ_INT(pp_pack_load_memory(g, gn, NULL, &gk, &diag), PP_OK);
+    if (pk && gk) {
+        PP_CHECK_EQ_INT((int)pp_pack_format_version(pk), 2);
+        PP_CHECK_EQ_INT((int)pp_pack_format_version(gk), 1);
+        /* idle stays floats: identical */
+        check_clip_equal(pp_pack_clip(pk, 0), pp_pack_clip(gk, 0), 4);
+        const blob_spec *specs[2] = {&k_walk_blob, &k_jump_blob};
+        for (uint32_t ci = 1; ci < 3; ++ci) {
+            const pp_clip *c = pp_pack_clip(pk, ci), *gc = pp_pack_clip(gk, ci);
+            const blob_spec *bs = specs[ci - 1];
+            /* everything but the frames as in the float pack */
+            PP_CHECK_EQ_INT((int)c->frame_count, (int)gc->frame_count);
+            PP_CHECK_EQ_INT((int)c->contact_count, (int)gc->contact_count);
+            PP_CHECK((c->root_motion != NULL) == (gc->root_motion != NULL));
+            for (uint32_t f = 0; f < c->frame_count; ++f) {
+                const pp_transform *t = c->frames + (size_t)f * 4;
+                PP_CHECK_NEAR(t[2].translation.x, 0.2, 1e-6);
+                PP_CHECK_NEAR(t[3].scale.y, 1.0, 0);
+                PP_CHECK_NEAR(t[0].rotation.w, 1.0, 0);
+                if (f % bs->stride) continue;
+                const uint32_t k = f / bs->stride;
+                pp_quat q = expect_rot(bs, k);
+                PP_CHECK_NEAR(t[1].rotation.x, q.x, 1e-6);
+                PP_CHECK_NEAR(t[1].rotation.y, q.y, 1e-6);
+                PP_CHECK_NEAR(t[1].rotation.z, q.z, 1e-6);
+                PP_CHECK_NEAR(t[1].rotation.w, q.w, 1e-6);
+                PP_CHECK_NEAR(t[0].translation.z, k_tr_min[2] + k_tr_ext[2] * ((float)tr_q(k, 2) / 4095.0f), 1e-6);
+            }
+            if (bs->stride == 2) {
+                /* frame 1 between keys 0 and 1: translation the mean, rotation the nlerp */
+                const pp_transform *t0 = c->frames, *t1 = c->frames + 4, *t2 = c->frames + 8;
+                PP_CHECK_NEAR(t1[0].translation.x, 0.5f * (t0[0].translation.x + t2[0].translation.x), 1e-6);
+                pp_quat a = t0[1].rotation, q = t2[1].rotation;
+                float sg = pp_quat_dot(a, q) < 0.0f ? -1.0f : 1.0f;
+                pp_quat m = {a.x + sg * q.x, a.y + sg * q.y, a.z + sg * q.z, a.w + sg * q.w};
+                float len = sqrtf(pp_quat_dot(m, m));
+                PP_CHECK_NEAR(t1[1].rotation.y, m.y / len, 1e-5);
+            }
+        }
+    }
+    pp_pack_destroy(pk);
+    pp_pack_destroy(gk);
+    /* the golden v1 pack still loads (test_golden checks it byte for byte) */
+    free(b);
+    free(g);
+}
+
+static void test_compact_truncation_and_flips(void) {
+    size_t n = 0;
+    uint8_t *b = compact_bytes(&n);
+    if (!b) return;
+    uint32_t bad = 0;
+    for (size_t cut = 0; cut < n; ++cut) {
+        pp_diag diag = {0};
+        if (load_bytes(b, cut, &diag) != PP_ERR_TRUNCATED && cut >= 8) ++bad;
+    }
+    PP_CHECK_MSG(bad == 0, "%u cuts of the format-2 pack did not report PP_ERR_TRUNCATED", bad);
+    /* every byte of CLPQ flipped, checksums fixed: refused or loaded, never a crash */
+    size_t cs = 0;
+    size_t co = section_offset(b, PP_SECTION_CLIPS_COMPACT, &cs);
+    PP_CHECK(co > 0 && cs > 0);
+    uint32_t refused = 0;
+    for (size_t i = co; i < co + cs; ++i)
+        for (uint32_t bit = 0; bit < 8; bit += 3) {
+            uint8_t *c = copy_bytes(b, n, 0);
+            c[i] ^= (uint8_t)(1u << bit);
+            fix_crcs(c);
+            pp_diag diag = {0};
+            pp_result r = load_bytes(c, n, &diag);
+            if (r != PP_OK) {
+                ++refused;
+                PP_CHECK_MSG(r == PP_ERR_CORRUPT || r == PP_ERR_VERSION || r == PP_ERR_LIMIT, "byte %zu: %s (%s)", i,
+                             pp_result_name(r), diag.message);
+                PP_CHECK_MSG(diag.message[0] != '\0', "byte %zu: no message", i);
+            }
+            free(c);
+        }
+    printf("  CLPQ (%zu bytes): %u of %zu single-bit flips refused, the rest decode to valid frames\n", cs, refused,
+           ((cs * 3)));
+    PP_CHECK(refused > 0);
+    free(b);
+}
+
+typedef struct clpq_case { const char *what; size_t off; uint32_t width; uint64_t value; pp_result expect; const char *msg; } clpq_case;
+
+static void test_compact_fields(void) {
+    size_t n = 0;
+    uint8_t *b = compact_bytes(&n);
+    if (!b) return;
+    size_t cs = 0;
+    const size_t q = section_offset(b, PP_SECTION_CLIPS_COMPACT, &cs);
+    const size_t walk = q + (size_t)get64(b + q + 16 + 16 * 1), jump = q + (size_t)get64(b + q + 16 + 16 * 2);
+    const size_t walk_size = (size_t)get64(b + q + 16 + 16 * 1 + 8);
+    const size_t walk_P = (16 + 12 + 3) & ~(size_t)3; /* 4 joints: 12 kinds */
+    const size_t nan_word = walk_P + 4 * 4 + 0;        /* joint 0's translation min x (after joint 0's rotation) */
+    const clpq_case cases[] = {
+        {"CLPQ version 2", q, 4, 2, PP_ERR_VERSION, "section CLPQ version 2"},
+        {"CLPQ clip count", q + 4, 4, 2, PP_ERR_CORRUPT, "section CLPQ: 2 clips"},
+        {"CLPQ reserved", q + 8, 4, 1, PP_ERR_CORRUPT, "reserved"},
+        {"idle: blob for a float clip", q + 16, 8, 64, PP_ERR_CORRUPT, "frames in CLIP and a compact blob"},
+        {"walk: blob offset misaligned", q + 32, 8, get64(b + q + 32) + 4, PP_ERR_CORRUPT, "outside section CLPQ"},
+        {"walk: blob offset past the end", q + 32, 8, 1u << 20, PP_ERR_CORRUPT, "outside section CLPQ"},
+        {"walk: blob size huge", q + 40, 8, UINT64_MAX, PP_ERR_CORRUPT, "outside section CLPQ"},
+        {"walk: blob one byte short", q + 40, 8, walk_size - 1, PP_ERR_CORRUPT, "its tracks need"},
+        {"walk: no blob", q + 40, 8, 0, PP_ERR_CORRUPT, "outside section CLPQ"},
+        {"walk: stride 0", walk, 4, 0, PP_ERR_CORRUPT, "stride 0"},
+        {"walk: stride 3 (4 frames apart)", walk, 4, 3, PP_ERR_CORRUPT, "do not fit 5 frames"},
+        {"walk: key count", walk + 4, 4, 5, PP_ERR_CORRUPT, "do not fit 5 frames"},
+        {"walk: joint count", walk + 8, 4, 3, PP_ERR_CORRUPT, "3 joints, the clip has 4"},
+        {"walk: head reserved", walk + 12, 4, 1, PP_ERR_CORRUPT, "reserved"},
+        {"walk: kind with bit 6", walk + 16, 1, 0x40, PP_ERR_CORRUPT, "unknown track kind"},
+        {"walk: 17 bits", walk + 16 + 3, 1, 17, PP_ERR_CORRUPT, "unknown track kind"},
+        {"walk: w rebuilt on a translation", walk + 16 + 1, 1, 12 | 0x20, PP_ERR_CORRUPT, "unknown track kind"},
+        {"walk: w rebuilt on a constant", walk + 16 + 0, 1, 0x20, PP_ERR_CORRUPT, "unknown track kind"},
+        {"walk: translation min NaN", walk + nan_word, 4, 0x7FC00000u, PP_ERR_CORRUPT, "quantisation range"},
+        {"walk: translation extent negative", walk + nan_word + 12, 4, 0xBF800000u, PP_ERR_CORRUPT, "quantisation range"},
+        {"walk: translation extent infinite", walk + nan_word + 12, 4, 0x7F800000u, PP_ERR_CORRUPT, "quantisation range"},
+        {"walk: translation past 1e6", walk + nan_word, 4, 0x4B000000u /* 8388608 */, PP_ERR_CORRUPT, "quantisation range"},
+        {"walk: constant rotation zero", walk + walk_P + 12, 4, 0, PP_ERR_CORRUPT, "zero-length rotation"},
+        {"walk: constant rotation above 1.01", walk + walk_P + 12, 4, 0x40000000u /* 2 */, PP_ERR_CORRUPT, "constant value"},
+        {"jump: rotation range above 1.01", jump + ((16 + 12 + 3) & ~(size_t)3) + 4 * (4 + 6) + 12, 4, 0x3FC00000u /* 1.5 */,
+         PP_ERR_CORRUPT, "quantisation range"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const clpq_case *cc = &cases[i];
+        uint8_t *c = copy_bytes(b, n, 0);
+        if (cc->width == 1) c[cc->off] = (uint8_t)cc->value;
+        else if (cc->width == 4) put32(c + cc->off, (uint32_t)cc->value);
+        else put64(c + cc->off, cc->value);
+        fix_crcs(c);
+        pp_diag diag = {0};
+        pp_result r = load_bytes(c, n, &diag);
+        PP_CHECK_MSG(r == cc->expect, "%s: got %s, expected %s (%s)", cc->what, pp_result_name(r),
+                     pp_result_name(cc->expect), diag.message);
+        PP_CHECK_MSG(r == PP_OK || strstr(diag.message, cc->msg) != NULL, "%s: message '%s' lacks '%s'", cc->what,
+                     diag.message, cc->msg);
+        free(c);
+    }
+    /* the last byte's unused bits must be zero */
+    {
+        uint8_t *c = copy_bytes(b, n, 0);
+        c[walk + walk_size - 1] |= 0x80u;
+        fix_crcs(c);
+        pp_diag diag = {0};
+        pp_result r = load_bytes(c, n, &diag);
+        /* walk: 3 keys x (32 + 36) bits = 204 bits: the last byte holds 4 */
+        PP_CHECK_MSG(r == PP_ERR_CORRUPT && strstr(diag.message, "past the last key"), "%s", diag.message);
+        free(c);
+    }
+    /* a compact clip in a format-1 pack: frames_offset 0 is refused as in format 1 */
+    {
+        uint8_t *c = copy_bytes(b, n, 0);
+        put32(c + 8, 1);
+        fix_crcs(c);
+        pp_diag diag = {0};
+        PP_CHECK_EQ_INT(load_bytes(c, n, &diag), PP_ERR_UNSUPPORTED); /* CLPQ is REQUIRED and unknown to format 1 */
+        free(c);
+    }
+    /* CLPQ renamed (an unknown optional section): the compact clips have no frames */
+    {
+        uint8_t *c = copy_bytes(b, n, 0);
+        uint32_t count = get32(c + 32);
+        for (uint32_t i = 0; i < count; ++i)
+            if (get32(c + 64 + 32 * i) == PP_SECTION_CLIPS_COMPACT) {
+                put32(c + 64 + 32 * i, PP_FOURCC('Z', 'Z', 'Q', 'Q'));
+                put32(c + 64 + 32 * i + 4, 0);
+            }
+        fix_crcs(c);
+        pp_diag diag = {0};
+        pp_result r = load_bytes(c, n, &diag);
+        PP_CHECK_MSG(r == PP_ERR_CORRUPT && strstr(diag.message, "no section CLPQ"), "%s", diag.message);
+        free(c);
+    }
+    free(b);
+}
+
+/* The format-2 seed of the pack fuzz corpus (tests/fuzz/corpus/pack/compact-v2.pack) is
+ * this pack: it must still load, byte for byte what the writer makes. */
+static void test_compact_corpus_seed(void) {
+    size_t n = 0, fn = 0;
+    uint8_t *b = compact_bytes(&n);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/fuzz/corpus/pack/compact-v2.pack", PP_SOURCE_DIR);
+    uint8_t *f = read_file(path, &fn);
+    if (getenv("PP_WRITE_CORPUS") && b) {
+        FILE *o = fopen(path, "wb");
+        if (o) { fwrite(b, 1, n, o); fclose(o); }
+    }
+    PP_CHECK_MSG(f != NULL, "%s missing (PP_WRITE_CORPUS=1 test_pack writes it)", path);
+    if (b && f) PP_CHECK_MSG(fn == n && memcmp(b, f, n) == 0, "%s differs from the writer's format-2 pack", path);
+    free(b);
+    free(f);
+}
+
 int main(void) {
     PP_RUN(test_round_trip_fixture);
     PP_RUN(test_deterministic);
@@ -872,5 +1186,9 @@ int main(void) {
     PP_RUN(test_failing_allocator);
     PP_RUN(test_golden);
     PP_RUN(test_atomic_write);
+    PP_RUN(test_compact_round_trip);
+    PP_RUN(test_compact_truncation_and_flips);
+    PP_RUN(test_compact_fields);
+    PP_RUN(test_compact_corpus_seed);
     return pp_test_finish();
 }

@@ -88,8 +88,8 @@ static int write_corpus(const char *dir) {
     bad |= emit(dir, "truncated", gb, gn / 2);
     /* a future format */
     memcpy(b, gb, gn);
-    put32(b + 8, 2);
-    bad |= emit(dir, "format-2", b, gn);
+    put32(b + 8, 3);
+    bad |= emit(dir, "format-3", b, gn);
     /* big-endian tag */
     memcpy(b, gb, gn);
     put32(b + 12, 0x0D0C0B0Au);

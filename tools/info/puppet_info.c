@@ -141,7 +141,7 @@ static const char *nodal_name(uint32_t n) { return n == PP_LOOKUP_NODAL_LINEAR ?
 
 static void print_text(const pp_pack *pk, const char *path, size_t file_size) {
     char tn[5];
-    printf("%s: PuppetPhone pack, format %u, %zu bytes\n", path, PP_PACK_FORMAT_VERSION, file_size);
+    printf("%s: PuppetPhone pack, format %u, %zu bytes\n", path, pp_pack_format_version(pk), file_size);
     uint32_t ns = pp_pack_section_count(pk);
     printf("\nsections (%u)\n", ns);
     printf("  %-4s  %10s  %10s  %10s  %-10s\n", "type", "offset", "size", "crc32c", "flags");
@@ -224,7 +224,7 @@ static void print_json(const pp_pack *pk, const char *path, size_t file_size) {
     char tn[5];
     printf("{\n  \"file\": ");
     json_str(path);
-    printf(",\n  \"format\": %u,\n  \"size\": %zu,\n  \"sections\": [", PP_PACK_FORMAT_VERSION, file_size);
+    printf(",\n  \"format\": %u,\n  \"size\": %zu,\n  \"sections\": [", pp_pack_format_version(pk), file_size);
     for (uint32_t i = 0; i < pp_pack_section_count(pk); ++i) {
         const pp_pack_section_info *s = pp_pack_section_info_at(pk, i);
         printf("%s\n    {\"type\": ", i ? "," : "");

@@ -37,7 +37,7 @@ if(CASE STREQUAL "usage")
   expect_in("--check" out "help text")
   run(${INFO} --version)
   expect_rc(0 "--version")
-  expect_in("pack format 1" out "version text")
+  expect_in("pack format 2" out "version text")
   run(${INFO} --frobnicate ${GOLDEN})
   expect_rc(2 "unknown option")
   expect_in("unknown option '--frobnicate'" err "unknown option message")
@@ -61,7 +61,7 @@ elseif(CASE STREQUAL "check-corrupt")
   foreach(pair
       "bad-checksum-clip|section CLIP: checksum mismatch"
       "truncated|truncated pack"
-      "format-2|pack format 2, runtime expects 1: re-bake"
+      "format-3|pack format 3, runtime expects 1..2: re-bake"
       "big-endian|byte order mismatch: the pack is big-endian"
       "nan-rotation|clip 'walk': frame 2 joint 3 ('leg_r'): rotation is NaN"
       "bad-parent|joint 'leg_l' (2): parent 3"
