@@ -65,6 +65,11 @@ if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   target_link_libraries(test_analysis_rate PRIVATE pp_bake pp_testsupport)
   add_test(NAME bake/test_analysis_rate COMMAND test_analysis_rate WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(bake/test_analysis_rate PROPERTIES TIMEOUT 300)
+  # compact clips: error bound, sizes, against the source (issue 15)
+  add_executable(test_clip_compress ${CMAKE_SOURCE_DIR}/tests/bake/test_clip_compress.c)
+  target_link_libraries(test_clip_compress PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_clip_compress COMMAND test_clip_compress WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_clip_compress PROPERTIES TIMEOUT 300)
 
   add_test(NAME bake/bake_cli
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/bake_cli_test.sh $<TARGET_FILE:puppet-bake>
