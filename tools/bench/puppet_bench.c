@@ -4,7 +4,7 @@
  *   puppet-bench                                  fixture skeletons (41, 67 joints) x 1/3/4 clips
  *   puppet-bench PACK --clips a,b,c [--weights 0.2,0.5,0.3]
  *   puppet-bench PACK --clips a,b,c --source FILE.glb   + max model-space error vs the source
- *   puppet-bench --iterations N --mode fused|reference --quiet [PACK --clips ...]
+ *   puppet-bench --iterations N --mode fused|reference|decode --quiet [PACK --clips ...]
  *                                                 fixed work for valgrind --tool=callgrind
  *   puppet-bench --smoke                          tiny run + self-checks (ctest)
  *
@@ -22,6 +22,7 @@
 #endif
 #include "pp_pack_write.h"
 #include "pp_pose.h"
+#include "pp_clip_compact.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -290,6 +291,53 @@ static int pack_config(config *c, const pp_pack *pack, const char *clips, const 
     return 1;
 }
 
+/* ---- compact clips (format 2) ---------------------------------------------------------- */
+
+/* The CLPQ blob of a pack's clip, or NULL (frames stored as floats in CLIP). */
+static const uint8_t *clip_blob(const pp_pack *pack, const pp_clip *clip, size_t *out_size) {
+    *out_size = 0;
+    uint64_t size = 0;
+    const uint8_t *q = (const uint8_t *)pp_pack_section(pack, PP_SECTION_CLIPS_COMPACT, &size);
+    if (!q || size < 16) return NULL;
+    for (uint32_t i = 0; i < pp_pack_clip_count(pack); ++i) {
+        if (pp_pack_clip(pack, i) != clip) continue;
+        if (16u + 16u * (uint64_t)(i + 1) > size) return NULL;
+        uint64_t off, len;
+        memcpy(&off, q + 16 + 16 * i, 8);
+        memcpy(&len, q + 16 + 16 * i + 8, 8);
+        if (!len || off > size || len > size - off) return NULL;
+        *out_size = (size_t)len;
+        return q + off;
+    }
+    return NULL;
+}
+
+/* Decodes every compact clip of the configuration once (what the loader does); returns the
+ * transforms decoded, 0 when none is compact. */
+static uint64_t decode_all(const config *c, const pp_pack *pack, pp_transform *out, size_t cap) {
+    uint64_t n = 0;
+    for (uint32_t i = 0; i < c->layer_count; ++i) {
+        const pp_clip *clip = c->layers[i].clip;
+        size_t bytes = 0;
+        const uint8_t *blob = clip_blob(pack, clip, &bytes);
+        const size_t t = (size_t)clip->frame_count * clip->joint_count;
+        if (!blob || t > cap || t == 0) continue;
+        if (pp_clip_compact_decode(blob, bytes, clip->frame_count, clip->joint_count, NULL, out, NULL) == PP_OK)
+            n += t;
+        g_sink += out[t - 1].rotation.w;
+    }
+    return n;
+}
+
+static size_t decode_capacity(const config *c) {
+    size_t cap = 0;
+    for (uint32_t i = 0; i < c->layer_count; ++i) {
+        size_t t = (size_t)c->layers[i].clip->frame_count * c->layers[i].clip->joint_count;
+        if (t > cap) cap = t;
+    }
+    return cap;
+}
+
 /* ---- main ---------------------------------------------------------------------------- */
 
 static void usage(FILE *o) {
@@ -308,7 +356,8 @@ static void usage(FILE *o) {
             "  --batches N          batches per figure (default 201); --batch-size N updates (default 200)\n"
             "  --iterations N       run N updates of one configuration and exit (for callgrind);\n"
             "                       without PACK: the 41-joint fixture with 3 clips (--joints/--layers change it)\n"
-            "  --mode fused|reference   path used by --iterations (default fused)\n"
+            "  --mode fused|reference|decode   path used by --iterations (default fused; decode: the\n"
+            "                       load-time decoding of PACK's compact clips, for callgrind)\n"
             "  --joints N, --layers N   fixture size for --iterations (default 41 and 3)\n"
             "  --quiet              print nothing but errors\n"
             "  --smoke              tiny run with self-checks (fused == reference, sane numbers, pack round trip)\n"
@@ -426,8 +475,8 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
-    if (strcmp(mode, "fused") && strcmp(mode, "reference")) {
-        fprintf(stderr, "puppet-bench: --mode must be fused or reference, not '%s'\n", mode);
+    if (strcmp(mode, "fused") && strcmp(mode, "reference") && strcmp(mode, "decode")) {
+        fprintf(stderr, "puppet-bench: --mode must be fused, reference or decode, not '%s'\n", mode);
         return 2;
     }
     if (layers > 4 || joints < 12 || joints > MAX_J) {
@@ -468,6 +517,23 @@ int main(int argc, char **argv) {
             fixture_config(&fc, f, layers, label, sizeof label);
             c = &fc;
         }
+        if (!strcmp(mode, "decode")) {
+            /* the load-time decoding of the selected compact clips, iterations times */
+            if (!pack) { fprintf(stderr, "puppet-bench: --mode decode needs a PACK\n"); return 2; }
+            size_t cap = decode_capacity(c);
+            pp_transform *buf = (pp_transform *)malloc((cap ? cap : 1) * sizeof *buf);
+            if (!buf) { fprintf(stderr, "puppet-bench: out of memory\n"); return 1; }
+            uint64_t tr = 0;
+            double t0 = now_ns();
+            for (uint32_t k = 0; k < iterations; ++k) tr += decode_all(c, pack, buf, cap);
+            double t = now_ns() - t0;
+            if (!quiet)
+                printf("decode: %u decodings of the %u clips (%llu transforms each): %.3f us per decoding\n", iterations,
+                       c->layer_count, (unsigned long long)(iterations ? tr / iterations : 0), t / (double)iterations * 1e-3);
+            free(buf);
+            pp_pack_destroy(pack);
+            return tr || !iterations ? 0 : 1;
+        }
         float phase = 0.0f;
         double t0 = now_ns();
         run_stage(c, !strcmp(mode, "fused") ? ST_FUSED_UPDATE : ST_REF_UPDATE, iterations, &phase);
@@ -487,21 +553,56 @@ int main(int argc, char **argv) {
         row_result r = bench_config(&pc, batches, batch_size, quiet);
         sane = r.sane;
         if (!quiet) { /* what the selected clips cost to store (issue 15: clip bytes per second) */
-            double bytes = 0.0, seconds = 0.0;
+            double bytes = 0.0, floats = 0.0, seconds = 0.0, cache = 0.0;
+            uint32_t compact = 0;
             for (uint32_t i = 0; i < pc.layer_count; ++i) {
                 const pp_clip *clip = pc.layers[i].clip;
-                bytes += (double)clip->frame_count * clip->joint_count * sizeof(pp_transform);
-                if (clip->root_motion) bytes += (double)clip->frame_count * sizeof(pp_root_sample);
+                size_t blob = 0;
+                const double fb = (double)clip->frame_count * clip->joint_count * sizeof(pp_transform);
+                /* as stored: the CLIP entry, root motion, contacts, and the frames (floats or blob) */
+                double extra = 64.0 + 12.0 * clip->contact_count;
+                if (clip->root_motion) extra += (double)clip->frame_count * sizeof(pp_root_sample);
+                if (clip_blob(pack, clip, &blob)) {
+                    ++compact;
+                    bytes += (double)blob + 16.0 + extra;
+                    cache += fb;
+                } else {
+                    bytes += fb + extra;
+                }
+                floats += fb + extra;
                 seconds += (double)clip->duration;
             }
-            printf("\nclip data of these %u clips: %.1f KB for %.2f s of animation = %.1f KB per second "
-                   "(uniform float frames)\n",
-                   pc.layer_count, bytes / 1024.0, seconds, seconds > 0.0 ? bytes / 1024.0 / seconds : 0.0);
-            printf("clip decoding: none (the runtime samples the stored float frames; 0 instructions, 0 bytes of cache)\n");
+            printf("\nclip data of these %u clips as stored (pack format %u, %u compact): %.0f bytes for %.2f s of "
+                   "animation = %.1f KB per second (as float frames: %.0f bytes, %.1f KB/s)\n",
+                   pc.layer_count, pp_pack_format_version(pack), compact, bytes, seconds,
+                   seconds > 0.0 ? bytes / 1024.0 / seconds : 0.0, floats,
+                   seconds > 0.0 ? floats / 1024.0 / seconds : 0.0);
+            if (compact) {
+                size_t cap = decode_capacity(&pc);
+                pp_transform *buf = (pp_transform *)malloc((cap ? cap : 1) * sizeof *buf);
+                double best = 0.0;
+                uint64_t tr = 0;
+                for (uint32_t b = 0; buf && b < 21; ++b) {
+                    double t0 = now_ns();
+                    tr = decode_all(&pc, pack, buf, cap);
+                    double t = now_ns() - t0;
+                    if (b == 0 || t < best) best = t;
+                }
+                free(buf);
+                printf("clip decoding: at load, %.1f us for these %u compact clips (%llu joint transforms, best of 21), "
+                       "0 per update; the decoded float frames the jobs read cost %.0f bytes (%.1f KB)\n",
+                       best * 1e-3, compact, (unsigned long long)tr, cache, cache / 1024.0);
+            } else {
+                printf("clip decoding: none (float frames in CLIP; 0 instructions, 0 bytes of cache)\n");
+            }
             for (uint32_t i = 0; i < pc.layer_count; ++i) {
                 const pp_clip *clip = pc.layers[i].clip;
-                printf("  %-16s %4u frames at %6.2f Hz\n", clip->name, clip->frame_count,
-                       clip->duration > 0.0f ? (double)(clip->frame_count - 1) / (double)clip->duration : 0.0);
+                size_t blob = 0;
+                clip_blob(pack, clip, &blob);
+                printf("  %-16s %4u frames at %6.2f Hz, %6zu bytes of frames%s\n", clip->name, clip->frame_count,
+                       clip->duration > 0.0f ? (double)(clip->frame_count - 1) / (double)clip->duration : 0.0,
+                       blob ? blob : (size_t)clip->frame_count * clip->joint_count * sizeof(pp_transform),
+                       blob ? " (compact)" : " (floats)");
             }
         }
         if (source) sane &= source_error(&pc, pack, source);
