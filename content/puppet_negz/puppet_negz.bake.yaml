@@ -7,6 +7,8 @@ character:
   forward: auto               # its clips walk toward -Z: the bake finds it and turns it round
   root: root                  # the ground-level root (the pelvis leans and bobs)
 frame_rate: 30
+clip_compact_tolerance: 0.0004  # compact clips (pack format 2): 0.4 mm in model space, so that with the
+                                # 30 Hz resampling (0.064 mm) the pack stays within 0.5 mm of puppet.glb
 analysis:
   contact_height: 0.15        # fraction of each foot's own height range (default 0.25;
                               # the puppet's feet roll little, so plants are crisp)
