@@ -21,6 +21,7 @@ set_tests_properties(bake/schema_content PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   add_library(pp_bake STATIC
     ${CMAKE_SOURCE_DIR}/bake/pp_analysis.c
+    ${CMAKE_SOURCE_DIR}/bake/pp_clip_compress.c
     ${CMAKE_SOURCE_DIR}/bake/pp_check.c
     ${CMAKE_SOURCE_DIR}/bake/pp_rig.c
     ${CMAKE_SOURCE_DIR}/bake/pp_report.c
@@ -55,6 +56,20 @@ if(TARGET pp_import AND TARGET pp_probe AND TARGET pp_cgal AND TARGET pp_image)
   target_link_libraries(test_pose_characters PRIVATE pp_bake pp_testsupport)
   add_test(NAME bake/test_pose_characters COMMAND test_pose_characters WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(bake/test_pose_characters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  add_executable(test_clip_source ${CMAKE_SOURCE_DIR}/tests/bake/test_clip_source.c)
+  target_link_libraries(test_clip_source PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_clip_source COMMAND test_clip_source WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_clip_source PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # measured speeds, contacts and probes the same whatever rate the clips are stored at (issue 15)
+  add_executable(test_analysis_rate ${CMAKE_SOURCE_DIR}/tests/bake/test_analysis_rate.c)
+  target_link_libraries(test_analysis_rate PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_analysis_rate COMMAND test_analysis_rate WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_analysis_rate PROPERTIES TIMEOUT 300)
+  # compact clips: error bound, sizes, against the source (issue 15)
+  add_executable(test_clip_compress ${CMAKE_SOURCE_DIR}/tests/bake/test_clip_compress.c)
+  target_link_libraries(test_clip_compress PRIVATE pp_bake pp_testsupport)
+  add_test(NAME bake/test_clip_compress COMMAND test_clip_compress WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bake/test_clip_compress PROPERTIES TIMEOUT 300)
 
   add_test(NAME bake/bake_cli
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bake/bake_cli_test.sh $<TARGET_FILE:puppet-bake>
