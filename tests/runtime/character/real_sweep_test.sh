@@ -6,10 +6,10 @@
 # (content/puppet/traces/locomotion_only.sm.yaml: stride matching 1.5, foot IK). Every
 # mapping runs the same runtime; only u -> p differs. Measured (mean foot skate of the
 # animation, cm/s; lookup / baseline / thresholds):
-#   KayKit Knight   0.4-2.5 m/s   4.00 / 28.40 (7.1x) / 5.16 (1.29x); after foot IK 0.49 / 23.72 / 0.64
-#   KayKit medium   0.4-2.5 m/s   3.44 / 24.74 (7.2x) / 3.98 (1.16x); after foot IK 0.48 / 19.90 / 0.62
-#   Quaternius      0.8-3.8 m/s   8.17 / 24.17 (3.0x) / 12.67 (1.55x); after foot IK 2.87 / 13.39 / 5.76
-#   RobotExpressive 1.5-5.8 m/s  15.40 / 16.32 (1.06x) / 36.25 (2.35x); after foot IK 6.20 / 2.99 / 17.89
+#   KayKit Knight   0.4-2.5 m/s   3.98 / 28.40 (7.1x) / 5.22 (1.31x); after foot IK 0.49 / 23.66 / 0.64
+#   KayKit medium   0.4-2.5 m/s   3.39 / 24.74 (7.3x) / 3.91 (1.15x); after foot IK 0.48 / 19.90 / 0.61
+#   Quaternius      0.8-3.8 m/s   7.62 / 27.00 (3.5x) / 11.96 (1.57x); after foot IK 3.14 / 17.73 / 7.35
+#   RobotExpressive 1.5-5.8 m/s  15.52 / 17.01 (1.10x) / 36.69 (2.36x); after foot IK 6.34 / 3.16 / 16.34
 # (Quaternius and RobotExpressive have IK-target feet: Foot.L under the root, the leg
 # UpperLeg.L > LowerLeg.L under the body; the foot IK bends that leg and moves the foot)
 # The Knight carries the target (5x against the baseline, better than
