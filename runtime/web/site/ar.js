@@ -108,6 +108,10 @@
   // call, so that the worker's mesh decode also compiles the decoder off this thread.
   let M = null, W = 0, gl = null, R = null, meshes = [], textures = [];
   function compileModule() {
+    if (window.ppModule) return window.ppModule.then((m) => m || compileHere()); // index.html started it
+    return compileHere();
+  }
+  function compileHere() {
     const url = 'pp_web.wasm', get = () => fetch(url, { credentials: 'same-origin' });
     const viaBytes = () => get().then((r) => {
       if (!r.ok) throw new Error(`${url}: HTTP ${r.status} ${r.statusText}`);
