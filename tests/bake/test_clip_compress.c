@@ -33,41 +33,11 @@ static const character k_characters[] = {
     {"tests/bake/data/quaternius.bake.yaml", 1},
 };
 
-/* The manifest's text with its ../shared references pointed at the shared directory the
- * tests use (PP_SHARED_DIR), so that a worktree without ../shared can still name it. */
-static char *manifest_text(const char *path, const char *shared_base, size_t *out_size) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    char buf[16384];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    const char *needle = "../../../../shared";
-    size_t cap = n * 4 + 4096, used = 0;
-    char *out = malloc(cap);
-    if (!out) return NULL;
-    for (const char *s = buf; *s;) {
-        const char *hit = strstr(s, needle);
-        size_t keep = hit ? (size_t)(hit - s) : strlen(s);
-        memcpy(out + used, s, keep);
-        used += keep;
-        if (!hit) break;
-        size_t bl = strlen(shared_base);
-        if (used + bl + 1 >= cap) break;
-        memcpy(out + used, shared_base, bl);
-        used += bl;
-        s = hit + strlen(needle);
-    }
-    out[used] = '\0';
-    *out_size = used;
-    return out;
-}
-
 static int g_characters = 0;
 
 static void check_character(const character *ch, const char *base) {
     size_t size = 0;
-    char *text = manifest_text(ch->manifest, base, &size);
+    char *text = pp_test_manifest_text(ch->manifest, base, &size);
     PP_CHECK_MSG(text != NULL, "%s: cannot read", ch->manifest);
     if (!text) return;
     pp_manifest *m = NULL;
@@ -160,7 +130,7 @@ static void test_characters(void) {
 /* 1e-8 m: refused (PP_ERR_LIMIT), or met; never exceeded */
 static void test_unreachable_tolerance(void) {
     size_t size = 0;
-    char *text = manifest_text("content/puppet/puppet.bake.yaml", "", &size);
+    char *text = pp_test_manifest_text("content/puppet/puppet.bake.yaml", "", &size);
     PP_CHECK(text != NULL);
     if (!text) return;
     pp_manifest *m = NULL;

@@ -31,36 +31,6 @@ static const character k_characters[] = {
     {"tests/bake/data/cmu.bake.yaml", 1},
 };
 
-/* The manifest's text with its ../shared references pointed at the shared directory the
- * tests use (PP_SHARED_DIR), so that a worktree without ../shared can still name it. */
-static char *manifest_text(const char *path, const char *shared_base, size_t *out_size) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    char buf[16384];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    const char *needle = "../../../../shared";
-    size_t cap = n * 4 + 4096, used = 0;
-    char *out = malloc(cap);
-    if (!out) return NULL;
-    for (const char *s = buf; *s;) {
-        const char *hit = strstr(s, needle);
-        size_t keep = hit ? (size_t)(hit - s) : strlen(s);
-        memcpy(out + used, s, keep);
-        used += keep;
-        if (!hit) break;
-        size_t bl = strlen(shared_base);
-        if (used + bl + 1 >= cap) break;
-        memcpy(out + used, shared_base, bl);
-        used += bl;
-        s = hit + strlen(needle);
-    }
-    out[used] = '\0';
-    *out_size = used;
-    return out;
-}
-
 static uint32_t rng_state = 12345u;
 static float rnd(void) {
     rng_state = rng_state * 1664525u + 1013904223u;
@@ -108,7 +78,7 @@ static double compare(const pp_skeleton *sk, const pp_sync_clip *layers, uint32_
 
 static int check_character(const character *ch, const char *shared_base) {
     size_t size = 0;
-    char *text = manifest_text(ch->manifest, shared_base, &size);
+    char *text = pp_test_manifest_text(ch->manifest, shared_base, &size);
     if (!text) {
         PP_CHECK_MSG(ch->shared, "%s: cannot read the manifest", ch->manifest);
         return 0;

@@ -54,3 +54,33 @@ int pp_test_shared_path(const char *rel, char *out, size_t out_size) {
     if (n < 0 || (size_t)n >= out_size) return 0;
     return stat(out, &st) == 0;
 }
+
+char *pp_test_manifest_text(const char *path, const char *shared_base, size_t *out_size) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char buf[16384];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    const int longer = fgetc(f) != EOF;   /* a manifest this size is not a test's: refuse, never cut */
+    fclose(f);
+    if (longer) return NULL;
+    buf[n] = '\0';
+    const char *needle = "../../../../shared";
+    size_t cap = n * 4 + 4096, used = 0;
+    char *out = malloc(cap);
+    if (!out) return NULL;
+    for (const char *s = buf; *s;) {
+        const char *hit = strstr(s, needle);
+        size_t keep = hit ? (size_t)(hit - s) : strlen(s);
+        memcpy(out + used, s, keep);
+        used += keep;
+        if (!hit) break;
+        size_t bl = strlen(shared_base);
+        if (used + bl + 1 >= cap) break;
+        memcpy(out + used, shared_base, bl);
+        used += bl;
+        s = hit + strlen(needle);
+    }
+    out[used] = '\0';
+    *out_size = used;
+    return out;
+}

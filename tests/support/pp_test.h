@@ -25,6 +25,11 @@ int pp_test_finish(void);
 void pp_test_skip(const char *why);
 /* Returns 1 when ../shared/data/<rel> exists (path written to out), else 0. */
 int pp_test_shared_path(const char *rel, char *out, size_t out_size);
+/* A bake manifest's text (NUL-terminated, *out_size bytes, malloc'd: free() it) with every
+ * "../../../../shared" (the test manifests' way to ../shared) replaced by shared_base, so
+ * that a checkout without ../shared beside it can still name the shared directory; NULL
+ * when the file cannot be read or memory runs out. */
+char *pp_test_manifest_text(const char *path, const char *shared_base, size_t *out_size);
 
 #define PP_CHECK(cond) \
     do { if (!(cond)) pp_test_fail_(__FILE__, __LINE__, "check failed: %s", #cond); } while (0)
