@@ -1067,6 +1067,18 @@ static void root_return(pp_character *ch, pp_sm_logic logic, pp_vec3 root_before
     ch->root = pp_v3_add(ch->root, pp_v3_scale(ch->root_return_offset, x / len));
 }
 
+/* The body's circle on the floor, pushing objects: BODY_RADIUS of the first leg's length
+ * (a quarter of thigh + shin: about the torso's half depth), else of the standing height. */
+#define BODY_RADIUS 0.25f
+static float body_radius(const pp_character *ch) {
+    const pp_character_def *def = ch->def;
+    float leg = 0.0f;
+    for (uint32_t k = 0; k < def->foot_count && k < PP_CHARACTER_MAX_FEET; ++k)
+        if (def->leg_ok[k] && def->leg_length[k] > leg) leg = def->leg_length[k];
+    const float base = leg > 0.0f ? leg : 0.8f * def->standing_height;
+    return BODY_RADIUS * base * ch->scale;
+}
+
 pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, float dt,
                               pp_character_frame *out_frame, pp_character_profile *prof, pp_diag *diag) {
     if (!(dt > 0.0f) || !pp_isfinitef(dt))
@@ -1185,6 +1197,10 @@ pp_result pp_character_update(pp_character *ch, const pp_phone_sample *sample, f
             ch->yaw = lf.yaw;
         }
     }
+    /* the body pushes the free objects it walks into (locomotion only: pick_up, carry and
+     * roll handle their object themselves, a jump or a ragdoll is not walking) */
+    if (ch->world_ref && b->logic == PP_SM_LOGIC_LOCOMOTION && ch->root.y <= ch->world_ref->floor_y + 0.05f * ch->scale)
+        (void)pp_world_push_out(ch->world_ref, ch->root, body_radius(ch), (int32_t)ch->world_slot);
     double t4 = pp_character_now(prof);
     if (prof) prof->seconds[PP_STAGE_BLEND] += t4 - t3;
     /* 5. local to model, in the world */

@@ -181,7 +181,9 @@ typedef struct pp_character_desc {
      * and boxes stay desc.stick's: pp_world_fill_stick_desc copies the world's. The
      * character writes to it in the world's states: pick_up attaches the object it grasps
      * (pp_world_attach), carry moves it with the hand and releases it on exit
-     * (pp_world_put_down or pp_world_throw); the host steps it (pp_world_step). */
+     * (pp_world_put_down or pp_world_throw); in locomotion on the floor its body (a circle of
+     * a quarter of the leg's length around the root) pushes the free objects it walks into
+     * (pp_world_push_out: a snowball rolls, a prop slides); the host steps it (pp_world_step). */
     pp_world *world;
     uint32_t world_slot;       /* < PP_WORLD_MAX_CHARACTERS */
     /* Uniform scale of the character against its pack (0 = 1; else in [PP_CHARACTER_MIN_SCALE,

@@ -336,6 +336,36 @@ pp_result pp_world_roll(pp_world *w, uint32_t object, pp_vec3 disp) {
     return PP_OK;
 }
 
+pp_result pp_world_push_out(pp_world *w, pp_vec3 centre, float radius, int32_t slot) {
+    assert(w);
+    if (!finite3(centre) || !(radius > 0.0f) || !isfinite(radius)) return PP_ERR_INVALID_ARGUMENT;
+    for (uint32_t i = 0; i < w->object_count; ++i) {
+        pp_world_object *o = &w->objects[i];
+        if (!is_free(o) || o->rests_on >= 0 || o->held_by == slot) continue;
+        if (o->position.y - half_height(o) > w->floor_y + 0.01f) continue;    /* on a box top */
+        bool loaded = false;                                                   /* a stack's base */
+        for (uint32_t k = 0; k < w->object_count && !loaded; ++k)
+            loaded = k != i && is_free(&w->objects[k]) && w->objects[k].rests_on == (int32_t)i;
+        if (loaded) continue;
+        const float r = o->shape == PP_SHAPE_SPHERE ? o->radius : fmaxf(o->half_extents.x, o->half_extents.z);
+        const float dx = o->position.x - centre.x, dz = o->position.z - centre.z, d = hypotf(dx, dz);
+        const float depth = radius + r - d;
+        if (!(depth > 0.0f)) continue;
+        /* straight away from the centre (a centre on the object: along +z) */
+        const pp_vec3 dir = d > 1e-6f ? pp_v3(dx / d, 0.0f, dz / d) : pp_v3(0.0f, 0.0f, 1.0f);
+        const pp_vec3 disp = pp_v3_scale(dir, depth);
+        if (o->kind == PP_OBJECT_SNOWBALL && o->growth >= 0.0f) {
+            pp_result rr = pp_world_roll(w, i, disp);
+            if (rr != PP_OK) return rr;
+        } else {
+            const pp_vec3 before = o->position;
+            o->position = pp_v3_add(o->position, disp);
+            push_out_of_boxes(w, o, before);
+        }
+    }
+    return PP_OK;
+}
+
 void pp_world_fill_stick_desc(const pp_world *w, pp_stick_desc *d) {
     assert(w && d);
     d->floor_y = w->floor_y;

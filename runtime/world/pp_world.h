@@ -180,6 +180,13 @@ void pp_world_grab_end(pp_world *world, pp_world_grab *grab);
  *   A box's side stops the ball (it is pushed out of the box: it never goes through).
  * PP_ERR_INVALID_ARGUMENT for a bad index, a prop, a held ball or a non-finite input. */
 pp_result pp_world_roll(pp_world *world, uint32_t object, pp_vec3 displacement);
+/* A body standing at centre (a circle of radius on the floor, a character's) pushes the
+ * free objects it overlaps straight out of it: a snowball is rolled (pp_world_roll: it
+ * turns and grows), a prop slides (and stops at box sides). Only objects on the floor
+ * with nothing on them are moved (a box top, a stack, a held or flying one stays); slot:
+ * the pushing character's objects (held_by == slot) are left alone, -1 for none.
+ * PP_ERR_INVALID_ARGUMENT for a non-finite centre or radius <= 0. */
+pp_result pp_world_push_out(pp_world *world, pp_vec3 centre, float radius, int32_t slot);
 /* Sets the stick's floor_y, boxes and box_count to the world's (the rest untouched). */
 void pp_world_fill_stick_desc(const pp_world *world, pp_stick_desc *desc);
 /* World position of an object's grab point. */

@@ -451,6 +451,56 @@ static void test_stack(void) {
     PP_CHECK(count == 1 && st[0].ball_count == 2 && st[0].snowman);
 }
 
+/* Walking into things: the phone leads the puppet straight along +z through a snowball (r
+ * 0.15) and, beside its path, past a box prop; the body (a circle of a quarter of the leg's
+ * length around the root) pushes the ball ahead, rolling it, and never walks into it; the
+ * prop 0.6 m to the side is left where it is. Before the body pushed, the root went
+ * through the ball (closest 0.004 m from its centre). */
+static void test_push(void) {
+    pp_world w;
+    pp_world_init(&w, NULL);
+    const float r = 0.15f;
+    const uint32_t ball = add_ball(&w, pp_v3(0.0f, r, 1.0f), r, PP_OBJECT_SNOWBALL);
+    const uint32_t side = add_ball(&w, pp_v3(0.6f, 0.1f, 1.5f), 0.1f, PP_OBJECT_PROP);
+    pp_character_desc cd;
+    memset(&cd, 0, sizeof cd);
+    pp_world_fill_stick_desc(&w, &cd.stick);
+    cd.world = &w;
+    pp_character *ch = NULL;
+    pp_diag d = {0};
+    PP_CHECK_MSG(pp_character_create(g_def, &cd, &ch, &d) == PP_OK, "%s", d.message);
+    if (!ch) return;
+    float closest = 1e9f;
+    char states[128] = "";
+    for (int k = 0; k < (int)(5.0f / DT); ++k) {
+        const float t = (float)k * DT;
+        pp_phone_sample s;
+        memset(&s, 0, sizeof s);
+        s.time = t;
+        s.position = pp_v3(0.0f, STAND, -1.0f + ramp(t, 1.0f, 4.0f, 0.0f, 3.0f));   /* 1 m/s at its fastest: 1.57 */
+        s.orientation = (pp_quat){0.0f, 1.0f, 0.0f, 0.0f};
+        s.touch = t >= 0.5f;
+        pp_character_frame f;
+        PP_CHECK_MSG(pp_character_update(ch, &s, DT, &f, NULL, &d) == PP_OK, "%s", d.message);
+        if (k == 0 || f.state_changed) snprintf(states + strlen(states), sizeof states - strlen(states), "%s%s", k ? ">" : "", f.state_name);
+        const pp_aabb b = pp_character_bounds(ch);
+        pp_world_set_character_bounds(&w, 0, &b);
+        pp_world_step(&w, DT);
+        const pp_vec3 root = f.root_position;
+        const float dist = hypotf(w.objects[ball].position.x - root.x, w.objects[ball].position.z - root.z);
+        if (t > 1.0f && dist < closest) closest = dist;
+    }
+    const pp_world_object *o = &w.objects[ball];
+    printf("  walked into a ball: states %s, the root came within %.3f m of its centre (r %.2f), the ball pushed to "
+           "z %.3f, rolled %.3f m; the prop beside the path at (%.3f, %.3f)\n", states, (double)closest, (double)r,
+           (double)o->position.z, (double)o->rolled, (double)w.objects[side].position.x, (double)w.objects[side].position.z);
+    PP_CHECK(strcmp(states, "locomotion") == 0);
+    PP_CHECK_MSG(closest > r, "the root came within %.3f m of the ball's centre (r %.2f)", (double)closest, (double)r);
+    PP_CHECK(o->position.z > 1.5f && o->rolled > 0.5f && fabsf(o->rolled - (o->position.z - 1.0f)) < 0.2f);
+    PP_CHECK(fabsf(w.objects[side].position.x - 0.6f) < 1e-6f && fabsf(w.objects[side].position.z - 1.5f) < 1e-6f);
+    pp_character_destroy(ch);
+}
+
 int main(void) {
     char path[512];
     snprintf(path, sizeof path, "%s/test-tmp/character/puppet.pack", PP_BINARY_DIR);
@@ -468,6 +518,7 @@ int main(void) {
     PP_RUN(test_scaled_grasps);
     PP_RUN(test_release);
     PP_RUN(test_give_up);
+    PP_RUN(test_push);
     PP_RUN(test_determinism);
     PP_RUN(test_roll);
     PP_RUN(test_stack);
